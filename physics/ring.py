@@ -70,14 +70,18 @@ class RingStiffness:
     """Share of the lateral compliance due to shear deformation, -."""
 
 
-def _sections(rho: np.ndarray, h: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def _sections(rho: np.ndarray, h: np.ndarray | float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Area, second moment and polar moment of the annulus rho..rho+h (m^2, m^4, m^4).
+
+    Written as pi h (2 rho + h) and A (r_o^2 + rho^2) / 4 rather than pi (r_o^2 - rho^2): the same
+    values without the cancellation of a thin wall."""
     ro = rho + h
-    area = math.pi * (ro ** 2 - rho ** 2)
-    inertia = 0.25 * math.pi * (ro ** 4 - rho ** 4)
+    area = math.pi * (ro - rho) * (ro + rho)
+    inertia = 0.25 * area * (ro * ro + rho * rho)
     return area, inertia, 2.0 * inertia
 
 
-def cowper_kappa(r_in: np.ndarray | float, r_out: np.ndarray | float, nu: float) -> np.ndarray:
+def cowper_kappa(r_in: np.ndarray | float, r_out: np.ndarray | float, nu: np.ndarray | float) -> np.ndarray:
     """Cowper's (1966) shear coefficient of a hollow circular section, -."""
     m2 = (np.asarray(r_in) / np.asarray(r_out)) ** 2
     return 6 * (1 + nu) * (1 + m2) ** 2 / ((7 + 6 * nu) * (1 + m2) ** 2 + (20 + 12 * nu) * m2)
@@ -88,9 +92,53 @@ def _legendre(n: int) -> tuple[np.ndarray, np.ndarray]:
     return np.polynomial.legendre.leggauss(n)
 
 
-def _nodes(length: float, n: int) -> tuple[np.ndarray, np.ndarray]:
+def gauss_nodes(n: int) -> tuple[np.ndarray, np.ndarray]:
+    """Gauss-Legendre nodes q on [0, 1] (z = L q from the big end) and weights w summing to 2:
+    int_0^L f dz = L / 2 sum w f(L q)."""
     x, w = _legendre(n)
-    return 0.5 * length * (x + 1.0), 0.5 * length * w
+    return 0.5 * (x + 1.0), w
+
+
+def conical_compliances(length_m: np.ndarray, rho_big_m: np.ndarray, thickness_m: np.ndarray,
+                        tan_alpha: np.ndarray, E: np.ndarray, G: np.ndarray, nu: np.ndarray,
+                        n_points: int = 24, shear: bool = True) -> tuple[np.ndarray, ...]:
+    """Compliance integrals of conical tubes, one per entry of the 1-D arrays (the array core that
+    ``conical_ring_stiffness`` and ``physics.ring_batch`` share).
+
+    Parameters
+    ----------
+    length_m, rho_big_m, thickness_m : ndarray
+        L, big-end bore radius and wall thickness h, m.
+    tan_alpha : ndarray
+        tan of the bore inclination, -.
+    E, G : ndarray
+        Young's and shear modulus, Pa.
+    nu : ndarray
+        Poisson's ratio, - (Cowper's coefficient).
+    n_points : int
+        Gauss-Legendre nodes.
+    shear : bool
+        Compute the Timoshenko shear term (else it is 0).
+
+    Returns
+    -------
+    c_axial (m/N), c_torsion (rad/(N m)), c_bending (m/N, Euler-Bernoulli), c_shear (m/N).
+    """
+    q, w = gauss_nodes(n_points)
+    L = np.asarray(length_m, float)[:, None]
+    rho = np.asarray(rho_big_m, float)[:, None] - (L * np.asarray(tan_alpha, float)[:, None]) * q
+    area, inertia, _ = _sections(rho, np.asarray(thickness_m, float)[:, None])
+    half = 0.5 * L[:, 0]
+    inv_area, inv_inertia = 1.0 / area, 1.0 / inertia
+    c_axial = half * (inv_area @ w) / E
+    c_tors = half * (0.5 * (inv_inertia @ w)) / G
+    arm = (1.0 - q) ** 2  # ((L - z) / L)^2 at the nodes
+    c_bend = half * L[:, 0] ** 2 * (inv_inertia @ (w * arm)) / E
+    if not shear:
+        return c_axial, c_tors, c_bend, np.zeros_like(c_axial)
+    kappa = cowper_kappa(rho, rho + np.asarray(thickness_m, float)[:, None], np.asarray(nu, float)[:, None])
+    c_shear = half * ((inv_area / kappa) @ w) / G
+    return c_axial, c_tors, c_bend, c_shear
 
 
 def conical_ring_stiffness(length_m: float, rho_big_m: float, thickness_m: float, cone_angle_rad: float,
@@ -120,15 +168,10 @@ def conical_ring_stiffness(length_m: float, rho_big_m: float, thickness_m: float
                                  "closes the bore before the small end", "deg"))
     if n_points < 2:
         raise InputError(Problem("n_points", n_points, "must be >= 2"))
-    z, w = _nodes(length_m, n_points)
-    rho = rho_big_m - z * math.tan(cone_angle_rad)
-    area, inertia, polar = _sections(rho, thickness_m)
-    E, G = material.E, material.G
-    c_axial = float(w @ (1.0 / (E * area)))
-    c_tors = float(w @ (1.0 / (G * polar)))
-    c_bend = float(w @ ((length_m - z) ** 2 / (E * inertia)))
-    kappa = cowper_kappa(rho, rho + thickness_m, material.nu)
-    c_shear = float(w @ (1.0 / (kappa * G * area))) if shear else 0.0
+    one = lambda v: np.array([float(v)])  # noqa: E731
+    c = conical_compliances(one(length_m), one(rho_big_m), one(thickness_m), one(math.tan(cone_angle_rad)),
+                            one(material.E), one(material.G), one(material.nu), n_points, shear)
+    c_axial, c_tors, c_bend, c_shear = (float(v[0]) for v in c)
     return RingStiffness(
         axial_N_per_m=1.0 / c_axial,
         torsional_Nm_per_rad=1.0 / c_tors,
@@ -206,6 +249,14 @@ def ring_damping(k: RingStiffness, damping_ratio: float, mass_kg: float, inertia
                        c(k.bending_N_per_m, mass_kg))
 
 
+def axial_shear_stress(rho: np.ndarray, thickness_m: np.ndarray | float, torque_Nm: np.ndarray | float) -> np.ndarray:
+    """Torsional shear stress at the outer surface of the section rho..rho+h, Pa: |T| r_o / J.
+    It falls as rho grows (r_o / J ~ 1 / (4 rho^2 h) for a thin wall; d(J / r_o)/d rho > 0 for
+    any h), so along a cone it is largest at the small end."""
+    _, _, polar = _sections(rho, thickness_m)
+    return np.abs(torque_Nm) * (rho + thickness_m) / polar
+
+
 def max_shear_stress(ring: ElasticRing, torque_Nm: float, n: int = 65) -> float:
     """Largest torsional shear stress of the ring on its load path, Pa: axial path T r_o / J along
     the tube (largest at the small end); radial path see ``ring_radial.radial_max_shear_stress``."""
@@ -213,5 +264,4 @@ def max_shear_stress(ring: ElasticRing, torque_Nm: float, n: int = 65) -> float:
         return radial_max_shear_stress(ring, torque_Nm, n)
     z = np.linspace(0.0, ring.length_m, n)
     rho = ring.big_inner_radius_m - z * math.tan(ring.cone_angle_rad)
-    _, _, polar = _sections(rho, ring.thickness_m)
-    return float(np.max(abs(torque_Nm) * (rho + ring.thickness_m) / polar))
+    return float(np.max(axial_shear_stress(rho, ring.thickness_m, torque_Nm)))

@@ -70,62 +70,56 @@ class RadialRingStiffness:
         return self.radial_N_per_m
 
 
-def _eta(nu: float) -> float:
+def _eta(nu: ArrayLike) -> np.ndarray | float:
     """mu / (lambda + 2 mu) = (1 - 2 nu) / (2 (1 - nu)): 0 for an incompressible solid, never divided by."""
     return (1.0 - 2.0 * nu) / (2.0 * (1.0 - nu))
 
 
-def torsion_per_length(r_i: ArrayLike, r_o: ArrayLike, G: float) -> np.ndarray:
+def torsion_per_length(r_i: ArrayLike, r_o: ArrayLike, G: ArrayLike) -> np.ndarray:
     """Torsional stiffness per unit length of a bonded annulus, N m/rad per m: 4 pi G / (1/r_i^2 - 1/r_o^2)."""
     r_i, r_o = np.asarray(r_i, float), np.asarray(r_o, float)
-    return 4.0 * math.pi * G * r_i ** 2 * r_o ** 2 / (r_o ** 2 - r_i ** 2)
+    return 4.0 * math.pi * G * r_i ** 2 * r_o ** 2 / ((r_o - r_i) * (r_o + r_i))
 
 
-def axial_shear_per_length(r_i: ArrayLike, r_o: ArrayLike, G: float) -> np.ndarray:
+def axial_shear_per_length(r_i: ArrayLike, r_o: ArrayLike, G: ArrayLike) -> np.ndarray:
     """Axial (telescopic) shear stiffness per unit length, N/m per m: 2 pi G / ln(r_o/r_i)."""
     return 2.0 * math.pi * G / np.log(np.asarray(r_o, float) / np.asarray(r_i, float))
 
 
-def rocking_per_length(r_i: ArrayLike, r_o: ArrayLike, G: float) -> np.ndarray:
+def rocking_per_length(r_i: ArrayLike, r_o: ArrayLike, G: ArrayLike) -> np.ndarray:
     """Moment per unit length and unit rotation of the antiplane field w = (A r + B/r) cos(theta)
     that an inner face tilting by psi imposes (w(r_i) = r_i psi, w(r_o) = 0), N m/rad per m."""
     r_i, r_o = np.asarray(r_i, float), np.asarray(r_o, float)
-    return math.pi * G * r_i ** 2 * (r_i ** 2 + r_o ** 2) / (r_o ** 2 - r_i ** 2)
+    return math.pi * G * r_i ** 2 * (r_i ** 2 + r_o ** 2) / ((r_o - r_i) * (r_o + r_i))
 
 
-def radial_per_length(r_i: float, r_o: float, G: float, nu: float) -> float:
+def radial_per_length(r_i: ArrayLike, r_o: ArrayLike, G: ArrayLike, nu: ArrayLike) -> np.ndarray | float:
     """Plane-strain radial stiffness of a bonded annulus (rigid inner core displaced, outer fixed),
-    N/m per m, for any nu in (-1, 0.5].
+    N/m per m, for any nu in (-1, 0.5]; arrays broadcast (a float for scalar arguments).
 
     With u_r = U(r) cos(theta), u_theta = V(r) sin(theta), the Navier equations give the
     dilatation e = 2 eta (P r + Q / r) cos(theta) and the rotation (P r - Q / r) sin(theta) with
     eta = mu / (lambda + 2 mu); integrating,
         U = (3 eta - 1) P r^2 / 4 + Q ((1 + eta) ln(r/r_i) + eta - 1) + C1 + C2 / r^2
         V = (3 - eta)  P r^2 / 4 - Q (1 + eta) ln(r/r_i)          - C1 + C2 / r^2.
-    The four constants follow from U(r_i) = -V(r_i) = 1, U(r_o) = V(r_o) = 0. The pressure term
-    lambda e = 2 mu nu / (1 - nu) (P r + Q/r) stays finite as nu -> 0.5, so the incompressible
-    limit needs no special case (eta = 0 is allowed; nothing is divided by it).
+    The four constants follow from U(r_i) = -V(r_i) = 1, U(r_o) = V(r_o) = 0: the sums and
+    differences of those equations give P = 2 (1 - eta) Q / ((1 + eta)(r_i^2 + r_o^2)) and
+    Q = -1 / D with D = (1 + eta) ln(r_o/r_i) - (1 - eta)^2 (r_o^2 - r_i^2) / ((1 + eta)(r_i^2 + r_o^2)).
+    The force on the core, F_x = pi r_i (S_rr - S_rt) per unit displacement, has no P, C1 or C2
+    term (their coefficients cancel identically in nu), so F_x = 4 pi G Q and
+
+        k_r' = 4 pi G / D.
+
+    For nu = 0.5 (eta = 0) this is Adkins & Gent's long-bush formula; nothing is divided by eta.
+    (Until the batch analytics needed it vectorised, the 4 x 4 system was solved numerically per
+    slice; tests/unit/test_ring_batch.py keeps that solve as the reference, agreeing to 1e-12.)
     """
-    eta = _eta(nu)
-    a = r_i
-
-    def rows(r: float) -> tuple[np.ndarray, np.ndarray]:
-        lg = math.log(r / a)
-        return (np.array([(3 * eta - 1) * r * r / 4, (1 + eta) * lg + eta - 1, 1.0, 1.0 / r ** 2]),
-                np.array([(3 - eta) * r * r / 4, -(1 + eta) * lg, -1.0, 1.0 / r ** 2]))
-
-    ua, va = rows(r_i)
-    ub, vb = rows(r_o)
-    # scale the r^2 and 1/r^2 columns so the system is well conditioned for any absolute size
-    s = np.array([1.0 / a ** 2, 1.0, 1.0, a ** 2])
-    c = np.linalg.solve(np.array([ua, va, ub, vb]) * s, np.array([1.0, -1.0, 0.0, 0.0])) * s
-    du = np.array([(3 * eta - 1) * a / 2, (1 + eta) / a, 0.0, -2.0 / a ** 3])
-    dv = np.array([(3 - eta) * a / 2, -(1 + eta) / a, 0.0, -2.0 / a ** 3])
-    pressure = 2.0 * G * nu / (1.0 - nu) * np.array([a, 1.0 / a, 0.0, 0.0])
-    s_rr = (pressure + 2.0 * G * du) @ c
-    s_rt = G * (dv - (ua + va) / a) @ c
-    # force on the core F_x = pi r_i (S_rr - S_rt) per unit delta; it resists the motion
-    return float(-math.pi * a * (s_rr - s_rt))
+    a, b = np.asarray(r_i, float), np.asarray(r_o, float)
+    eta = _eta(np.asarray(nu, float))
+    p, m = 1.0 + eta, 1.0 - eta
+    den = p * np.log(b / a) - m * m * ((b - a) * (b + a)) / (p * (a * a + b * b))
+    out = 4.0 * math.pi * G / den
+    return float(out) if np.ndim(out) == 0 else out
 
 
 def radial_incompressible_long_bush(r_i: float, r_o: float, G: float, length_m: float) -> float:
@@ -146,13 +140,56 @@ def compression_modulus(width_m: float, thickness_m: float, material: Material) 
     (1959); limits: incompressible 4 G (1 + S^2) (Gent & Lindley's strip), and M for S -> inf.
     Written as 4 G S^2 g(x), g = 3 (1 - tanh x / x) / x^2 -> 1, so nu -> 0.5 is not a 0 / 0.
     """
-    G, nu, E = material.G, material.nu, material.E
+    one = lambda v: np.array([float(v)])  # noqa: E731
+    return float(compression_moduli(one(width_m), one(thickness_m), one(material.E), one(material.G),
+                                    one(material.nu))[0])
+
+
+def compression_moduli(width_m: np.ndarray, thickness_m: np.ndarray, E: np.ndarray, G: np.ndarray,
+                       nu: np.ndarray) -> np.ndarray:
+    """``compression_modulus`` over 1-D arrays of strips and materials (m, m, Pa, Pa, -), Pa."""
     eta = _eta(nu)
     S = 0.5 * width_m / thickness_m
-    x = S * math.sqrt(12.0 * eta)
-    g = 1.0 - 2.0 * x * x / 15.0 if x < 1e-3 else 3.0 * (1.0 - math.tanh(x) / x) / (x * x)
+    x = S * np.sqrt(12.0 * eta)
+    small = x < 1e-3
+    xs = np.where(small, 1.0, x)  # the series branch never divides by x
+    g = np.where(small, 1.0 - 2.0 * x * x / 15.0, 3.0 * (1.0 - np.tanh(xs) / xs) / (xs * xs))
     ec = E / (1.0 - nu * nu) + 4.0 * G * S * S * g
-    return ec if eta == 0 else min(ec, G / eta)
+    confined = G / np.where(eta == 0, 1.0, eta)
+    return np.where(eta == 0, ec, np.minimum(ec, confined))
+
+
+def layer_stiffness_arrays(length_m: np.ndarray, rho_big_m: np.ndarray, thickness_m: np.ndarray,
+                           tan_alpha: np.ndarray, cos_alpha: np.ndarray, E: np.ndarray, G: np.ndarray,
+                           nu: np.ndarray, n_points: int = 24) -> tuple[np.ndarray, ...]:
+    """The slice quadrature of ``conical_layer_stiffness`` over 1-D arrays of layers (the array core
+    that it and ``physics.ring_batch`` share; m, -, Pa, -).
+
+    Returns
+    -------
+    k_axial (N/m), k_torsion (N m/rad), k_radial (N/m), k_tilting (N m/rad), elastic centre (m),
+    and the torsion integral per unit G, int k_t'(z) dz / G (m^3; ``radial_shear_stress`` needs it).
+    """
+    from .ring import gauss_nodes
+    q, w = gauss_nodes(n_points)
+    L = np.asarray(length_m, float)
+    r_i = np.asarray(rho_big_m, float)[:, None] - (L * tan_alpha)[:, None] * q
+    r_o = r_i + np.asarray(thickness_m, float)[:, None]
+    half = 0.5 * L
+    t2 = tan_alpha * tan_alpha
+    # the whole layer (slant width L / cos a, normal thickness h cos a) compressed by d sin a
+    ec = compression_moduli(L / cos_alpha, thickness_m * cos_alpha, E, G, nu)
+    normal = 1.0 + ec / G * t2
+    torsion_unit = half * (torsion_per_length(r_i, r_o, 1.0) @ w)
+    k_t = G * torsion_unit * (1.0 + t2)
+    k_z = G * half * (axial_shear_per_length(r_i, r_o, 1.0) @ w) * normal
+    kr = radial_per_length(r_i, r_o, 1.0, np.asarray(nu, float)[:, None])
+    m0, m1, m2 = kr @ w, kr @ (w * q), kr @ (w * q * q)
+    k_r = G * half * m0
+    zc = L * m1 / m0
+    # int k_r' (z - z_c)^2 dz = L^2 (m2 - m1^2 / m0) in the moments of q
+    k_tilt = G * half * (L * L * (m2 - m1 * m1 / m0) + (rocking_per_length(r_i, r_o, 1.0) @ w) * normal)
+    return k_z, k_t, k_r, k_tilt, zc, torsion_unit
 
 
 def _slices(length_m: float, rho_big_m: float, cone_angle_rad: float, n: int):
@@ -180,19 +217,11 @@ def conical_layer_stiffness(length_m: float, rho_big_m: float, thickness_m: floa
     n_points : int
         Gauss-Legendre nodes.
     """
-    z, w, r_i = _slices(length_m, rho_big_m, cone_angle_rad, n_points)
-    r_o = r_i + thickness_m
-    G = material.G
-    t2 = math.tan(cone_angle_rad) ** 2
-    # the whole layer (slant width L / cos a, normal thickness h cos a) compressed by d sin a
-    ec = compression_modulus(length_m / math.cos(cone_angle_rad), thickness_m * math.cos(cone_angle_rad), material)
-    normal = 1.0 + ec / G * t2
-    k_t = float(w @ torsion_per_length(r_i, r_o, G)) * (1.0 + t2)
-    k_z = float(w @ axial_shear_per_length(r_i, r_o, G)) * normal
-    kr = np.array([radial_per_length(a, b, G, material.nu) for a, b in zip(r_i, r_o)])
-    k_r = float(w @ kr)
-    zc = float(w @ (kr * z)) / k_r
-    k_tilt = float(w @ (kr * (z - zc) ** 2)) + float(w @ rocking_per_length(r_i, r_o, G)) * normal
+    one = lambda v: np.array([float(v)])  # noqa: E731
+    out = layer_stiffness_arrays(one(length_m), one(rho_big_m), one(thickness_m), one(math.tan(cone_angle_rad)),
+                                 one(math.cos(cone_angle_rad)), one(material.E), one(material.G),
+                                 one(material.nu), n_points)
+    k_z, k_t, k_r, k_tilt, zc, _ = (float(v[0]) for v in out)
     return RadialRingStiffness(k_z, k_t, k_r, k_tilt, zc)
 
 
@@ -202,17 +231,25 @@ def radial_ring_stiffness(ring, material: Material, n_points: int = 24) -> Radia
                                    ring.cone_angle_rad, material, n_points=n_points)
 
 
+def radial_shear_stress(r_i: np.ndarray, thickness_m: np.ndarray | float, torque_Nm: np.ndarray | float,
+                        torsion_unit: np.ndarray | float, cos_alpha: np.ndarray | float) -> np.ndarray:
+    """Shear stress at the inner bonded face of the slice at bore radius r_i, Pa:
+    |T| k_t'(r_i) / k_t cos(a) / (2 pi r_i^2), with ``torsion_unit`` = int k_t' dz / G (m^3).
+    k_t' / r_i^2 = 4 pi r_o^2 / (r_o^2 - r_i^2) grows with r_i (its derivative has the sign of r_i),
+    so along a cone it is largest at the big end."""
+    per_len = torsion_per_length(r_i, r_i + thickness_m, 1.0)
+    return np.abs(torque_Nm) * per_len / torsion_unit * cos_alpha / (2.0 * math.pi * r_i ** 2)
+
+
 def radial_max_shear_stress(ring, torque_Nm: float, n: int = 65) -> float:
     """Largest shear stress of the bonded layer under torque T, Pa: at the inner bonded face,
     tau(z) = T'(z) cos(a) / (2 pi r_i^2), with T'(z) = T k_t'(z) / k_t the torque per unit length
     a slice carries (all slices twist alike). For a tube: T / (2 pi r_i^2 L)."""
     z = np.linspace(0.0, ring.length_m, n)
     r_i = ring.big_inner_radius_m - z * math.tan(ring.cone_angle_rad)
-    per_len = torsion_per_length(r_i, r_i + ring.thickness_m, 1.0)
     _, wq, rq = _slices(ring.length_m, ring.big_inner_radius_m, ring.cone_angle_rad, 24)
     total = float(wq @ torsion_per_length(rq, rq + ring.thickness_m, 1.0))
-    tau = abs(torque_Nm) * per_len / total * math.cos(ring.cone_angle_rad) / (2.0 * math.pi * r_i ** 2)
-    return float(np.max(tau))
+    return float(np.max(radial_shear_stress(r_i, ring.thickness_m, torque_Nm, total, math.cos(ring.cone_angle_rad))))
 
 
 def radial_fit_problems(d) -> list[Problem]:
