@@ -52,6 +52,7 @@ import numpy as np
 
 from .errors import InputError, Problem
 from .materials import Material
+from .ring_kernels import axial_sums, cowper_inverse, section
 from .ring_radial import RadialRingStiffness, radial_max_shear_stress, radial_ring_stiffness
 
 if TYPE_CHECKING:
@@ -71,20 +72,14 @@ class RingStiffness:
 
 
 def _sections(rho: np.ndarray, h: np.ndarray | float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Area, second moment and polar moment of the annulus rho..rho+h (m^2, m^4, m^4).
-
-    Written as pi h (2 rho + h) and A (r_o^2 + rho^2) / 4 rather than pi (r_o^2 - rho^2): the same
-    values without the cancellation of a thin wall."""
-    ro = rho + h
-    area = math.pi * (ro - rho) * (ro + rho)
-    inertia = 0.25 * area * (ro * ro + rho * rho)
+    """Area, second moment and polar moment of the annulus rho..rho+h (m^2, m^4, m^4)."""
+    area, inertia = section(rho, h)
     return area, inertia, 2.0 * inertia
 
 
 def cowper_kappa(r_in: np.ndarray | float, r_out: np.ndarray | float, nu: np.ndarray | float) -> np.ndarray:
     """Cowper's (1966) shear coefficient of a hollow circular section, -."""
-    m2 = (np.asarray(r_in) / np.asarray(r_out)) ** 2
-    return 6 * (1 + nu) * (1 + m2) ** 2 / ((7 + 6 * nu) * (1 + m2) ** 2 + (20 + 12 * nu) * m2)
+    return 1.0 / cowper_inverse(np.asarray(r_in, float), np.asarray(r_out, float), nu)
 
 
 @lru_cache(maxsize=8)
@@ -125,20 +120,11 @@ def conical_compliances(length_m: np.ndarray, rho_big_m: np.ndarray, thickness_m
     c_axial (m/N), c_torsion (rad/(N m)), c_bending (m/N, Euler-Bernoulli), c_shear (m/N).
     """
     q, w = gauss_nodes(n_points)
-    L = np.asarray(length_m, float)[:, None]
-    rho = np.asarray(rho_big_m, float)[:, None] - (L * np.asarray(tan_alpha, float)[:, None]) * q
-    area, inertia, _ = _sections(rho, np.asarray(thickness_m, float)[:, None])
-    half = 0.5 * L[:, 0]
-    inv_area, inv_inertia = 1.0 / area, 1.0 / inertia
-    c_axial = half * (inv_area @ w) / E
-    c_tors = half * (0.5 * (inv_inertia @ w)) / G
-    arm = (1.0 - q) ** 2  # ((L - z) / L)^2 at the nodes
-    c_bend = half * L[:, 0] ** 2 * (inv_inertia @ (w * arm)) / E
-    if not shear:
-        return c_axial, c_tors, c_bend, np.zeros_like(c_axial)
-    kappa = cowper_kappa(rho, rho + np.asarray(thickness_m, float)[:, None], np.asarray(nu, float)[:, None])
-    c_shear = half * ((inv_area / kappa) @ w) / G
-    return c_axial, c_tors, c_bend, c_shear
+    f = lambda v: np.ascontiguousarray(v, dtype=float)  # noqa: E731
+    L = f(length_m)
+    sums = axial_sums(L, f(rho_big_m), f(thickness_m), f(tan_alpha), f(nu), q, w, shear)
+    half = 0.5 * L
+    return (half * sums[:, 0] / E, half * sums[:, 1] / G, half * L * L * sums[:, 2] / E, half * sums[:, 3] / G)
 
 
 def conical_ring_stiffness(length_m: float, rho_big_m: float, thickness_m: float, cone_angle_rad: float,

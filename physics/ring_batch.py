@@ -34,10 +34,10 @@ from .errors import InputError, Problem
 from .mesh.geometry import helical_geometry
 from .ring import axial_shear_stress, conical_compliances
 from .ring_batch_columns import Columns, columns
-from .ring_batch_fit import feasibility
+from .ring_batch_fit import feasibility, feasibility_of
 from .ring_radial import layer_stiffness_arrays, radial_shear_stress
 
-__all__ = ["EXACT_OUTPUTS", "exact_quantities", "feasibility"]
+__all__ = ["EXACT_OUTPUTS", "exact_batch", "exact_quantities", "feasibility"]
 
 EXACT_OUTPUTS = {
     "ring_axial_stiffness_N_per_m": "N/m", "ring_torsional_stiffness_Nm_per_rad": "N m/rad",
@@ -48,10 +48,6 @@ EXACT_OUTPUTS = {
     "ring_outer_diameter_m": "m", "ring_rim_backup_ratio": "-", "ring_torque_Nm": "N m",
 }
 """The keys of ``exact_quantities``: ``physics.datagen.response.ANALYTIC_OUTPUTS`` first."""
-
-CHUNK = 2048
-"""Rows per pass of the quadratures: their (rows x 24) temporaries stay in the CPU cache."""
-
 
 def exact_quantities(base: Any, X: Mapping[str, Any]) -> dict[str, np.ndarray]:
     """The exact ring quantities of every row of ``X`` on ``base`` (a ``physics.design.Design``).
@@ -75,7 +71,19 @@ def exact_quantities(base: Any, X: Mapping[str, Any]) -> dict[str, np.ndarray]:
         spline engages, ``spline_engage_load_ratio`` x the wind-up at the row's torque, and the rim
         backup ratio is ring_summary's (gear root circle - ring outer diameter) / 2 over the tooth depth.
     """
+    return quantities_of(columns(base, X), base)
+
+
+def exact_batch(base: Any, X: Mapping[str, Any], mesh: str = "ltca") -> tuple[dict[str, np.ndarray], np.ndarray,
+                                                                              np.ndarray]:
+    """``exact_quantities`` and ``feasibility`` of one batch, its columns checked once:
+    (quantities, ok, reason)."""
     c = columns(base, X)
+    return (quantities_of(c, base), *feasibility_of(c, base, mesh))
+
+
+def quantities_of(c: Columns, base: Any) -> dict[str, np.ndarray]:
+    """``exact_quantities`` of checked columns (``physics.ring_batch_columns.columns``)."""
     _domain(c)
     n = c.n
     b = lambda v: np.broadcast_to(np.asarray(v, float), (n,))  # noqa: E731
@@ -87,15 +95,13 @@ def exact_quantities(base: Any, X: Mapping[str, Any]) -> dict[str, np.ndarray]:
     radial = np.broadcast_to(np.asarray(c.radial, bool), (n,))
     k_ax, k_t, k_lat, tau_unit = (np.empty(n) for _ in range(4))
     for path, rows in (("axial", np.flatnonzero(~radial)), ("radial", np.flatnonzero(radial))):
-        for s in range(0, len(rows), CHUNK):
-            i = rows[s:s + CHUNK]
-            args = (L[i], rho_big[i], h[i], tan_a[i])
-            if path == "axial":
-                ca, ct, cb, cs = conical_compliances(*args, E[i], G[i], nu[i])
-                k_ax[i], k_t[i], k_lat[i] = 1.0 / ca, 1.0 / ct, 1.0 / (cb + cs)
-            else:
-                k_ax[i], k_t[i], k_lat[i], _, _, tau_unit[i] = layer_stiffness_arrays(
-                    *args, cos_a[i], E[i], G[i], nu[i])
+        i = rows
+        args = (L[i], rho_big[i], h[i], tan_a[i])
+        if path == "axial":
+            ca, ct, cb, cs = conical_compliances(*args, E[i], G[i], nu[i])
+            k_ax[i], k_t[i], k_lat[i] = 1.0 / ca, 1.0 / ct, 1.0 / (cb + cs)
+        else:
+            k_ax[i], k_t[i], k_lat[i], _, _, tau_unit[i] = layer_stiffness_arrays(*args, cos_a[i], E[i], G[i], nu[i])
     torque = _ring_torque(c, base)
     windup = torque / k_t
     tau = np.where(radial,

@@ -44,11 +44,19 @@ def feasibility(base: Any, X: Mapping[str, Any], mesh: str = "ltca") -> tuple[np
     reason : ndarray of object
         None where ok, else "key: what is wrong" for every failed check, joined by "; ".
     """
-    c = columns(base, X)
+    return feasibility_of(columns(base, X), base, mesh)
+
+
+def feasibility_of(c: Columns, base: Any, mesh: str = "ltca") -> tuple[np.ndarray, np.ndarray]:
+    """``feasibility`` of checked columns (``physics.ring_batch_columns.columns``)."""
     checks = _checks(c, base, mesh)
     code = np.zeros(c.n, dtype=np.int64)
     for bit, (_, fails) in enumerate(checks):
-        code |= np.broadcast_to(np.asarray(fails, bool), (c.n,)).astype(np.int64) << bit
+        fails = np.asarray(fails, bool)
+        if fails.ndim:
+            code += fails * np.int64(1 << bit)
+        elif fails:  # a check the batch does not vary fails every row
+            code += np.int64(1 << bit)
     ok = code == 0
     reason = np.full(c.n, None, dtype=object)
     bad = np.flatnonzero(~ok)

@@ -51,6 +51,7 @@ from numpy.typing import ArrayLike
 
 from .errors import Problem
 from .materials import Material
+from .ring_kernels import axial_shear_unit, layer_sums, radial_unit, rocking_unit, torsion_unit
 
 
 @dataclass(frozen=True)
@@ -77,20 +78,18 @@ def _eta(nu: ArrayLike) -> np.ndarray | float:
 
 def torsion_per_length(r_i: ArrayLike, r_o: ArrayLike, G: ArrayLike) -> np.ndarray:
     """Torsional stiffness per unit length of a bonded annulus, N m/rad per m: 4 pi G / (1/r_i^2 - 1/r_o^2)."""
-    r_i, r_o = np.asarray(r_i, float), np.asarray(r_o, float)
-    return 4.0 * math.pi * G * r_i ** 2 * r_o ** 2 / ((r_o - r_i) * (r_o + r_i))
+    return G * torsion_unit(np.asarray(r_i, float), np.asarray(r_o, float))
 
 
 def axial_shear_per_length(r_i: ArrayLike, r_o: ArrayLike, G: ArrayLike) -> np.ndarray:
     """Axial (telescopic) shear stiffness per unit length, N/m per m: 2 pi G / ln(r_o/r_i)."""
-    return 2.0 * math.pi * G / np.log(np.asarray(r_o, float) / np.asarray(r_i, float))
+    return G * axial_shear_unit(np.asarray(r_i, float), np.asarray(r_o, float))
 
 
 def rocking_per_length(r_i: ArrayLike, r_o: ArrayLike, G: ArrayLike) -> np.ndarray:
     """Moment per unit length and unit rotation of the antiplane field w = (A r + B/r) cos(theta)
     that an inner face tilting by psi imposes (w(r_i) = r_i psi, w(r_o) = 0), N m/rad per m."""
-    r_i, r_o = np.asarray(r_i, float), np.asarray(r_o, float)
-    return math.pi * G * r_i ** 2 * (r_i ** 2 + r_o ** 2) / ((r_o - r_i) * (r_o + r_i))
+    return G * rocking_unit(np.asarray(r_i, float), np.asarray(r_o, float))
 
 
 def radial_per_length(r_i: ArrayLike, r_o: ArrayLike, G: ArrayLike, nu: ArrayLike) -> np.ndarray | float:
@@ -114,11 +113,7 @@ def radial_per_length(r_i: ArrayLike, r_o: ArrayLike, G: ArrayLike, nu: ArrayLik
     (Until the batch analytics needed it vectorised, the 4 x 4 system was solved numerically per
     slice; tests/unit/test_ring_batch.py keeps that solve as the reference, agreeing to 1e-12.)
     """
-    a, b = np.asarray(r_i, float), np.asarray(r_o, float)
-    eta = _eta(np.asarray(nu, float))
-    p, m = 1.0 + eta, 1.0 - eta
-    den = p * np.log(b / a) - m * m * ((b - a) * (b + a)) / (p * (a * a + b * b))
-    out = 4.0 * math.pi * G / den
+    out = G * radial_unit(np.asarray(r_i, float), np.asarray(r_o, float), np.asarray(nu, float))
     return float(out) if np.ndim(out) == 0 else out
 
 
@@ -172,24 +167,20 @@ def layer_stiffness_arrays(length_m: np.ndarray, rho_big_m: np.ndarray, thicknes
     """
     from .ring import gauss_nodes
     q, w = gauss_nodes(n_points)
-    L = np.asarray(length_m, float)
-    r_i = np.asarray(rho_big_m, float)[:, None] - (L * tan_alpha)[:, None] * q
-    r_o = r_i + np.asarray(thickness_m, float)[:, None]
+    f = lambda v: np.ascontiguousarray(v, dtype=float)  # noqa: E731
+    L = f(length_m)
+    sums = layer_sums(L, f(rho_big_m), f(thickness_m), f(tan_alpha), f(nu), q, w)
     half = 0.5 * L
     t2 = tan_alpha * tan_alpha
     # the whole layer (slant width L / cos a, normal thickness h cos a) compressed by d sin a
     ec = compression_moduli(L / cos_alpha, thickness_m * cos_alpha, E, G, nu)
     normal = 1.0 + ec / G * t2
-    torsion_unit = half * (torsion_per_length(r_i, r_o, 1.0) @ w)
-    k_t = G * torsion_unit * (1.0 + t2)
-    k_z = G * half * (axial_shear_per_length(r_i, r_o, 1.0) @ w) * normal
-    kr = radial_per_length(r_i, r_o, 1.0, np.asarray(nu, float)[:, None])
-    m0, m1, m2 = kr @ w, kr @ (w * q), kr @ (w * q * q)
-    k_r = G * half * m0
-    zc = L * m1 / m0
+    torsion_unit_m3 = half * sums[:, 0]
+    m0, m1, m2 = sums[:, 2], sums[:, 3], sums[:, 4]
     # int k_r' (z - z_c)^2 dz = L^2 (m2 - m1^2 / m0) in the moments of q
-    k_tilt = G * half * (L * L * (m2 - m1 * m1 / m0) + (rocking_per_length(r_i, r_o, 1.0) @ w) * normal)
-    return k_z, k_t, k_r, k_tilt, zc, torsion_unit
+    k_tilt = G * half * (L * L * (m2 - m1 * m1 / m0) + sums[:, 5] * normal)
+    return (G * half * sums[:, 1] * normal, G * torsion_unit_m3 * (1.0 + t2), G * half * m0, k_tilt,
+            L * m1 / m0, torsion_unit_m3)
 
 
 def _slices(length_m: float, rho_big_m: float, cone_angle_rad: float, n: int):
