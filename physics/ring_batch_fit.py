@@ -91,7 +91,7 @@ def _checks(c: Columns, base: Any, mesh: str) -> list[tuple[str, Any]]:
     out += [("web.mass_factor: must be in [0.001, 1000.0]", (mf < 1e-3) | (mf > 1e3)),
             ("operating.power_kW: must be > 0", v("operating.power_kW") <= 0),
             ("operating.speed_rpm: must be > 0", v("operating.speed_rpm") <= 0),
-            (f"errors.timing_error_m: closes the backlash: |timing_error_m| + 2 (runout_pinion_m + runout_gear_m) "
+            (f"gear_pair.errors.timing_error_m: closes the backlash: |timing_error_m| + 2 (runout_pinion_m + runout_gear_m) "
              f"must be < backlash_m = {d.gear_pair.backlash_m * 1e6:.3f} um (the pair would bind)",
              (closed >= d.gear_pair.backlash_m) & (closed > 0))]
     out += _material_checks(c)
