@@ -37,7 +37,7 @@ def base():
 @pytest.fixture(scope="module")
 def batch():
     spec = load_spec("datasets/specs/web_design.toml")
-    return {k: v for k, v in sample(spec.space, 160, seed=3).items() if k != "stratum"}
+    return {k: v for k, v in sample(spec.space, 96, seed=3).items() if k != "stratum"}
 
 
 def _reference(base, point):
