@@ -25,6 +25,9 @@ def _show(args: argparse.Namespace) -> int:
     if not r["rigid"] and r["shear_stress_margin"] < 0:
         print(f"\nwarning: ring shear stress {r['max_shear_stress_Pa'] / 1e6:.3g} MPa exceeds the allowable "
               f"{r['allowable_shear_stress_Pa'] / 1e6:.3g} MPa of {r['material']} under the design torque")
+    mat = d.ring_material
+    if mat is not None and not mat.physical:
+        print(f"\nwarning: ring material {d.ring.material} is not a physical material: {mat.unphysical_reason}")
     if r["rim_backup_ratio"] < 1.2:
         print(f"note: rim backup ratio {r['rim_backup_ratio']:.3g} < 1.2 (AGMA 2001 rim thickness factor K_B > 1)")
     return 0

@@ -48,6 +48,10 @@ def _compare(args: argparse.Namespace) -> int:
                        [r[k] / (1e6 if k.endswith("_Pa") else 1.0) for k in _KEYS])
                 for n, r in res["rings"].items()]
         print_table(_HEADERS, rows)
+    unphysical = [n for n in names if n in d.library and not d.library[n].physical]
+    if unphysical:
+        print("\nnot physical materials (left out of design searches; see webgear materials): "
+              + ", ".join(unphysical))
     return 0
 
 
