@@ -14,7 +14,8 @@ The front door: ``import webgear`` gives the public API in one place.
     sr.rows()                                             # flat records (CSV), failed points included
 
 Designs: ``load_design``, ``reference_design``, ``Design`` (``Design.updated``, ``to_toml``),
-``Operating``, ``design_summary``.
+``Operating``, ``design_summary``; ``search_catalogue`` (the materials a design search chooses from:
+the library's physical ones plus a design's own).
 Full model: ``evaluate``, ``build_model``, ``solve``, ``ModelOptions``, ``SolverSettings``,
 ``Response``, ``Status``, ``Model``.
 Sweeps: ``sweep``, ``material_comparison``, ``SweepResult``.
@@ -51,7 +52,7 @@ _EXPORTS = {
     "Status": "physics.dynamics.response", "sweep": "physics.dynamics.sweep",
     "material_comparison": "physics.dynamics.sweep", "SweepResult": "physics.dynamics.sweep",
     "WebgearError": "physics.errors", "InputError": "physics.errors", "DesignError": "physics.errors",
-    "SolverError": "physics.errors", "Problem": "physics.errors",
+    "SolverError": "physics.errors", "Problem": "physics.errors", "search_catalogue": "physics.materials",
 }
 """Public name -> the module that defines it (loaded on first attribute access)."""
 
