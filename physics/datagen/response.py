@@ -10,6 +10,9 @@ the model is built (``build_model``, ``ModelOptions`` from ``[settings.options]`
 of ``settings.bearing``) and the batch is solved (``solve``, ``SolverSettings`` from
 ``[settings.solver]``; the Lyapunov estimate and the series are off unless asked for: a
 dataset stores the window's metrics, and the shadow trajectory costs 2 x 100 mesh periods more).
+The options default to ``mesh_reuse = true``: a worker keeps the parts of the tooth contact
+analysis that no rim bore or load changes (``physics.mesh.reuse``; the same mesh to round-off),
+and the resolved settings -- so the dataset manifest -- say so.
 
 Nothing is dropped. Every point gets a ``status``:
 
@@ -94,6 +97,9 @@ BEARINGS = ("surrogate", "reynolds", "short")
 _SETTING_DEFAULTS = {"base_design": "located", "base_design_digest": None, "bearing": "surrogate",
                      "bearing_loader": None, "options": {}, "solver": {}}
 SOLVER_DEFAULTS = {"lyapunov": False, "record_series": False}
+# the LTCA from its bore- and load-independent parts kept per worker (physics.mesh.reuse): the same
+# mesh to round-off (tests/validation/test_mesh_reuse.py), 0.1 s instead of 0.45 s per design
+OPTIONS_DEFAULTS = {"mesh_reuse": True}
 
 
 def design_digest(design: Any) -> str:
@@ -138,7 +144,7 @@ def resolve_settings(settings: Mapping[str, Any]) -> tuple[dict[str, Any], Any, 
         except InputError as err:
             problems += err.problems
     opts = sol = None
-    for key, cls, extra in (("options", ModelOptions, {}), ("solver", SolverSettings, SOLVER_DEFAULTS)):
+    for key, cls, extra in (("options", ModelOptions, OPTIONS_DEFAULTS), ("solver", SolverSettings, SOLVER_DEFAULTS)):
         t = s[key]
         if not isinstance(t, Mapping) or (key == "options" and "bearing" in t):
             problems.append(Problem(f"settings.{key}", t, f"must be a table of {cls.__name__} fields"

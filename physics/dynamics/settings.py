@@ -54,6 +54,10 @@ class ModelOptions:
     mesh_load_N : float or None
         Normal load per half the LTCA is run at (None: the operating point's nominal load), N.
         A sweep may fix it to share one tooth contact analysis between its points.
+    mesh_reuse : bool
+        Solve each design's LTCA from the parts no rim bore or load changes, kept per process
+        (``physics.mesh.reuse``): the same mesh to round-off, about 4x faster after the first
+        design; for data generation and sweeps (default off: a single run gains nothing).
     bearing : str or object
         'reynolds' (finite-difference Reynolds solver), 'short' (Ocvirk closed form), any
         ``BearingModel`` (e.g. a surrogate object) or a ``LinearBearing``.
@@ -68,6 +72,7 @@ class ModelOptions:
     n_harmonics: int = 50
     mesh_positions: int = 64
     mesh_load_N: float | None = None
+    mesh_reuse: bool = False
     bearing: Any = "reynolds"
     stiffness_variation: bool = True
     transmission_error: bool = True
@@ -78,7 +83,7 @@ class ModelOptions:
     def __post_init__(self) -> None:
         p = _int_problems(self, "options", {"n_harmonics": 1, "mesh_positions": 8})
         p += _bool_problems(self, "options", ("stiffness_variation", "transmission_error", "fluctuations",
-                                              "backlash", "spline"))
+                                              "backlash", "spline", "mesh_reuse"))
         if self.mesh not in ("ltca", "contact_line", "constant"):
             p.append(Problem("options.mesh", self.mesh, "must be 'ltca', 'contact_line' or 'constant'"))
         if self.mesh_load_N is not None and not self.mesh_load_N > 0:

@@ -176,23 +176,35 @@ def _record(half: int, sw: LtcaSweep, n_harmonics: int, phase: float, iso: IsoSt
 
 @lru_cache(maxsize=64)
 def _halves(pair, material: Material, radii: tuple[float, float], load_N: float, settings: MeshSettings,
-            n_harmonics: int, positions: int) -> tuple[MeshStiffness, MeshStiffness]:
-    model = MeshModel(pair, material, *radii, settings=settings)
+            n_harmonics: int, positions: int, reuse: bool = False) -> tuple[MeshStiffness, MeshStiffness]:
     iso = iso6336_stiffness(pair, line_load_N_per_mm(pair, load_N))
     phase = stagger_phase(pair.stagger_deg, pair.teeth_pinion)
     errs = pair.errors
-    sw1 = model.sweep(positions, load_N, half=1)
+    if reuse:  # the same sweep from the bore- and load-independent parts kept per process
+        from .reuse import contact_basis, reused_sweep
+
+        def sweep(half: int) -> LtcaSweep:
+            return reused_sweep(contact_basis(pair, material, radii[0], settings, positions, half),
+                                radii[1], load_N, half)
+    else:
+        model = MeshModel(pair, material, *radii, settings=settings)
+
+        def sweep(half: int) -> LtcaSweep:
+            return model.sweep(positions, load_N, half=half)
+    sw1 = sweep(1)
     # the mirrored half is the same model; only a different lead slope changes its curves
-    sw2 = sw1 if errs.lead_slope_half2_m == errs.lead_slope_m else model.sweep(positions, load_N, half=2)
+    sw2 = sw1 if errs.lead_slope_half2_m == errs.lead_slope_m else sweep(2)
     return _record(1, sw1, n_harmonics, 0.0, iso), _record(2, sw2, n_harmonics, phase, iso)
 
 
 def mesh_stiffness(pair: GearPair, material: Material, load_N: float, body_radii: tuple[float, float],
-                   n_harmonics: int = 50, positions: int = 64,
-                   settings: MeshSettings = MeshSettings()) -> tuple[MeshStiffness, MeshStiffness]:
+                   n_harmonics: int = 50, positions: int = 64, settings: MeshSettings = MeshSettings(),
+                   reuse: bool = False) -> tuple[MeshStiffness, MeshStiffness]:
     """Both halves of a gear pair (``GearPair``) at normal load ``load_N`` (N per half).
 
-    ``body_radii`` are the fillet-foundation clamp radii of pinion and gear (m).
+    ``body_radii`` are the fillet-foundation clamp radii of pinion and gear (m). ``reuse``: solve
+    from the parts of the LTCA that neither the gear bore nor the load changes, kept per process
+    (``physics.mesh.reuse``: the same result to round-off, about 4x faster for the next bore or load).
     """
     if not (isinstance(load_N, (int, float)) and math.isfinite(load_N) and load_N > 0):
         raise InputError(Problem("load_N", load_N, "must be a finite normal load per half > 0", "N"))
@@ -203,12 +215,14 @@ def mesh_stiffness(pair: GearPair, material: Material, load_N: float, body_radii
     # the timing error and the runouts do not change the contact pattern (a rigid offset of a
     # half's flank): they are left out of the cache key, so they do not repeat the LTCA
     pair = dataclasses.replace(pair, errors=pair.errors.contact_part())
+    if not isinstance(reuse, bool):
+        raise InputError(Problem("reuse", reuse, "must be true or false"))
     return _halves(pair, material, tuple(float(r) for r in body_radii), float(load_N), settings,
-                   int(n_harmonics), int(positions))
+                   int(n_harmonics), int(positions), reuse)
 
 
 def mesh_excitation(design: Design, n_harmonics: int = 50, positions: int = 64, load_N: float | None = None,
-                    settings: MeshSettings = MeshSettings()) -> HerringboneMesh:
+                    settings: MeshSettings = MeshSettings(), reuse: bool = False) -> HerringboneMesh:
     """Mesh stiffness and transmission error of both halves of ``design`` (cached).
 
     Parameters
@@ -221,10 +235,14 @@ def mesh_excitation(design: Design, n_harmonics: int = 50, positions: int = 64, 
     load_N : float, optional
         Normal mesh force per half, N; default the design's nominal ``nominal_normal_load_N``.
     settings : MeshSettings
+    reuse : bool
+        Keep the bore- and load-independent parts of the LTCA per process (``physics.mesh.reuse``):
+        for many designs that differ in rim bore and load; the same result to round-off.
     """
     load = nominal_normal_load_N(design) if load_N is None else load_N
     pair = design.gear_pair
-    halves = mesh_stiffness(pair, design.gear_material, load, body_radii_m(design), n_harmonics, positions, settings)
+    halves = mesh_stiffness(pair, design.gear_material, load, body_radii_m(design), n_harmonics, positions, settings,
+                            reuse)
     w_m = 2.0 * math.pi * design.operating.speed_rpm * pair.teeth_pinion / 60.0
     return HerringboneMesh(halves=halves, mesh_frequency_rad_per_s=w_m, geometry=helical_geometry(pair),
                            iso6336=iso6336_stiffness(pair, line_load_N_per_mm(pair, load)), settings=settings)

@@ -168,13 +168,22 @@ class VirtualTooth:
 
     def cross_compliance(self, p: ToothPoints) -> np.ndarray:
         """Beam plus fillet compliance between every pair of the points, (n, n), m^2/N."""
+        return self.beam_compliance(p) + self.fillet_compliance(p)
+
+    def beam_compliance(self, p: ToothPoints) -> np.ndarray:
+        """Bending, shear and compression compliance between every pair of the points, m^2/N
+        (independent of the bore: ``physics.mesh.reuse`` keeps it across rim bores)."""
         m = np.minimum(p.xi[:, None], p.xi[None, :])
         J0, J1, J2, S, T = (np.interp(m, self.xi_tab, t) for t in self.tables)
         a, c, s = p.a, p.c, p.s
-        beam = (np.outer(a, a) * J0 - (np.outer(a, c) + np.outer(c, a)) * J1 + np.outer(c, c) * (J2 + S)
+        return (np.outer(a, a) * J0 - (np.outer(a, c) + np.outer(c, a)) * J1 + np.outer(c, c) * (J2 + S)
                 + np.outer(s, s) * T)
-        v = np.stack([p.v0, c, s])
-        return beam + v.T @ self.fillet_form @ v
+
+    def fillet_compliance(self, p: ToothPoints, form: np.ndarray | None = None) -> np.ndarray:
+        """Fillet-foundation compliance v^T A v between every pair of the points, m^2/N; ``form``
+        the 3x3 A (default this tooth's, which holds its bore through h_fi)."""
+        v = np.stack([p.v0, p.c, p.s])
+        return v.T @ (self.fillet_form if form is None else form) @ v
 
     def face_kernel(self, slices: int, slice_length_m: float, coupled: bool = True) -> np.ndarray:
         """Green's function of the face coupling on the slices, (slices, slices), 1/m.
