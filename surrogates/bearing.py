@@ -111,8 +111,7 @@ class BearingSurrogate:
         std = np.zeros_like(mean)
         inside = ~outside
         if inside.any():
-            m, s = self.model.predict_mean_std({"ld": ldf[inside], "eccentricity": ef[inside],
-                                                "cavitation": cavitation})
+            m, s = self.predict_mean_std({"ld": ldf[inside], "eccentricity": ef[inside], "cavitation": cavitation})
             mean[inside], std[inside] = m, s
         if outside.any():
             warnings.warn(f"{int(outside.sum())} bearing point(s) outside the surrogate's range "
@@ -123,6 +122,42 @@ class BearingSurrogate:
             mean[outside] = np.column_stack([r.sommerfeld.reshape(-1), r.attitude_rad.reshape(-1),
                                              r.K.reshape(-1, 4), r.C.reshape(-1, 4)])
         return _record(ld, e, mean, std, shape, cavitation, outside.reshape(shape))
+
+    def predict_mean_std(self, X: dict[str, Any], engine: str = "numpy") -> tuple[np.ndarray, np.ndarray]:
+        """Ensemble mean and calibrated std of the outputs at the points ``X`` (n, 10 each).
+
+        ``engine="numpy"`` (the default): the same float64 forward pass as the torch model's
+        (``MLPSurrogate.predict_mean_std``) in NumPy on a copy of its weights kept here. A bearing
+        search asks for one point at a time, ~20 times per model, where torch's per-call cost
+        (~6 ms per batched product on 2 cores) is the whole cost; NumPy answers in ~0.1 ms and
+        equals torch to rounding (``test_surrogate_bearing_numpy``: 1e-12 relative).
+        ``engine="torch"``: the model's own path.
+        """
+        if engine == "torch":
+            return self.model.predict_mean_std(X)
+        if engine != "numpy":
+            raise InputError(Problem("engine", engine, "must be 'numpy' or 'torch'"))
+        m = self.model
+        x = m.scaler_.transform({k: X[k] for k in m.space.names})
+        if x.shape[0] == 0:
+            return np.empty((0, len(OUTPUTS))), np.empty((0, len(OUTPUTS)))
+        layers = self._numpy_layers()
+        x = np.broadcast_to(x, (layers[0][0].shape[0],) + x.shape)
+        for i, (w, b) in enumerate(layers):
+            x = b + x @ w
+            if i < len(layers) - 1:
+                x = x / (1.0 + np.exp(-x))   # SiLU x sigmoid(x), as torch.nn.functional.silu
+        Ym = m.transform_.inverse(x)
+        std = Ym.std(axis=0, ddof=1) if Ym.shape[0] > 1 else np.zeros(Ym.shape[1:])
+        return Ym.mean(axis=0), std * m.std_scale_
+
+    def _numpy_layers(self) -> list[tuple[np.ndarray, np.ndarray]]:
+        # float64 copies of the float32 weights (exact), as the model's own float64 prediction
+        if getattr(self, "_layers", None) is None:
+            net = self.model.net_
+            self._layers = [(w.detach().double().numpy().copy(), b.detach().double().numpy().copy())
+                            for w, b in zip(net.weights, net.biases)]
+        return self._layers
 
     def _raise(self, ld: np.ndarray, e: np.ndarray, cavitation: str) -> None:
         problems = []

@@ -38,6 +38,7 @@ from __future__ import annotations
 import hashlib
 import math
 import multiprocessing
+import sys
 from typing import Any, Mapping
 
 import numpy as np
@@ -222,10 +223,14 @@ def response_columns(r: Any) -> dict[str, np.ndarray]:
 
 def _single_threaded() -> None:
     """In a worker process of a pool the pool is the parallelism: one numba thread each (two
-    workers with two kernel threads each would fight over 2 cores)."""
+    workers with two kernel threads each would fight over 2 cores), and one torch thread when a
+    learned bearing brought torch in (its fast path is NumPy, but any torch call stays serial)."""
     if multiprocessing.parent_process() is not None:
         import numba
         numba.set_num_threads(1)
+        torch = sys.modules.get("torch")
+        if torch is not None and torch.get_num_threads() != 1:
+            torch.set_num_threads(1)
 
 
 def make_full(settings: Mapping[str, Any]) -> Any:
@@ -242,8 +247,9 @@ def make_full(settings: Mapping[str, Any]) -> Any:
 
     def run(values: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
         from .response_run import evaluate_points
+        options = opts_of()   # first: loading a learned bearing imports torch
         _single_threaded()
-        return evaluate_points(base, values, opts_of(), sol, outputs)
+        return evaluate_points(base, values, options, sol, outputs)
 
     return Evaluator("dynamics.full", DesignSpace(_DOMAIN), outputs, resolved, run, GROUPS,
                      f"full dynamic model (physics.evaluate) of '{resolved['base_design']}' with the "
