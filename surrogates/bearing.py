@@ -36,6 +36,7 @@ INPUTS = ("ld", "eccentricity", "cavitation")
 OUTPUTS = ["sommerfeld", "attitude_rad", "Kxx", "Kxy", "Kyx", "Kyy", "Cxx", "Cxy", "Cyx", "Cyy"]
 GROUPS = {"K": ["Kxx", "Kxy", "Kyx", "Kyy"], "C": ["Cxx", "Cxy", "Cyx", "Cyy"]}
 BUNDLED = "bearing_reynolds.pt"
+ENGINES = ("numpy", "torch")
 
 
 class SurrogateRangeWarning(UserWarning):
@@ -53,13 +54,20 @@ class BearingSurrogate:
         What a query outside the trained range does.
     fallback : BearingModel, optional
         Model for out-of-range points (default: the Reynolds solver with the dataset's settings).
+    engine : {"numpy", "torch"}
+        The forward pass of ``dimensionless`` (see ``predict_mean_std``): the same numbers to
+        rounding; NumPy is ~10x faster for the one-point queries of a bearing search.
     """
 
     name = "surrogate"
 
-    def __init__(self, model: MLPSurrogate, on_out_of_range: str = "error", fallback: Any = None):
+    def __init__(self, model: MLPSurrogate, on_out_of_range: str = "error", fallback: Any = None,
+                 engine: str = "numpy"):
         if on_out_of_range not in ("error", "fallback"):
             raise InputError(Problem("on_out_of_range", on_out_of_range, "must be 'error' or 'fallback'"))
+        if engine not in ENGINES:
+            raise InputError(Problem("engine", engine, "must be one of " + ", ".join(ENGINES)))
+        self.engine = engine
         names = model.space.names
         if sorted(names) != sorted(INPUTS) or list(getattr(model, "outputs_", [])) != OUTPUTS:
             raise InputError(Problem("model", f"inputs {names}", "must be a bearing surrogate with inputs "
@@ -111,7 +119,8 @@ class BearingSurrogate:
         std = np.zeros_like(mean)
         inside = ~outside
         if inside.any():
-            m, s = self.predict_mean_std({"ld": ldf[inside], "eccentricity": ef[inside], "cavitation": cavitation})
+            m, s = self.predict_mean_std({"ld": ldf[inside], "eccentricity": ef[inside], "cavitation": cavitation},
+                                         self.engine)
             mean[inside], std[inside] = m, s
         if outside.any():
             warnings.warn(f"{int(outside.sum())} bearing point(s) outside the surrogate's range "
@@ -123,16 +132,17 @@ class BearingSurrogate:
                                              r.K.reshape(-1, 4), r.C.reshape(-1, 4)])
         return _record(ld, e, mean, std, shape, cavitation, outside.reshape(shape))
 
-    def predict_mean_std(self, X: dict[str, Any], engine: str = "numpy") -> tuple[np.ndarray, np.ndarray]:
+    def predict_mean_std(self, X: dict[str, Any], engine: str | None = None) -> tuple[np.ndarray, np.ndarray]:
         """Ensemble mean and calibrated std of the outputs at the points ``X`` (n, 10 each).
 
-        ``engine="numpy"`` (the default): the same float64 forward pass as the torch model's
+        ``engine="numpy"``: the same float64 forward pass as the torch model's
         (``MLPSurrogate.predict_mean_std``) in NumPy on a copy of its weights kept here. A bearing
         search asks for one point at a time, ~20 times per model, where torch's per-call cost
         (~6 ms per batched product on 2 cores) is the whole cost; NumPy answers in ~0.1 ms and
         equals torch to rounding (``test_surrogate_bearing_numpy``: 1e-12 relative).
-        ``engine="torch"``: the model's own path.
+        ``engine="torch"``: the model's own path. None: this surrogate's ``engine``.
         """
+        engine = self.engine if engine is None else engine
         if engine == "torch":
             return self.model.predict_mean_std(X)
         if engine != "numpy":
@@ -194,3 +204,9 @@ def bundled(**kwargs: Any) -> BearingSurrogate:
         raise InputError(Problem("model", "bundled", f"is not installed (surrogates/data/{BUNDLED} is missing)"))
     with resources.as_file(ref) as p:
         return BearingSurrogate(MLPSurrogate.load(p), **kwargs)
+
+
+def bundled_torch() -> BearingSurrogate:
+    """The bundled surrogate answering through torch (the reference of the NumPy forward pass;
+    ``benchmarks/datagen_response.py`` measures the old path with it)."""
+    return bundled(engine="torch")

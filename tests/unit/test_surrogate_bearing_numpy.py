@@ -40,6 +40,15 @@ def test_dimensionless_uses_the_numpy_path_and_single_points_agree(surrogate):
                                        "cavitation": "reynolds"})[0].shape == (0, 10)
 
 
+def test_torch_engine_surrogate_answers_alike():
+    from surrogates.bearing import bundled_torch
+    a, b = bundled_torch().dimensionless([0.6, 1.1], [0.2, 0.7]), bundled().dimensionless([0.6, 1.1], [0.2, 0.7])
+    assert_allclose(a.K, b.K, rtol=1e-12)
+    assert_allclose(a.attitude_rad, b.attitude_rad, rtol=1e-12)
+    with pytest.raises(InputError, match="engine"):
+        bundled(engine="cuda")
+
+
 def test_unknown_engine_is_refused(surrogate):
     with pytest.raises(InputError, match="engine"):
         surrogate.predict_mean_std({"ld": [0.7], "eccentricity": [0.4], "cavitation": "reynolds"}, engine="jax")
