@@ -10,6 +10,9 @@ the model is built (``build_model``, ``ModelOptions`` from ``[settings.options]`
 of ``settings.bearing``) and the batch is solved (``solve``, ``SolverSettings`` from
 ``[settings.solver]``; the Lyapunov estimate and the series are off unless asked for: a
 dataset stores the window's metrics, and the shadow trajectory costs 2 x 100 mesh periods more).
+The options default to ``mesh_reuse = true``: a worker keeps the parts of the tooth contact
+analysis that no rim bore or load changes (``physics.mesh.reuse``; the same mesh to round-off),
+and the resolved settings -- so the dataset manifest -- say so.
 
 Nothing is dropped. Every point gets a ``status``:
 
@@ -35,6 +38,7 @@ from __future__ import annotations
 import hashlib
 import math
 import multiprocessing
+import sys
 from typing import Any, Mapping
 
 import numpy as np
@@ -94,6 +98,9 @@ BEARINGS = ("surrogate", "reynolds", "short")
 _SETTING_DEFAULTS = {"base_design": "located", "base_design_digest": None, "bearing": "surrogate",
                      "bearing_loader": None, "options": {}, "solver": {}}
 SOLVER_DEFAULTS = {"lyapunov": False, "record_series": False}
+# the LTCA from its bore- and load-independent parts kept per worker (physics.mesh.reuse): the same
+# mesh to round-off (tests/validation/test_mesh_reuse.py), 0.1 s instead of 0.45 s per design
+OPTIONS_DEFAULTS = {"mesh_reuse": True}
 
 
 def design_digest(design: Any) -> str:
@@ -138,7 +145,7 @@ def resolve_settings(settings: Mapping[str, Any]) -> tuple[dict[str, Any], Any, 
         except InputError as err:
             problems += err.problems
     opts = sol = None
-    for key, cls, extra in (("options", ModelOptions, {}), ("solver", SolverSettings, SOLVER_DEFAULTS)):
+    for key, cls, extra in (("options", ModelOptions, OPTIONS_DEFAULTS), ("solver", SolverSettings, SOLVER_DEFAULTS)):
         t = s[key]
         if not isinstance(t, Mapping) or (key == "options" and "bearing" in t):
             problems.append(Problem(f"settings.{key}", t, f"must be a table of {cls.__name__} fields"
@@ -216,10 +223,14 @@ def response_columns(r: Any) -> dict[str, np.ndarray]:
 
 def _single_threaded() -> None:
     """In a worker process of a pool the pool is the parallelism: one numba thread each (two
-    workers with two kernel threads each would fight over 2 cores)."""
+    workers with two kernel threads each would fight over 2 cores), and one torch thread when a
+    learned bearing brought torch in (its fast path is NumPy, but any torch call stays serial)."""
     if multiprocessing.parent_process() is not None:
         import numba
         numba.set_num_threads(1)
+        torch = sys.modules.get("torch")
+        if torch is not None and torch.get_num_threads() != 1:
+            torch.set_num_threads(1)
 
 
 def make_full(settings: Mapping[str, Any]) -> Any:
@@ -236,8 +247,9 @@ def make_full(settings: Mapping[str, Any]) -> Any:
 
     def run(values: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
         from .response_run import evaluate_points
+        options = opts_of()   # first: loading a learned bearing imports torch
         _single_threaded()
-        return evaluate_points(base, values, opts_of(), sol, outputs)
+        return evaluate_points(base, values, options, sol, outputs)
 
     return Evaluator("dynamics.full", DesignSpace(_DOMAIN), outputs, resolved, run, GROUPS,
                      f"full dynamic model (physics.evaluate) of '{resolved['base_design']}' with the "
