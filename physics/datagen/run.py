@@ -21,8 +21,9 @@ import numpy as np
 import pandas as pd
 
 from ..errors import InputError, Problem, SolverError
+from ..space import Categorical
 from .executors import LocalPoolExecutor, TaskLost
-from .sampling import sample
+from .sampling import given_strata, sample
 from .spec import DatasetSpec
 from .store import Store
 from .worker import Chunk, evaluate_chunk
@@ -42,9 +43,14 @@ class GenerateResult:
 
 
 def make_chunks(spec: DatasetSpec) -> tuple[list[Chunk], np.ndarray]:
-    """All chunks of the spec, and the stratum of every point."""
-    pts = sample(spec.space, spec.n_points, spec.seed, spec.sampler)
-    stratum = pts.pop("stratum")
+    """All chunks of the spec, and the stratum of every point (its given points, if it has them)."""
+    if spec.points is None:
+        pts = sample(spec.space, spec.n_points, spec.seed, spec.sampler)
+        stratum = pts.pop("stratum")
+    else:
+        pts = {k: np.asarray(v, dtype=object if isinstance(spec.space[k], Categorical) else float)
+               for k, v in spec.points.items()}
+        stratum = given_strata(spec.space, pts)
     ev = spec.build_evaluator()
     chunks = []
     for cid, start in enumerate(range(0, spec.n_points, spec.chunk_size)):

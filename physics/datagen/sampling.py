@@ -71,3 +71,14 @@ def sample(space: DesignSpace, n: int, seed: int, method: str = "sobol") -> dict
     out = space.from_unit(U, levels)
     out["stratum"] = stratum
     return out
+
+
+def given_strata(space: DesignSpace, points: dict[str, np.ndarray]) -> np.ndarray:
+    """The stratum index (``strata`` order) of each of the given points."""
+    groups = strata(space)
+    n = len(next(iter(points.values()))) if points else 0
+    if not space.categorical:
+        return np.zeros(n, dtype=int)
+    key = {tuple(g[c.name] for c in space.categorical): s for s, g in enumerate(groups)}
+    idx = [[c.levels.index(x) for x in points[c.name]] for c in space.categorical]
+    return np.array([key[tuple(t)] for t in zip(*idx)], dtype=int)

@@ -59,11 +59,55 @@ class DatasetSpec:
     chunk_size: int = 64
     settings: dict[str, Any] = field(default_factory=dict)
     description: str = ""
+    points: Mapping[str, Any] | None = None
+    """Given points instead of a sample (``with_points``): the variables' values, one list each."""
 
     def to_dict(self) -> dict[str, Any]:
         ds = {"name": self.name, "description": self.description, "evaluator": self.evaluator,
               "n_points": self.n_points, "seed": self.seed, "sampler": self.sampler, "chunk_size": self.chunk_size}
-        return {"dataset": ds, "settings": dict(self.settings), "variables": self.space.to_dict()}
+        out = {"dataset": ds, "settings": dict(self.settings), "variables": self.space.to_dict()}
+        if self.points is not None:
+            out["points"] = {k: list(v) for k, v in self.points.items()}
+        return out
+
+    def with_points(self, points: Mapping[str, Any], name: str | None = None) -> "DatasetSpec":
+        """This spec with the given points (e.g. an active-learning batch or candidates to
+        verify) in place of its sample: every variable of the space, one value per point, inside
+        its range (checked here, before any evaluation). The points enter the digest, so a resumed
+        run must be given the same points."""
+        import numpy as np
+        problems: list[Problem] = []
+        cols: dict[str, list] = {}
+        lengths = set()
+        for v in self.space.variables:
+            if v.name not in points:
+                problems.append(Problem(f"points.{v.name}", "<missing>", "every variable of the space needs a value"))
+                continue
+            a = np.asarray(points[v.name]).reshape(-1)
+            lengths.add(len(a))
+            if isinstance(v, Categorical):
+                bad = [x for x in a.tolist() if x not in v.levels]
+                if bad:
+                    problems.append(Problem(f"points.{v.name}", bad[0], "must be one of " + ", ".join(map(str, v.levels))))
+                cols[v.name] = [str(x) for x in a.tolist()]
+            else:
+                x = a.astype(float)
+                out = ~np.isfinite(x) | (x < v.low) | (x > v.high)
+                if out.any():
+                    problems.append(Problem(f"points.{v.name}", float(x[out][0]), f"must lie in [{v.low:g}, {v.high:g}]",
+                                            v.unit))
+                cols[v.name] = x.tolist()
+        extra = [k for k in points if k not in self.space.names and k != "stratum"]
+        problems += [Problem(f"points.{k}", "<given>", "is not a variable of the space") for k in extra]
+        if len(lengths) > 1:
+            problems.append(Problem("points", sorted(lengths), "every variable needs the same number of values"))
+        n = lengths.pop() if len(lengths) == 1 else 0
+        if not problems and n < 1:
+            problems.append(Problem("points", n, "must hold at least one point"))
+        if problems:
+            raise InputError(problems, f"points of {self.name}")
+        from dataclasses import replace
+        return replace(self, name=name or self.name, n_points=n, points=cols)
 
     def digest(self) -> str:
         """A hash of everything that determines the points and their values."""
