@@ -57,15 +57,24 @@ class TrainLog:
 
 def train_ensemble(model: EnsembleMLP, X: np.ndarray, Z: np.ndarray, X_val: np.ndarray, Z_val: np.ndarray, *,
                    epochs: int, batch_size: int, lr: float, patience: int, weights: np.ndarray,
-                   generator: torch.Generator, on_epoch: Callable[[int, float], None] | None = None) -> TrainLog:
+                   generator: torch.Generator, on_epoch: Callable[[int, float], None] | None = None,
+                   loss: Callable[[torch.Tensor, torch.Tensor], torch.Tensor] | None = None,
+                   device: str = "cpu") -> TrainLog:
     """Adam with a cosine-decayed learning rate on the weighted mean squared error of the
-    standardised latents; per-member early stopping on the validation loss."""
+    standardised latents (or on ``loss(pred, target)``, one value per member, e.g. a
+    cross-entropy for a classifier); per-member early stopping on the validation loss. On
+    ``device="cuda"`` the model and data move to the GPU (the shuffles are still drawn on the
+    CPU generator, so the batches are the same); the model is back on the CPU on return."""
     import time
     t0 = time.perf_counter()
     M = model.members
-    Xt, Zt = torch.as_tensor(X, dtype=torch.float32), torch.as_tensor(Z, dtype=torch.float32)
-    Xv, Zv = torch.as_tensor(X_val, dtype=torch.float32), torch.as_tensor(Z_val, dtype=torch.float32)
-    w = torch.as_tensor(weights, dtype=torch.float32)
+    model.to(device)
+    Xt, Zt = (torch.as_tensor(a, dtype=torch.float32).to(device) for a in (X, Z))
+    Xv, Zv = (torch.as_tensor(a, dtype=torch.float32).to(device) for a in (X_val, Z_val))
+    w = torch.as_tensor(weights, dtype=torch.float32).to(device)
+    if loss is None:
+        def loss(pred: torch.Tensor, target: torch.Tensor) -> torch.Tensor:
+            return (((pred - target) ** 2) * w).mean(dim=(1, 2))
     n = Xt.shape[0]
     bs = min(batch_size, n)
     steps = max(1, n // bs)
@@ -77,17 +86,17 @@ def train_ensemble(model: EnsembleMLP, X: np.ndarray, Z: np.ndarray, X_val: np.n
     epoch = 0
     for epoch in range(1, epochs + 1):
         model.train()
-        perm = torch.stack([torch.randperm(n, generator=generator) for _ in range(M)])  # own shuffle per member
+        perm = torch.stack([torch.randperm(n, generator=generator) for _ in range(M)]).to(device)  # own shuffle per member
         for s in range(steps):
             idx = perm[:, s * bs:(s + 1) * bs]
             pred = model(Xt[idx])
-            loss = (((pred - Zt[idx]) ** 2) * w).mean(dim=(1, 2)).sum()
+            total = loss(pred, Zt[idx]).sum()
             opt.zero_grad(set_to_none=True)
-            loss.backward()
+            total.backward()
             opt.step()
             sched.step()
         with torch.no_grad():
-            val = (((model(Xv) - Zv) ** 2) * w).mean(dim=(1, 2))
+            val = loss(model(Xv), Zv.unsqueeze(0).expand(M, -1, -1))
         for m in range(M):
             if val[m] < best[m]:
                 best[m], best_epoch[m] = float(val[m]), epoch
@@ -100,4 +109,5 @@ def train_ensemble(model: EnsembleMLP, X: np.ndarray, Z: np.ndarray, X_val: np.n
     with torch.no_grad():
         for bp, p in zip(best_state, model.parameters()):
             p.copy_(bp)
+    model.to("cpu")
     return TrainLog(epoch, best_epoch, best, time.perf_counter() - t0)
