@@ -5,6 +5,10 @@
 - ``BearingSurrogate`` (``surrogates.bearing``): a trained ensemble behind the physics
   ``BearingModel`` protocol; ``bundled()`` is the model shipped in ``surrogates/data/``.
 - ``train_bearing``, ``assess_bearing``, ``learning_curve`` (``surrogates.train``).
+- ``ResponseSurrogate`` (``surrogates.response``): the full dynamic model's responses over a
+  design space (regression and motion/failure classifier ensembles, exact ring quantities and
+  feasibility); ``bundled_response()``, ``load_response(path)``; training and quality record in
+  ``surrogates.response_quality``. These load on first use (``import surrogates`` stays light).
 
 Imports ``physics`` (design spaces, datasets, the bearing protocol), never ``optimize`` or
 ``reports``. See ``docs/surrogates.md``.
@@ -15,4 +19,14 @@ from .model import MLPSurrogate
 from .train import assess_bearing, learning_curve, train_bearing
 
 __all__ = ["BearingSurrogate", "SurrogateRangeWarning", "bundled", "MLPSurrogate", "assess_bearing",
-           "learning_curve", "train_bearing"]
+           "learning_curve", "train_bearing", "ResponseSurrogate", "bundled_response", "load_response"]
+
+
+def __getattr__(name: str):
+    if name == "ResponseSurrogate":
+        from .response import ResponseSurrogate
+        return ResponseSurrogate
+    if name in ("bundled_response", "load_response"):
+        from . import response_io
+        return getattr(response_io, name)
+    raise AttributeError(f"module 'surrogates' has no attribute {name!r}")

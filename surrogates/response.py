@@ -118,8 +118,9 @@ class ResponseSurrogate:
         from .response_fit import fit_classifier, fit_regression
         Y = X if Y is None else Y
         t0 = time.perf_counter()
+        self.manifest_ = manifest or {}
         cols = self.encoder.columns({k: np.asarray(X[k]) for k in self.space.names})
-        exact, _, _ = exact_columns(self.base, cols)
+        exact, _, _ = exact_columns(self.base, cols, self.mesh)
         logs = np.column_stack([np.log(exact[k]) for k in EXACT_FEATURES])
         ok = np.all(np.isfinite(logs), axis=1)
         self.exact_mean_ = logs[ok].mean(axis=0)
@@ -140,7 +141,6 @@ class ResponseSurrogate:
         rows = np.all(np.isfinite(Yr), axis=1)
         self.reg_, self.transform_, self.std_scale_, rinfo = fit_regression(self, F[reg][rows], Yr[rows], on_epoch)
         self.cls_, cinfo = fit_classifier(self, F[labels >= 0], labels[labels >= 0], on_epoch)
-        self.manifest_ = manifest or {}
         self.train_info_ = {"n_points": int(len(F)), "n_regression": int(rows.sum()),
                             "n_regression_incomplete": int((~rows).sum()), "n_classifier": int((labels >= 0).sum()),
                             "class_counts": {c: int((labels == i).sum()) for i, c in enumerate(CLASSES)},
@@ -171,13 +171,19 @@ class ResponseSurrogate:
         self._check_fitted()
         cols = self.values(X)
         self.encoder.check(cols)
-        exact, feasible, reason = exact_columns(self.base, cols)
+        exact, feasible, reason = exact_columns(self.base, cols, self.mesh)
         F = self._features(cols, exact)
         mean, std = self._mean_std(F)
         proba = self._proba(F)
         for a in (mean, std, proba):
             a[~feasible] = np.nan
         return ResponsePrediction(list(self.outputs_), mean, std, proba, exact, feasible, reason)
+
+    @property
+    def mesh(self) -> str:
+        """The mesh model of the data (its feasibility includes the tooth-fillet check on 'ltca')."""
+        settings = (getattr(self, "manifest_", None) or {}).get("evaluator", {}).get("settings") or {}
+        return (settings.get("options") or {}).get("mesh", "ltca")
 
     def _features(self, cols: Mapping[str, np.ndarray], exact: Mapping[str, np.ndarray]) -> np.ndarray:
         """Encoded space and standardised log stiffnesses (0 where the ring cannot be built:
@@ -189,16 +195,17 @@ class ResponseSurrogate:
                           .astype(np.float32)])
 
     def _mean_std(self, F: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        Ym = self.transform_.inverse(self.reg_(F).astype(np.float64))
-        std = Ym.std(axis=0, ddof=1) if Ym.shape[0] > 1 else np.zeros(Ym.shape[1:])
-        return Ym.mean(axis=0), std * self.std_scale_
+        Ym = self.transform_.inverse(self.reg_(F))
+        mean = Ym.mean(axis=0, dtype=np.float64)
+        std = Ym.std(axis=0, ddof=1, dtype=np.float64) if Ym.shape[0] > 1 else np.zeros(Ym.shape[1:])
+        return mean, std * self.std_scale_
 
     def _proba(self, F: np.ndarray) -> np.ndarray:
-        L = self.cls_(F).astype(np.float64)
+        L = self.cls_(F)
         L -= L.max(axis=-1, keepdims=True)
         P = np.exp(L)
         P /= P.sum(axis=-1, keepdims=True)
-        return P.mean(axis=0)
+        return P.mean(axis=0, dtype=np.float64)
 
     def predict(self, X: Any) -> np.ndarray:
         """Ensemble mean of the responses, (n, len(outputs_)), physical units."""

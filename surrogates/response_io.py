@@ -146,3 +146,18 @@ def load_response(path: str | os.PathLike[str], on_mismatch: str = "error") -> A
     model.meta_ = {k: meta[k] for k in ("webgear_version", "physics_model_version", "physics_fingerprint",
                                         "base_design", "base_design_digest")}
     return model
+
+
+BUNDLED = "response_located.pt"
+
+
+def bundled_response(on_mismatch: str = "error") -> Any:
+    """The response surrogate shipped with webgear (``surrogates/data/response_located.pt``)."""
+    from importlib import resources
+    ref = resources.files("surrogates") / "data" / BUNDLED
+    if not ref.is_file():
+        raise InputError(Problem("model", "bundled", f"is not installed (surrogates/data/{BUNDLED} is missing); make "
+                                 f"one with 'webgear train response --data DIR --out surrogates/data/{BUNDLED}' or "
+                                 "pass --model PATH"))
+    with resources.as_file(ref) as p:
+        return load_response(p, on_mismatch=on_mismatch)

@@ -82,17 +82,28 @@ class ResponseTransform:
         return (self._raw(Y) - self.mean) / self.scale
 
     def inverse(self, Z: np.ndarray) -> np.ndarray:
-        R = Z * self.scale + self.mean
-        out = np.empty_like(R, dtype=float)
-        for j, c in enumerate(self.outputs):
-            k = self.kinds[c]
-            if k == "constant":
-                out[..., j] = self.mean[j]
-                continue
-            y = np.exp(R[..., j]) if k == "log" else np.sinh(R[..., j]) * ASINH_REF if k == "asinh" else R[..., j]
-            lo, hi = bounds_of(c)
-            out[..., j] = np.clip(y, lo, hi) if (lo > -np.inf or hi < np.inf) else y
-        return out
+        """Latents (..., n_outputs) -> physical values, projected onto each output's range.
+        Runs in the dtype of ``Z`` (float32 member outputs stay float32: 1e-7 relative is far
+        below any surrogate error), one ufunc call per kind of transform."""
+        R = Z * self.scale.astype(Z.dtype) + self.mean.astype(Z.dtype)
+        for kind, cols in self._by_kind().items():
+            if kind == "log":
+                R[..., cols] = np.exp(R[..., cols])
+            elif kind == "asinh":
+                R[..., cols] = np.sinh(R[..., cols]) * ASINH_REF
+            elif kind == "constant":
+                R[..., cols] = self.mean[cols].astype(Z.dtype)
+        lo, hi = self._bounds()
+        np.clip(R, lo.astype(Z.dtype), hi.astype(Z.dtype), out=R)
+        return R
+
+    def _by_kind(self) -> dict[str, np.ndarray]:
+        kinds = [self.kinds[c] for c in self.outputs]
+        return {k: np.array([j for j, x in enumerate(kinds) if x == k]) for k in set(kinds)}
+
+    def _bounds(self) -> tuple[np.ndarray, np.ndarray]:
+        b = np.array([bounds_of(c) for c in self.outputs], dtype=float).reshape(-1, 2)
+        return b[:, 0], b[:, 1]
 
     def to_dict(self) -> dict[str, Any]:
         return {"outputs": self.outputs, "kinds": self.kinds, "asinh_ref": ASINH_REF,
@@ -104,11 +115,19 @@ class ResponseTransform:
 
 
 class NumpyEnsemble:
-    """The stacked weights of an ``EnsembleMLP`` run in numpy (SiLU hidden layers)."""
+    """The stacked weights of an ``EnsembleMLP`` run in numpy (SiLU hidden layers).
+
+    The first layer of every member is one matrix product (the members share the input), the
+    later ones a BLAS product per member; activations are computed in place. Measured on this
+    project's 2-core machine this is about twice as fast as ``np.matmul`` broadcast over the
+    stacked weights (which numpy does not hand to BLAS as one call)."""
 
     def __init__(self, weights: list[np.ndarray], biases: list[np.ndarray]):
         self.weights = [np.ascontiguousarray(w, dtype=np.float32) for w in weights]
         self.biases = [np.ascontiguousarray(b, dtype=np.float32) for b in biases]
+        M, d, h = self.weights[0].shape
+        self._w0 = np.ascontiguousarray(self.weights[0].transpose(1, 0, 2).reshape(d, M * h))
+        self._b0 = np.ascontiguousarray(self.biases[0].transpose(1, 0, 2).reshape(1, M * h))
 
     @classmethod
     def from_torch(cls, net: Any) -> "NumpyEnsemble":
@@ -119,20 +138,63 @@ class NumpyEnsemble:
         return self.weights[0].shape[0]
 
     def __call__(self, F: np.ndarray) -> np.ndarray:
-        """Features (n, n_in) -> member outputs (M, n, n_out), float32."""
+        """Features (n, n_in) -> member outputs (M, n, n_out), float32.
+
+        Blocks of rows run on a pool of one thread per available core, each block's BLAS on one
+        thread: OpenBLAS's own threads cost more than they give on products this small (measured
+        5-10x slower on the 2-core machine), while numpy releases the GIL in BLAS and ufuncs, so
+        blocks in parallel threads use every core. The result does not depend on the thread
+        count (each block is computed alone, in the same order of operations)."""
         F = np.ascontiguousarray(F, dtype=np.float32)
         out = np.empty((self.members, len(F), self.weights[-1].shape[2]), dtype=np.float32)
-        last = len(self.weights) - 1
-        with np.errstate(over="ignore"):  # exp(-x) -> inf for x << 0 is SiLU's exact limit 0
-            self._blocks(F, out, last)
+        starts = range(0, len(F), BLOCK)
+        threads = min(len(starts), _cores())
+
+        def run(i: int) -> None:
+            with np.errstate(over="ignore"):  # exp(-x) -> inf for x << 0 is SiLU's exact limit 0
+                self._block(F[i:i + BLOCK], out[:, i:i + BLOCK])
+
+        from threadpoolctl import threadpool_limits
+        with threadpool_limits(1, user_api="blas"):
+            if threads <= 1:
+                for i in starts:
+                    run(i)
+            else:
+                from concurrent.futures import ThreadPoolExecutor
+                with ThreadPoolExecutor(threads) as pool:
+                    list(pool.map(run, starts))
         return out
 
-    def _blocks(self, F: np.ndarray, out: np.ndarray, last: int) -> None:
-        for i in range(0, len(F), BLOCK):
-            x = F[i:i + BLOCK]
-            for j, (w, b) in enumerate(zip(self.weights, self.biases)):
-                x = np.matmul(x, w)
-                x += b
+    def _block(self, x: np.ndarray, out: np.ndarray) -> None:
+        M, h, last = self.members, self.weights[0].shape[2], len(self.weights) - 1
+        z0 = x @ self._w0
+        z0 += self._b0
+        if last == 0:
+            out[:] = z0.reshape(len(x), M, -1).transpose(1, 0, 2)
+            return
+        _silu(z0)
+        for m in range(M):
+            z = z0[:, m * h:(m + 1) * h]
+            for j in range(1, last + 1):
+                z = z @ self.weights[j][m]
+                z += self.biases[j][m]
                 if j < last:
-                    x *= 1.0 / (1.0 + np.exp(-x))  # SiLU, as the torch net
-            out[:, i:i + BLOCK] = x
+                    _silu(z)
+            out[m] = z
+
+
+def _cores() -> int:
+    import os
+    try:
+        return max(1, len(os.sched_getaffinity(0)))
+    except AttributeError:  # not on Linux
+        return max(1, os.cpu_count() or 1)
+
+
+def _silu(x: np.ndarray) -> None:
+    """x <- x * sigmoid(x), in place (float32)."""
+    t = np.negative(x)
+    np.exp(t, out=t)
+    t += 1.0
+    np.reciprocal(t, out=t)
+    x *= t

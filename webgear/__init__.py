@@ -19,7 +19,10 @@ Full model: ``evaluate``, ``build_model``, ``solve``, ``ModelOptions``, ``Solver
 ``Response``, ``Status``, ``Model``.
 Sweeps: ``sweep``, ``material_comparison``, ``SweepResult``.
 Surrogates: ``bundled_bearing()``, the shipped torch surrogate of the journal bearing (a
-``BearingModel`` to pass as ``ModelOptions(bearing=...)``).
+``BearingModel`` to pass as ``ModelOptions(bearing=...)``); ``bundled_response()``, the shipped
+response surrogate of the located design (DLC, LSC, imbalance, motion class over the design
+space, ``surrogates.response``), and ``load_response(path)`` for one you trained
+(``webgear train response``).
 Errors: ``WebgearError``, ``InputError``, ``DesignError``, ``SolverError``, ``Problem``.
 
 Everything is also importable from its own module (``physics.*``, ``surrogates.*``); the names
@@ -55,7 +58,7 @@ _EXPORTS = {
 }
 """Public name -> the module that defines it (loaded on first attribute access)."""
 
-__all__ = ["__version__", "bundled_bearing", *sorted(_EXPORTS)]
+__all__ = ["__version__", "bundled_bearing", "bundled_response", "load_response", *sorted(_EXPORTS)]
 
 
 def bundled_bearing() -> BearingModel:
@@ -63,6 +66,21 @@ def bundled_bearing() -> BearingModel:
     ensemble behind the ``BearingModel`` protocol, with its uncertainty; imports torch."""
     from surrogates import bundled
     return bundled()
+
+
+def bundled_response(on_mismatch: str = "error") -> Any:
+    """The response surrogate shipped with webgear (``surrogates/data/response_located.pt``): a
+    ``ResponseSurrogate`` of the located design; a clear ``InputError`` naming ``webgear train
+    response`` while the file is missing. ``on_mismatch="warn"`` loads a model made by other
+    physics with a warning instead of refusing it."""
+    from surrogates.response_io import bundled_response as _bundled
+    return _bundled(on_mismatch=on_mismatch)
+
+
+def load_response(path: Any, on_mismatch: str = "error") -> Any:
+    """A response surrogate from a model file (``webgear train response --out PATH``)."""
+    from surrogates.response_io import load_response as _load
+    return _load(path, on_mismatch=on_mismatch)
 
 
 def __getattr__(name: str) -> Any:

@@ -159,3 +159,5 @@ def register(sub: argparse._SubParsersAction) -> None:
     add_force_arg(b, "an existing --out file")
     b.add_argument("--json", action="store_true", help="machine-readable output (no progress bar)")
     b.set_defaults(func=_bearing)
+    from ._response_train import add_parser
+    add_parser(s)
