@@ -27,8 +27,10 @@ PHYSICS_MODEL_VERSION = 1
 """Bump when a physics change alters any ``dynamics.full`` output for the same inputs and settings."""
 
 
-def physics_fingerprint(resolved: Mapping[str, Any], version: int = PHYSICS_MODEL_VERSION) -> str:
-    """Fingerprint of resolved ``dynamics.full`` settings under physics model ``version``."""
+def physics_fingerprint(resolved: Mapping[str, Any], version: int | None = None) -> str:
+    """Fingerprint of resolved ``dynamics.full`` settings under physics model ``version``
+    (default: the installed ``PHYSICS_MODEL_VERSION``)."""
+    version = PHYSICS_MODEL_VERSION if version is None else version
     text = json.dumps({"physics_model_version": int(version), "settings": resolved}, sort_keys=True,
                       default=str, separators=(",", ":"))
     return hashlib.sha256(text.encode()).hexdigest()[:16]

@@ -198,7 +198,7 @@ class ResponseSurrogate:
         Ym = self.transform_.inverse(self.reg_(F))
         mean = Ym.mean(axis=0, dtype=np.float64)
         std = Ym.std(axis=0, ddof=1, dtype=np.float64) if Ym.shape[0] > 1 else np.zeros(Ym.shape[1:])
-        return mean, std * self.std_scale_
+        return self.transform_.project(mean), std * self.std_scale_
 
     def _proba(self, F: np.ndarray) -> np.ndarray:
         L = self.cls_(F)

@@ -59,7 +59,7 @@ def fit_regression(model: Any, F: np.ndarray, Y: np.ndarray, on_epoch: Callable 
     net, log = _train(model, F, Z, tr, val, model.hidden, model.seed, "regression", on_epoch)
     reg = NumpyEnsemble.from_torch(net)
     Ym = transform.inverse(reg(F[val]))
-    mean = Ym.mean(axis=0, dtype=np.float64)
+    mean = transform.project(Ym.mean(axis=0, dtype=np.float64))
     std = Ym.std(axis=0, ddof=1, dtype=np.float64) if Ym.shape[0] > 1 else np.zeros(Ym.shape[1:])
     ratio = np.abs(mean - Y[val]) / np.maximum(std, 1e-300)
     # the factor that puts COVERAGE of the validation errors inside 2 std; an output that is

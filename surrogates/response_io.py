@@ -30,7 +30,8 @@ from physics import __version__
 from physics.datagen.response import design_digest
 from physics.errors import InputError, Problem
 from physics.fileio import atomic_output
-from physics.fingerprint import PHYSICS_MODEL_VERSION, current_fingerprint, physics_fingerprint
+from physics import fingerprint as fp
+from physics.fingerprint import current_fingerprint, physics_fingerprint
 from physics.space import DesignSpace
 
 from .response_net import NumpyEnsemble, ResponseTransform
@@ -48,8 +49,10 @@ def slim_manifest(manifest: dict[str, Any]) -> dict[str, Any]:
 
 
 def fingerprint_of(manifest: dict[str, Any]) -> str | None:
+    """The physics fingerprint of a dataset manifest: its resolved settings under the physics
+    model version the manifest records (datasets made before it was recorded: the installed one)."""
     settings = (manifest.get("evaluator") or {}).get("settings")
-    return physics_fingerprint(settings) if settings else None
+    return physics_fingerprint(settings, manifest.get("physics_model_version")) if settings else None
 
 
 def save_response(model: Any, path: str | os.PathLike[str], overwrite: bool = False) -> Path:
@@ -58,7 +61,8 @@ def save_response(model: Any, path: str | os.PathLike[str], overwrite: bool = Fa
         raise InputError(Problem("output", str(p), "exists already; pass overwrite (--force) to replace it"))
     manifest = slim_manifest(model.manifest_)
     meta = {"format": FORMAT, "class": type(model).__name__, "webgear_version": __version__,
-            "torch_version": torch.__version__, "physics_model_version": PHYSICS_MODEL_VERSION,
+            "torch_version": torch.__version__,
+            "physics_model_version": manifest.get("physics_model_version", fp.PHYSICS_MODEL_VERSION),
             "physics_fingerprint": fingerprint_of(manifest),
             "settings": (manifest.get("evaluator") or {}).get("settings"),
             "space": model.space.to_dict(), "base_design": model.base.meta.name,
@@ -112,7 +116,7 @@ def physics_mismatches(meta: dict[str, Any]) -> list[Problem]:
         return out
     if now != stored:
         out.append(Problem("physics_fingerprint", stored, f"differs from the installed physics' {now} (physics model "
-                           f"version {meta.get('physics_model_version')} then, {PHYSICS_MODEL_VERSION} now, or other "
+                           f"version {meta.get('physics_model_version')} then, {fp.PHYSICS_MODEL_VERSION} now, or other "
                            "settings): retrain on data generated with the installed physics"))
     return out
 

@@ -13,9 +13,11 @@ Transforms, one per output, chosen from the name and the training data (``choose
 - ``"constant"``: an output with one value on every training point (no contact loss anywhere in
   the data) is predicted as that value, exactly, with zero spread.
 
-The physical value of each member is projected onto its physical range (an imbalance >= 0, a
-fraction in [0, 1]) before the members are averaged: a projection of an output onto the values
-it can take, never of an input. Every latent column is standardised on the training rows.
+The ensemble mean is projected onto each output's physical range (an imbalance >= 0, a fraction
+in [0, 1]; ``ResponseTransform.project``) after the members are averaged, so that the spread of
+members on both sides of a bound still says how unsure the model is: a projection of an output
+onto the values it can take, never of an input. Every latent column is standardised on the
+training rows.
 
 Prediction runs the stacked ensemble weights in numpy (float32, blocks of ``BLOCK`` rows that
 stay in cache): for nets of this size that is faster than torch's per-call overhead and needs
@@ -82,7 +84,7 @@ class ResponseTransform:
         return (self._raw(Y) - self.mean) / self.scale
 
     def inverse(self, Z: np.ndarray) -> np.ndarray:
-        """Latents (..., n_outputs) -> physical values, projected onto each output's range.
+        """Latents (..., n_outputs) -> physical values (not yet projected, see ``project``).
         Runs in the dtype of ``Z`` (float32 member outputs stay float32: 1e-7 relative is far
         below any surrogate error), one ufunc call per kind of transform."""
         R = Z * self.scale.astype(Z.dtype) + self.mean.astype(Z.dtype)
@@ -93,9 +95,12 @@ class ResponseTransform:
                 R[..., cols] = np.sinh(R[..., cols]) * ASINH_REF
             elif kind == "constant":
                 R[..., cols] = self.mean[cols].astype(Z.dtype)
-        lo, hi = self._bounds()
-        np.clip(R, lo.astype(Z.dtype), hi.astype(Z.dtype), out=R)
         return R
+
+    def project(self, Y: np.ndarray) -> np.ndarray:
+        """Values clipped to each output's physical range (in place)."""
+        lo, hi = self._bounds()
+        return np.clip(Y, lo.astype(Y.dtype), hi.astype(Y.dtype), out=Y)
 
     def _by_kind(self) -> dict[str, np.ndarray]:
         kinds = [self.kinds[c] for c in self.outputs]

@@ -1,0 +1,118 @@
+"""``webgear predict``: the response surrogate's answer for one design, in milliseconds."""
+
+from __future__ import annotations
+
+import argparse
+from typing import Any
+
+import numpy as np
+
+from physics.errors import InputError
+
+from .common import add_design_arg, design_from_args, emit_json, flags_named, print_table
+
+_DESCRIPTION = """\
+Predict a design's dynamic responses with a trained response surrogate (webgear train response)
+instead of integrating the full model: DLC, LSC, RMS acceleration, contact-loss and spline-
+engagement fractions of each half, imbalance and mean-load imbalance, each with its calibrated
+standard deviation (std), the probabilities of the motion classes (period-1, other motion,
+failed), the ring's exact stiffness, wind-up and stress margin, and whether the design can be
+built. The JSON keys are those of 'webgear simulate --json' for the outputs it predicts.
+A design outside the model's trained space (a variable or a ring-material property outside
+its range, or a base design that differs outside the space) is refused with exit code 2 and
+one line naming it; with --fallback full it is answered by the full model instead
+(physics.evaluate with default settings), and the output says so."""
+
+PAIRS = {"dlc": ("dlc_1", "dlc_2"), "lsc": ("lsc_1", "lsc_2"),
+         "rms_acceleration_m_per_s2": ("rms_acceleration_1_m_per_s2", "rms_acceleration_2_m_per_s2"),
+         "contact_loss_fraction": ("contact_loss_fraction_1", "contact_loss_fraction_2"),
+         "spline_engagement_fraction": ("spline_engagement_fraction_1", "spline_engagement_fraction_2")}
+SINGLE = ("imbalance", "mean_load_imbalance", "thrust_film_min_ratio")
+
+
+def _load(path: str, on_mismatch: str) -> Any:
+    from surrogates.response_io import bundled_response, load_response
+    with flags_named({"model": "--model"}):
+        return bundled_response(on_mismatch) if path == "bundled" else load_response(path, on_mismatch)
+
+
+def keyed(outputs: list[str], row: np.ndarray) -> dict[str, Any]:
+    """One row of outputs under simulate's keys (a pair per half as a list)."""
+    idx = {c: j for j, c in enumerate(outputs)}
+    out: dict[str, Any] = {}
+    for key, (a, b) in PAIRS.items():
+        if a in idx:
+            out[key] = [float(row[idx[a]]), float(row[idx[b]])]
+    for key in SINGLE:
+        if key in idx:
+            out[key] = float(row[idx[key]])
+    return out
+
+
+def prediction_dict(model: Any, design: Any) -> dict[str, Any]:
+    """The surrogate's answer for one design (the JSON of ``webgear predict``)."""
+    from surrogates.response import CLASSES
+    p = model.predict_all(design)
+    feasible = bool(p.feasible[0])
+    return {"design": design.meta.name, "source": "surrogate", "feasible": feasible,
+            "infeasible_reason": None if feasible else str(p.reason[0]),
+            **keyed(p.outputs, p.mean[0]), "std": keyed(p.outputs, p.std[0]),
+            "motion_probabilities": {c: float(p.proba[0, i]) for i, c in enumerate(CLASSES)},
+            "exact": {k: float(v[0]) for k, v in p.exact.items()},
+            "not_predicted": list(model.dropped_)}
+
+
+def _fallback(design: Any, err: InputError) -> dict[str, Any]:
+    from physics.evaluate import evaluate
+    r = evaluate(design)
+    out = r.to_dict()
+    return {"design": design.meta.name, "source": f"full model (physics.evaluate, default settings): the surrogate "
+            f"refused the design: {str(err).splitlines()[0]}", "feasible": True, "infeasible_reason": None, **out}
+
+
+def _predict(args: argparse.Namespace) -> int:
+    model = _load(args.model, "warn" if args.allow_mismatch else "error")
+    d = design_from_args(args)
+    try:
+        out = prediction_dict(model, d)
+    except InputError as err:
+        if args.fallback != "full":
+            raise
+        out = _fallback(d, err)
+    if args.json:
+        emit_json(out)
+        return 0 if out["feasible"] else 1
+    print(f"design '{d.meta.name}': {out['source']}" + ("" if out["feasible"] else
+                                                       f"; cannot be built: {out['infeasible_reason']}"))
+    rows = []
+    for key in PAIRS:
+        if key in out and isinstance(out[key], list):
+            s = out.get("std", {}).get(key, [None, None])
+            rows.append([key, *out[key], *s])
+    print_table(["quantity", "half 1", "half 2", "std 1", "std 2"], rows)
+    for key in SINGLE:
+        if out.get(key) is not None:
+            print(f"  {key} {out[key]:.5g}" + (f" +- {out['std'][key]:.2g} (1 std)" if "std" in out else ""))
+    if "motion_probabilities" in out:
+        print("  motion: " + ", ".join(f"{c} {p:.3f}" for c, p in out["motion_probabilities"].items()))
+        ex = out["exact"]
+        print(f"  ring (exact): torsional stiffness {ex['ring_torsional_stiffness_Nm_per_rad']:.4g} N m/rad, "
+              f"static wind-up {np.degrees(ex['ring_static_windup_rad']):.4g} deg, shear stress margin "
+              f"{ex['ring_shear_stress_margin']:.4g}")
+    else:
+        print(f"  motion: {out.get('motion')}, status {out.get('status')}")
+    return 0 if out["feasible"] else 1
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("predict", help="predict a design's responses with the response surrogate",
+                       description=_DESCRIPTION, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--model", required=True, metavar="MODEL|bundled",
+                   help="response model file (webgear train response --out), or 'bundled' for the shipped one")
+    add_design_arg(p)
+    p.add_argument("--fallback", choices=["full"], help="answer a design the surrogate refuses with the full model")
+    p.add_argument("--allow-mismatch", action="store_true",
+                   help="load a model made by other physics (another physics fingerprint or base design) with a "
+                        "warning instead of refusing it")
+    p.add_argument("--json", action="store_true", help="machine-readable output")
+    p.set_defaults(func=_predict)
