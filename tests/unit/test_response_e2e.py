@@ -1,0 +1,97 @@
+"""Generate -> train -> predict for the response surrogate on a tiny space, through the CLI.
+
+Ten points of dynamics.full over the ring thickness and the timing error of the located design,
+with the cheapest settings that still settle (constant mesh stiffness, 8 steps per mesh period,
+the short bearing): numbers that are not physics to use, but the whole path a user takes.
+"""
+
+import json
+
+import numpy as np
+import pytest
+from numpy.testing import assert_allclose
+
+from physics.datagen import InProcessExecutor, generate
+from physics.datagen.response import analytic_of
+from physics.datagen.spec import DatasetSpec
+from physics.design import shipped_design
+from webgear.cli.main import main
+
+SPEC = {
+    "dataset": {"name": "tiny_response", "evaluator": "dynamics.full", "n_points": 10, "seed": 3,
+                "sampler": "sobol", "chunk_size": 10},
+    "settings": {"base_design": "located", "bearing": "short",
+                 "options": {"mesh": "constant", "transmission_error": False, "fluctuations": False},
+                 "solver": {"lyapunov": False, "record_series": False, "steps_per_mesh": 8, "min_window_periods": 8,
+                            "min_transient_periods": 10}},
+    "variables": {"ring.thickness_m": {"low": 0.003, "high": 0.006, "unit": "m"},
+                  "gear_pair.errors.timing_error_m": {"low": -1e-5, "high": 1e-5, "unit": "m"}},
+}
+
+
+@pytest.fixture(scope="module")
+def trained(tmp_path_factory):
+    root = tmp_path_factory.mktemp("response")
+    generate(DatasetSpec.from_dict(SPEC), root / "ds", InProcessExecutor(), progress=False)
+    code = main(["train", "response", "--data", str(root / "ds"), "--out", str(root / "m.pt"), "--members", "2",
+                 "--epochs", "30", "--hidden", "8,8", "--cls-hidden", "4", "--holdout", "0.3", "--json"])
+    assert code == 0
+    return root
+
+
+def _run(capsys, argv):
+    code = main(argv)
+    out = capsys.readouterr()
+    return code, out.out, out.err
+
+
+def test_train_writes_a_model_with_its_quality_record(trained, capsys):
+    from surrogates.response_io import load_response
+    m = load_response(trained / "m.pt")
+    rec = m.quality_
+    assert rec["n_test"] == 3 and "held out" in rec["test_data"]  # 30 % of 10 points
+    assert set(rec["headline"]) == {"imbalance_abs_p95", "imbalance_low_tenth_abs_p95", "dlc_rel_p95",
+                                    "lsc_rel_p95", "rms_acceleration_rel_p95"}
+    assert m.train_info_["n_regression"] + m.train_info_["n_regression_incomplete"] <= 7
+    assert m.meta_["base_design"] == "located"
+
+
+def test_predict_json_matches_python_and_exact_part(trained, capsys):
+    from surrogates.response_io import load_response
+    code, out, err = _run(capsys, ["predict", "--model", str(trained / "m.pt"), "--design", "located",
+                                   "--set", "ring.thickness_m=0.004", "--json"])
+    assert code == 0, err
+    got = json.loads(out)
+    d = shipped_design("located").updated({"ring.thickness_m": 0.004})
+    p = load_response(trained / "m.pt").predict_all(d)
+    j = p.outputs.index("dlc_1")
+    assert_allclose(got["dlc"][0], p.mean[0, j], rtol=1e-12)
+    assert_allclose(got["std"]["dlc"][0], p.std[0, j], rtol=1e-12)
+    assert set(got["motion_probabilities"]) == {"period-1", "other motion", "failed"}
+    assert_allclose(sum(got["motion_probabilities"].values()), 1.0, rtol=1e-6)
+    ref = analytic_of(d)  # the exact part is the per-design analytic path
+    assert_allclose(got["exact"]["ring_torsional_stiffness_Nm_per_rad"], ref["ring_torsional_stiffness_Nm_per_rad"],
+                    rtol=1e-9)
+    assert got["feasible"] is True and np.isfinite(got["imbalance"])
+
+
+def test_predict_refuses_outside_the_space_in_one_line(trained, capsys):
+    code, out, err = _run(capsys, ["predict", "--model", str(trained / "m.pt"), "--design", "located",
+                                   "--set", "ring.thickness_m=0.007"])
+    assert code == 2 and len(err.strip().splitlines()) == 1
+    assert "ring.thickness_m = 0.007 m: must be in the trained range [0.003, 0.006]" in err
+    code, out, err = _run(capsys, ["predict", "--model", str(trained / "m.pt"), "--design", "located",
+                                   "--set", "ring.length_m=0.012"])
+    assert code == 2 and "ring.length_m = 0.012: must be 0.015 as in the model's base design" in err
+
+
+def test_train_refusals_before_work(trained, capsys):
+    import torch
+    args = ["train", "response", "--data", str(trained / "ds"), "--out", str(trained / "m.pt")]
+    code, _, err = _run(capsys, args)
+    assert code == 2 and "--out" in err and "exists" in err
+    if not torch.cuda.is_available():
+        code, _, err = _run(capsys, args[:-1] + [str(trained / "n.pt"), "--device", "cuda"])
+        assert code == 2 and "--device = 'cuda': is not available" in err
+    code, _, err = _run(capsys, ["predict", "--model", "bundled", "--design", "located"])
+    assert code == 2 and "webgear train response" in err
