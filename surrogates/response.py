@@ -172,7 +172,7 @@ class ResponseSurrogate:
         cols = self.values(X)
         self.encoder.check(cols)
         exact, feasible, reason = exact_columns(self.base, cols, self.mesh)
-        F = self._features(cols, exact)
+        F = self._features(cols, exact, checked=True)
         mean, std = self._mean_std(F)
         proba = self._proba(F)
         for a in (mean, std, proba):
@@ -185,14 +185,19 @@ class ResponseSurrogate:
         settings = (getattr(self, "manifest_", None) or {}).get("evaluator", {}).get("settings") or {}
         return (settings.get("options") or {}).get("mesh", "ltca")
 
-    def _features(self, cols: Mapping[str, np.ndarray], exact: Mapping[str, np.ndarray]) -> np.ndarray:
+    def _features(self, cols: Mapping[str, np.ndarray], exact: Mapping[str, np.ndarray],
+                  checked: bool = False) -> np.ndarray:
         """Encoded space and standardised log stiffnesses (0 where the ring cannot be built:
         such a point's learned values are NaN anyway)."""
         with np.errstate(invalid="ignore", divide="ignore"):
             logs = np.column_stack([np.log(np.asarray(exact[k], float)) for k in EXACT_FEATURES])
         Z = (logs - self.exact_mean_) / self.exact_scale_
-        return np.hstack([self.encoder.features(cols), np.nan_to_num(Z, nan=0.0, posinf=0.0, neginf=0.0)
+        return np.hstack([self.encoder.features(cols, checked), np.nan_to_num(Z, nan=0.0, posinf=0.0, neginf=0.0)
                           .astype(np.float32)])
+
+    def predict_all_features(self, F: np.ndarray) -> np.ndarray:
+        """Ensemble mean on ready-made features (``_features``): for baselines on the same inputs."""
+        return self._mean_std(np.asarray(F, dtype=np.float32))[0]
 
     def _mean_std(self, F: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         Ym = self.transform_.inverse(self.reg_(F))

@@ -141,10 +141,22 @@ class ResponseEncoder:
                 out[k] = np.broadcast_to(np.asarray(v, dtype=float), (n,)).reshape(n)
         return out
 
-    def features(self, values: Mapping[str, Any]) -> np.ndarray:
-        """Rows of network features in [-1, 1] (float32); values outside the space are refused."""
-        self.check(values)
-        return (2.0 * self.net_space.encode({k: values[k] for k in self.net_space.names}) - 1.0).astype(np.float32)
+    def features(self, values: Mapping[str, Any], checked: bool = False) -> np.ndarray:
+        """Rows of network features in [-1, 1] (float32); values outside the space are refused
+        (``checked=True``: the caller has run ``check`` on these values already)."""
+        if not checked:
+            self.check(values)
+        n = max(np.size(values[k]) for k in self.net_space.names)
+        cols = []
+        for v in self.net_space.variables:  # the space's encoding, without its second range check
+            if isinstance(v, Categorical):
+                raw = values[v.name]
+                idx = np.full(n, v.levels.index(raw)) if isinstance(raw, str) else v.index(raw)
+                cols.append(np.eye(len(v.levels), dtype=np.float32)[idx] * 2.0 - 1.0)
+            else:
+                u = v.to_unit(np.broadcast_to(np.asarray(values[v.name], dtype=float), (n,)))
+                cols.append((2.0 * u - 1.0).astype(np.float32)[:, None])
+        return np.hstack(cols)
 
 
 def _get(design: Any, name: str) -> Any:

@@ -182,3 +182,58 @@ def learning_curve(train: Any, test: Any, sizes: list[int], progress: Callable[[
         if progress is not None:
             progress(n)
     return rows
+
+
+def baselines(model: ResponseSurrogate, train: Any, test: Any, gp_points: int = 300, seed: int = 0,
+              exclude: np.ndarray | None = None) -> dict[str, Any]:
+    """scikit-learn baselines on the split ``model`` was trained on: ``HistGradientBoostingRegressor``
+    per output and one ``GaussianProcessRegressor`` (anisotropic RBF + white noise, on at most
+    ``gp_points`` training points), both on the model's features and latent outputs (the same
+    transforms), errors measured like ``assess_response`` on the ok period-1 test points."""
+    import time
+
+    from sklearn.ensemble import HistGradientBoostingRegressor
+    from sklearn.gaussian_process import GaussianProcessRegressor
+    from sklearn.gaussian_process.kernels import RBF, ConstantKernel, WhiteKernel
+
+    def xy(data: Any, drop: np.ndarray | None) -> tuple[np.ndarray, np.ndarray]:
+        df = response_frame(data)[0]
+        if drop is not None:
+            df = df.drop(index=drop).reset_index(drop=True)
+        labels = classes_of(df["status"].to_numpy(object), df["motion"].to_numpy(object))
+        Y = np.column_stack([df[c].to_numpy(float) for c in model.outputs_])
+        rows = (labels == 0) & np.all(np.isfinite(Y), axis=1)
+        cols = model.encoder.columns({k: df[k].to_numpy() for k in model.space.names})
+        from .response_exact import exact_columns
+        F = model._features(cols, exact_columns(model.base, cols, model.mesh)[0])
+        return F[rows].astype(float), Y[rows]
+
+    Ftr, Ytr = xy(train, exclude)
+    Fte, Yte = xy(test, None)
+    Ztr = model.transform_.forward(Ytr)
+    out: dict[str, Any] = {"n_train": int(len(Ftr)), "n_test": int(len(Fte))}
+    t0 = time.perf_counter()
+    Zh = np.column_stack([HistGradientBoostingRegressor(random_state=seed).fit(Ftr, Ztr[:, j]).predict(Fte)
+                          for j in range(Ztr.shape[1])])
+    out["hist_gradient_boosting"] = {"fit_s": time.perf_counter() - t0,
+                                     "p95": _p95_table(model, model.transform_.inverse(Zh), Yte)}
+    pick = np.random.default_rng(seed).permutation(len(Ftr))[:gp_points]
+    kernel = ConstantKernel() * RBF(length_scale=np.ones(Ftr.shape[1]), length_scale_bounds=(1e-2, 1e3)) \
+        + WhiteKernel(1e-3, (1e-8, 1.0))
+    t0 = time.perf_counter()
+    import warnings
+
+    from sklearn.exceptions import ConvergenceWarning
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", ConvergenceWarning)  # a length scale at its bound: reported, not fatal
+        gp = GaussianProcessRegressor(kernel, normalize_y=True, random_state=seed).fit(Ftr[pick], Ztr[pick])
+    Zg = gp.predict(Fte)
+    out["gaussian_process"] = {"fit_s": time.perf_counter() - t0, "n_fit": int(len(pick)),
+                               "p95": _p95_table(model, model.transform_.inverse(Zg.reshape(len(Fte), -1)), Yte)}
+    out["ensemble"] = {"p95": _p95_table(model, model.predict_all_features(Fte), Yte)}
+    return out
+
+
+def _p95_table(model: ResponseSurrogate, pred: np.ndarray, truth: np.ndarray) -> dict[str, float | None]:
+    pred = model.transform_.project(np.array(pred, dtype=float))
+    return {c: _p95(errors_of(c, pred[:, j], truth[:, j])) for j, c in enumerate(model.outputs_)}
