@@ -1,0 +1,205 @@
+"""Output transforms of the response surrogate and its numpy forward pass.
+
+Transforms, one per output, chosen from the name and the training data (``choose``):
+
+- ``"log"``: DLC, LSC, RMS accelerations, the thrust-film ratio -- positive, judged by their
+  relative error, which a network on ``log y`` makes uniform;
+- ``"asinh"``: imbalance and mean-load imbalance, ``z = asinh(y / ref)`` with ``ref = 0.01``:
+  linear below one percent (an absolute error, the target's measure, and a zero imbalance is a
+  valid value where a log is not), logarithmic above (a relative error where imbalances reach
+  100 %);
+- ``"identity"``: the contact-loss and spline-engagement fractions, in [0, 1] with many exact
+  zeros;
+- ``"constant"``: an output with one value on every training point (no contact loss anywhere in
+  the data) is predicted as that value, exactly, with zero spread.
+
+The ensemble mean is projected onto each output's physical range (an imbalance >= 0, a fraction
+in [0, 1]; ``ResponseTransform.project``) after the members are averaged, so that the spread of
+members on both sides of a bound still says how unsure the model is: a projection of an output
+onto the values it can take, never of an input. Every latent column is standardised on the
+training rows.
+
+Prediction runs the stacked ensemble weights in numpy (float32, blocks of ``BLOCK`` rows that
+stay in cache): for nets of this size that is faster than torch's per-call overhead and needs
+no torch at all once the weights are read.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+ASINH_REF = 0.01
+BLOCK = 4096
+_ASINH = ("imbalance", "mean_load_imbalance")
+_FRACTION = ("contact_loss_fraction", "spline_engagement_fraction")
+
+
+def kind_of(name: str, y: np.ndarray) -> str:
+    if name in _ASINH:
+        return "asinh"
+    if name.startswith(_FRACTION):
+        return "identity"
+    return "log" if np.all(y > 0) else "identity"
+
+
+def bounds_of(name: str) -> tuple[float, float]:
+    if name in _ASINH:
+        return (0.0, np.inf)
+    if name.startswith(_FRACTION):
+        return (0.0, 1.0)
+    return (-np.inf, np.inf)
+
+
+@dataclass
+class ResponseTransform:
+    """Physical outputs <-> standardised latents (see the module docstring)."""
+
+    outputs: list[str]
+    kinds: dict[str, str] = field(default_factory=dict)
+    mean: np.ndarray | None = None
+    scale: np.ndarray | None = None
+
+    @classmethod
+    def choose(cls, Y: np.ndarray, outputs: list[str]) -> "ResponseTransform":
+        t = cls(list(outputs), {c: "constant" if np.ptp(Y[:, j]) == 0 else kind_of(c, Y[:, j])
+                                for j, c in enumerate(outputs)})
+        Z = t._raw(Y)
+        t.mean = Z.mean(axis=0)
+        sd = Z.std(axis=0)
+        t.scale = np.where(sd > 0, sd, 1.0)
+        return t
+
+    def _raw(self, Y: np.ndarray) -> np.ndarray:
+        Z = np.empty_like(Y, dtype=float)
+        for j, c in enumerate(self.outputs):
+            k = self.kinds[c]
+            Z[..., j] = np.log(Y[..., j]) if k == "log" else np.arcsinh(Y[..., j] / ASINH_REF) if k == "asinh" \
+                else Y[..., j]
+        return Z
+
+    def forward(self, Y: np.ndarray) -> np.ndarray:
+        return (self._raw(Y) - self.mean) / self.scale
+
+    def inverse(self, Z: np.ndarray) -> np.ndarray:
+        """Latents (..., n_outputs) -> physical values (not yet projected, see ``project``).
+        Runs in the dtype of ``Z`` (float32 member outputs stay float32: 1e-7 relative is far
+        below any surrogate error), one ufunc call per kind of transform."""
+        R = Z * self.scale.astype(Z.dtype) + self.mean.astype(Z.dtype)
+        for kind, cols in self._by_kind().items():
+            if kind == "log":
+                R[..., cols] = np.exp(R[..., cols])
+            elif kind == "asinh":
+                R[..., cols] = np.sinh(R[..., cols]) * ASINH_REF
+            elif kind == "constant":
+                R[..., cols] = self.mean[cols].astype(Z.dtype)
+        return R
+
+    def project(self, Y: np.ndarray) -> np.ndarray:
+        """Values clipped to each output's physical range (in place)."""
+        lo, hi = self._bounds()
+        return np.clip(Y, lo.astype(Y.dtype), hi.astype(Y.dtype), out=Y)
+
+    def _by_kind(self) -> dict[str, np.ndarray]:
+        kinds = [self.kinds[c] for c in self.outputs]
+        return {k: np.array([j for j, x in enumerate(kinds) if x == k]) for k in set(kinds)}
+
+    def _bounds(self) -> tuple[np.ndarray, np.ndarray]:
+        b = np.array([bounds_of(c) for c in self.outputs], dtype=float).reshape(-1, 2)
+        return b[:, 0], b[:, 1]
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"outputs": self.outputs, "kinds": self.kinds, "asinh_ref": ASINH_REF,
+                "mean": self.mean.tolist(), "scale": self.scale.tolist()}
+
+    @classmethod
+    def from_dict(cls, d: dict[str, Any]) -> "ResponseTransform":
+        return cls(list(d["outputs"]), dict(d["kinds"]), np.asarray(d["mean"], float), np.asarray(d["scale"], float))
+
+
+class NumpyEnsemble:
+    """The stacked weights of an ``EnsembleMLP`` run in numpy (SiLU hidden layers).
+
+    The first layer of every member is one matrix product (the members share the input), the
+    later ones a BLAS product per member; activations are computed in place. Measured on this
+    project's 2-core machine this is about twice as fast as ``np.matmul`` broadcast over the
+    stacked weights (which numpy does not hand to BLAS as one call)."""
+
+    def __init__(self, weights: list[np.ndarray], biases: list[np.ndarray]):
+        self.weights = [np.ascontiguousarray(w, dtype=np.float32) for w in weights]
+        self.biases = [np.ascontiguousarray(b, dtype=np.float32) for b in biases]
+        M, d, h = self.weights[0].shape
+        self._w0 = np.ascontiguousarray(self.weights[0].transpose(1, 0, 2).reshape(d, M * h))
+        self._b0 = np.ascontiguousarray(self.biases[0].transpose(1, 0, 2).reshape(1, M * h))
+
+    @classmethod
+    def from_torch(cls, net: Any) -> "NumpyEnsemble":
+        return cls([w.detach().cpu().numpy() for w in net.weights], [b.detach().cpu().numpy() for b in net.biases])
+
+    @property
+    def members(self) -> int:
+        return self.weights[0].shape[0]
+
+    def __call__(self, F: np.ndarray) -> np.ndarray:
+        """Features (n, n_in) -> member outputs (M, n, n_out), float32.
+
+        Blocks of rows run on a pool of one thread per available core, each block's BLAS on one
+        thread: OpenBLAS's own threads cost more than they give on products this small (measured
+        5-10x slower on the 2-core machine), while numpy releases the GIL in BLAS and ufuncs, so
+        blocks in parallel threads use every core. The result does not depend on the thread
+        count (each block is computed alone, in the same order of operations)."""
+        F = np.ascontiguousarray(F, dtype=np.float32)
+        out = np.empty((self.members, len(F), self.weights[-1].shape[2]), dtype=np.float32)
+        starts = range(0, len(F), BLOCK)
+        threads = min(len(starts), _cores())
+
+        def run(i: int) -> None:
+            with np.errstate(over="ignore"):  # exp(-x) -> inf for x << 0 is SiLU's exact limit 0
+                self._block(F[i:i + BLOCK], out[:, i:i + BLOCK])
+
+        from threadpoolctl import threadpool_limits
+        with threadpool_limits(1, user_api="blas"):
+            if threads <= 1:
+                for i in starts:
+                    run(i)
+            else:
+                from concurrent.futures import ThreadPoolExecutor
+                with ThreadPoolExecutor(threads) as pool:
+                    list(pool.map(run, starts))
+        return out
+
+    def _block(self, x: np.ndarray, out: np.ndarray) -> None:
+        M, h, last = self.members, self.weights[0].shape[2], len(self.weights) - 1
+        z0 = x @ self._w0
+        z0 += self._b0
+        if last == 0:
+            out[:] = z0.reshape(len(x), M, -1).transpose(1, 0, 2)
+            return
+        _silu(z0)
+        for m in range(M):
+            z = z0[:, m * h:(m + 1) * h]
+            for j in range(1, last + 1):
+                z = z @ self.weights[j][m]
+                z += self.biases[j][m]
+                if j < last:
+                    _silu(z)
+            out[m] = z
+
+
+def _cores() -> int:
+    import os
+    try:
+        return max(1, len(os.sched_getaffinity(0)))
+    except AttributeError:  # not on Linux
+        return max(1, os.cpu_count() or 1)
+
+
+def _silu(x: np.ndarray) -> None:
+    """x <- x * sigmoid(x), in place (float32)."""
+    t = np.negative(x)
+    np.exp(t, out=t)
+    t += 1.0
+    np.reciprocal(t, out=t)
+    x *= t
