@@ -21,6 +21,8 @@ import math
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
+import numpy as np
+
 from .materials import Material
 from .ring import cowper_kappa
 
@@ -45,13 +47,22 @@ class GrooveDamping:
 
 def groove_stiffness(groove: ReliefGroove, material: Material, shear: bool = True) -> GrooveStiffness:
     """Stiffness of a ``ReliefGroove`` (diameter_m, length_m, bore_m) of ``material``."""
-    D, d, l = groove.diameter_m, groove.bore_m, groove.length_m
-    area = math.pi * (D ** 2 - d ** 2) / 4
-    polar = math.pi * (D ** 4 - d ** 4) / 32
-    c_bend = l ** 3 / (12 * material.E * polar / 2)
-    c_shear = l / (float(cowper_kappa(d / 2, D / 2, material.nu)) * material.G * area) if shear else 0.0
-    return GrooveStiffness(material.G * polar / l, material.E * area / l,
-                           1.0 / (c_bend + c_shear), c_shear / (c_bend + c_shear))
+    k_t, k_z, k_b, frac = groove_stiffness_arrays(groove.diameter_m, groove.bore_m, groove.length_m,
+                                                  material.E, material.G, material.nu, shear)
+    return GrooveStiffness(float(k_t), float(k_z), float(k_b), float(frac))
+
+
+def groove_stiffness_arrays(D, d, l, E, G, nu, shear: bool = True) -> tuple[np.ndarray, ...]:
+    """The closed forms of the module docstring on arrays (broadcast): outer diameter ``D``, bore
+    ``d`` and length ``l`` (m), moduli ``E``, ``G`` (Pa), Poisson ratio ``nu``. Returns torsional
+    (N m/rad), axial and lateral (N/m) stiffness and the lateral shear fraction (-). The one
+    implementation of the formulas: ``groove_stiffness`` and ``physics.statics_batch`` use it."""
+    D, d, l = (np.asarray(v, float) for v in (D, d, l))
+    area = np.pi * (D ** 2 - d ** 2) / 4
+    polar = np.pi * (D ** 4 - d ** 4) / 32
+    c_bend = l ** 3 / (12 * E * polar / 2)
+    c_shear = l / (cowper_kappa(d / 2, D / 2, nu) * G * area) if shear else np.zeros_like(c_bend)
+    return G * polar / l, E * area / l, 1.0 / (c_bend + c_shear), c_shear / (c_bend + c_shear)
 
 
 def groove_damping(k: GrooveStiffness, damping_ratio: float, mass_kg: float, inertia_kgm2: float) -> GrooveDamping:
