@@ -39,14 +39,22 @@ from physics.space import DesignSpace
 
 from .response_encoding import ResponseEncoder
 from .response_exact import exact_columns
-from .response_net import NumpyEnsemble, ResponseTransform
+from .response_net import NumpyEnsemble, ResponseTransform, project
 
 REGRESSION = ["dlc_1", "dlc_2", "lsc_1", "lsc_2", "imbalance", "mean_load_imbalance",
               "rms_acceleration_1_m_per_s2", "rms_acceleration_2_m_per_s2",
               "contact_loss_fraction_1", "contact_loss_fraction_2",
               "spline_engagement_fraction_1", "spline_engagement_fraction_2", "thrust_film_min_ratio"]
 CLASSES = ("period-1", "other motion", "failed")
+STATIC_EXACT = ("static_mesh_share_1", "static_mesh_share_2", "static_mean_load_imbalance",
+                "static_ring_windup_1_rad", "static_ring_windup_2_rad")
+"""The exact static quantities a prediction carries beside the ring's."""
 COVERAGE = 0.95
+STATIC_OFFSETS = {"imbalance": "static_mean_load_imbalance", "mean_load_imbalance": "static_mean_load_imbalance"}
+"""Outputs learned as the dynamic part over the exact static value (``physics.statics_batch``):
+the static load split is a linear solve, computed exactly for every point, and the network
+learns only what the dynamics add to it (measured on 800 training points: the p95 error of the
+imbalance falls from 0.28 to 0.046 with gradient boosting when it learns the residual)."""
 EXACT_FEATURES = ("ring_axial_stiffness_N_per_m", "ring_torsional_stiffness_Nm_per_rad", "ring_lateral_stiffness_N_per_m")
 """Exact quantities fed to both networks (as standardised logs) beside the encoded space: the
 three ring stiffnesses are the combinations of material and geometry the dynamics feels, so the
@@ -126,7 +134,12 @@ class ResponseSurrogate:
         self.exact_mean_ = logs[ok].mean(axis=0)
         sd = logs[ok].std(axis=0)
         self.exact_scale_ = np.where(sd > 0, sd, 1.0)
-        F = self._features(cols, exact)
+        self._make_static_table(manifest or {})
+        st = self._statics(cols)
+        share = st["static_mesh_share_1"][np.isfinite(st["static_mesh_share_1"])]
+        self.static_mean_ = float(share.mean()) if share.size else 0.5
+        self.static_scale_ = float(share.std()) if share.size > 1 and share.std() > 0 else 1.0
+        F = self._features(cols, exact, st)
         labels = classes_of(np.asarray(Y["status"], dtype=object), np.asarray(Y["motion"], dtype=object))
         reg = labels == 0
         if reg.sum() < 4:
@@ -137,7 +150,8 @@ class ResponseSurrogate:
         present = [j for j, c in enumerate(REGRESSION) if np.isfinite(Yall[reg, j]).any()]
         self.dropped_ = [c for j, c in enumerate(REGRESSION) if j not in present]
         self.outputs_ = [REGRESSION[j] for j in present]
-        Yr = Yall[reg][:, present]
+        self.latent_outputs_ = [f"{c}-static" if c in STATIC_OFFSETS else c for c in self.outputs_]
+        Yr = Yall[reg][:, present] - self._offsets(st)[reg]
         rows = np.all(np.isfinite(Yr), axis=1)
         self.reg_, self.transform_, self.std_scale_, rinfo = fit_regression(self, F[reg][rows], Yr[rows], on_epoch)
         self.cls_, cinfo = fit_classifier(self, F[labels >= 0], labels[labels >= 0], on_epoch)
@@ -172,12 +186,49 @@ class ResponseSurrogate:
         cols = self.values(X)
         self.encoder.check(cols)
         exact, feasible, reason = exact_columns(self.base, cols, self.mesh)
-        F = self._features(cols, exact, checked=True)
-        mean, std = self._mean_std(F)
+        st = self._statics(cols)
+        F = self._features(cols, exact, st, checked=True)
+        mean, std = self._mean_std(F, self._offsets(st))
         proba = self._proba(F)
         for a in (mean, std, proba):
             a[~feasible] = np.nan
+        exact = {**exact, **{k: st[k] for k in STATIC_EXACT}}
         return ResponsePrediction(list(self.outputs_), mean, std, proba, exact, feasible, reason)
+
+    # --- the exact static split -----------------------------------------------------------
+    def _make_static_table(self, manifest: Mapping[str, Any]) -> None:
+        """The mean mesh stiffness over the space (an LTCA table; a constant when the data's mesh
+        model is not the LTCA at the design's own load)."""
+        from physics.dynamics.model import build_model
+        from physics.dynamics.settings import ModelOptions
+        from physics.statics_table import space_table
+        options = dict(((manifest.get("evaluator") or {}).get("settings") or {}).get("options") or {})
+        opts = ModelOptions().updated(**{**options, "bearing": "short"})
+        self.static_options_ = {k: v for k, v in options.items() if k != "bearing"}
+        if opts.mesh == "ltca" and opts.mesh_load_N is None:
+            low = {v.name: v.low for v in self.space.continuous}
+            high = {v.name: v.high for v in self.space.continuous}
+            self.static_table_ = space_table(self.base, opts, low, high, n_radius=16, n_load=4)
+            self.static_km_ = None
+        else:
+            self.static_table_ = None
+            self.static_km_ = [float(m.km_N_per_m) for m in build_model(self.base, options=opts).meshes]
+
+    def _statics(self, cols: Mapping[str, np.ndarray]) -> dict[str, np.ndarray]:
+        from physics.dynamics.settings import ModelOptions
+        from physics.statics_batch import static_batch
+        opts = ModelOptions().updated(**{**self.static_options_, "bearing": "short"})
+        n = len(next(iter(cols.values())))
+        km = None if self.static_km_ is None else np.repeat(np.asarray(self.static_km_, float)[:, None], n, axis=1)
+        return static_batch(self.base, cols, self.static_table_, options=opts, km_N_per_m=km)
+
+    def _offsets(self, st: Mapping[str, np.ndarray]) -> np.ndarray:
+        n = len(st["static_mesh_share_1"])
+        out = np.zeros((n, len(self.outputs_)))
+        for j, c in enumerate(self.outputs_):
+            if c in STATIC_OFFSETS:
+                out[:, j] = st[STATIC_OFFSETS[c]]
+        return out
 
     @property
     def mesh(self) -> str:
@@ -186,24 +237,30 @@ class ResponseSurrogate:
         return (settings.get("options") or {}).get("mesh", "ltca")
 
     def _features(self, cols: Mapping[str, np.ndarray], exact: Mapping[str, np.ndarray],
-                  checked: bool = False) -> np.ndarray:
-        """Encoded space and standardised log stiffnesses (0 where the ring cannot be built:
-        such a point's learned values are NaN anyway)."""
+                  statics: Mapping[str, np.ndarray], checked: bool = False) -> np.ndarray:
+        """Encoded space, standardised log stiffnesses and the standardised static share of half
+        1 (0 where the ring cannot be built or the statics fail: such a point's learned values
+        are NaN or its class is the classifier's)."""
         with np.errstate(invalid="ignore", divide="ignore"):
             logs = np.column_stack([np.log(np.asarray(exact[k], float)) for k in EXACT_FEATURES])
         Z = (logs - self.exact_mean_) / self.exact_scale_
+        S = ((np.asarray(statics["static_mesh_share_1"], float) - self.static_mean_) / self.static_scale_)[:, None]
+        Z = np.hstack([Z, S])
         return np.hstack([self.encoder.features(cols, checked), np.nan_to_num(Z, nan=0.0, posinf=0.0, neginf=0.0)
                           .astype(np.float32)])
 
-    def predict_all_features(self, F: np.ndarray) -> np.ndarray:
-        """Ensemble mean on ready-made features (``_features``): for baselines on the same inputs."""
-        return self._mean_std(np.asarray(F, dtype=np.float32))[0]
+    def predict_all_features(self, F: np.ndarray, offsets: np.ndarray | None = None) -> np.ndarray:
+        """Ensemble mean on ready-made features (``_features``) and static offsets (``_offsets``;
+        None: zero): for baselines on the same inputs."""
+        return self._mean_std(np.asarray(F, dtype=np.float32), offsets)[0]
 
-    def _mean_std(self, F: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    def _mean_std(self, F: np.ndarray, offsets: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
         Ym = self.transform_.inverse(self.reg_(F))
         mean = Ym.mean(axis=0, dtype=np.float64)
         std = Ym.std(axis=0, ddof=1, dtype=np.float64) if Ym.shape[0] > 1 else np.zeros(Ym.shape[1:])
-        return self.transform_.project(mean), std * self.std_scale_
+        if offsets is not None:
+            mean = mean + np.nan_to_num(offsets)
+        return project(self.outputs_, mean), std * self.std_scale_
 
     def _proba(self, F: np.ndarray) -> np.ndarray:
         L = self.cls_(F)
@@ -236,6 +293,22 @@ class ResponseSurrogate:
         installed physics is refused (``on_mismatch="warn"``: loaded with a warning)."""
         from .response_io import load_response
         return load_response(path, on_mismatch=on_mismatch)
+
+    def _set_statics(self, meta: Mapping[str, Any]) -> None:
+        from physics.statics_table import MeshStiffnessTable
+        st = meta["statics"]
+        self.static_options_ = dict(st["options"])
+        self.static_table_ = None if st["table"] is None else MeshStiffnessTable.from_dict(
+            {k: np.asarray(v, float) for k, v in st["table"].items()})
+        self.static_km_ = st["km"]
+        self.static_mean_, self.static_scale_ = float(st["mean"]), float(st["scale"])
+        self.latent_outputs_ = list(st["latent_outputs"])
+
+    def _statics_meta(self) -> dict[str, Any]:
+        table = None if self.static_table_ is None else {k: np.asarray(v).tolist()
+                                                          for k, v in self.static_table_.to_dict().items()}
+        return {"options": self.static_options_, "table": table, "km": self.static_km_, "mean": self.static_mean_,
+                "scale": self.static_scale_, "latent_outputs": self.latent_outputs_}
 
     def _set_nets(self, reg: NumpyEnsemble, cls_: NumpyEnsemble, transform: ResponseTransform,
                   std_scale: np.ndarray, outputs: list[str], dropped: list[str], exact_mean: np.ndarray,

@@ -54,7 +54,7 @@ def fit_regression(model: Any, F: np.ndarray, Y: np.ndarray, on_epoch: Callable 
     """The regression ensemble on ok period-1 rows, its transform, its std calibration."""
     from .response import COVERAGE
     tr, val = _split(len(F), model.val_fraction, model.seed)
-    transform = ResponseTransform.choose(Y[tr], model.outputs_)
+    transform = ResponseTransform.choose(Y[tr], getattr(model, "latent_outputs_", model.outputs_))
     Z = transform.forward(Y)
     net, log = _train(model, F, Z, tr, val, model.hidden, model.seed, "regression", on_epoch)
     reg = NumpyEnsemble.from_torch(net)

@@ -70,6 +70,7 @@ def save_response(model: Any, path: str | os.PathLike[str], overwrite: bool = Fa
             "params": model.get_params(), "outputs": model.outputs_, "dropped": model.dropped_,
             "transform": model.transform_.to_dict(), "std_scale": np.asarray(model.std_scale_).tolist(),
             "exact_mean": model.exact_mean_.tolist(), "exact_scale": model.exact_scale_.tolist(),
+            "statics": model._statics_meta(),
             "train": model.train_info_, "quality": getattr(model, "quality_", {}), "manifest": manifest}
     state = {}
     for tag, net in (("reg", model.reg_), ("cls", model.cls_)):
@@ -146,6 +147,7 @@ def load_response(path: str | os.PathLike[str], on_mismatch: str = "error") -> A
     model._set_nets(nets["reg"], nets["cls"], ResponseTransform.from_dict(meta["transform"]),
                     np.asarray(meta["std_scale"], float), list(meta["outputs"]), list(meta["dropped"]),
                     np.asarray(meta["exact_mean"], float), np.asarray(meta["exact_scale"], float))
+    model._set_statics(meta)
     model.manifest_, model.train_info_, model.quality_ = meta["manifest"], meta["train"], meta.get("quality", {})
     model.meta_ = {k: meta[k] for k in ("webgear_version", "physics_model_version", "physics_fingerprint",
                                         "base_design", "base_design_digest")}

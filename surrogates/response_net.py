@@ -45,6 +45,12 @@ def kind_of(name: str, y: np.ndarray) -> str:
     return "log" if np.all(y > 0) else "identity"
 
 
+def project(outputs: list[str], Y: np.ndarray) -> np.ndarray:
+    """Values (n, len(outputs)) clipped to each output's physical range (in place)."""
+    b = np.array([bounds_of(c) for c in outputs], dtype=float).reshape(-1, 2)
+    return np.clip(Y, b[:, 0].astype(Y.dtype), b[:, 1].astype(Y.dtype), out=Y)
+
+
 def bounds_of(name: str) -> tuple[float, float]:
     if name in _ASINH:
         return (0.0, np.inf)

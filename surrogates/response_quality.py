@@ -205,18 +205,19 @@ def baselines(model: ResponseSurrogate, train: Any, test: Any, gp_points: int = 
         rows = (labels == 0) & np.all(np.isfinite(Y), axis=1)
         cols = model.encoder.columns({k: df[k].to_numpy() for k in model.space.names})
         from .response_exact import exact_columns
-        F = model._features(cols, exact_columns(model.base, cols, model.mesh)[0])
-        return F[rows].astype(float), Y[rows]
+        st = model._statics(cols)
+        F = model._features(cols, exact_columns(model.base, cols, model.mesh)[0], st)
+        return F[rows].astype(float), Y[rows], model._offsets(st)[rows]
 
-    Ftr, Ytr = xy(train, exclude)
-    Fte, Yte = xy(test, None)
-    Ztr = model.transform_.forward(Ytr)
+    Ftr, Ytr, Otr = xy(train, exclude)
+    Fte, Yte, Ote = xy(test, None)
+    Ztr = model.transform_.forward(Ytr - Otr)
     out: dict[str, Any] = {"n_train": int(len(Ftr)), "n_test": int(len(Fte))}
     t0 = time.perf_counter()
     Zh = np.column_stack([HistGradientBoostingRegressor(random_state=seed).fit(Ftr, Ztr[:, j]).predict(Fte)
                           for j in range(Ztr.shape[1])])
     out["hist_gradient_boosting"] = {"fit_s": time.perf_counter() - t0,
-                                     "p95": _p95_table(model, model.transform_.inverse(Zh), Yte)}
+                                     "p95": _p95_table(model, model.transform_.inverse(Zh) + Ote, Yte)}
     pick = np.random.default_rng(seed).permutation(len(Ftr))[:gp_points]
     kernel = ConstantKernel() * RBF(length_scale=np.ones(Ftr.shape[1]), length_scale_bounds=(1e-2, 1e3)) \
         + WhiteKernel(1e-3, (1e-8, 1.0))
@@ -229,11 +230,12 @@ def baselines(model: ResponseSurrogate, train: Any, test: Any, gp_points: int = 
         gp = GaussianProcessRegressor(kernel, normalize_y=True, random_state=seed).fit(Ftr[pick], Ztr[pick])
     Zg = gp.predict(Fte)
     out["gaussian_process"] = {"fit_s": time.perf_counter() - t0, "n_fit": int(len(pick)),
-                               "p95": _p95_table(model, model.transform_.inverse(Zg.reshape(len(Fte), -1)), Yte)}
-    out["ensemble"] = {"p95": _p95_table(model, model.predict_all_features(Fte), Yte)}
+                               "p95": _p95_table(model, model.transform_.inverse(Zg.reshape(len(Fte), -1)) + Ote, Yte)}
+    out["ensemble"] = {"p95": _p95_table(model, model.predict_all_features(Fte, Ote), Yte)}
     return out
 
 
 def _p95_table(model: ResponseSurrogate, pred: np.ndarray, truth: np.ndarray) -> dict[str, float | None]:
-    pred = model.transform_.project(np.array(pred, dtype=float))
+    from .response_net import project
+    pred = project(model.outputs_, np.array(pred, dtype=float))
     return {c: _p95(errors_of(c, pred[:, j], truth[:, j])) for j, c in enumerate(model.outputs_)}
