@@ -28,6 +28,7 @@ import pyarrow as pa
 import pyarrow.parquet as pq
 
 from .. import __version__
+from ..fingerprint import PHYSICS_MODEL_VERSION
 from ..errors import InputError, Problem
 from ..space import Continuous
 from ..fileio import atomic_output, git_revision
@@ -110,6 +111,8 @@ class Store:
                           "groups": evaluator.groups},
             "columns": columns_of(spec, evaluator),
             "webgear_version": __version__, "git_revision": git_revision(),
+            # which physics made the values (physics.fingerprint: bumped when a change moves outputs)
+            "physics_model_version": PHYSICS_MODEL_VERSION,
             "environment": {"python": platform.python_version(), "numpy": np.__version__,
                             "platform": platform.platform()},
             "runs": [], "counts": {}, "failures": [],
