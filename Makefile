@@ -5,7 +5,7 @@ BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 PIP    := $(BIN)/python -m pip --disable-pip-version-check -q
 
-.PHONY: install demo test test-slow bench clean
+.PHONY: install demo test test-slow bench response-model clean
 
 install: $(STAMP)
 
@@ -40,6 +40,8 @@ demo: install
 	$(BIN)/webgear sweep --design located --param ring_material --plot demo/located_materials.png --csv demo/located_materials.csv --force
 	$(BIN)/webgear sweep --design located --param speed_rpm --from 1000 --to 15000 --points 29 --shared-mesh --plot demo/located_speed.png --csv demo/located_speed.csv --force
 	$(BIN)/webgear sweep --design located --param power_kW --from 1 --to 2000 --points 12 --log --plot demo/located_power.png --csv demo/located_power.csv --force
+	$(BIN)/webgear predict --model bundled --design located
+	$(BIN)/webgear predict --model bundled --design located --set ring.thickness_m=0.004 --set gear_pair.errors.timing_error_m=-5e-6
 	@echo "demo figures and tables are in demo/"
 
 test: install
@@ -48,8 +50,18 @@ test: install
 test-slow: install
 	$(BIN)/python -m pytest -m slow -q
 
+# the response surrogate's studies need its datasets: `make response-model` runs them
 bench: install
-	@for b in benchmarks/[!_]*.py; do echo "== $$b"; PYTHONPATH=. $(BIN)/python $$b || exit 1; done
+	@for b in benchmarks/[!_]*.py; do case $$b in *response_study.py|*surrogate_response.py) continue;; esac; \
+	  echo "== $$b"; PYTHONPATH=. $(BIN)/python $$b || exit 1; done
+
+# the shipped response surrogate, reproducibly: its training and held-out datasets (about an hour
+# on 2 cores; an interrupted run resumes), then the study that trains and writes the model
+response-model: install
+	$(BIN)/webgear dataset generate datasets/specs/web_design.toml --out datasets/out/web_design --resume
+	$(BIN)/webgear dataset generate datasets/specs/web_design_holdout.toml --out datasets/out/web_design_holdout --resume
+	PYTHONPATH=. $(BIN)/python benchmarks/response_study.py --train datasets/out/web_design \
+	  --test datasets/out/web_design_holdout --ship surrogates/data/response_located.pt
 
 clean:
 	rm -rf $(VENV) .pytest_cache build *.egg-info demo
