@@ -93,5 +93,17 @@ def test_train_refusals_before_work(trained, capsys):
     if not torch.cuda.is_available():
         code, _, err = _run(capsys, args[:-1] + [str(trained / "n.pt"), "--device", "cuda"])
         assert code == 2 and "--device = 'cuda': is not available" in err
-    code, _, err = _run(capsys, ["predict", "--model", "bundled", "--design", "located"])
-    assert code == 2 and "webgear train response" in err
+
+
+def test_predict_falls_back_to_the_full_model_when_asked(trained, capsys):
+    """A design the surrogate refuses (a key outside its space), with --fallback full: answered by
+    the full model at default settings, the same numbers as physics.evaluate (reference, 1e-12)."""
+    from physics.evaluate import evaluate
+    code, out, err = _run(capsys, ["predict", "--model", str(trained / "m.pt"), "--design", "located",
+                                   "--set", "ring.length_m=0.012", "--fallback", "full", "--json"])
+    assert code == 0, err
+    got = json.loads(out)
+    assert got["source"].startswith("full model") and "ring.length_m" in got["source"]
+    r = evaluate(shipped_design("located").updated({"ring.length_m": 0.012}))
+    assert_allclose(got["imbalance"], float(r.imbalance[0]), rtol=1e-12)
+    assert_allclose(got["dlc"], r.dlc[0], rtol=1e-12)
