@@ -119,19 +119,15 @@ class Categorical:
 
     def index(self, values: ArrayLike) -> np.ndarray:
         """Level index of each value; an unknown level is an ``InputError``."""
-        arr = np.atleast_1d(np.asarray(values, dtype=object))
-        lookup = {lv: i for i, lv in enumerate(self.levels)}
-        try:  # the distinct values once (a batch of 100,000 rows has two), not a lookup per row
-            uniq, inverse = np.unique(arr, return_inverse=True)
-        except TypeError:  # values that do not sort against each other (a level and a number)
-            uniq, inverse = None, None
-        seen = list(uniq) if uniq is not None else list(dict.fromkeys(arr.tolist()))
-        bad = sorted({str(v) for v in seen if not isinstance(v, str) or v not in lookup})
-        if bad:
+        arr = np.atleast_1d(np.asarray(values, dtype=object)).reshape(-1)
+        # one vectorised comparison per level (a handful), not a sort of the rows or a lookup per row
+        idx = np.full(arr.shape, -1, dtype=np.int64)
+        for i, lv in enumerate(self.levels):
+            idx[arr == lv] = i
+        if np.any(idx < 0):
+            bad = sorted({str(v) for v in arr[idx < 0].tolist()})
             raise InputError(Problem(self.name, bad[0], "must be one of " + ", ".join(self.levels)))
-        if uniq is None:
-            return np.array([lookup[v] for v in arr], dtype=np.int64)
-        return np.array([lookup[v] for v in uniq], dtype=np.int64)[inverse.reshape(-1)]
+        return idx
 
     def to_dict(self) -> dict[str, Any]:
         return {"kind": "categorical", "levels": list(self.levels)} | ({"doc": self.doc} if self.doc else {})

@@ -21,11 +21,17 @@ import numpy as np
 
 
 def _solve(a: Any, params: np.ndarray, force: np.ndarray, block: int) -> np.ndarray:
-    """u (n, m) of K(params) u = force: params (n, J) the pattern weights."""
+    """u (n, m) of K(params) u = force: params (n, J) the pattern weights.
+
+    Blocks of rows run on one thread per core (numpy releases the GIL in its products and in the
+    stacked LU solves), each block's BLAS on one thread (threadpoolctl, when installed: OpenBLAS's
+    own threads only slow products this small). Each block is computed alone, so the result does
+    not depend on the number of threads."""
     m = a.K_fixed.shape[0]
     P = a.patterns.reshape(len(a.patterns), m * m)
     u = np.empty_like(force)
-    for s in range(0, len(force), block):
+
+    def run(s: int) -> None:
         p = params[s:s + block]
         K = (p @ P).reshape(-1, m, m)
         K += a.K_fixed
@@ -33,7 +39,29 @@ def _solve(a: Any, params: np.ndarray, force: np.ndarray, block: int) -> np.ndar
         K *= d[:, :, None]
         K *= d[:, None, :]
         u[s:s + block] = d * np.linalg.solve(K, (force[s:s + block] * d)[..., None])[..., 0]
+
+    starts = range(0, len(force), block)
+    threads = min(len(starts), _cores())
+    if threads <= 1:
+        for s in starts:
+            run(s)
+        return u
+    from concurrent.futures import ThreadPoolExecutor
+    try:
+        from threadpoolctl import threadpool_limits
+    except ImportError:  # pragma: no cover - scikit-learn brings it; without it BLAS keeps its threads
+        from contextlib import nullcontext as threadpool_limits  # type: ignore[assignment]
+    with threadpool_limits(1, user_api="blas"), ThreadPoolExecutor(threads) as pool:
+        list(pool.map(run, starts))
     return u
+
+
+def _cores() -> int:
+    import os
+    try:
+        return max(1, len(os.sched_getaffinity(0)))
+    except AttributeError:  # not on Linux
+        return max(1, os.cpu_count() or 1)
 
 
 def iterate_states(a: Any, k_spring: np.ndarray, km: np.ndarray, e: np.ndarray, t_in: np.ndarray,
