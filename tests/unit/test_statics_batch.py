@@ -121,3 +121,16 @@ def test_bad_input_names_the_key(base, batch):
         static_batch(base, short, None, options=OPT, km_N_per_m=np.ones((2, 26)))
     with pytest.raises(InputError, match="km_N_per_m"):
         static_batch(base, batch, None, options=OPT, km_N_per_m=np.ones((2, 3)))
+
+
+def test_threads_do_not_change_the_result(base, batch, monkeypatch):
+    """Blocks of rows solved on one thread or on several: the same bits (each block alone)."""
+    import physics.statics_solve as ss
+    km = np.full((2, len(batch["ring.length_m"])), 2.0e8)
+    monkeypatch.setattr(ss, "_cores", lambda: 1)
+    one = static_batch(base, batch, None, options=OPT, km_N_per_m=km, block=4)
+    monkeypatch.setattr(ss, "_cores", lambda: 3)
+    many = static_batch(base, batch, None, options=OPT, km_N_per_m=km, block=4)
+    for k in one:
+        assert np.array_equal(one[k], many[k], equal_nan=True), k
+    assert np.isfinite(one["static_mesh_share_1"]).sum() >= 10
