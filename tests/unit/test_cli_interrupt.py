@@ -20,7 +20,15 @@ SPEC = ROOT / "datasets" / "specs" / "bearing_ocvirk_demo.toml"
 def _python(code: str, *argv: str, cwd: Path) -> subprocess.Popen:
     env = dict(os.environ, PYTHONPATH=str(ROOT))
     return subprocess.Popen([sys.executable, "-c", textwrap.dedent(code), *argv], cwd=cwd, env=env, text=True,
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, start_new_session=True)
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, start_new_session=True,
+                            preexec_fn=default_sigint)
+
+
+def default_sigint() -> None:
+    """The child gets SIGINT's default disposition as a terminal's command does: a test runner
+    started in the background of a non-interactive shell inherits SIGINT ignored, and a child
+    would then ignore the Ctrl-C this file sends."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
 
 
 def test_ctrl_c_while_the_command_starts(tmp_path):

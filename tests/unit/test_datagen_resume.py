@@ -13,6 +13,12 @@ import pytest
 from physics.datagen import DatasetSpec, InProcessExecutor, LocalPoolExecutor, Store, generate, load_dataset
 
 ROOT = Path(__file__).resolve().parents[2]
+
+
+def default_sigint() -> None:
+    """SIGINT's default disposition in the child (a runner in a background shell inherits it ignored)."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
 # real work per chunk (the Reynolds solver on a coarse grid), so that a run can be interrupted midway
 SPEC = {"dataset": {"name": "resume", "evaluator": "bearing.reynolds", "n_points": 160, "seed": 11, "chunk_size": 8},
         "settings": {"grid": {"n_circ": 48, "n_axial": 8}},
@@ -66,7 +72,7 @@ def test_ctrl_c_on_the_cli_then_resume(tmp_path, reference):
     cmd = [sys.executable, "-m", "webgear", "dataset", "generate", str(spec), "--out", str(out), "--workers", "2",
            "--json"]
     env = {**os.environ, "PYTHONPATH": str(ROOT)}
-    proc = subprocess.Popen(cmd, env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    proc = subprocess.Popen(cmd, env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, preexec_fn=default_sigint)
     deadline = time.monotonic() + 60
     while len(Store(out).done_chunks()) < 2 and time.monotonic() < deadline and proc.poll() is None:
         time.sleep(0.05)
