@@ -36,24 +36,36 @@ def save_checkpoint(model: Any, path: str | os.PathLike[str], overwrite: bool = 
             "outputs": model.outputs_, "groups": model.groups or {}, "transform": model.transform_.to_dict(),
             "std_scale": np.asarray(model.std_scale_).tolist(), "train": model.train_info_,
             "manifest": model.manifest_}
-    blob = {"format": FORMAT, "meta": json.dumps(meta, default=str), "state": model.net_.state_dict()}
-    p.parent.mkdir(parents=True, exist_ok=True)
-    with atomic_output(p, overwrite=True) as tmp:
+    return write_blob(p, FORMAT, meta, model.net_.state_dict())
+
+
+def write_blob(path: Path, fmt: str, meta: dict[str, Any], state: dict[str, torch.Tensor]) -> Path:
+    """A model file: ``fmt``, the JSON ``meta`` and the tensors ``state``, written atomically."""
+    blob = {"format": fmt, "meta": json.dumps(meta, default=str), "state": state}
+    path.parent.mkdir(parents=True, exist_ok=True)
+    with atomic_output(path, overwrite=True) as tmp:
         torch.save(blob, tmp)
-    return p
+    return path
 
 
-def read_meta(path: str | os.PathLike[str]) -> tuple[dict[str, Any], dict[str, torch.Tensor]]:
+def read_blob(path: str | os.PathLike[str], fmt: str, missing: str, kind: str
+              ) -> tuple[dict[str, Any], dict[str, torch.Tensor]]:
+    """(meta, state) of a model file of format ``fmt`` (tensors only: ``weights_only``); a missing,
+    truncated or foreign file is an ``InputError`` (``missing`` / ``kind`` say what was expected)."""
     p = Path(path)
     if not p.is_file():
-        raise InputError(Problem("model", str(p), "must be an existing model file"))
+        raise InputError(Problem("model", str(p), missing))
     try:
         blob = torch.load(p, map_location="cpu", weights_only=True)
     except Exception as err:  # a truncated or foreign file: say what it is not
         raise InputError(Problem("model", str(p), f"is not a webgear model file ({type(err).__name__})")) from None
-    if not isinstance(blob, dict) or blob.get("format") != FORMAT:
-        raise InputError(Problem("model", str(p), f"is not a {FORMAT} checkpoint"))
+    if not isinstance(blob, dict) or blob.get("format") != fmt:
+        raise InputError(Problem("model", str(p), f"is not a {fmt} {kind}"))
     return json.loads(blob["meta"]), blob["state"]
+
+
+def read_meta(path: str | os.PathLike[str]) -> tuple[dict[str, Any], dict[str, torch.Tensor]]:
+    return read_blob(path, FORMAT, "must be an existing model file", "checkpoint")
 
 
 def load_checkpoint(path: str | os.PathLike[str], space: DesignSpace | None = None) -> Any:

@@ -16,7 +16,6 @@ made by other physics is refused with an ``InputError`` saying what differs, or 
 
 from __future__ import annotations
 
-import json
 import os
 import tomllib
 import warnings
@@ -29,11 +28,11 @@ import torch
 from physics import __version__
 from physics.datagen.response import design_digest
 from physics.errors import InputError, Problem
-from physics.fileio import atomic_output
 from physics import fingerprint as fp
 from physics.fingerprint import current_fingerprint, physics_fingerprint
 from physics.space import DesignSpace
 
+from .checkpoint import read_blob, write_blob
 from .response_net import NumpyEnsemble, ResponseTransform
 
 FORMAT = "webgear-response/1"
@@ -76,24 +75,12 @@ def save_response(model: Any, path: str | os.PathLike[str], overwrite: bool = Fa
     for tag, net in (("reg", model.reg_), ("cls", model.cls_)):
         for i, (w, b) in enumerate(zip(net.weights, net.biases)):
             state[f"{tag}.w{i}"], state[f"{tag}.b{i}"] = torch.from_numpy(w.copy()), torch.from_numpy(b.copy())
-    blob = {"format": FORMAT, "meta": json.dumps(meta, default=str), "state": state}
-    p.parent.mkdir(parents=True, exist_ok=True)
-    with atomic_output(p, overwrite=True) as tmp:
-        torch.save(blob, tmp)
-    return p
+    return write_blob(p, FORMAT, meta, state)
 
 
 def read_response_meta(path: str | os.PathLike[str]) -> tuple[dict[str, Any], dict[str, torch.Tensor]]:
-    p = Path(path)
-    if not p.is_file():
-        raise InputError(Problem("model", str(p), "must be an existing response model file (webgear train response)"))
-    try:
-        blob = torch.load(p, map_location="cpu", weights_only=True)
-    except Exception as err:  # a truncated or foreign file: say what it is not
-        raise InputError(Problem("model", str(p), f"is not a webgear model file ({type(err).__name__})")) from None
-    if not isinstance(blob, dict) or blob.get("format") != FORMAT:
-        raise InputError(Problem("model", str(p), f"is not a {FORMAT} model (a response surrogate)"))
-    return json.loads(blob["meta"]), blob["state"]
+    return read_blob(path, FORMAT, "must be an existing response model file (webgear train response)",
+                     "model (a response surrogate)")
 
 
 def physics_mismatches(meta: dict[str, Any]) -> list[Problem]:
