@@ -159,7 +159,8 @@ def _assembly_of(base: Any, options: ModelOptions | None) -> StaticAssembly:
 
 def static_batch(base: Any, X: Mapping[str, Any], table: MeshStiffnessTable | None,
                  options: ModelOptions | None = None, km_N_per_m: np.ndarray | None = None,
-                 assembly: StaticAssembly | None = None, block: int = 4096) -> dict[str, np.ndarray]:
+                 assembly: StaticAssembly | None = None, block: int = 4096,
+                 exact: tuple[Mapping[str, np.ndarray], np.ndarray] | None = None) -> dict[str, np.ndarray]:
     """The static solution of every row of ``X`` on ``base`` (see the module docstring).
 
     Parameters
@@ -177,6 +178,10 @@ def static_batch(base: Any, X: Mapping[str, Any], table: MeshStiffnessTable | No
         Exact mean mesh stiffness of each half and row, N/m, instead of the table.
     assembly : StaticAssembly, optional
         ``static_assembly(base, options)``, made (and cached per base) when not given.
+    exact : (quantities, ok), optional
+        ``physics.ring_batch.exact_batch(base, X, options.mesh)[:2]`` when the caller has it
+        already (a surrogate's prediction does): the ring quantities and feasibility are then not
+        computed a second time.
 
     Returns
     -------
@@ -190,7 +195,7 @@ def static_batch(base: Any, X: Mapping[str, Any], table: MeshStiffnessTable | No
     a = assembly or _assembly_of(base, options)
     c = columns(base, X)
     n = c.n
-    ok, _ = feasibility_of(c, base, a.options.mesh)
+    ok = feasibility_of(c, base, a.options.mesh)[0] if exact is None else np.asarray(exact[1], bool)
     status = np.where(ok, 0, 1).astype(np.int8)
     rows = np.flatnonzero(ok)
     if km_N_per_m is not None:
@@ -205,7 +210,7 @@ def static_batch(base: Any, X: Mapping[str, Any], table: MeshStiffnessTable | No
     if rows.size:
         sub = {k: np.asarray(v)[rows] for k, v in X.items()}
         cs = columns(base, sub)
-        q = quantities_of(cs, base)
+        q = quantities_of(cs, base) if exact is None else {k: np.asarray(v)[rows] for k, v in exact[0].items()}
         b = lambda v: np.broadcast_to(np.asarray(v, float), (rows.size,))  # noqa: E731
         t_in = b(cs.value("operating.power_kW") * 1e3 / (cs.value("operating.speed_rpm") * 2.0 * math.pi / 60.0))
         load = 0.5 * t_in / a.load_arm_m

@@ -128,14 +128,14 @@ class ResponseSurrogate:
         t0 = time.perf_counter()
         self.manifest_ = manifest or {}
         cols = self.encoder.columns({k: np.asarray(X[k]) for k in self.space.names})
-        exact, _, _ = exact_columns(self.base, cols, self.mesh)
+        exact, feasible, _ = exact_columns(self.base, cols, self.mesh)
         logs = np.column_stack([np.log(exact[k]) for k in EXACT_FEATURES])
         ok = np.all(np.isfinite(logs), axis=1)
         self.exact_mean_ = logs[ok].mean(axis=0)
         sd = logs[ok].std(axis=0)
         self.exact_scale_ = np.where(sd > 0, sd, 1.0)
         self._make_static_table(manifest or {})
-        st = self._statics(cols)
+        st = self._statics(cols, exact, feasible)
         share = st["static_mesh_share_1"][np.isfinite(st["static_mesh_share_1"])]
         self.static_mean_ = float(share.mean()) if share.size else 0.5
         self.static_scale_ = float(share.std()) if share.size > 1 and share.std() > 0 else 1.0
@@ -186,7 +186,7 @@ class ResponseSurrogate:
         cols = self.values(X)
         self.encoder.check(cols)
         exact, feasible, reason = exact_columns(self.base, cols, self.mesh)
-        st = self._statics(cols)
+        st = self._statics(cols, exact, feasible)
         F = self._features(cols, exact, st, checked=True)
         mean, std = self._mean_std(F, self._offsets(st))
         proba = self._proba(F)
@@ -214,13 +214,17 @@ class ResponseSurrogate:
             self.static_table_ = None
             self.static_km_ = [float(m.km_N_per_m) for m in build_model(self.base, options=opts).meshes]
 
-    def _statics(self, cols: Mapping[str, np.ndarray]) -> dict[str, np.ndarray]:
+    def _statics(self, cols: Mapping[str, np.ndarray], exact: Mapping[str, np.ndarray] | None = None,
+                 feasible: np.ndarray | None = None) -> dict[str, np.ndarray]:
+        """The batched statics of ``cols``; ``exact``/``feasible``: the exact part already computed
+        for them (``exact_columns``), reused rather than computed again."""
         from physics.dynamics.settings import ModelOptions
         from physics.statics_batch import static_batch
         opts = ModelOptions().updated(**{**self.static_options_, "bearing": "short"})
         n = len(next(iter(cols.values())))
         km = None if self.static_km_ is None else np.repeat(np.asarray(self.static_km_, float)[:, None], n, axis=1)
-        return static_batch(self.base, cols, self.static_table_, options=opts, km_N_per_m=km)
+        given = None if exact is None or feasible is None else (exact, feasible)
+        return static_batch(self.base, cols, self.static_table_, options=opts, km_N_per_m=km, exact=given)
 
     def _offsets(self, st: Mapping[str, np.ndarray]) -> np.ndarray:
         n = len(st["static_mesh_share_1"])

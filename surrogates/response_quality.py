@@ -205,8 +205,9 @@ def baselines(model: ResponseSurrogate, train: Any, test: Any, gp_points: int = 
         rows = (labels == 0) & np.all(np.isfinite(Y), axis=1)
         cols = model.encoder.columns({k: df[k].to_numpy() for k in model.space.names})
         from .response_exact import exact_columns
-        st = model._statics(cols)
-        F = model._features(cols, exact_columns(model.base, cols, model.mesh)[0], st)
+        exact, feasible, _ = exact_columns(model.base, cols, model.mesh)
+        st = model._statics(cols, exact, feasible)
+        F = model._features(cols, exact, st)
         return F[rows].astype(float), Y[rows], model._offsets(st)[rows]
 
     Ftr, Ytr, Otr = xy(train, exclude)
