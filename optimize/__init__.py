@@ -1,0 +1,6 @@
+"""optimize: design campaigns on the response surrogate, verified on the full model.
+
+A campaign (``optimize/campaigns/*.toml``) states a base design, a design space, an objective,
+constraints and budgets; the search runs optuna on the surrogate and the best distinct
+candidates go to the full model with the Reynolds bearings. See docs/optimize.md.
+"""
