@@ -36,14 +36,14 @@ LEVELS = (0.5, 0.68, 0.8, 0.9, 0.95, 0.99)
 def response_frame(data: Any) -> tuple[pd.DataFrame, dict[str, Any], DesignSpace, Any]:
     """Points (sorted by ``point``), manifest, space and base design of a ``dynamics.full`` dataset
     (a folder, or a ``(DataFrame, manifest)`` pair)."""
-    from physics.design import shipped_design
+    from physics.datagen.response import base_design_of
     df, manifest = load_dataset(data) if not isinstance(data, tuple) else data
     ev = manifest.get("evaluator") or {}
     if ev.get("name") != "dynamics.full":
         raise InputError(Problem("data", manifest.get("name"), f"is a '{ev.get('name')}' dataset, not a "
                                  "dynamics.full one (webgear dataset generate datasets/specs/web_design.toml)"))
     settings = ev["settings"]
-    base = shipped_design(settings["base_design"])
+    base = base_design_of(settings["base_design"])
     if design_digest(base) != settings.get("base_design_digest"):
         raise InputError(Problem("data", manifest.get("name"), f"was made on base design '{settings['base_design']}' "
                                  f"with digest {settings.get('base_design_digest')}, not the installed "

@@ -39,6 +39,7 @@ import hashlib
 import math
 import multiprocessing
 import sys
+from pathlib import Path
 from typing import Any, Mapping
 
 import numpy as np
@@ -118,23 +119,34 @@ def material_problems(space: DesignSpace) -> list[Problem]:
             for k in _MAT_KEYS if k not in given]
 
 
+def base_design_of(which: str) -> Any:
+    """A dataset's base design: a shipped design's name, or a design file (an absolute path, or
+    one relative to the working folder; a campaign writes its base there, RUN_DIR/base.toml)."""
+    from ..design import Design, shipped_design, shipped_designs
+    if which in shipped_designs() or not which.endswith(".toml"):
+        return shipped_design(which)
+    if not Path(which).is_file():
+        raise InputError(Problem("settings.base_design", which, "is not a shipped design and no such design file exists"))
+    return Design.from_toml(which)
+
+
 def resolve_settings(settings: Mapping[str, Any]) -> tuple[dict[str, Any], Any, Any, Any]:
     """Checked, resolved settings and (base design, ModelOptions, SolverSettings)."""
-    from ..design import shipped_design
     from ..dynamics.settings import ModelOptions, SolverSettings
     from .evaluators import _settings
     s = _settings("dynamics.full", settings, _SETTING_DEFAULTS)
     problems: list[Problem] = []
     try:
-        base = shipped_design(s["base_design"]) if isinstance(s["base_design"], str) else None
+        base = base_design_of(s["base_design"]) if isinstance(s["base_design"], str) else None
     except InputError as err:
         base = None
         problems += [Problem("settings.base_design", s["base_design"], p.allowed) for p in err.problems]
     if base is None and not problems:
-        problems.append(Problem("settings.base_design", s["base_design"], "must name a shipped design"))
+        problems.append(Problem("settings.base_design", s["base_design"], "must name a shipped design or a design file"))
     if base is not None and s["base_design_digest"] not in (None, design_digest(base)):
-        problems.append(Problem("settings.base_design_digest", s["base_design_digest"], f"differs from the shipped "
-                                f"design '{s['base_design']}' here ({design_digest(base)}): another physics version"))
+        problems.append(Problem("settings.base_design_digest", s["base_design_digest"], f"differs from the design "
+                                f"'{s['base_design']}' here ({design_digest(base)}): another physics version or "
+                                "another file"))
     if s["bearing"] not in BEARINGS:
         problems.append(Problem("settings.bearing", s["bearing"], "must be one of " + ", ".join(BEARINGS)))
     loader = s["bearing_loader"]

@@ -118,3 +118,19 @@ def test_resume_after_interruption_gives_the_same_dataset(tmp_path):
     assert list(a["status"]) == list(ref["status"])
     num = [c for c in a.columns if a[c].dtype.kind == "f"]
     assert_allclose(a[num].to_numpy(float), ref[num].to_numpy(float), rtol=0, atol=0, equal_nan=True)
+
+
+def test_base_design_may_be_a_file(tmp_path):
+    """A campaign's own base design (a file) serves dynamics.full like a shipped one: the file's
+    design is the base, recorded by its digest; a missing file is refused naming the setting."""
+    from physics.datagen.response import design_digest, resolve_settings
+    from physics.design import shipped_design
+    d = shipped_design("located").updated({"web.mass_factor": 2.0})
+    f = tmp_path / "base.toml"
+    f.write_text(d.to_toml(), encoding="utf-8")
+    resolved, base, _, _ = resolve_settings({"base_design": str(f), "bearing": "short"})
+    assert base.web.mass_factor == 2.0
+    assert resolved["base_design_digest"] == design_digest(d)
+    with pytest.raises(InputError) as e:
+        resolve_settings({"base_design": str(tmp_path / "missing.toml"), "bearing": "short"})
+    assert e.value.problems[0].field == "settings.base_design"
