@@ -1,0 +1,139 @@
+"""``webgear campaign run|status|worker``: design campaigns, the main job (optimize.campaign)."""
+
+from __future__ import annotations
+
+import argparse
+from typing import Any
+
+from .common import Refusals, emit_json, print_table
+
+_RUN = """\
+Run a design campaign: surrogate -> search -> verification -> refinement -> recommended design.
+The campaign file (optimize/campaigns/located.toml is the default and the documented example)
+names a base design, a design space, an objective (default: the worst imbalance over the
+timing-error tolerance band), exact and learned constraints and budgets. The search runs optuna
+on the response surrogate (the shipped one when the space and the base design match it, else
+one trained on the campaign's own full-model points); the best distinct candidates are verified
+with the full model and the Reynolds bearings; where verification disagrees with the prediction,
+the campaign retrains in a trust region and searches again. Everything goes to one run folder:
+the recommended design (RUN_DIR/recommended.toml, reproduced by 'webgear simulate --design'),
+summary.json, verification.csv, the optuna storage and a manifest. Ctrl-C stops it; --resume
+continues with the same result as an uninterrupted run."""
+
+_STATUS = """\
+Show a campaign run: the stages done with their timings, the best verified design, and the
+optuna storage URL (without its password) for optuna-dashboard."""
+
+_WORKER = """\
+Join a running campaign's search from another process or machine: evaluate trials of its current
+study on its surrogate until the study has its budget of trials. Give the run folder (its
+manifest names the study and the storage) or --storage URL --study NAME with --run for the
+surrogate. The storage password comes from the environment (PGPASSWORD, ~/.pgpass, or the whole
+URL in WEBGEAR_STORAGE_URL), never from a file or the command line."""
+
+
+def _run(args: argparse.Namespace) -> int:
+    from optimize.campaign import run_campaign
+    result = run_campaign(args.config, out=args.out, resume=args.resume, quick=args.quick,
+                          from_scratch=args.from_scratch, progress=not args.json)
+    if args.json:
+        emit_json(result.to_dict())
+    else:
+        print_summary(result.summary, result.run_dir)
+    return 0 if result.status == "complete" else 1
+
+
+def print_summary(summary: dict[str, Any], run_dir: Any) -> None:
+    """The one-screen summary: baseline against recommended, predicted and verified."""
+    obj = summary.get("objective_name", "objective")
+    rows = []
+    for who in ("baseline", "best_material", "recommended"):
+        s = summary.get(who)
+        if not s:
+            continue
+        o = s.get("objective", {})
+        v = s.get("verified", {}) or {}
+        rows.append([who, s.get("label", ""), _pm(o.get("predicted"), o.get("predicted_std")), o.get("verified"),
+                     v.get("imbalance"), _pair(v.get("dlc")), _pair(v.get("lsc")), v.get("motion")])
+    print_table(["design", "ring", f"{obj} predicted", f"{obj} verified", "imbalance (nominal)", "DLC", "LSC",
+                 "motion"], rows)
+    rec = summary.get("recommended")
+    if rec:
+        print(f"recommended design: {run_dir}/recommended.toml (webgear simulate --design {run_dir}/recommended.toml)")
+        bad = [c for c in rec.get("constraints", []) if not c.get("satisfied")]
+        print("constraints: all satisfied" if not bad else "constraints NOT satisfied: " +
+              ", ".join(c["name"] for c in bad))
+    else:
+        print("no verified feasible design: nothing is recommended (see verification.csv)")
+    t = summary.get("timings_s", {})
+    if t:
+        print("stages: " + ", ".join(f"{k} {v:.0f} s" for k, v in t.items()))
+
+
+def _pm(m: Any, s: Any) -> str:
+    if m is None:
+        return "-"
+    return f"{m:.4g} +/- {s:.2g}" if s is not None else f"{m:.4g}"
+
+
+def _pair(v: Any) -> str:
+    if not v:
+        return "-"
+    return "/".join(f"{x:.3f}" for x in v)
+
+
+def _status(args: argparse.Namespace) -> int:
+    from optimize.campaign import campaign_status
+    st = campaign_status(args.run_dir)
+    if args.json:
+        emit_json(st)
+        return 0
+    print(f"campaign {st['name']} in {st['run_dir']}: {st['state']}")
+    print_table(["stage", "status", "wall s"], [[k, v["status"], v.get("wall_s")] for k, v in st["stages"].items()])
+    best = st.get("best_verified")
+    if best:
+        print(f"best verified: objective {best['objective']:.5g} ({best['label']}), {best['file'] or ''}")
+    print(f"optuna storage: {st['storage']}  (optuna-dashboard {st['storage']})")
+    return 0
+
+
+def _worker(args: argparse.Namespace) -> int:
+    from optimize.campaign import join_worker
+    r = Refusals()
+    r.needs("--study", bool(args.study) or not args.storage, "--storage", "a storage URL needs the study name")
+    r.done()
+    out = join_worker(args.run_dir, storage=args.storage, study=args.study, progress=not args.json)
+    if args.json:
+        emit_json(out)
+    else:
+        print(f"worker done: {out['evaluated']} trials evaluated in study {out['study']}; the study has "
+              f"{out['complete']} complete trials of {out['budget']}")
+    return 0
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("campaign", help="design campaigns: search on the surrogate, verify on the full model")
+    s = p.add_subparsers(dest="action", metavar="ACTION", required=True)
+    r = s.add_parser("run", help="run (or resume) a campaign", description=_RUN,
+                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    r.add_argument("config", help="campaign TOML file (e.g. optimize/campaigns/located.toml) or a shipped "
+                   "campaign's name (located)")
+    r.add_argument("--out", help="run folder (default runs/NAME, NAME from the campaign file)")
+    r.add_argument("--resume", action="store_true", help="continue an interrupted run in --out")
+    r.add_argument("--quick", action="store_true", help="small budgets (a smoke run in under 2 minutes)")
+    r.add_argument("--from-scratch", action="store_true", help="generate full-model data and train a surrogate "
+                   "instead of starting from the shipped one")
+    r.add_argument("--json", action="store_true", help="machine-readable summary (no progress bars)")
+    r.set_defaults(func=_run)
+    t = s.add_parser("status", help="stages done, best verified design, storage URL", description=_STATUS,
+                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    t.add_argument("run_dir", help="campaign run folder")
+    t.add_argument("--json", action="store_true", help="machine-readable output")
+    t.set_defaults(func=_status)
+    w = s.add_parser("worker", help="join a running campaign's search", description=_WORKER,
+                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    w.add_argument("run_dir", help="campaign run folder (its manifest names storage, study and surrogate)")
+    w.add_argument("--storage", help="storage URL without password, e.g. postgresql+psycopg://user@host/db")
+    w.add_argument("--study", help="study name (with --storage)")
+    w.add_argument("--json", action="store_true", help="machine-readable output")
+    w.set_defaults(func=_worker)
