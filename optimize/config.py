@@ -17,7 +17,7 @@ from dataclasses import replace
 from pathlib import Path
 from typing import Any, Callable, Iterable, Mapping
 
-from physics.errors import InputError
+from physics.errors import InputError, Problem
 
 from .config_read import Reader, near
 from .config_run import QUICK, quick_budget, read_budget, read_executor, read_sampler, read_storage, \
@@ -81,7 +81,8 @@ def campaign_from_dict(table: Mapping[str, Any], source: str | None = None, *, b
     R = Reader()
     root = Path(base_dir) if base_dir is not None else Path(source).parent if source else Path(".")
     if not isinstance(table, Mapping):
-        raise InputError([], source or "campaign")
+        raise InputError(Problem("campaign", type(table).__name__, "must be a table of [campaign], [objective], ..."),
+                         source or "campaign")
     R.keys(table, "", _TOP)
     c = R.table(table, "campaign", "campaign")
     R.keys(c, "campaign", _CAMPAIGN)

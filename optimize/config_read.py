@@ -20,6 +20,8 @@ UNIT_SUFFIXES = {"_deg": "deg", "_rad": "rad", "_m": "m", "_mm": "mm", "_um": "u
 def near(key: str, options: Iterable[str]) -> str:
     """'did you mean ...?' for a misspelt key, or the list of valid ones."""
     opts = sorted(options)
+    if not opts:
+        return ""
     close = difflib.get_close_matches(key, opts, n=1, cutoff=0.5)
     return f"did you mean '{close[0]}'?" if close else "valid: " + ", ".join(opts)
 
@@ -39,7 +41,7 @@ def unit_hint(key: str, value: Any, options: Iterable[str]) -> str:
     for opt in options:
         ostem, ounit = _stem(opt)
         if ostem == stem and ounit and ounit != unit:
-            text = f"the limit is in {ounit}: write {opt}"
+            text = f"webgear reads it in {ounit}: write {opt}"
             if unit == "rad" and ounit == "deg" and _is_number(value):
                 text += f" = {math.degrees(value):.6g}"
             return text

@@ -176,8 +176,11 @@ def read_executor(t: Mapping[str, Any], R: Reader) -> ExecutorSpec:
     return ExecutorSpec(kind, workers, address)
 
 
+BEARINGS = ("surrogate", "reynolds", "short")
+"""physics.datagen.response.BEARINGS (a test keeps them equal; importing it here costs a second of scipy)."""
+
+
 def read_verification(t: Mapping[str, Any], R: Reader) -> VerificationSpec:
-    from physics.datagen.response import BEARINGS
     R.keys(t, "verification", ("bearing", "z"))
     bearing = R.choice(t.get("bearing", "reynolds"), "verification.bearing", BEARINGS) or "reynolds"
     z = R.number(t.get("z", 2.0), "verification.z", "-", gt=0.0)
