@@ -4,3 +4,9 @@ A campaign (``optimize/campaigns/*.toml``) states a base design, a design space,
 constraints and budgets; the search runs optuna on the surrogate and the best distinct
 candidates go to the full model with the Reynolds bearings. See docs/optimize.md.
 """
+
+from physics.plugins import register_bearing_model
+
+# a campaign's datasets use the learned bearing (dynamics.full's `bearing = "surrogate"`), as
+# `import webgear` registers it; optimize may import surrogates, physics may not
+register_bearing_model("surrogate", "surrogates.bearing:bundled")

@@ -83,9 +83,8 @@ def campaign_digest(spec: Any, quick: bool, from_scratch: bool) -> str:
 
 def load(config: Any, quick: bool = False) -> Any:
     """The checked campaign of ``config`` (a path or a shipped name), shrunk by ``--quick``."""
-    from .config import load_campaign, quick as quick_spec
-    spec = load_campaign(resolve_config(config))
-    return quick_spec(spec) if quick else spec
+    from .config import load_campaign
+    return load_campaign(resolve_config(config), quick=quick)
 
 
 def _seed(*parts: Any) -> int:
@@ -324,7 +323,7 @@ class Runner:
         mat = self.best_material_params(problem, surrogate)
         cands = [base] + ([mat] if mat is not None and mat != base else [])
         table = self.verify_candidates("baseline", problem, surrogate, cands, -1)
-        effect = bearing_effect(problem, problem.design(base))
+        effect = bearing_effect(problem, problem.design(base), executor_spec=self.spec.executor)
         info = {"baseline": table["candidates"][0], "best_material": table["candidates"][1] if mat is not None
                 and mat != base else None, "bearing_effect": effect}
         write_json(self.folder.file("baseline.json"), info)
@@ -333,18 +332,17 @@ class Runner:
 
     # --- stage 4: verification -------------------------------------------------------------------
     def verify_candidates(self, tag: str, problem: Any, surrogate: Any, cands: list[dict[str, Any]],
-                          r: int) -> dict[str, Any]:
+                          r: int, study: Any = None) -> dict[str, Any]:
+        from .results import write_verification_csv
         from .verify import verify
         effect = self.folder.info("baseline").get("bearing_effect") if r >= 0 else None
-        predicted = problem.evaluate_surrogate(surrogate, cands)
-        res = verify(problem, cands, self.spec.executor, self.spec.verification, predicted=predicted,
-                     bearing_effect=effect, progress=self.progress)
-        from .results import write_verification_csv
+        res = verify(problem, cands, self.spec.executor, self.spec.verification, progress=self.progress,
+                     surrogate=surrogate, effect=effect)
         path = self.folder.file(f"verification/{tag}.csv")
         path.parent.mkdir(parents=True, exist_ok=True)
         write_verification_csv(path, res, overwrite=True)
-        self.add_verified_points(tag, res)
-        return _table_of(res, r)
+        self.add_verified_points(tag, res, problem)
+        return _table_of(res, r, problem, surrogate, study)
 
     def verify_stage(self, r: int, problem: Any, surrogate: Any, study: Any) -> dict[str, Any]:
         path = self.folder.file(f"verification/r{r}.json")
@@ -354,7 +352,7 @@ class Runner:
         from .select import select_candidates
         b = self.spec.budget
         cands = select_candidates(study, problem, b.top_k, b.min_distance)
-        table = self.verify_candidates(f"r{r}", problem, surrogate, cands, r)
+        table = self.verify_candidates(f"r{r}", problem, surrogate, cands, r, study)
         write_json(path, table)
         self.write_back(study, table)
         self._end({"candidates": len(cands), "disagree": sum(c["disagrees"] for c in table["candidates"]),
@@ -385,20 +383,27 @@ class Runner:
                             "objective_predicted": c["objective_predicted"], "objective_std": c["objective_std"],
                             "bearing": self.spec.verification.bearing}))
 
-    def add_verified_points(self, tag: str, res: Any) -> None:
-        """The verified (candidate, scenario) rows, marked with the bearing model that made them,
-        appended to the campaign's data (RUN_DIR/verified_points.parquet)."""
+    def add_verified_points(self, tag: str, res: Any, problem: Any) -> None:
+        """The verified (candidate, scenario) rows as dataset rows (the space's columns and the
+        full model's outputs, as ``dynamics.full`` stores them), marked with the bearing model
+        that made them, appended to RUN_DIR/verified_points.parquet: the campaign's data."""
+        import numpy as np
         import pandas as pd
-        frame = getattr(res, "frame", None)
-        if frame is None:
-            return
-        df = frame() if callable(frame) else frame
-        df = df.assign(bearing=self.spec.verification.bearing, source=f"verification {tag}")
+        from physics.fileio import atomic_output
+        cols = problem.columns(res.candidates)
+        n, sc = res.run.status.shape
+        df = pd.DataFrame({k: np.asarray(v) for k, v in cols.items()})
+        for k, v in res.run.columns.items():
+            df[k] = np.asarray(v, dtype=float).reshape(n * sc)
+        for k in ("status", "motion", "error"):
+            df[k] = np.asarray(getattr(res.run, k), dtype=object).reshape(n * sc)
+        df["motion"] = df["motion"].where(df["motion"].notna(), "")
+        df["error"] = df["error"].where(df["error"].notna(), "")
+        df = df.assign(bearing=res.run.bearing, source=f"verification {tag}")
         path = self.folder.file("verified_points.parquet")
         if path.exists():
             old = pd.read_parquet(path)
             df = pd.concat([old[old["source"] != f"verification {tag}"], df], ignore_index=True)
-        from physics.fileio import atomic_output
         with atomic_output(path, overwrite=True) as tmp:
             df.to_parquet(tmp)
 
@@ -573,6 +578,59 @@ class _EpochBar:
     def close(self) -> None:
         if self.bar is not None:
             self.bar.close()
+
+
+def _table_of(res: Any, r: int, problem: Any, surrogate: Any, study: Any = None) -> dict[str, Any]:
+    """A verification as the campaign keeps it: one dict per candidate (its params and trial
+    number, the objective predicted +/- std and verified, feasibility, disagreement, every
+    constraint verified, the surrogate's outputs at the design's nominal point)."""
+    import numpy as np
+    cands = res.candidates
+    pred = surrogate.predict_all(problem.candidate_columns(cands))
+    numbers = _trial_numbers(study, cands) if study is not None else [None] * len(cands)
+    out = []
+    for i, params in enumerate(cands):
+        cons = [{"name": name, "value": _f(cv.value[i]), "limit": _f(cv.limit), "sense": cv.sense,
+                 "satisfied": bool(cv.satisfied[i]), "exact": bool(cv.exact)}
+                for name, cv in res.verified.constraints.items()]
+        out.append({
+            "candidate": i, "trial": numbers[i], "params": _plain(params),
+            "objective_predicted": _f(res.predicted.objectives[i, 0]) if res.predicted is not None else None,
+            "objective_std": _f(res.predicted.objectives_std[i, 0]) if res.predicted is not None else None,
+            "objective_verified": _f(res.verified.objectives[i, 0]),
+            "objectives_verified": [_f(x) for x in res.verified.objectives[i]],
+            "verified_feasible": bool(res.verified_feasible[i]), "disagrees": bool(res.disagrees[i]),
+            "status": [str(x) for x in res.run.status[i]], "motion": [str(x) for x in res.run.motion[i]],
+            "constraints_verified": cons,
+            "predicted_nominal": {k: _f(pred.mean[i, j]) for j, k in enumerate(pred.outputs)},
+            "predicted_nominal_std": {k: _f(pred.std[i, j]) for j, k in enumerate(pred.outputs)},
+            "exact": {k: _f(np.asarray(v)[i]) for k, v in pred.exact.items()},
+            "quantities": [q for q in res.table if q["candidate"] == i]})
+    return {"round": r, "bearing": res.run.bearing, "settings": res.run.settings, "seconds": res.seconds,
+            "effect": res.effect, "candidates": out}
+
+
+def _trial_numbers(study: Any, cands: list[dict[str, Any]]) -> list[int | None]:
+    import optuna
+    found: list[int | None] = []
+    trials = study.get_trials(deepcopy=False, states=(optuna.trial.TrialState.COMPLETE,))
+    for p in cands:
+        t = next((t for t in trials if t.params == p), None)
+        found.append(None if t is None else t.number)
+    return found
+
+
+def _f(x: Any) -> float | None:
+    import math
+    if x is None:
+        return None
+    x = float(x)
+    return x if math.isfinite(x) else None
+
+
+def _plain(d: Any) -> Any:
+    import numpy as np
+    return {k: (v.item() if isinstance(v, np.generic) else v) for k, v in d.items()}
 
 
 def _feasible(ev: Any) -> Any:
