@@ -189,8 +189,9 @@ def read_search(t: Mapping[str, Any], space: DesignSpace, library: Mapping[str, 
         R.add("search.fixed", n, "is also listed in search.variables: search it or fix it, not both")
     search = SearchSpec(tuple(variables), {}, fixed, (), inc)
     moved = searched_variables(search, space)
-    if not moved:
-        R.add("search", "<no variable>", "leaves no variable to search (every one fixed): the search space is empty")
+    if not moved and all(n in ok for n in variables):
+        R.add("search", "<no variable>", "leaves no variable to search (every one fixed or left out): the search "
+              "space is empty")
     bounds = _bounds(R.table(t, "bounds", "search.bounds"), space, moved, R)
     materials = R.names(t.get("materials", []), "search.materials") or []
     if materials and MATERIAL_VARIABLE not in moved:
@@ -250,12 +251,10 @@ def _bounds(t: Mapping[str, Any], space: DesignSpace, moved: list[str], R: Reade
     out = {}
     for n, b in t.items():
         p = f"search.bounds.{n}"
-        if n not in space.names or n not in moved or not isinstance(space[n], Continuous):
-            why = ("is not a variable of the space" if n not in space.names else
-                   "is categorical: restrict materials with search.materials, levels with search.fixed"
-                   if n == MATERIAL_VARIABLE or isinstance(space[n], Categorical) else
-                   "is not a searched variable (uncertain, fixed or not listed in search.variables)")
-            R.add(p, shown_bounds(b), why, hint="" if n in space.names else near(n, moved))
+        if n == MATERIAL_VARIABLE or n not in space.names or not isinstance(space[n], Continuous):
+            why = ("is not a variable of the space" if n not in space.names and n != MATERIAL_VARIABLE else
+                   "is categorical: restrict the levels with search.fixed, the materials with search.materials")
+            R.add(p, shown_bounds(b), why, hint="" if n in space.names or n == MATERIAL_VARIABLE else near(n, moved))
             continue
         if not isinstance(b, Mapping):
             R.add(p, b, "must be a table with low and high")
@@ -270,6 +269,8 @@ def _bounds(t: Mapping[str, Any], space: DesignSpace, moved: list[str], R: Reade
             R.add(f"{p}.low", lo, f"must be < high = {hi} (bounds reversed or empty)", var.unit)
         elif lo < var.low or hi > var.high:
             R.add(p, [lo, hi], f"must lie inside the space's [{var.low}, {var.high}]", var.unit)
+        elif n not in moved:
+            R.add(p, [lo, hi], "is not a searched variable (an uncertain input, fixed, or not in search.variables)")
         else:
             out[n] = (lo, hi)
     return out

@@ -58,7 +58,8 @@ def test_shipped_campaign_loads_with_its_documented_values():
     assert spec.name == "located" and spec.base_design == "located" and spec.space == "web_design"
     assert spec.objective.kind == "robust" and spec.objective.output == "imbalance" and not spec.objective.multi
     assert spec.objective.bands == (Band("gear_pair.errors.timing_error_m", -5e-6, 5e-6, 3),)
-    assert spec.constraints.learned == (LearnedLimit("dlc_max", 1.6, "<="), LearnedLimit("period1_probability", 0.9, ">="))
+    assert spec.constraints.learned == (LearnedLimit("dlc_max", 1.6, "<="),
+                                        LearnedLimit("period1_probability", 0.9, ">="))
     assert spec.budget == Budget(trials=2000, batch_size=64, top_k=4, refine_rounds=1, dataset_points=512)
     # where the file does not override, the spec is specs.py's defaults
     assert spec.search == SearchSpec()
@@ -160,10 +161,12 @@ def test_unknown_and_unsearchable_variables():
 def test_bounds_outside_the_space_or_reversed():
     probs = problems(table(search__bounds={"ring.length_m": {"low": 0.001, "high": 0.02},
                                            "ring.thickness_m": {"low": 0.006, "high": 0.003},
-                                           "operating.speed_rpm": {"low": 7000.0, "high": 9000.0}}))
+                                           "operating.speed_rpm": {"low": 7000.0, "high": 9000.0},
+                                           "ring.material": {"low": 0.0, "high": 1.0}}))
     assert "[0.005, 0.025]" in str(find(probs, "search.bounds.ring.length_m", "inside the space"))
     find(probs, "search.bounds.ring.thickness_m.low", "reversed")
     find(probs, "search.bounds.operating.speed_rpm", "not a searched variable")
+    find(probs, "search.bounds.ring.material", "categorical")
 
 
 def test_band_on_a_design_variable_an_unknown_one_or_outside_the_range():
