@@ -62,15 +62,19 @@ def solver_settings(settings: SolverSettings | None = None) -> SolverSettings:
     return settings if settings is not None else SolverSettings(**SOLVER_DEFAULTS)
 
 
-def exact_of(design: Any) -> dict[str, float]:
+def exact_of_design(design: Any) -> dict[str, float]:
     """The exact ring quantities of ``design`` at its design torque, under the names of
     ``physics.ring_batch.EXACT_OUTPUTS``, from ``physics.summary.ring_summary`` (the per-design
-    path, independent of the batched one the surrogate uses). NaN for a rigid ring."""
+    path, independent of the batched one the surrogate uses) and ``web_mass_kg``
+    (``physics.bodies.web_node``). NaN ring quantities for a rigid ring."""
+    from physics.bodies import web_node
     from physics.summary import ring_summary
     r = ring_summary(design)
+    mass = {"web_mass_kg": web_node(design).mass_kg}
     if r["rigid"]:
-        return {k: math.nan for k in _EXACT_FROM}
-    return {k: (math.radians(r[src]) if src.endswith("_deg") else float(r[src])) for k, src in _EXACT_FROM.items()}
+        return {**{k: math.nan for k in _EXACT_FROM}, **mass}
+    return {**{k: (math.radians(r[src]) if src.endswith("_deg") else float(r[src])) for k, src in _EXACT_FROM.items()},
+            **mass}
 
 
 _EXACT_FROM = {
@@ -196,8 +200,8 @@ def run_full(designs: Sequence[Any], scenarios: Sequence[Mapping[str, Any]], bea
     finally:
         if own:
             ex.__exit__(None, None, None)
-    per = [exact_of(d) for d in designs]
-    exact = {k: np.array([e[k] for e in per], dtype=float) for k in _EXACT_FROM}
+    per = [exact_of_design(d) for d in designs]
+    exact = {k: np.array([e[k] for e in per], dtype=float) for k in per[0]} if per else {}
     return FullRun(cols, labels["status"], labels["motion"], labels["error"], exact, bearing,
                    {"bearing": bearing, "solver": asdict(sol), "options": {**OPTIONS_DEFAULTS, **(options or {})}},
                    time.perf_counter() - t0, described)
