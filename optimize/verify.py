@@ -8,12 +8,16 @@ results with ``problem.reduce(std=None)``: the verified objectives and constrain
 exactly as the search computed the predicted ones, from full-model values instead of predictions
 (the period-1 probability becomes 1.0 for an ok period-1 solve, else 0.0).
 
-The disagreement test, per candidate, for the objective(s) and every learned constraint, at each
-scenario (the derived maxima ``dlc_max``... as ``optimize.evaluation.with_derived`` makes them):
+The disagreement test, per candidate, for the objective(s) and every learned constraint, on the
+reduced values (the value the search optimised: the worst over the band for a robust objective):
 
     |verified - predicted mean| > z std + bearing effect
 
-``z`` from ``VerificationSpec``, the std the surrogate's calibrated one, the bearing effect
+with the std of the worst scenario (as ``optimize.evaluation`` reduces an objective's std; for a
+learned constraint the scenario whose predicted mean is worst). The same test at every scenario
+is kept beside it (``disagree``, ``disagrees_at_a_scenario``, the csv's rows) as a diagnosis: the
+surrogate may be off at a band point that does not decide the objective without the candidate
+being misjudged. ``z`` from ``VerificationSpec``, the std the surrogate's calibrated one, the bearing effect
 (``bearing_effect``) the learned bearing's own effect on that output: the surrogate was trained
 on data made with the bundled bearing surrogate while the verification uses the Reynolds
 solver, so a difference the bearing model alone makes is not a failure of the response model
@@ -27,6 +31,7 @@ ended ``ok`` (a failed, diverged or unsettled solve confirms nothing).
 
 from __future__ import annotations
 
+import math
 import time
 from dataclasses import dataclass, field
 from typing import Any, Mapping, Sequence
@@ -82,7 +87,7 @@ class VerificationResult:
     verified_feasible: np.ndarray
     disagrees: np.ndarray
     table: list[dict[str, Any]]
-    disagree: dict[str, np.ndarray]           # quantity -> (n, S) bool
+    disagree: dict[str, np.ndarray]           # quantity -> (n, S) bool, the test at each scenario
     verified_values: dict[str, np.ndarray]    # output (derived included) -> (n, S)
     predicted: Evaluation | None = None       # the search's view: mean + k std constraints
     predicted_mean: dict[str, np.ndarray] = field(default_factory=dict)
@@ -172,23 +177,43 @@ def compare(res: VerificationResult, problem: Any, surrogate: Any) -> None:
     ver, prd = res.verified, res.predicted
     for i in range(n):
         for j, name in enumerate(problem.objectives):
-            res.table.append(_row(i, name, "objective", prd.objectives[i, j], prd.objectives_std[i, j],
-                                  ver.objectives[i, j], None, None, None, _flag(res, name, i)))
+            m, sd, v = prd.objectives[i, j], prd.objectives_std[i, j], ver.objectives[i, j]
+            res.table.append(_row(i, name, "objective", m, sd, v, None, None, None,
+                                  _beyond(v, m, sd, z, eff.get(name, 0.0)), _flag(res, name, i)))
         for name, cv in ver.constraints.items():
             if name == "buildable":
                 continue
             pc = prd.constraints[name]
             if cv.exact:
-                agree = np.isclose(pc.value[i], cv.value[i], rtol=EXACT_RTOL, atol=0) or not (
-                    np.isfinite(pc.value[i]) or np.isfinite(cv.value[i]))
-                flag = not agree
-            else:
-                flag = _flag(res, name, i)
-            row = _row(i, name, "exact" if cv.exact else "learned", plain.constraints[name].value[i], None,
-                       cv.value[i], cv.limit, cv.sense, (bool(pc.satisfied[i]), bool(cv.satisfied[i])), flag)
+                m, sd = pc.value[i], None
+                flag = not (np.isclose(m, cv.value[i], rtol=EXACT_RTOL, atol=0)
+                            or not (np.isfinite(m) or np.isfinite(cv.value[i])))
+            elif name in res.predicted_mean:
+                m, sd = _worst(res.predicted_mean[name][i], res.predicted_std[name][i], cv.sense)
+                flag = _beyond(cv.value[i], m, sd, z, eff.get(name, 0.0))
+            else:   # the period-1 probability: a class, no std; the verified feasibility judges it
+                m, sd, flag = plain.constraints[name].value[i], None, False
+            row = _row(i, name, "exact" if cv.exact else "learned", m, sd, cv.value[i], cv.limit, cv.sense,
+                       (bool(pc.satisfied[i]), bool(cv.satisfied[i])), flag, _flag(res, name, i))
             row["predicted_pessimistic"] = float(pc.value[i])   # what the search was told (mean -/+ k std)
             res.table.append(row)
     res.disagrees = np.array([any(r["disagrees"] for r in res.table if r["candidate"] == i) for i in range(n)])
+
+
+def _worst(mean: np.ndarray, std: np.ndarray, sense: str) -> tuple[float, float]:
+    """The reduced predicted value of a learned constraint (the worst scenario's mean: max for
+    "<=", min for ">=") and that scenario's std (as the search reduces an objective's std)."""
+    if not np.any(np.isfinite(mean)):
+        return math.nan, math.nan
+    j = int(np.nanargmax(mean) if sense == "<=" else np.nanargmin(mean))
+    return float(mean[j]), float(std[j])
+
+
+def _beyond(verified: float, predicted: float, std: float, z: float, effect: float) -> bool:
+    """The disagreement test: |verified - predicted| > z std + bearing effect (False where either is NaN)."""
+    if not (np.isfinite(verified) and np.isfinite(predicted)):
+        return False
+    return bool(abs(verified - predicted) > z * std + effect)
 
 
 def _flag(res: VerificationResult, name: str, i: int) -> bool:
@@ -197,8 +222,10 @@ def _flag(res: VerificationResult, name: str, i: int) -> bool:
 
 
 def _row(i: int, name: str, kind: str, predicted: float, std: float | None, verified: float, limit: float | None,
-         sense: str | None, satisfied: tuple[bool, bool] | None, disagrees: bool) -> dict[str, Any]:
+         sense: str | None, satisfied: tuple[bool, bool] | None, disagrees: bool,
+         at_a_scenario: bool) -> dict[str, Any]:
     return {"candidate": i, "quantity": name, "kind": kind, "predicted": float(predicted),
             "predicted_std": None if std is None else float(std), "verified": float(verified), "limit": limit,
             "sense": sense, "satisfied_predicted": None if satisfied is None else satisfied[0],
-            "satisfied_verified": None if satisfied is None else satisfied[1], "disagrees": bool(disagrees)}
+            "satisfied_verified": None if satisfied is None else satisfied[1], "disagrees": bool(disagrees),
+            "disagrees_at_a_scenario": bool(at_a_scenario)}

@@ -103,11 +103,17 @@ def test_disagreement_with_and_without_the_bearing_effect(problem, surrogate, re
     r1 = dataclasses.replace(result, z=0.0, effect={"imbalance": float(gap.max()) * 1.01, "dlc_max": np.inf})
     compare(r1, problem, surrogate)
     assert not r1.disagree["imbalance"].any() and not r1.disagrees.any()
-    # and the rule itself at the campaign's z: |v - m| > z std + effect
+    # the rule itself at the campaign's z, at each scenario and on the reduced (robust) objective
     assert_allclose(result.disagree["imbalance"], gap > 2.0 * sd)
     obj = [r for r in result.table if r["kind"] == "objective"]
     assert [r["candidate"] for r in obj] == [0, 1]
     assert_allclose([r["predicted"] for r in obj], result.predicted.objectives[:, 0], rtol=0)
+    j = np.argmax(m, axis=1)                       # the worst predicted band point: its std
+    assert_allclose([r["predicted"] for r in obj], m.max(axis=1), rtol=0)
+    assert_allclose([r["predicted_std"] for r in obj], sd[[0, 1], j], rtol=0)
+    expect = np.abs(v.max(axis=1) - m.max(axis=1)) > 2.0 * sd[[0, 1], j]
+    assert [r["disagrees"] for r in obj] == list(expect)
+    assert [r["disagrees_at_a_scenario"] for r in obj] == list(result.disagree["imbalance"].any(axis=1))
 
 
 def test_verification_csv(tmp_path, result):
@@ -131,3 +137,13 @@ def test_bearing_effect_is_surrogate_minus_reynolds(problem):
     assert_allclose(eff["dlc_max"], max(abs(a.dlc[0] - b.dlc[0])), rtol=1e-6, atol=1e-12)  # mesh reuse: round-off
     assert eff["thrust_film_min_ratio"] == 0.0        # null with both bearings on a located design
     print("bearing effect at the located design:", {k: f"{v:.3g}" for k, v in eff.items()})
+
+
+@pytest.mark.slow
+def test_process_pool_gives_the_serial_result(problem, result):
+    """Two worker processes (each loads the compiled kernels: ~20 s) give the serial rows exactly."""
+    pooled = verify(problem, [LOCATED, OTHER], ExecutorSpec(kind="process", workers=2), progress=False)
+    assert pooled.run.executor["kind"] == "process-pool"
+    for k in ("imbalance", "dlc_1", "rms_acceleration_1_m_per_s2"):
+        assert_allclose(pooled.verified_values[k], result.verified_values[k], rtol=1e-12, err_msg=k)
+    assert (pooled.run.status == result.run.status).all()
