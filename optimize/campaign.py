@@ -39,6 +39,9 @@ from typing import Any
 
 from physics.errors import InputError, Problem
 
+from .campaign_parts import (_Bar, _EpochBar, _best_trial, _better, _complete, _feasible, _quality_head,
+                             _search_of, _shown, _space_spec, _table_of)
+from .config import constrained
 from .runfolder import RunFolder, write_json
 
 SHIPPED = {"located": "optimize/campaigns/located.toml"}
@@ -273,7 +276,7 @@ class Runner:
         evaluate_batch = make_batch_evaluator(problem, surrogate)
         b = self.spec.budget
         multi = problem.spec.objective.multi
-        constrained = _constrained(self.spec)
+        is_constrained = constrained(self.spec.constraints)
         self.folder.manifest["current_search"] = {"round": r, "study": name, "storage": _shown(self.spec.storage,
                                                                                               self.folder.path),
                                                   "surrogate": self.folder.info("surrogate").get("file")
@@ -288,7 +291,7 @@ class Runner:
                 if done >= b.trials:
                     break
                 # a sampler per batch, seeded by (seed, round, trials done): a resumed run asks the same trials
-                study.sampler = make_sampler(self.spec.sampler, multi, constrained, _seed(self.spec.seed, r, done))
+                study.sampler = make_sampler(self.spec.sampler, multi, is_constrained, _seed(self.spec.seed, r, done))
                 run_trials(study, min(b.trials, done + b.batch_size), evaluate_batch, b.batch_size, progress=False)
         finally:
             bar.close()
@@ -466,255 +469,14 @@ class Runner:
         return CampaignResult(self.folder.path, data, status, self.folder.timings())
 
 
-# --- small helpers --------------------------------------------------------------------------------
-def _space_spec(spec: Any, base: Any) -> Any:
-    """The campaign's space as a ``dynamics.full`` dataset spec: the named spec file's settings
-    (learned bearings, the solver settings of its data) with the campaign's base design."""
-    from physics.datagen.spec import DatasetSpec
-    from physics.design import shipped_designs
-    from physics.datagen.response import design_digest
-    settings: dict[str, Any] = {"bearing": "surrogate", "solver": {"lyapunov": False, "record_series": False}}
-    src = _spec_file(spec.space)
-    if src is not None:
-        from physics.tomlio import read_toml
-        settings = dict(read_toml(src).get("settings", settings))
-    name = spec.base_design if spec.base_design in shipped_designs() else str(Path(spec.base_design).resolve())
-    settings["base_design"] = name
-    settings["base_design_digest"] = design_digest(base)
-    table = {"dataset": {"name": spec.name, "evaluator": "dynamics.full", "n_points": 1, "seed": spec.seed},
-             "settings": settings, "variables": spec.space_table}
-    return DatasetSpec.from_dict(table, f"campaign {spec.name} space")
-
-
-def _spec_file(space: str) -> Path | None:
-    if space == "inline":
-        return None
-    p = Path(space)
-    if p.is_file():
-        return p
-    root = Path(__file__).resolve().parents[1] / "datasets" / "specs" / f"{space}.toml"
-    return root if root.is_file() else None
-
-
-def _quality_head(model: Any) -> dict[str, Any]:
-    q = getattr(model, "quality_", None) or {}
-    return {"headline": q.get("headline"), "test_data": q.get("test_data")}
-
-
-def _constrained(spec: Any) -> bool:
-    e = spec.constraints.exact
-    return bool(spec.constraints.learned) or any(
-        v not in (None, False) for v in (e.shear_safety_factor, e.max_windup_deg, e.ring_fits, e.spline_free))
-
-
-def _complete(study: Any) -> int:
-    import optuna
-    return len(study.get_trials(deepcopy=False, states=(optuna.trial.TrialState.COMPLETE,)))
-
-
-def _best_trial(study: Any) -> dict[str, Any] | None:
-    import optuna
-    trials = [t for t in study.get_trials(deepcopy=False, states=(optuna.trial.TrialState.COMPLETE,))
-              if t.user_attrs.get("feasible", True) and all(c <= 0 for c in t.user_attrs.get("constraints", []))]
-    if not trials or len(study.directions) > 1:
-        return None
-    t = min(trials, key=lambda t: t.value)
-    return {"number": t.number, "value": t.value, "params": t.params}
-
-
-def _shown(storage: Any, run_dir: Path) -> str:
-    """The storage as a URL a user can give optuna-dashboard, without any password."""
-    from .storage import journal_path, redact
-    if storage.kind == "journal":
-        return str(journal_path(storage, run_dir))
-    return redact(storage.url)
-
-
-def _search_of(spec: Any) -> dict[str, Any]:
-    s = spec.search
-    return {"bounds": {k: list(v) for k, v in s.bounds.items()}, "fixed": dict(s.fixed), "materials": list(s.materials)}
-
-
-def _better(best: dict[str, Any] | None, table: dict[str, Any]) -> dict[str, Any] | None:
-    """The better of the incumbent and this round's best verified feasible candidate."""
-    rows = [r for r in table["candidates"] if r["verified_feasible"] and r.get("objective_verified") is not None]
-    if not rows:
-        return best
-    top = min(rows, key=lambda r: r["objective_verified"])
-    cand = {"objective": top["objective_verified"], "params": top["params"], "round": table["round"], "row": top}
-    return cand if best is None or cand["objective"] < best["objective"] else best
-
-
-class _Bar:
-    """A tqdm bar (stderr) that can jump to a count; nothing when progress is off."""
-
-    def __init__(self, on: bool, total: int, desc: str):
-        self.bar = None
-        if on:
-            from tqdm import tqdm
-            self.bar = tqdm(total=total, desc=desc, unit="trial")
-
-    def to(self, n: int) -> None:
-        if self.bar is not None:
-            self.bar.update(n - self.bar.n)
-
-    def close(self) -> None:
-        if self.bar is not None:
-            self.bar.close()
-
-
-class _EpochBar:
-    def __init__(self, on: bool, desc: str):
-        self.bar = None
-        if on:
-            from tqdm import tqdm
-            self.bar = tqdm(desc=desc, unit="epoch")
-
-    def __call__(self, tag: str, epoch: int, val: float) -> None:
-        if self.bar is not None:
-            self.bar.set_description(f"training {tag}")
-            self.bar.update(1)
-
-    def close(self) -> None:
-        if self.bar is not None:
-            self.bar.close()
-
-
-def _table_of(res: Any, r: int, problem: Any, surrogate: Any, study: Any = None) -> dict[str, Any]:
-    """A verification as the campaign keeps it: one dict per candidate (its params and trial
-    number, the objective predicted +/- std and verified, feasibility, disagreement, every
-    constraint verified, the surrogate's outputs at the design's nominal point)."""
-    import numpy as np
-    cands = res.candidates
-    pred = surrogate.predict_all(problem.candidate_columns(cands))
-    numbers = _trial_numbers(study, cands) if study is not None else [None] * len(cands)
-    out = []
-    for i, params in enumerate(cands):
-        cons = [{"name": name, "value": _f(cv.value[i]), "limit": _f(cv.limit), "sense": cv.sense,
-                 "satisfied": bool(cv.satisfied[i]), "exact": bool(cv.exact)}
-                for name, cv in res.verified.constraints.items()]
-        out.append({
-            "candidate": i, "trial": numbers[i], "params": _plain(params),
-            "objective_predicted": _f(res.predicted.objectives[i, 0]) if res.predicted is not None else None,
-            "objective_std": _f(res.predicted.objectives_std[i, 0]) if res.predicted is not None else None,
-            "objective_verified": _f(res.verified.objectives[i, 0]),
-            "objectives_verified": [_f(x) for x in res.verified.objectives[i]],
-            "verified_feasible": bool(res.verified_feasible[i]), "disagrees": bool(res.disagrees[i]),
-            "status": [str(x) for x in res.run.status[i]], "motion": [str(x) for x in res.run.motion[i]],
-            "constraints_verified": cons,
-            "predicted_nominal": {k: _f(pred.mean[i, j]) for j, k in enumerate(pred.outputs)},
-            "predicted_nominal_std": {k: _f(pred.std[i, j]) for j, k in enumerate(pred.outputs)},
-            "exact": {k: _f(np.asarray(v)[i]) for k, v in pred.exact.items()},
-            "quantities": [q for q in res.table if q["candidate"] == i]})
-    return {"round": r, "bearing": res.run.bearing, "settings": res.run.settings, "seconds": res.seconds,
-            "effect": res.effect, "candidates": out}
-
-
-def _trial_numbers(study: Any, cands: list[dict[str, Any]]) -> list[int | None]:
-    import optuna
-    found: list[int | None] = []
-    trials = study.get_trials(deepcopy=False, states=(optuna.trial.TrialState.COMPLETE,))
-    for p in cands:
-        t = next((t for t in trials if t.params == p), None)
-        found.append(None if t is None else t.number)
-    return found
-
-
-def _f(x: Any) -> float | None:
-    import math
-    if x is None:
-        return None
-    x = float(x)
-    return x if math.isfinite(x) else None
-
-
-def _plain(d: Any) -> Any:
-    import numpy as np
-    return {k: (v.item() if isinstance(v, np.generic) else v) for k, v in d.items()}
-
-
-def _feasible(ev: Any) -> Any:
-    import numpy as np
-    return np.asarray(ev.feasible, dtype=bool) & np.all(np.asarray(ev.violations) <= 0, axis=1)
-
-
-def spec_from_saved(d: dict[str, Any]) -> Any:
-    """A ``CampaignSpec`` from its ``to_dict`` form (RUN_DIR/campaign.json)."""
-    from . import specs as S
-    o, c, s = d["objective"], d["constraints"], d["search"]
-    return S.CampaignSpec(
-        name=d["name"], base_design=d["base_design"], space=d["space"], space_table=d["space_table"],
-        objective=S.ObjectiveSpec(kind=o["kind"], output=o["output"], bands=tuple(S.Band(**b) for b in o["bands"]),
-                                  envelope=tuple(S.Band(**b) for b in o["envelope"]), secondary=o["secondary"]),
-        constraints=S.ConstraintsSpec(exact=S.ExactLimits(**c["exact"]),
-                                      learned=tuple(S.LearnedLimit(**x) for x in c["learned"]), k_std=c["k_std"]),
-        search=S.SearchSpec(variables=tuple(s["variables"]), bounds={k: tuple(v) for k, v in s["bounds"].items()},
-                            fixed=dict(s["fixed"]), materials=tuple(s["materials"]),
-                            include_unphysical=s["include_unphysical"]),
-        budget=S.Budget(**d["budget"]), sampler=S.SamplerSpec(**d["sampler"]), storage=S.StorageSpec(**d["storage"]),
-        executor=S.ExecutorSpec(**d["executor"]), verification=S.VerificationSpec(**d["verification"]),
-        seed=d["seed"], description=d["description"], materials=d["materials"], source=d["source"])
-
-
-def _read_run(run_dir: Any) -> tuple[Path, dict[str, Any], dict[str, Any]]:
-    path = Path(run_dir)
-    m = path / "manifest.json"
-    if not m.is_file():
-        raise InputError(Problem("run_dir", str(path), "holds no campaign run (no manifest.json)"))
-    manifest = json.loads(m.read_text(encoding="utf-8"))
-    saved = json.loads((path / "campaign.json").read_text(encoding="utf-8"))
-    return path, manifest, saved
-
 
 def campaign_status(run_dir: Any) -> dict[str, Any]:
-    """Stages done (status, wall time), the best verified design so far and the storage URL
-    (without its password) of a run folder."""
-    path, manifest, saved = _read_run(run_dir)
-    spec = spec_from_saved(saved["spec"])
-    runs = manifest.get("runs", [])
-    state = runs[-1]["status"] if runs else "unknown"
-    best = None
-    for f in sorted((path / "verification").glob("r*.json")):
-        table = json.loads(f.read_text(encoding="utf-8"))
-        best = _better(best, table)
-    rec = path / "recommended.toml"
-    return {"name": spec.name, "run_dir": str(path), "state": state,
-            "stages": {k: {"status": v.get("status"), "wall_s": v.get("wall_s")} for k, v in manifest["stages"].items()},
-            "best_verified": None if best is None else {"objective": best["objective"], "round": best["round"],
-                                                        "params": best["params"],
-                                                        "label": str(best["params"].get("ring.material", "")),
-                                                        "file": str(rec) if rec.exists() else None},
-            "storage": _shown(spec.storage, path), "current_search": manifest.get("current_search")}
+    """See ``optimize.campaign_status.campaign_status``."""
+    from .campaign_status import campaign_status as _status
+    return _status(run_dir)
 
 
-def join_worker(run_dir: Any, storage: str | None = None, study: str | None = None,
-                progress: bool = True) -> dict[str, Any]:
-    """Evaluate trials of a running campaign's current study (from its manifest, or ``study`` on
-    ``storage``) on its surrogate until the study has its budget of complete trials."""
-    import optuna
-    from surrogates.response_io import bundled_response, load_response
-    from .problem import SearchProblem
-    from .search import make_batch_evaluator
-    from .storage import open_storage, run_trials
-    path, manifest, saved = _read_run(run_dir)
-    spec = spec_from_saved(saved["spec"])
-    cur = manifest.get("current_search")
-    if cur is None:
-        raise InputError(Problem("run_dir", str(path), "has no search running or done yet: start the campaign first "
-                                 "(webgear campaign run)"))
-    if storage is not None:
-        from .specs import StorageSpec
-        spec = replace(spec, storage=StorageSpec(kind="rdb", url=storage))
-    st = open_storage(spec.storage, path)
-    name = study or cur["study"]
-    s = optuna.load_study(study_name=name, storage=st)
-    surrogate = bundled_response() if cur["surrogate"] in (None, "shipped") else load_response(path / cur["surrogate"])
-    sr = cur["search"]
-    spec_r = replace(spec, search=replace(spec.search, bounds={k: tuple(v) for k, v in sr["bounds"].items()},
-                                          fixed=sr["fixed"], materials=tuple(sr["materials"])))
-    problem = SearchProblem.from_spec(spec_r, surrogate.space, surrogate.base)
-    before = _complete(s)
-    evaluate_batch = make_batch_evaluator(problem, surrogate)
-    run_trials(s, cur["budget"], evaluate_batch, spec.budget.batch_size, progress=progress)
-    # the study's count of complete trials grew by this much while this worker ran (its own and others')
-    return {"study": name, "evaluated": _complete(s) - before, "complete": _complete(s), "budget": cur["budget"]}
+def join_worker(run_dir: Any, **kw: Any) -> dict[str, Any]:
+    """See ``optimize.campaign_status.join_worker``."""
+    from .campaign_status import join_worker as _join
+    return _join(run_dir, **kw)

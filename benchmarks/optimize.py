@@ -1,0 +1,191 @@
+"""Does the surrogate help? The surrogate-assisted campaign against optuna directly on the full model.
+
+    python benchmarks/optimize.py [--budgets 100,300] [--seeds 3] [--reference-factor 5] [--workers 2]
+
+The problem is the default campaign (optimize/campaigns/located.toml): the worst imbalance over
+the +-5 um timing-error band (3 band points) of the located design, with its exact and learned
+limits. With the same budget of full-model evaluations -- every band point of every design
+counts, and for the campaign also its training data, its refinement data, the baseline
+verification and the bearing-effect measurement -- compare the verified best feasible objective of
+
+- the surrogate-assisted campaign from scratch (``run_campaign(..., from_scratch=True)``: its
+  own dataset, a trained surrogate, the search, verification, one refinement round);
+- optuna TPE (multivariate, constrained) directly on the full model, trials in batches of
+  ``--workers`` evaluated in parallel;
+- optuna GPSampler (constrained) directly on the full model, the same way;
+
+over ``--seeds`` seeds each, plus a reference optimum: a long direct TPE run of
+``--reference-factor`` x the larger budget.
+
+"The full model" is the same for all of them: the 26-DOF model with the learned journal bearing
+(the datasets' evaluator, dynamics.full), the campaign verifying with it too
+(``verification.bearing = "surrogate"``), so that every method is judged by one model and the
+benchmark fits in an hour on 2 cores; the Reynolds solver's own effect is what a campaign's
+bearing-effect measurement reports (about 1e-6 in imbalance at the located design).
+
+Writes benchmarks/results/optimize.json: per method, budget and seed the best verified feasible
+objective, the evaluations used and the wall time; the medians; the reference; and whether the
+targets hold (campaign median <= both direct medians at each budget, and within 0.002 of the
+reference).
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import math
+import os
+import sys
+import tempfile
+import time
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+import optimize  # noqa: F401,E402 -- registers the bundled bearing surrogate for dynamics.full
+from _harness import write  # noqa: E402
+
+SCENARIOS = 3
+
+
+def campaign_spec(seed: int, budget: int) -> Any:
+    """The default campaign with budgets that spend ``budget`` full-model evaluations in all."""
+    from optimize.campaign import load
+    spec = load("located")
+    s = SCENARIOS
+    top_k = 3
+    fixed = 2 * s + 2                      # baseline + best material at every band point, bearing effect
+    refine = s * max(2, round(0.2 * budget / s))
+    verify = 2 * top_k * s                 # two rounds
+    dataset = budget - fixed - verify - refine
+    b = dataclasses.replace(spec.budget, dataset_points=dataset, top_k=top_k, refine_rounds=1, refine_points=refine,
+                            trials=2000)
+    return dataclasses.replace(spec, seed=seed, budget=b,
+                               verification=dataclasses.replace(spec.verification, bearing="surrogate"))
+
+
+def run_campaign_once(seed: int, budget: int, workers: int) -> dict[str, Any]:
+    from optimize.campaign import run_campaign
+    spec = campaign_spec(seed, budget)
+    spec = dataclasses.replace(spec, executor=dataclasses.replace(spec.executor, kind="process", workers=workers))
+    t0 = time.perf_counter()
+    with tempfile.TemporaryDirectory() as tmp:
+        res = run_campaign(spec, out=Path(tmp) / "run", from_scratch=True, progress=False)
+        evals = _campaign_evals(res.run_dir)
+    rec = res.summary.get("recommended") or {}
+    best = (rec.get("objective") or {}).get("verified")
+    return {"best": best, "evals": evals, "wall_s": round(time.perf_counter() - t0, 1), "status": res.status}
+
+
+def _campaign_evals(run_dir: Path) -> int:
+    """Full-model evaluations a campaign made: its datasets' points, its verified rows, and the
+    two solves of the bearing-effect measurement."""
+    import csv
+    import json
+    n = 2
+    for m in (run_dir / "data").glob("*/manifest.json"):
+        n += int(json.loads(m.read_text())["counts"]["points"])
+    for f in (run_dir / "verification").glob("*.csv"):
+        with open(f, newline="") as fh:
+            n += sum(1 for _ in csv.DictReader(fh))
+    return n
+
+
+def direct(sampler_name: str, seed: int, budget: int, workers: int) -> dict[str, Any]:
+    """optuna directly on the full model: ``budget // SCENARIOS`` trials, ``workers`` at a time."""
+    import optuna
+    from optimize.campaign import load
+    from optimize.problem import SearchProblem
+    from optimize.verify import verify
+    from physics.datagen import LocalPoolExecutor
+    from surrogates.response_io import bundled_response
+    spec = load("located")
+    space = bundled_response().space
+    from physics.design import load_design
+    problem = SearchProblem.from_spec(spec, space, load_design(spec.base_design))
+    vspec = dataclasses.replace(spec.verification, bearing="surrogate")
+
+    def constraints(t):
+        return t.user_attrs["constraints"]
+
+    if sampler_name == "tpe":
+        sampler = optuna.samplers.TPESampler(seed=seed, multivariate=True, constraints_func=constraints)
+    else:
+        sampler = optuna.samplers.GPSampler(seed=seed, constraints_func=constraints)
+    optuna.logging.set_verbosity(optuna.logging.WARNING)
+    study = optuna.create_study(sampler=sampler, direction="minimize")
+    n_trials = budget // SCENARIOS
+    t0 = time.perf_counter()
+    best = math.inf
+    done = 0
+    with LocalPoolExecutor(workers) as ex:
+        while done < n_trials:
+            k = min(workers, n_trials - done)
+            trials = [study.ask() for _ in range(k)]
+            params = [problem.suggest(t) for t in trials]
+            res = verify(problem, params, verification_spec=vspec, progress=False, executor=ex)
+            for i, t in enumerate(trials):
+                v = float(res.verified.objectives[i, 0])
+                viol = [float(x) if math.isfinite(x) else 1.0 for x in res.verified.violations[i]]
+                if not res.verified_feasible[i]:
+                    viol = [max(1e-6, x) for x in viol] if not any(x > 0 for x in viol) else viol
+                t.set_user_attr("constraints", viol)
+                if not math.isfinite(v):
+                    study.tell(t, state=optuna.trial.TrialState.FAIL)
+                    continue
+                study.tell(t, v)
+                if res.verified_feasible[i]:
+                    best = min(best, v)
+            done += k
+    return {"best": None if not math.isfinite(best) else best, "evals": n_trials * SCENARIOS,
+            "wall_s": round(time.perf_counter() - t0, 1)}
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--budgets", default="100,300", help="full-model evaluation budgets (default 100,300)")
+    ap.add_argument("--seeds", type=int, default=3)
+    ap.add_argument("--reference-factor", type=int, default=5)
+    ap.add_argument("--workers", type=int, default=os.cpu_count() or 2)
+    ap.add_argument("--methods", default="campaign,tpe,gp")
+    ap.add_argument("--out", default="optimize", help="results/NAME.json (default optimize)")
+    args = ap.parse_args()
+    budgets = [int(b) for b in args.budgets.split(",")]
+    methods = args.methods.split(",")
+    t_all = time.perf_counter()
+    runs: list[dict[str, Any]] = []
+    load0 = os.getloadavg()
+    for budget in budgets:
+        for seed in range(args.seeds):
+            for m in methods:
+                r = run_campaign_once(seed, budget, args.workers) if m == "campaign" else \
+                    direct(m, seed, budget, args.workers)
+                runs.append({"method": m, "budget": budget, "seed": seed, **r})
+                print(runs[-1], flush=True)
+    ref_budget = args.reference_factor * max(budgets)
+    ref = direct("tpe", 1000, ref_budget, args.workers)
+    print({"reference": ref}, flush=True)
+    medians = {}
+    for budget in budgets:
+        for m in methods:
+            vals = [r["best"] for r in runs if r["method"] == m and r["budget"] == budget]
+            vals = [v if v is not None else math.inf for v in vals]
+            medians[f"{m}@{budget}"] = float(np.median(vals)) if vals else None
+    targets = {}
+    ref_best = ref["best"] if ref["best"] is not None else math.inf
+    for budget in budgets:
+        c = medians.get(f"campaign@{budget}")
+        targets[f"campaign_at_least_as_good_as_direct@{budget}"] = bool(
+            c is not None and all(c <= medians[f"{m}@{budget}"] for m in methods if m != "campaign"))
+        targets[f"campaign_within_0.002_of_reference@{budget}"] = bool(c is not None and c - ref_best <= 0.002)
+    write(args.out, {"load_before": load0, "load_after": os.getloadavg(), "budgets": budgets, "seeds": args.seeds,
+                     "scenarios": SCENARIOS, "full_model": "dynamics.full, learned journal bearing (all methods)",
+                     "runs": runs, "medians": medians, "reference": {"budget": ref_budget, **ref},
+                     "targets": targets, "wall_s": round(time.perf_counter() - t_all, 1)})
+
+
+if __name__ == "__main__":
+    main()
