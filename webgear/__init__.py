@@ -24,6 +24,9 @@ Surrogates: ``bundled_bearing()``, the shipped torch surrogate of the journal be
 response surrogate of the located design (DLC, LSC, imbalance, motion class over the design
 space, ``surrogates.response``), and ``load_response(path)`` for one you trained
 (``webgear train response``).
+Campaigns: ``campaign(config, out)`` runs one (search on the response surrogate, verification on
+the full model; the recommended design in ``RUN_DIR/recommended.toml``), ``load_campaign(path)``
+reads and checks a campaign file, ``campaign_status(run_dir)`` reads a run back.
 Errors: ``WebgearError``, ``InputError``, ``DesignError``, ``SolverError``, ``Problem``.
 
 Everything is also importable from its own module (``physics.*``, ``surrogates.*``); the names
@@ -56,10 +59,11 @@ _EXPORTS = {
     "material_comparison": "physics.dynamics.sweep", "SweepResult": "physics.dynamics.sweep",
     "WebgearError": "physics.errors", "InputError": "physics.errors", "DesignError": "physics.errors",
     "SolverError": "physics.errors", "Problem": "physics.errors", "search_catalogue": "physics.materials",
+    "load_campaign": "optimize.config", "campaign_status": "optimize.campaign", "CampaignResult": "optimize.campaign",
 }
 """Public name -> the module that defines it (loaded on first attribute access)."""
 
-__all__ = ["__version__", "bundled_bearing", "bundled_response", "load_response", *sorted(_EXPORTS)]
+__all__ = ["__version__", "bundled_bearing", "bundled_response", "campaign", "load_response", *sorted(_EXPORTS)]
 
 
 def bundled_bearing() -> BearingModel:
@@ -82,6 +86,17 @@ def load_response(path: Any, on_mismatch: str = "error") -> Any:
     """A response surrogate from a model file (``webgear train response --out PATH``)."""
     from surrogates.response_io import load_response as _load
     return _load(path, on_mismatch=on_mismatch)
+
+
+def campaign(config: Any = "located", out: Any = None, *, resume: bool = False, quick: bool = False,
+             from_scratch: bool = False, progress: bool = True) -> Any:
+    """Run a design campaign (``webgear campaign run``): ``config`` is a campaign file, a shipped
+    campaign's name ("located") or a ``CampaignSpec`` (``load_campaign``); the run folder is
+    ``out`` (default ``runs/NAME``). Returns a ``CampaignResult`` (``run_dir``, ``summary`` as in
+    summary.json, ``status``, ``timings_s``); the recommended design is
+    ``result.run_dir / "recommended.toml"``."""
+    from optimize.campaign import run_campaign
+    return run_campaign(config, out, resume=resume, quick=quick, from_scratch=from_scratch, progress=progress)
 
 
 def __getattr__(name: str) -> Any:
