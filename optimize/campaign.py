@@ -266,7 +266,8 @@ class Runner:
         import optuna
         from .samplers import make_sampler
         from .search import create_study, make_batch_evaluator
-        from .storage import open_storage, run_trials
+        from .storage import open_storage
+        from .workers import run_trials
         storage = open_storage(self.spec.storage, self.folder.path)
         name = self.study_name(r)
         if self.folder.done(f"search-r{r}"):

@@ -69,7 +69,8 @@ def join_worker(run_dir: Any, storage: str | None = None, study: str | None = No
     from surrogates.response_io import bundled_response, load_response
     from .problem import SearchProblem
     from .search import make_batch_evaluator
-    from .storage import open_storage, run_trials
+    from .storage import open_storage
+    from .workers import run_trials
     path, manifest, saved = _read_run(run_dir)
     spec = spec_from_saved(saved["spec"])
     cur = manifest.get("current_search")
