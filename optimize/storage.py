@@ -34,7 +34,8 @@ MAX_RETRY = 3
 
 _EXAMPLE = "postgresql+psycopg://user@host:5432/db"
 _WHERE = f"put the password in PGPASSWORD, ~/.pgpass or the {ENV_URL} variable"
-_NETLOC_PASSWORD = re.compile(r"(?P<head>^[A-Za-z][A-Za-z0-9+.\-]*://[^:/?#@]*):[^@/?#]*@")
+# user:password@ up to the last "@" before the query: an unescaped "@" in a password is cut whole
+_NETLOC_PASSWORD = re.compile(r"(?P<head>^[A-Za-z][A-Za-z0-9+.\-]*://[^:/?#@]*):[^?#]*@")
 _QUERY_PASSWORD = re.compile(r"(?P<sep>[?&])password=[^&#]*&?", re.IGNORECASE)
 
 
@@ -74,13 +75,23 @@ def redact(url: str | None) -> str | None:
     """
     if url is None:
         return None
-    parsed = _parsed(url)
-    if parsed is not None and (parsed.password or "password" in parsed.query):
-        parsed = parsed.set(password=None).difference_update_query(["password"])
-        return parsed.render_as_string(hide_password=False)
+    # the text itself, so that the URL reads as the user wrote it ...
     text = _NETLOC_PASSWORD.sub(lambda m: m.group("head") + "@", url)
-    text = _QUERY_PASSWORD.sub(lambda m: m.group("sep"), text)
-    return text.rstrip("?&")
+    text = _QUERY_PASSWORD.sub(lambda m: m.group("sep"), text).rstrip("?&")
+    if not _passwords(text):
+        return text
+    # ... unless an odd form (an unescaped "@" in the password) survived: SQLAlchemy's parse
+    parsed = _parsed(url)
+    # URL.set(password=None) means "unchanged"; the URL is a named tuple
+    parsed = parsed._replace(password=None).difference_update_query(["password"])
+    return parsed.render_as_string(hide_password=False)
+
+
+def _same_database(a: str, b: str) -> bool:
+    pa, pb = _parsed(a), _parsed(b)
+    if pa is None or pb is None:
+        return a == b
+    return pa.render_as_string(hide_password=False) == pb.render_as_string(hide_password=False)
 
 
 def scrub(text: str, url: str | None) -> str:
@@ -126,7 +137,7 @@ def resolve_url(url: str | None, environ: Mapping[str, str] | None = None) -> st
                                      hint=f"or the full URL in the {ENV_URL} variable"))
         return _normalised(env)
     check_no_password(url)
-    if env is not None and redact(_normalised(env)) == _normalised(url):
+    if env is not None and _same_database(redact(_normalised(env)) or "", _normalised(url)):
         return _normalised(env)
     return _normalised(url)
 
@@ -226,3 +237,11 @@ def _open_rdb(spec: StorageSpec, interval_s: int, grace_s: int | None, max_retry
                                  hint=reason)) from None
     recovery.register(storage, claim=recovery.claim_for_engine(storage.engine), retry=retry)
     return storage
+
+
+def close_storage(storage: Any) -> None:
+    """Close a database storage's connections (a journal holds none open)."""
+    engine = getattr(storage, "engine", None)
+    if engine is not None:
+        storage.remove_session()
+        engine.dispose()

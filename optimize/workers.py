@@ -98,11 +98,11 @@ def _tell_all(study: optuna.Study, asked: list[Trial], results: Sequence[Any]) -
     checked = [_values(value, trial) for trial, value in zip(asked, results)]
     for trial, values in zip(asked, checked):
         try:
-            if not _still_running(study, trial):
-                raise UpdateFinishedTrialError(trial.number)
             study.tell(trial, values if len(values) > 1 else values[0])
             told += 1
-        except UpdateFinishedTrialError:
+        except (UpdateFinishedTrialError, ValueError):
+            if _still_running(study, trial):
+                raise
             # failed as stale meanwhile (the worker stalled past the grace period); its retry
             # copy is, or will be, evaluated by some worker: telling it too would duplicate it
             _log.warning("trial %d was failed by another worker; its result is dropped", trial.number)
