@@ -51,22 +51,22 @@ def _ask(study: optuna.Study) -> Trial:
 
 
 def _claim_batch(study: optuna.Study, n_trials: int, batch_size: int, support: recovery.Support,
-                 here: dict[str, Any]) -> tuple[list[Trial], int, int]:
-    """Recover dead workers' trials, count, ask at most the missing number and mark them.
-    Returns (asked trials, COMPLETE count before asking, recovered count)."""
+                 here: dict[str, Any], asked: list[Trial]) -> tuple[int, int]:
+    """Recover dead workers' trials, count, ask at most the missing number and mark them
+    (appended to ``asked`` one by one, so that an interruption leaves none unaccounted for).
+    Returns (COMPLETE count before asking, recovered count)."""
     recovered = recovery.recover(study, support, here, claimed=support.claim is not None,
                                  orphan_after_s=ORPHAN_AFTER_S)
     trials = study.get_trials(deepcopy=False, states=(TrialState.COMPLETE, TrialState.RUNNING))
     complete = sum(t.state == TrialState.COMPLETE for t in trials)
     missing = n_trials - len(trials)  # WAITING (retried) trials are popped first by ask
-    asked = []
     for _ in range(max(min(batch_size, missing), 0)):
         trial = _ask(study)
+        asked.append(trial)
         if recovery.heartbeats_enabled(study._storage):
             study._storage.record_heartbeat(trial._trial_id)  # before the mark: marked => beating
         trial.set_user_attr(recovery.OWNER_KEY, here)
-        asked.append(trial)
-    return asked, complete, recovered
+    return complete, recovered
 
 
 def _drop_surplus(study: optuna.Study, asked: list[Trial], n_trials: int) -> list[Trial]:
@@ -154,36 +154,57 @@ def run_trials(study: optuna.Study, n_trials: int, evaluate_batch: EvaluateBatch
         raise ValueError(f"n_trials must be >= 0 and batch_size >= 1, not {n_trials}, {batch_size}")
     from tqdm import tqdm
 
-    support = recovery.support_of(study._storage)
-    here = recovery.owner_mark(worker_id)
-    completed = recovered = surplus = 0
+    worker = _Worker(study, n_trials, evaluate_batch, batch_size, worker_id)
     bar = tqdm(total=n_trials, unit="trial", desc="search", disable=not progress)
     try:
-        while True:
-            claim = support.claim(study.study_name) if support.claim else contextlib.nullcontext()
-            with claim:
-                asked, complete, found = _claim_batch(study, n_trials, batch_size, support, here)
-            recovered += found
-            bar.update(complete - bar.n)
-            if complete >= n_trials:
-                break
-            if support.claim is None and asked:
-                kept = _drop_surplus(study, asked, n_trials)
-                surplus += len(asked) - len(kept)
-                asked = kept
-            if not asked:
-                time.sleep(poll_s)
-                continue
-            try:
-                with recovery.Heartbeat(study._storage, [t._trial_id for t in asked]):
-                    results = evaluate_batch(asked)
-                completed += _tell_all(study, asked, results)
-            except BaseException as err:
-                _abandon(study, asked, support, isinstance(err, (KeyboardInterrupt, SystemExit)))
-                raise
+        while not worker.step(poll_s):
+            bar.update(worker.complete - bar.n)
+        bar.update(worker.complete - bar.n)
     finally:
         bar.close()
-        close = getattr(support.claim, "close", None)
+        close = getattr(worker.support.claim, "close", None)
         if close is not None:
             close()
-    return WorkerSummary(here["id"], completed, recovered, surplus, complete)
+    return WorkerSummary(worker.here["id"], worker.completed, worker.recovered, worker.surplus,
+                         worker.complete)
+
+
+class _Worker:
+    """The state of one ``run_trials`` call; ``step`` is one claim + batch."""
+
+    def __init__(self, study: optuna.Study, n_trials: int, evaluate_batch: EvaluateBatch,
+                 batch_size: int, worker_id: str | None):
+        self.study, self.n_trials, self.batch_size = study, n_trials, batch_size
+        self.evaluate_batch = evaluate_batch
+        self.support = recovery.support_of(study._storage)
+        self.here = recovery.owner_mark(worker_id)
+        self.completed = self.recovered = self.surplus = self.complete = 0
+
+    def step(self, poll_s: float = POLL_S) -> bool:
+        """One claim and, if it got trials, one evaluated batch; True when the study is done."""
+        asked: list[Trial] = []
+        try:
+            claim = self.support.claim
+            with claim(self.study.study_name) if claim else contextlib.nullcontext():
+                self.complete, found = _claim_batch(self.study, self.n_trials, self.batch_size,
+                                                    self.support, self.here, asked)
+            self.recovered += found
+            if self.complete >= self.n_trials:
+                return True
+            if claim is None and asked:
+                kept = _drop_surplus(self.study, asked, self.n_trials)
+                self.surplus += len(asked) - len(kept)
+                asked[:] = kept
+            if not asked:
+                time.sleep(poll_s)
+                return False
+            with recovery.Heartbeat(self.study._storage, [t._trial_id for t in asked]):
+                results = self.evaluate_batch(asked)
+            self.completed += _tell_all(self.study, asked, results)
+            return False
+        except BaseException as err:
+            try:
+                _abandon(self.study, asked, self.support, isinstance(err, (KeyboardInterrupt, SystemExit)))
+            except Exception as second:  # the storage itself failed: report the first error
+                _log.warning("could not fail the unfinished trials: %s", type(second).__name__)
+            raise

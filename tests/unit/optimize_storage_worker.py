@@ -5,11 +5,14 @@ Usage: python optimize_storage_worker.py CONFIG_JSON SUMMARY_FILE. With ``hang``
 numbers of its first batch's trials to that file and then sleeps (to be killed mid-trial).
 """
 
-import json
-import logging
-import os
-import sys
 import time
+
+T0 = time.time()
+
+import json  # noqa: E402
+import logging  # noqa: E402
+import os  # noqa: E402
+import sys  # noqa: E402
 from pathlib import Path
 
 import optuna
@@ -44,9 +47,11 @@ def main(cfg: dict, summary_path: str) -> None:
         time.sleep(cfg.get("sleep_s", 0.0))
         return values
 
+    started = time.time()
     summary = run_trials(study, cfg["n"], evaluate, cfg["batch"], progress=False,
                          worker_id=cfg["name"], poll_s=0.1)
-    Path(summary_path).write_text(json.dumps(summary.__dict__))
+    Path(summary_path).write_text(json.dumps({**summary.__dict__, "started_s": started - T0,
+                                              "run_s": time.time() - started}))
 
 
 if __name__ == "__main__":
