@@ -200,6 +200,11 @@ def open_storage(spec: StorageSpec, run_dir: str | os.PathLike[str], *,
     """
     from optimize import recovery
 
+    if spec.kind == "journal" and spec.url is not None:
+        raise InputError(Problem("storage.url", redact(spec.url), "a URL only with kind = \"rdb\"",
+                                 hint="the journal is a file in the run folder"))
+    if spec.kind == "rdb" and spec.path is not None:
+        raise InputError(Problem("storage.path", spec.path, "a path only with kind = \"journal\""))
     if spec.kind == "journal":
         from optuna.storages.journal import JournalFileBackend, JournalFileOpenLock, JournalStorage
 

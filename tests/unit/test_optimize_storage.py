@@ -180,6 +180,12 @@ def test_password_in_url_refused_and_never_shown(monkeypatch):
             open_storage(StorageSpec(kind="rdb", url=url), ".")
     with pytest.raises(InputError, match="storage.url"):
         resolve_url(None)
+    with pytest.raises(InputError, match="storage.url"):             # not silently ignored
+        open_storage(StorageSpec(kind="journal", url="postgresql+psycopg://me@db/opt"), ".")
+    with pytest.raises(InputError, match="storage.path"):
+        open_storage(StorageSpec(kind="rdb", url="postgresql+psycopg://me@db/opt", path="x"), ".")
+    with pytest.raises(InputError, match="storage.kind"):
+        open_storage(StorageSpec(kind="redis"), ".")
 
 
 def test_environment_url_supplies_the_password():
