@@ -432,7 +432,10 @@ class Runner:
     def finish_stage(self, best: dict[str, Any] | None, rounds: list[dict[str, Any]]) -> CampaignResult:
         from .results import DesignReport, simulate_dict, summary, write_recommended, write_summary
         from .problem import SearchProblem
-        self._begin("finish")
+        if not self._begin("finish"):
+            data = json.loads(self.folder.file("summary.json").read_text(encoding="utf-8"))
+            status = self.folder.info("finish")["status"]
+            return CampaignResult(self.folder.path, data, status, self.folder.timings())
         base_info = self.folder.info("baseline")
         problem = SearchProblem.from_spec(self.spec, self.space_spec.space, self.base)
         reports = {}

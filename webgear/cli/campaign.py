@@ -32,8 +32,14 @@ surrogate. The storage password comes from the environment (PGPASSWORD, ~/.pgpas
 URL in WEBGEAR_STORAGE_URL), never from a file or the command line."""
 
 
+def _quiet_optuna() -> None:
+    import optuna
+    optuna.logging.set_verbosity(optuna.logging.WARNING)   # the progress bars say what its INFO lines say
+
+
 def _run(args: argparse.Namespace) -> int:
     from optimize.campaign import run_campaign
+    _quiet_optuna()
     result = run_campaign(args.config, out=args.out, resume=args.resume, quick=args.quick,
                           from_scratch=args.from_scratch, progress=not args.json)
     if args.json:
@@ -99,6 +105,7 @@ def _status(args: argparse.Namespace) -> int:
 
 def _worker(args: argparse.Namespace) -> int:
     from optimize.campaign import join_worker
+    _quiet_optuna()
     r = Refusals()
     r.needs("--study", bool(args.study) or not args.storage, "--storage", "a storage URL needs the study name")
     r.done()
