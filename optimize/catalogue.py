@@ -16,7 +16,7 @@ import numpy as np
 
 from physics.errors import InputError, Problem
 from physics.materials import Material, material_from_table, search_catalogue
-from physics.space import Continuous, DesignSpace
+from physics.space import DesignSpace
 
 MATERIAL_VAR = "ring.material"
 MATERIAL_PREFIX = "material."
@@ -36,15 +36,8 @@ def material_columns(mat: Material) -> dict[str, float]:
 
 def outside_reason(mat: Material, space: DesignSpace) -> str:
     """Why ``mat`` lies outside the space's trained material ranges ("" when inside)."""
-    out = []
-    for name, value in material_columns(mat).items():
-        if name not in space.names:
-            continue
-        v = space[name]
-        if isinstance(v, Continuous) and not (v.low <= value <= v.high):
-            out.append(f"{name[len(MATERIAL_PREFIX):]} = {value:.4g} {v.unit} outside the trained range "
-                       f"[{v.low:.4g}, {v.high:.4g}]")
-    return "; ".join(out)
+    from .config_space import material_outside
+    return "; ".join(material_outside(mat, space))
 
 
 def user_materials(tables: Mapping[str, Any]) -> dict[str, Material]:

@@ -15,6 +15,7 @@ from typing import Any, Mapping
 from physics.errors import InputError
 from physics.space import Categorical, Continuous, DesignSpace
 
+from .catalogue import material_columns
 from .config_read import Reader, near
 from .specs import SearchSpec
 
@@ -133,20 +134,14 @@ def read_materials(table: Mapping[str, Any], R: Reader) -> dict[str, Any]:
     return out
 
 
-def material_columns(mat: Any) -> dict[str, float]:
-    """The five virtual-material column values of a ``Material``."""
-    G = mat.E / (2.0 * (1.0 + mat.nu))
-    return {"material.youngs_modulus_Pa": mat.E, "material.poisson_ratio": mat.nu,
-            "material.density_kg_per_m3": mat.rho, "material.damping_ratio": mat.damping_ratio,
-            "material.allowable_shear_strain": mat.allowable_shear_stress_Pa / G}
-
-
 def material_outside(mat: Any, space: DesignSpace) -> list[str]:
     """Each property of ``mat`` outside the space's trained range, as 'property = v, outside [lo, hi]'."""
     out = []
     for col, v in material_columns(mat).items():
+        if col not in space.names:
+            continue
         var = space[col]
-        if not var.low <= v <= var.high:
+        if isinstance(var, Continuous) and not var.low <= v <= var.high:
             out.append(f"{col.split('.', 1)[1]} = {v:.4g} {var.unit}, outside the trained [{var.low:.4g}, "
                        f"{var.high:.4g}]".replace(" -,", ","))
     return out

@@ -36,11 +36,10 @@ from physics.errors import InputError, Problem
 from physics.space import Categorical, Continuous, DesignSpace
 
 from .catalogue import MATERIAL_PREFIX, MATERIAL_VAR, build_catalogue, material_columns, material_table, user_materials
+from .config_space import is_uncertain
 from .evaluation import Evaluation, objective_names, reduce_outputs
 from .specs import CampaignSpec
 
-UNCERTAIN_PREFIXES = ("gear_pair.errors.", "operating.")
-"""Variables of these groups are uncertain inputs (bands, envelope), never searched."""
 
 CONDITIONAL: dict[str, tuple[str, tuple[str, ...]]] = {}
 """variable -> (parent variable, the parent's levels where it matters). Empty: see the module docstring."""
@@ -51,10 +50,6 @@ def suggest_one(trial: optuna.Trial, name: str, dist: optuna.distributions.BaseD
     if isinstance(dist, optuna.distributions.CategoricalDistribution):
         return trial.suggest_categorical(name, list(dist.choices))
     return trial.suggest_float(name, dist.low, dist.high, log=dist.log)
-
-
-def is_uncertain(name: str) -> bool:
-    return name.startswith(UNCERTAIN_PREFIXES)
 
 
 def base_values(space: DesignSpace, base: Any) -> dict[str, Any]:

@@ -36,9 +36,8 @@ from .specs import CampaignSpec
 
 def constrained(spec: CampaignSpec) -> bool:
     """Whether the campaign sets any constraint (an exact limit on, or a learned one)."""
-    e = spec.constraints.exact
-    return (e.shear_safety_factor is not None or e.max_windup_deg is not None or e.ring_fits or e.spline_free
-            or bool(spec.constraints.learned))
+    from .config import constrained as any_limit
+    return any_limit(spec.constraints)
 
 
 def create_study(spec: CampaignSpec, storage: Any, name: str, problem: SearchProblem,
