@@ -42,7 +42,11 @@ demo: install
 	$(BIN)/webgear sweep --design located --param power_kW --from 1 --to 2000 --points 12 --log --plot demo/located_power.png --csv demo/located_power.csv --force
 	$(BIN)/webgear predict --model bundled --design located
 	$(BIN)/webgear predict --model bundled --design located --set ring.thickness_m=0.004 --set gear_pair.errors.timing_error_m=-5e-6
-	@echo "demo figures and tables are in demo/"
+	rm -rf runs/located
+	$(BIN)/webgear campaign run located --out runs/located
+	$(BIN)/webgear campaign status runs/located
+	$(BIN)/webgear simulate --design runs/located/recommended.toml
+	@echo "demo figures and tables are in demo/; the campaign's run folder is runs/located"
 
 test: install
 	$(BIN)/python -m pytest -m "not slow" -q
