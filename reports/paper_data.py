@@ -127,4 +127,6 @@ def _sweep_rows(s: DemoSweep, values: Sequence[Any] | None) -> list[dict]:
     if s.pinion_axial_N_per_m is not None:
         d = d.updated({"bearing.pinion_axial.stiffness_N_per_m": s.pinion_axial_N_per_m})
     vals = list(values) if values is not None else s.values()
-    return sweep(d, s.param, vals, settings=SolverSettings(), shared_mesh=s.shared_mesh).rows()
+    # the CLI records the series of a material sweep (for its figure); the same here, same numbers
+    settings = SolverSettings().updated(record_series=s.param == "ring_material")
+    return sweep(d, s.param, vals, settings=settings, shared_mesh=s.shared_mesh).rows()

@@ -78,6 +78,7 @@ def materials_figure(configs: Sequence[tuple[str, Cols]], seed_imbalance_percent
     a1.set_ylim(0.9, None)
     a1.legend(fontsize=6, ncol=2)
     a2.set_ylabel("imbalance |DLC_1 - DLC_2| / mean (%)")
+    a2.set_xlabel("ring material")
     a2.legend(fontsize=6)
     return fig
 

@@ -127,7 +127,9 @@ def fluctuation_blocks(inp: Inputs) -> list:
                    f", the output fluctuation raises the DLC {'more' if more else 'less'} than the input one "
                    f"({rise['output bd2']:.3g} against {rise['input bd1']:.3g} over 0 to 0.3), and the LSC hardly "
                    f"moves (spans {dlsc['input bd1']:.2g} and {dlsc['output bd2']:.2g}): the floating pinion shares "
-                   "the load between the halves whatever the torque does. webgear's output torque uses the ratio "
+                   "the load between the halves whatever the torque does. The small output effect is likely the "
+                   "load side's inertia and shaft (webgear's own guesses; the seed's are lost), which filter the "
+                   "blade-pass excitation before it reaches the mesh. webgear's output torque uses the ratio "
                    "z_g / z_p (Eq. 35 prints z_p / z_g, which would not balance the mean torques).")
     return out
 
@@ -188,9 +190,16 @@ def web_mass_blocks(inp: Inputs) -> list:
                    "motion"], rows, caption="Side by side: webgear, demo/fig20_web_mass.csv.")]
     i1, i01, i001 = (nearest(c, "web_mass_factor", x) for x in (1.0, 0.1, 0.01))
     d = {k: max(c["dlc_1"][i], c["dlc_2"][i]) for k, i in (("1", i1), ("0.1", i01), ("0.01", i001))}
+    rise = 100 * (d["0.01"] / d["1"] - 1)
+    flat = abs(100 * (d["0.1"] / d["1"] - 1))
     out.append(f"webgear's larger DLC: {d['1']:.4g} at the design's web mass, {d['0.1']:.4g} at 0.1 and "
-               f"{d['0.01']:.4g} at 0.01 times it. The seed finds no change down to 0.1 and a sharp rise at 0.01; "
-               "a lighter web moves the rim-ring-web resonance up in speed, so whether and where the DLC rises "
-               "depends on where that resonance sits against the mesh frequency, which the seed's lost web "
-               "parameters decide.")
+               f"{d['0.01']:.4g} at 0.01 times it ({flat:.2g} % and {rise:+.2g} %). "
+               + ("As in the seed, nothing changes down to 0.1 " if flat < 1 else "Unlike the seed, the DLC moves "
+                  "already at 0.1 ")
+               + ("and the DLC rises at 0.01. " if rise > 1 else "but, unlike the seed, the DLC does not rise "
+                  "sharply at 0.01: ")
+               + "the web sits behind the elastic ring, so its mass enters the mesh only through the ring; with the "
+                 "reference's soft silicone ring the web is almost decoupled from the rim, and where a lighter "
+                 "web starts to matter depends on the ring-web resonance against the mesh frequency, which the "
+                 "seed's lost web and ring parameters decide.")
     return out
