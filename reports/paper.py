@@ -53,7 +53,7 @@ def missing_paragraph(names: list[str]) -> str:
 def claims_table(study: pc.Study) -> Table:
     """The seed's statements of one study, with their figure/table and any number they state."""
     rows = [[c.ref, c.text, "–" if c.value is None else c.value, c.unit or "–"] for c in study.claims]
-    return Table(["seed figure", "what the seed states (paraphrased)", "number", "unit"], rows,
+    return Table(["seed figure", "what the seed states (paraphrased)", "value", "unit"], rows,
                  caption=f"The seed's statements ({study.refs}); setting: {study.setting}.", digits=7)
 
 

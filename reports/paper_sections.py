@@ -32,16 +32,15 @@ def _summary_rows(series: list[tuple[str, Cols]], param: str, unit: str, scale: 
         counts = Counter(str(m) for m in c["motion"])
         rows.append([name, len(rms), counts.get("period-1", 0),
                      ", ".join(f"{k} x{v}" for k, v in sorted(counts.items()) if k != "period-1") or "none",
-                     c[param][i] * scale, float(rms[i]), c[param][0] * scale, float(rms[0]),
-                     c[param][-1] * scale, float(rms[-1])])
+                     c[param][i] * scale, float(rms[i]), float(rms[0]), float(rms[-1])])
     return rows
 
 
 def _summary_table(series, param: str, unit: str, what: str, scale: float = 1.0) -> Table:
     return Table(["design", "points", "period-1 points", "other motion labels", f"{what} at peak RMS ({unit})",
-                  "peak RMS (m/s^2)", f"first {what} ({unit})", "RMS there (m/s^2)", f"last {what} ({unit})",
-                  "RMS there (m/s^2)"], _summary_rows(series, param, unit, scale),
-                 caption="webgear: RMS relative acceleration (larger of the two mesh lines) and motion labels.")
+                  "peak RMS (m/s^2)", f"RMS at the first {what} (m/s^2)", f"RMS at the last {what} (m/s^2)"],
+                 _summary_rows(series, param, unit, scale),
+                 caption="webgear: RMS relative acceleration (the larger of the two mesh lines) and motion labels.")
 
 
 def speed_power_blocks(inp: Inputs) -> list:
