@@ -126,7 +126,7 @@ def dlc_lsc_figure(panels: Sequence[tuple[str, Sequence[tuple[str, Cols]], str, 
             for k in range(2):
                 for ax, q in zip(row, ("dlc", "lsc")):
                     ax.plot(x, _f(c, f"{q}_{k + 1}"), marker="os"[j % 2], ms=3, lw=0.9, color=_HALF[k],
-                            ls="-" if j == 0 else "--", label=f"{name} p{k + 1}g{k + 1}" if name else f"p{k + 1}g{k + 1}")
+                            ls="-" if j == 0 else "--", label=f"{name} p{k + 1}g{k + 1}".strip())
         for ax, q in zip(row, ("DLC (-)", "LSC (-)")):
             ax.set_ylabel(q)
             ax.set_xlabel(xlabel)

@@ -18,6 +18,11 @@ def nearest(c: Cols, param: str, x: float) -> int:
     return int(np.argmin(np.abs(np.asarray(c[param], float) - x)))
 
 
+def _motion_at(c: Cols, rpm: float) -> str:
+    i = nearest(c, "speed_rpm", rpm)
+    return f"{c['motion'][i]} at {c['speed_rpm'][i]:.0f}"
+
+
 def _have(inp: Inputs, names: dict[str, str]) -> tuple[list[tuple[str, Cols]], list]:
     got = [(label, name, inp.get(name)) for label, name in names.items()]
     missing = [n for _, n, c in got if c is None]
@@ -55,8 +60,7 @@ def speed_power_blocks(inp: Inputs) -> list:
         checks = [(sp.value("chaotic_rpm"), "chaotic"), (sp.value("period2_rpm"), "period-2"),
                   (sp.value("period1_from_rpm"), "periodic window"), (12000.0, "period-1"),
                   (15000.0, "period-1")]
-        rows = [[x, seed] + [f"{c['motion'][nearest(c, 'speed_rpm', x)]} at {c['speed_rpm'][nearest(c, 'speed_rpm', x)]:.0f}"
-                             for _, c in speed] for x, seed in checks]
+        rows = [[x, seed] + [_motion_at(c, x) for _, c in speed] for x, seed in checks]
         out.append(Table(["speed (rpm)", "seed motion (Fig. 12)"] + [f"webgear {n} (rpm)" for n, _ in speed], rows,
                          caption="Motion at the seed's landmark speeds; webgear's label at the nearest speed of "
                                  "its sweep."))
