@@ -84,6 +84,13 @@ def _speed_why(speed, power) -> str:
     if power:
         s += ("As in the seed, the RMS acceleration is larger at the highest power than at the lowest. " if all(grow)
               else "Unlike the seed, the RMS acceleration is not larger at the highest power than at the lowest. ")
+    for name, c in power:
+        lost = [p for p, a, b in zip(c["power_kW"], c["contact_loss_fraction_1"], c["contact_loss_fraction_2"])
+                if max(a, b) > 0]
+        if lost:
+            s += (f"One mesh half of the {name} design loses contact at {len(lost)} of its powers "
+                  f"(up to {max(lost):.3g} kW: the timing error exceeds the mesh deflection at so light a load), "
+                  "and it still moves periodically. ")
     s += ("The seed's chaotic bands at 5000 and 7000-10000 rpm are not reproduced where webgear finds periodic "
           "motion: its period counts the forcing period (the torque fluctuations repeat only after 425 mesh "
           "periods), its mesh damping acts during separation and its bearings are Reynolds solutions about the "
