@@ -33,6 +33,7 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
+import json
 import math
 import os
 import sys
@@ -61,8 +62,10 @@ def campaign_spec(seed: int, budget: int) -> Any:
     refine = s * max(2, round(0.2 * budget / s))
     verify = 2 * top_k * s                 # two rounds
     dataset = budget - fixed - verify - refine
+    # 500 surrogate trials a round (the default campaign's 2000 cost 4 min of TPE sampling each: the
+    # benchmark's six campaigns would spend most of the hour in the sampler, not the full model)
     b = dataclasses.replace(spec.budget, dataset_points=dataset, top_k=top_k, refine_rounds=1, refine_points=refine,
-                            trials=2000)
+                            trials=500)
     return dataclasses.replace(spec, seed=seed, budget=b,
                                verification=dataclasses.replace(spec.verification, bearing="surrogate"))
 
@@ -94,8 +97,10 @@ def _campaign_evals(run_dir: Path) -> int:
     return n
 
 
-def direct(sampler_name: str, seed: int, budget: int, workers: int) -> dict[str, Any]:
-    """optuna directly on the full model: ``budget // SCENARIOS`` trials, ``workers`` at a time."""
+def direct(sampler_name: str, seed: int, budget: int, workers: int, time_limit_s: float = math.inf) -> dict[str, Any]:
+    """optuna directly on the full model: ``budget // SCENARIOS`` trials, ``workers`` at a time
+    (stopping early, and saying so, past ``time_limit_s``: GPSampler's own cost grows with the
+    trials and the constraints, seconds per suggestion here)."""
     import optuna
     from optimize.campaign import load
     from optimize.problem import SearchProblem
@@ -121,8 +126,12 @@ def direct(sampler_name: str, seed: int, budget: int, workers: int) -> dict[str,
     t0 = time.perf_counter()
     best = math.inf
     done = 0
+    stopped = None
     with LocalPoolExecutor(workers) as ex:
         while done < n_trials:
+            if time.perf_counter() - t0 > time_limit_s:
+                stopped = f"time limit {time_limit_s:.0f} s after {done} trials"
+                break
             k = min(workers, n_trials - done)
             trials = [study.ask() for _ in range(k)]
             params = [problem.suggest(t) for t in trials]
@@ -140,8 +149,8 @@ def direct(sampler_name: str, seed: int, budget: int, workers: int) -> dict[str,
                 if res.verified_feasible[i]:
                     best = min(best, v)
             done += k
-    return {"best": None if not math.isfinite(best) else best, "evals": n_trials * SCENARIOS,
-            "wall_s": round(time.perf_counter() - t0, 1)}
+    return {"best": None if not math.isfinite(best) else best, "evals": done * SCENARIOS,
+            "wall_s": round(time.perf_counter() - t0, 1), "stopped": stopped}
 
 
 def main() -> None:
@@ -151,6 +160,7 @@ def main() -> None:
     ap.add_argument("--reference-factor", type=int, default=5)
     ap.add_argument("--workers", type=int, default=os.cpu_count() or 2)
     ap.add_argument("--methods", default="campaign,tpe,gp")
+    ap.add_argument("--gp-time-limit", type=float, default=600.0, help="s per GPSampler run (default 600)")
     ap.add_argument("--out", default="optimize", help="results/NAME.json (default optimize)")
     args = ap.parse_args()
     budgets = [int(b) for b in args.budgets.split(",")]
@@ -158,14 +168,16 @@ def main() -> None:
     t_all = time.perf_counter()
     runs: list[dict[str, Any]] = []
     load0 = os.getloadavg()
-    for budget in budgets:
-        for seed in range(args.seeds):
-            for m in methods:
+    ref_budget = args.reference_factor * max(budgets)
+    partial = Path(tempfile.gettempdir()) / "webgear_bench_optimize_partial.json"
+    for m in methods:            # the gp runs last among the methods: the slowest sampler
+        for budget in budgets:
+            for seed in range(args.seeds):
                 r = run_campaign_once(seed, budget, args.workers) if m == "campaign" else \
-                    direct(m, seed, budget, args.workers)
+                    direct(m, seed, budget, args.workers, args.gp_time_limit if m == "gp" else math.inf)
                 runs.append({"method": m, "budget": budget, "seed": seed, **r})
                 print(runs[-1], flush=True)
-    ref_budget = args.reference_factor * max(budgets)
+                partial.write_text(json.dumps(runs, indent=1))
     ref = direct("tpe", 1000, ref_budget, args.workers)
     print({"reference": ref}, flush=True)
     medians = {}

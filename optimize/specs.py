@@ -103,7 +103,7 @@ class Budget:
     dataset_points: int = 512        # from-scratch dataset size (full-model points)
     active_rounds: int = 0
     active_batch: int = 64
-    trials: int = 2000               # surrogate trials per search round
+    trials: int = 1000               # surrogate trials per search round
     batch_size: int = 64             # trials asked and evaluated together
     top_k: int = 5                   # candidates verified per round
     min_distance: float = 0.05       # distinct candidates: this far apart in the unit cube (Euclidean)

@@ -60,7 +60,7 @@ def test_shipped_campaign_loads_with_its_documented_values():
     assert spec.objective.bands == (Band("gear_pair.errors.timing_error_m", -5e-6, 5e-6, 3),)
     assert spec.constraints.learned == (LearnedLimit("dlc_max", 1.6, "<="),
                                         LearnedLimit("period1_probability", 0.9, ">="))
-    assert spec.budget == Budget(trials=2000, batch_size=64, top_k=4, refine_rounds=1, dataset_points=512)
+    assert spec.budget == Budget(trials=1000, batch_size=64, top_k=4, refine_rounds=1, dataset_points=512)
     # where the file does not override, the spec is specs.py's defaults
     assert spec.search == SearchSpec()
     assert spec.constraints.exact == ExactLimits() and spec.constraints.k_std == 2.0
