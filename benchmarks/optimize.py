@@ -98,7 +98,7 @@ def _campaign_evals(run_dir: Path) -> int:
 
 
 def direct(sampler_name: str, seed: int, budget: int, workers: int, time_limit_s: float = math.inf) -> dict[str, Any]:
-    """optuna directly on the full model: ``budget // SCENARIOS`` trials, ``workers`` at a time
+    """optuna directly on the full model until ``budget`` evaluations, ``workers`` trials at a time
     (stopping early, and saying so, past ``time_limit_s``: GPSampler's own cost grows with the
     trials and the constraints, seconds per suggestion here)."""
     import optuna
@@ -108,48 +108,61 @@ def direct(sampler_name: str, seed: int, budget: int, workers: int, time_limit_s
     from physics.datagen import LocalPoolExecutor
     from surrogates.response_io import bundled_response
     spec = load("located")
-    space = bundled_response().space
+    shipped = bundled_response()
+    space = shipped.space
     from physics.design import load_design
     problem = SearchProblem.from_spec(spec, space, load_design(spec.base_design))
     vspec = dataclasses.replace(spec.verification, bearing="surrogate")
 
-    def constraints(t):
-        return t.user_attrs["constraints"]
-
-    if sampler_name == "tpe":
-        sampler = optuna.samplers.TPESampler(seed=seed, multivariate=True, constraints_func=constraints)
-    else:
-        sampler = optuna.samplers.GPSampler(seed=seed, constraints_func=constraints)
+    from optimize.samplers import make_sampler
+    from optimize.specs import SamplerSpec
+    # the campaign's own sampler factory: constraints through Trial.set_constraint (optuna 5)
+    sampler = make_sampler(SamplerSpec(sampler_name), False, True, seed)
     optuna.logging.set_verbosity(optuna.logging.WARNING)
     study = optuna.create_study(sampler=sampler, direction="minimize")
     n_trials = budget // SCENARIOS
     t0 = time.perf_counter()
     best = math.inf
     done = 0
+    names = list(problem.evaluate_surrogate(shipped, [{}]).constraint_names)   # the same for every trial
+    evals = 0
     stopped = None
     with LocalPoolExecutor(workers) as ex:
-        while done < n_trials:
+        # equal budgets: a design that cannot be built costs no full-model evaluation
+        while evals + SCENARIOS <= budget and done < 20 * n_trials:
             if time.perf_counter() - t0 > time_limit_s:
                 stopped = f"time limit {time_limit_s:.0f} s after {done} trials"
                 break
-            k = min(workers, n_trials - done)
+            k = min(workers, (budget - evals) // SCENARIOS)
             trials = [study.ask() for _ in range(k)]
             params = [problem.suggest(t) for t in trials]
-            res = verify(problem, params, verification_spec=vspec, progress=False, executor=ex)
+            _, buildable, _ = problem.exact(params)
+            ok = [p for p, b in zip(params, buildable) if b]
+            res = verify(problem, ok, verification_spec=vspec, progress=False, executor=ex) if ok else None
+            j = 0
             for i, t in enumerate(trials):
-                v = float(res.verified.objectives[i, 0])
-                viol = [float(x) if math.isfinite(x) else 1.0 for x in res.verified.violations[i]]
-                if not res.verified_feasible[i]:
-                    viol = [max(1e-6, x) for x in viol] if not any(x > 0 for x in viol) else viol
-                t.set_user_attr("constraints", viol)
+                if not buildable[i]:
+                    # a design that cannot be built costs no solve: the worst value, every limit violated
+                    for name in names:
+                        t.set_constraint(name, 1.0)
+                    study.tell(t, 1.0)
+                    continue
+                v = float(res.verified.objectives[j, 0])
+                viol = [float(x) if math.isfinite(x) else 1.0 for x in res.verified.violations[j]]
+                if not res.verified_feasible[j] and not any(x > 0 for x in viol):
+                    viol = [max(1e-6, x) for x in viol]      # a failed or non-period-1 solve
+                for name, x in zip(names, viol):
+                    t.set_constraint(name, x)
                 if not math.isfinite(v):
                     study.tell(t, state=optuna.trial.TrialState.FAIL)
-                    continue
-                study.tell(t, v)
-                if res.verified_feasible[i]:
-                    best = min(best, v)
+                else:
+                    study.tell(t, v)
+                    if res.verified_feasible[j]:
+                        best = min(best, v)
+                j += 1
             done += k
-    return {"best": None if not math.isfinite(best) else best, "evals": done * SCENARIOS,
+            evals += SCENARIOS * int(sum(buildable))
+    return {"best": None if not math.isfinite(best) else best, "evals": evals,
             "wall_s": round(time.perf_counter() - t0, 1), "stopped": stopped}
 
 
