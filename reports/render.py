@@ -67,7 +67,7 @@ def svg_of(fig: Any, prefix: str) -> Markup:
     import matplotlib
     buf = io.StringIO()
     with matplotlib.rc_context({"svg.fonttype": "none", "svg.hashsalt": prefix}):
-        fig.savefig(buf, format="svg", bbox_inches="tight", metadata={"Date": None})
+        fig.savefig(buf, format="svg", bbox_inches="tight", dpi=150, metadata={"Date": None})
     _close(fig)
     text = buf.getvalue()
     text = text[text.index("<svg"):]                                   # no XML prolog or DOCTYPE

@@ -1,0 +1,91 @@
+"""``webgear report campaign|paper``: design reports as one self-contained HTML file and a PDF
+(``reports.render``; the PDF is headless Chromium's print of the HTML)."""
+
+from __future__ import annotations
+
+import argparse
+import time
+from pathlib import Path
+from typing import Any
+
+from .common import Output, add_force_arg, check_outputs, emit_json
+
+_CAMPAIGN = """\
+Write the report of a campaign run folder (webgear campaign run): the problem, the data, the
+surrogate, the search (optuna's views, Sobol' indices on the surrogate), verification, the
+recommended design beside the baseline (full-model histories, spectra, a speed sweep) and
+provenance. One self-contained HTML file (default RUN_DIR/report.html), readable offline and
+printable on A4; --pdf also prints it to PDF with headless Chromium (apt-get install chromium)."""
+
+_PAPER = """\
+Write the report of the seed paper's studies re-run with webgear, beside what the paper reports."""
+
+
+def _write(doc: Any, out: Path, pdf: str | None, as_json: bool, t0: float) -> int:
+    from reports.render import render_html, render_pdf
+    html = render_html(doc, out)
+    result: dict[str, Any] = {"html": str(html), "html_bytes": html.stat().st_size, "pdf": None, "pages": None,
+                              "sections": doc.section_titles()}
+    if pdf:
+        p = render_pdf(html, pdf)
+        result["pdf"], result["pages"] = str(p), _pages(p)
+    result["seconds"] = round(time.perf_counter() - t0, 1)
+    if as_json:
+        emit_json(result)
+    else:
+        print(f"report: {html} ({result['html_bytes'] / 1e6:.2f} MB)"
+              + (f", {result['pdf']} ({result['pages']} pages)" if pdf else "") + f" in {result['seconds']} s")
+    return 0
+
+
+def _pages(pdf: Path) -> int | None:
+    try:
+        import pypdf
+    except ImportError:   # pypdf is a test dependency: the page count is a courtesy
+        return None
+    return len(pypdf.PdfReader(str(pdf)).pages)
+
+
+def _campaign(args: argparse.Namespace) -> int:
+    from reports.campaign_data import load_run
+    t0 = time.perf_counter()
+    run = Path(args.run_dir)
+    out = Path(args.out) if args.out else run / "report.html"
+    check_outputs(args.force or not args.out, Output("--out", str(out)), Output("--pdf", args.pdf))
+    load_run  # noqa: B018  (imported first so a missing folder fails before any other import work)
+    from reports.campaign import campaign_report
+    doc = campaign_report(run, full_model=not args.no_full_model)
+    return _write(doc, out, args.pdf, args.json, t0)
+
+
+def _paper(args: argparse.Namespace) -> int:
+    from physics.errors import InputError, Problem
+    t0 = time.perf_counter()
+    try:
+        from reports.paper import paper_report
+    except ImportError as err:
+        raise InputError(Problem("report paper", "", f"is not available in this installation ({err})"))
+    out = Path(args.out or "paper_report.html")
+    check_outputs(args.force, Output("--out", str(out)), Output("--pdf", args.pdf))
+    return _write(paper_report(), out, args.pdf, args.json, t0)
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("report", help="design reports (HTML and PDF): a campaign's, the seed paper's studies")
+    s = p.add_subparsers(dest="report_command", metavar="REPORT", required=True)
+    c = s.add_parser("campaign", help="the report of a campaign run folder", description=_CAMPAIGN,
+                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    c.add_argument("run_dir", metavar="RUN_DIR", help="a campaign run folder (webgear campaign run --out RUN_DIR)")
+    c.add_argument("--out", metavar="FILE.html", help="the HTML file (default RUN_DIR/report.html, replaced)")
+    c.add_argument("--pdf", metavar="FILE.pdf", help="also print the report to this PDF (headless Chromium)")
+    c.add_argument("--no-full-model", action="store_true",
+                   help="leave out the full-model histories, spectra and speed sweep (a minute less)")
+    c.add_argument("--json", action="store_true", help="print the paths written, the page count and the sections")
+    add_force_arg(c, "an existing --out or --pdf file")
+    c.set_defaults(func=_campaign)
+    q = s.add_parser("paper", help="the seed paper's studies re-run, beside the paper", description=_PAPER)
+    q.add_argument("--out", metavar="FILE.html", help="the HTML file (default paper_report.html)")
+    q.add_argument("--pdf", metavar="FILE.pdf", help="also print the report to this PDF (headless Chromium)")
+    q.add_argument("--json", action="store_true", help="print the paths written, the page count and the sections")
+    add_force_arg(q, "an existing --out or --pdf file")
+    q.set_defaults(func=_paper)
