@@ -47,13 +47,12 @@ def _pages(pdf: Path) -> int | None:
 
 
 def _campaign(args: argparse.Namespace) -> int:
-    from reports.campaign_data import load_run
+    from reports.campaign import campaign_report
     t0 = time.perf_counter()
     run = Path(args.run_dir)
     out = Path(args.out) if args.out else run / "report.html"
-    check_outputs(args.force or not args.out, Output("--out", str(out)), Output("--pdf", args.pdf))
-    load_run  # noqa: B018  (imported first so a missing folder fails before any other import work)
-    from reports.campaign import campaign_report
+    check_outputs(args.force or not args.out, Output("--out", str(out)))  # the default report is remade
+    check_outputs(args.force, Output("--pdf", args.pdf))
     doc = campaign_report(run, full_model=not args.no_full_model)
     return _write(doc, out, args.pdf, args.json, t0)
 
