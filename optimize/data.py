@@ -69,7 +69,9 @@ def sample_params(problem: Any, n: int, seed: int) -> list[dict[str, Any]]:
     dim = len(problem.distributions())
     if dim == 0:
         raise InputError(Problem("search.variables", [], "leaves nothing to search"))
-    U = qmc.Sobol(dim, scramble=True, seed=seed).random(n)
+    # the first n points of a 2^m sample: Sobol' balance needs powers of 2, and its prefixes keep
+    # low discrepancy (scipy warns on random(n) for other n)
+    U = qmc.Sobol(dim, scramble=True, seed=seed).random_base2(max(0, int(np.ceil(np.log2(max(n, 1))))))[:n]
     return unit_to_params(problem, U)
 
 
