@@ -46,7 +46,9 @@ demo: install
 	$(BIN)/webgear campaign run located --out runs/located
 	$(BIN)/webgear campaign status runs/located
 	$(BIN)/webgear simulate --design runs/located/recommended.toml
-	@echo "demo figures and tables are in demo/; the campaign's run folder is runs/located"
+	$(BIN)/webgear report campaign runs/located --pdf runs/located/report.pdf --force
+	$(BIN)/webgear report paper --out demo/paper_report.html --pdf demo/paper_report.pdf --force
+	@echo "demo figures and tables are in demo/; the campaign's run folder and report are in runs/located"
 
 test: install
 	$(BIN)/python -m pytest -m "not slow" -q
