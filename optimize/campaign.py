@@ -428,6 +428,20 @@ class Runner:
         self._end({"file": f"surrogate-r{r}.pt", "quality": _quality_head(model)})
         return model
 
+    def write_verification_csv(self) -> None:
+        """RUN_DIR/verification.csv: every verified (candidate, scenario) row of the campaign, the
+        baseline's and each round's (``verification/*.csv``), with the stage that made it."""
+        import pandas as pd
+        from physics.fileio import atomic_output
+        parts = []
+        for tag in ["baseline"] + [f"r{r}" for r in range(self.spec.budget.refine_rounds + 1)]:
+            f = self.folder.file(f"verification/{tag}.csv")
+            if f.exists():
+                parts.append(pd.read_csv(f).assign(stage=tag))
+        if parts:
+            with atomic_output(self.folder.file("verification.csv"), overwrite=True) as tmp:
+                pd.concat(parts, ignore_index=True).to_csv(tmp, index=False)
+
     # --- stage 6: the recommendation -----------------------------------------------------------
     def finish_stage(self, best: dict[str, Any] | None, rounds: list[dict[str, Any]]) -> CampaignResult:
         from .results import DesignReport, simulate_dict, summary, write_recommended, write_summary
@@ -467,6 +481,7 @@ class Runner:
         if "best_material" in reports:
             data["best_material"] = reports["best_material"].to_dict()
         write_summary(self.folder.file("summary.json"), data, overwrite=True)
+        self.write_verification_csv()
         status = "complete" if best is not None else "no feasible design"
         self._end({"status": status, "recommended": "recommended.toml" if best else None})
         data["timings_s"] = self.folder.timings()

@@ -52,3 +52,30 @@ def test_ctrl_c_in_verification_then_resume_gives_the_uninterrupted_result(campa
     assert a["params"] == b["params"]
     assert_allclose(a["objective"]["verified"], b["objective"]["verified"], rtol=1e-9)
     assert_allclose(a["verified"]["dlc"], b["verified"]["dlc"], rtol=1e-9)
+
+
+def test_refinement_round_retrains_in_a_trust_region_and_verifies_again(tmp_path):
+    """With z = 0 every verified value 'disagrees' with its prediction, so the campaign refines:
+    new full-model points in the trust region around the incumbent, a surrogate trained on the
+    campaign's points (and its verified rows), another search, another verification; the
+    recommended design is the best verified one of both rounds."""
+    import dataclasses
+
+    from optimize.campaign import load
+    spec = load("located", quick=True)
+    spec = dataclasses.replace(spec, budget=dataclasses.replace(spec.budget, refine_rounds=1, refine_points=24),
+                               verification=dataclasses.replace(spec.verification, z=0.0))
+    res = run_campaign(spec, out=tmp_path / "run", progress=False)
+    st = json.loads((res.run_dir / "manifest.json").read_text())["stages"]
+    assert all(st[k]["status"] == "done" for k in ("data-r1", "train-r1", "search-r1", "verify-r1"))
+    assert json.loads((res.run_dir / "data" / "refine-1" / "manifest.json").read_text())["counts"]["points"] == 24
+    r0 = json.loads((res.run_dir / "verification" / "r0.json").read_text())["candidates"]
+    r1 = json.loads((res.run_dir / "verification" / "r1.json").read_text())["candidates"]
+    # the trust region holds the incumbent's material and load path
+    inc = min((c for c in r0 if c["verified_feasible"]), key=lambda c: c["objective_verified"])
+    assert {c["params"]["ring.material"] for c in r1} == {inc["params"]["ring.material"]}
+    best = min(c["objective_verified"] for c in r0 + r1 if c["verified_feasible"])
+    assert_allclose(res.summary["recommended"]["objective"]["verified"], best, rtol=1e-12)
+    import pandas as pd
+    rows = pd.read_csv(res.run_dir / "verification.csv")
+    assert set(rows["stage"]) == {"baseline", "r0", "r1"}
