@@ -129,7 +129,9 @@ def _table_of(res: Any, r: int, problem: Any, surrogate: Any, study: Any = None)
                  "satisfied": bool(cv.satisfied[i]), "exact": bool(cv.exact)}
                 for name, cv in res.verified.constraints.items()]
         out.append({
-            "candidate": i, "trial": numbers[i], "params": _plain(params),
+            # the round's held values too (a trust region holds the material and the load path), so that
+            # the params say the whole design whichever round's problem reads them
+            "candidate": i, "trial": numbers[i], "params": _plain({**problem.fixed, **params}),
             "objective_predicted": _f(res.predicted.objectives[i, 0]) if res.predicted is not None else None,
             "objective_std": _f(res.predicted.objectives_std[i, 0]) if res.predicted is not None else None,
             "objective_verified": _f(res.verified.objectives[i, 0]),

@@ -74,8 +74,12 @@ def test_refinement_round_retrains_in_a_trust_region_and_verifies_again(tmp_path
     # the trust region holds the incumbent's material and load path
     inc = min((c for c in r0 if c["verified_feasible"]), key=lambda c: c["objective_verified"])
     assert {c["params"]["ring.material"] for c in r1} == {inc["params"]["ring.material"]}
-    best = min(c["objective_verified"] for c in r0 + r1 if c["verified_feasible"])
-    assert_allclose(res.summary["recommended"]["objective"]["verified"], best, rtol=1e-12)
+    best = min((c for c in r0 + r1 if c["verified_feasible"]), key=lambda c: c["objective_verified"])
+    rec = res.summary["recommended"]
+    assert_allclose(rec["objective"]["verified"], best["objective_verified"], rtol=1e-12)
+    # the recommended file is the verified design itself, whichever round found it
+    assert rec["params"] == best["params"]
+    assert f'material = "{best["params"]["ring.material"]}"' in (res.run_dir / "recommended.toml").read_text()
     import pandas as pd
     rows = pd.read_csv(res.run_dir / "verification.csv")
     assert set(rows["stage"]) == {"baseline", "r0", "r1"}
