@@ -7,6 +7,9 @@ import json
 from pathlib import Path
 from typing import Any
 
+from .results import _num as _f
+from .results import _plain
+
 
 def _space_spec(spec: Any, base: Any) -> Any:
     """The campaign's space as a ``dynamics.full`` dataset spec: the named spec file's settings
@@ -155,19 +158,6 @@ def _trial_numbers(study: Any, cands: list[dict[str, Any]]) -> list[int | None]:
         t = next((t for t in trials if t.params == p), None)
         found.append(None if t is None else t.number)
     return found
-
-
-def _f(x: Any) -> float | None:
-    import math
-    if x is None:
-        return None
-    x = float(x)
-    return x if math.isfinite(x) else None
-
-
-def _plain(d: Any) -> Any:
-    import numpy as np
-    return {k: (v.item() if isinstance(v, np.generic) else v) for k, v in d.items()}
 
 
 def _feasible(ev: Any) -> Any:
