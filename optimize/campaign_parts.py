@@ -3,7 +3,6 @@ verification table it keeps per candidate, and its progress bars (``optimize.cam
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
 from typing import Any
 
