@@ -97,13 +97,22 @@ def _seed(*parts: Any) -> int:
 
 
 def run_campaign(config: Any, out: Any = None, *, resume: bool = False, quick: bool = False,
-                 from_scratch: bool = False, progress: bool = True) -> CampaignResult:
+                 from_scratch: bool = False, progress: bool = True, storage: str | None = None) -> CampaignResult:
     """Run (or with ``resume`` continue) the campaign ``config`` into the run folder ``out``
-    (default ``runs/NAME``); see the module docstring. Every input is checked before any work."""
+    (default ``runs/NAME``); see the module docstring. Every input is checked before any work.
+    ``storage``: a database URL without its password (``postgresql+psycopg://user@host/db``) in
+    place of the file's ``[storage]``; the password comes from the environment."""
     spec = config if hasattr(config, "budget") else load(config, quick)
     if hasattr(config, "budget") and quick:
         from .config import quick as quick_spec
         spec = quick_spec(spec)
+    if storage is not None:
+        from dataclasses import replace
+
+        from .specs import StorageSpec
+        from .storage import check_no_password
+        check_no_password(storage, "--storage")
+        spec = replace(spec, storage=StorageSpec(kind="rdb", url=storage))
     runner = Runner(spec, Path(out) if out is not None else Path("runs") / spec.name, resume=resume, quick=quick,
                     from_scratch=from_scratch, progress=progress)
     return runner.run()
@@ -125,6 +134,21 @@ class Runner:
                                                         "from_scratch": from_scratch})
         self.stage: str | None = None
         self.t0: float | None = None
+        self._storage: Any = None
+
+    def storage(self) -> Any:
+        """The campaign's optuna storage, opened once per run (``close`` releases it)."""
+        if self._storage is None:
+            from .storage import open_storage
+            self._storage = open_storage(self.spec.storage, self.folder.path)
+        return self._storage
+
+    def close(self) -> None:
+        """Release the storage (a database's connections; a journal file holds none)."""
+        if self._storage is not None:
+            from .storage import close_storage
+            close_storage(self._storage)
+            self._storage = None
 
     # --- plumbing ---------------------------------------------------------------------------
     def _begin(self, stage: str) -> bool:
@@ -156,6 +180,8 @@ class Runner:
         except BaseException as err:
             self.folder.interrupted(self.stage, self.t0, f"{type(err).__name__}: {err}")
             raise
+        finally:
+            self.close()
         self.folder.close(result.status)
         return result
 
@@ -266,9 +292,8 @@ class Runner:
         import optuna
         from .samplers import make_sampler
         from .search import create_study, make_batch_evaluator
-        from .storage import open_storage
         from .workers import run_trials
-        storage = open_storage(self.spec.storage, self.folder.path)
+        storage = self.storage()
         name = self.study_name(r)
         if self.folder.done(f"search-r{r}"):
             return optuna.load_study(study_name=name, storage=storage)
@@ -367,14 +392,13 @@ class Runner:
         """Verified values into the search study (a study user attribute per trial) and into the
         campaign's second study ``NAME-verified`` (one trial per verified candidate)."""
         import optuna
-        from .storage import open_storage
         verified = dict(study.user_attrs.get("verified", {}))
         for c in table["candidates"]:
             if c.get("trial") is not None:
                 verified[str(c["trial"])] = {k: c[k] for k in ("objective_verified", "verified_feasible", "disagrees")}
         study.set_user_attr("verified", verified)
-        vs = optuna.create_study(study_name=f"{self.spec.name}-verified", storage=open_storage(
-            self.spec.storage, self.folder.path), load_if_exists=True, direction="minimize")
+        vs = optuna.create_study(study_name=f"{self.spec.name}-verified", storage=self.storage(),
+                                 load_if_exists=True, direction="minimize")
         seen = {(t.user_attrs.get("round"), t.user_attrs.get("trial")) for t in vs.get_trials(deepcopy=False)}
         dists = study.trials[0].distributions if study.trials else {}
         for c in table["candidates"]:

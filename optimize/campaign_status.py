@@ -90,6 +90,11 @@ def join_worker(run_dir: Any, storage: str | None = None, study: str | None = No
     problem = SearchProblem.from_spec(spec_r, surrogate.space, surrogate.base)
     before = _complete(s)
     evaluate_batch = make_batch_evaluator(problem, surrogate)
-    run_trials(s, cur["budget"], evaluate_batch, spec.budget.batch_size, progress=progress)
+    try:
+        run_trials(s, cur["budget"], evaluate_batch, spec.budget.batch_size, progress=progress)
+        complete = _complete(s)
+    finally:
+        from .storage import close_storage
+        close_storage(st)
     # the study's count of complete trials grew by this much while this worker ran (its own and others')
-    return {"study": name, "evaluated": _complete(s) - before, "complete": _complete(s), "budget": cur["budget"]}
+    return {"study": name, "evaluated": complete - before, "complete": complete, "budget": cur["budget"]}

@@ -352,3 +352,33 @@ def test_owner_alive_tells_dead_from_living_processes():
     assert recovery.owner_alive({**here, "pid": child.pid, "start": None}, here) is False
     assert recovery.owner_alive({**here, "start": "1"}, here) is False     # the pid was reused
     assert recovery.owner_alive({**here, "host": "elsewhere"}, here) is None
+
+
+def test_campaign_search_on_postgres_keeps_the_password_out(pg_env, tmp_path, capsys):
+    """`webgear campaign run --storage URL`'s search: the study lives on the server (its trials
+    complete there), and the run folder records the URL without the password (PGPASSWORD holds it)."""
+    import dataclasses
+    import json as _json
+
+    from optimize.campaign import Runner, load
+    from optimize.problem import SearchProblem
+    from optimize.specs import StorageSpec
+    spec = load("located", quick=True)
+    spec = dataclasses.replace(spec, storage=StorageSpec(kind="rdb", url=pg_env["url"]),
+                               budget=dataclasses.replace(spec.budget, trials=32, batch_size=16))
+    r = Runner(spec, tmp_path / "run", resume=False, quick=True, from_scratch=False, progress=False)
+    s = r.surrogate_stage()
+    study = r.search_stage(0, SearchProblem.from_spec(spec, s.space, s.base), s)
+    r.close()
+    other = open_storage(spec.storage, tmp_path)
+    try:
+        again = optuna.load_study(study_name=study.study_name, storage=other)
+        assert len([t for t in again.trials if t.state == optuna.trial.TrialState.COMPLETE]) == 32
+    finally:
+        close_storage(other)
+    shown = _json.loads((tmp_path / "run" / "manifest.json").read_text())["current_search"]["storage"]
+    assert shown == redact(pg_env["url"]) and pg_env["password"] not in shown
+    for f in (tmp_path / "run").rglob("*"):
+        if f.is_file():
+            assert pg_env["password"] not in f.read_text(errors="ignore"), f
+    assert pg_env["password"] not in capsys.readouterr().err

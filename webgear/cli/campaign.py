@@ -41,7 +41,7 @@ def _run(args: argparse.Namespace) -> int:
     from optimize.campaign import run_campaign
     _quiet_optuna()
     result = run_campaign(args.config, out=args.out, resume=args.resume, quick=args.quick,
-                          from_scratch=args.from_scratch, progress=not args.json)
+                          from_scratch=args.from_scratch, progress=not args.json, storage=args.storage)
     if args.json:
         emit_json(result.to_dict())
     else:
@@ -130,6 +130,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     r.add_argument("--quick", action="store_true", help="small budgets (a smoke run in under 2 minutes)")
     r.add_argument("--from-scratch", action="store_true", help="generate full-model data and train a surrogate "
                    "instead of starting from the shipped one")
+    r.add_argument("--storage", metavar="URL", help="run the search on this database (RDBStorage with heartbeats), "
+                   "e.g. postgresql+psycopg://user@host:5432/db, instead of the file's [storage]; the password "
+                   "comes from PGPASSWORD, ~/.pgpass or WEBGEAR_STORAGE_URL, never from the command line")
     r.add_argument("--json", action="store_true", help="machine-readable summary (no progress bars)")
     r.set_defaults(func=_run)
     t = s.add_parser("status", help="stages done, best verified design, storage URL", description=_STATUS,
