@@ -174,6 +174,7 @@ def main() -> None:
     ap.add_argument("--workers", type=int, default=os.cpu_count() or 2)
     ap.add_argument("--methods", default="campaign,tpe,gp")
     ap.add_argument("--gp-time-limit", type=float, default=600.0, help="s per GPSampler run (default 600)")
+    ap.add_argument("--resume", action="store_true", help="keep the runs of an interrupted benchmark (its partial file)")
     ap.add_argument("--out", default="optimize", help="results/NAME.json (default optimize)")
     args = ap.parse_args()
     budgets = [int(b) for b in args.budgets.split(",")]
@@ -183,9 +184,13 @@ def main() -> None:
     load0 = os.getloadavg()
     ref_budget = args.reference_factor * max(budgets)
     partial = Path(tempfile.gettempdir()) / "webgear_bench_optimize_partial.json"
+    if args.resume and partial.exists():
+        runs = [r for r in json.loads(partial.read_text()) if r["budget"] in budgets and r["seed"] < args.seeds]
     for m in methods:            # the gp runs last among the methods: the slowest sampler
         for budget in budgets:
             for seed in range(args.seeds):
+                if any(r["method"] == m and r["budget"] == budget and r["seed"] == seed for r in runs):
+                    continue
                 r = run_campaign_once(seed, budget, args.workers) if m == "campaign" else \
                     direct(m, seed, budget, args.workers, args.gp_time_limit if m == "gp" else math.inf)
                 runs.append({"method": m, "budget": budget, "seed": seed, **r})

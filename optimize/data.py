@@ -130,6 +130,10 @@ def trust_region(spec: Any, problem: Any, incumbent: Mapping[str, Any], radius: 
 
 
 def _at(d: Any, u: float) -> float:
+    """The value at unit position ``u`` of a float distribution, inside its bounds (exp(log(high))
+    can round past high, which the space would refuse)."""
     if d.log:
-        return float(np.exp(np.log(d.low) + u * (np.log(d.high) - np.log(d.low))))
-    return float(d.low + u * (d.high - d.low))
+        x = float(np.exp(np.log(d.low) + u * (np.log(d.high) - np.log(d.low))))
+    else:
+        x = float(d.low + u * (d.high - d.low))
+    return min(max(x, d.low), d.high)

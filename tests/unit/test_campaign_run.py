@@ -179,3 +179,21 @@ def test_python_front_door_matches_the_cli(campaign_run):
 def dataclasses_asdict(x):
     import dataclasses
     return dataclasses.asdict(x)
+
+
+def test_trust_region_bounds_stay_inside_the_space():
+    """A trust region reaching a log variable's upper end keeps high <= the space's bound
+    (exp(log(10)) rounds to 10.000000000000007)."""
+    import dataclasses
+
+    from optimize.data import trust_region
+    from optimize.problem import SearchProblem
+    from surrogates.response_io import bundled_response
+    spec = load("located", quick=True)
+    s = bundled_response()
+    p = SearchProblem.from_spec(spec, s.space, s.base)
+    centre = {**{k: p.value(k, {}) for k in p.distributions()}, "web.mass_factor": 10.0}
+    narrowed = trust_region(spec, p, centre, 0.15)
+    lo, hi = narrowed.search.bounds["web.mass_factor"]
+    assert hi <= 10.0 and lo == pytest.approx(10.0 ** (1 - 0.3))   # 0.15 of the log range 0.1-10 below 10
+    SearchProblem.from_spec(dataclasses.replace(narrowed), s.space, s.base)   # accepted by the space
