@@ -34,9 +34,19 @@ def default_sigint() -> None:
 def test_ctrl_c_while_the_command_starts(tmp_path):
     """SIGINT 0.3 s after the entry point is imported: the parser is still importing the command
     modules (numpy, scipy, numba: seconds)."""
+    # the first command module's import is held for up to 30 s, so the signal lands inside the
+    # parser's imports whatever the machine's load (on a loaded CI machine the 0.3 s alone could
+    # see the command finish first)
     p = _python("""
-        import sys
+        import importlib, sys, time
         import webgear.cli.main as m
+        real = importlib.import_module
+        def held(name, *a, **k):
+            if name.startswith("webgear.cli."):
+                importlib.import_module = real
+                time.sleep(30)
+            return real(name, *a, **k)
+        importlib.import_module = held
         print("ready", flush=True)
         sys.exit(m.main(sys.argv[1:]))
     """, "design", "show", "--json", cwd=tmp_path)
@@ -66,7 +76,11 @@ def test_ctrl_c_while_the_worker_pool_starts(tmp_path):
     """, "dataset", "generate", str(SPEC), "--workers", "2", "--out", str(tmp_path / "ds"), "--json", cwd=tmp_path)
     out, err = p.communicate(timeout=300)
     assert p.returncode == 130, err
-    assert err.strip() == "webgear: interrupted"
+    lines = err.strip().splitlines()
+    assert lines[0] == "webgear: interrupted", err
+    # on a loaded machine CPython may add its own shutdown note about the pool's management
+    # thread ("Exception ignored in: <module 'threading'>", a closed pipe); nothing from webgear
+    assert not any("webgear/" in ln or "physics/" in ln for ln in lines[1:]), err
     manifest = json.loads((tmp_path / "ds" / "manifest.json").read_text())
     assert manifest["status"] == "interrupted"
 
