@@ -247,9 +247,30 @@ class Runner:
         params = sample_params(problem, n_cand, _seed(self.spec.seed, "initial"))
         frame = self.generate("initial", problem, params)
         model = self.train([frame], 0)
+        active = []
+        for a in range(self.spec.budget.active_rounds):
+            picked = self.active_candidates(problem, model, a)
+            active.append(len(self.generate(f"active-{a + 1}", problem, picked)))
+            model = self.train(self.frames(), 0)
         self._end({"source": "trained", "why": why, "file": "surrogate-r0.pt", "points": len(frame),
-                   "candidates": n_cand, "quality": _quality_head(model)})
+                   "candidates": n_cand, "active_points": active, "quality": _quality_head(model)})
         return model
+
+    def active_candidates(self, problem: Any, model: Any, a: int) -> list[dict[str, Any]]:
+        """Active learning inside the search region: of 16 x ``active_batch`` Sobol' candidates, the
+        buildable ones where the surrogate is least sure of the objective (largest predicted std),
+        kept ``min_distance`` apart (``surrogates.active.greedy_diverse``); each is evaluated at every
+        band point."""
+        import numpy as np
+        from surrogates.active import greedy_diverse
+        from .data import sample_params
+        b = self.spec.budget
+        k = max(1, -(-b.active_batch // len(problem.scenarios)))
+        cands = sample_params(problem, 16 * k, _seed(self.spec.seed, "active", a))
+        ev = problem.evaluate_surrogate(model, cands)
+        score = np.where(ev.buildable, ev.objectives_std[:, 0], -np.inf)
+        U = np.array([[problem.unit_params(c).get(n, 0.0) for n in problem.distributions()] for c in cands])
+        return [cands[i] for i in greedy_diverse(score, U, k, b.min_distance)]
 
     def generate(self, name: str, problem: Any, params: list[dict[str, Any]]) -> Any:
         """The full model (dynamics.full, learned bearings) at every scenario of ``params``."""

@@ -12,17 +12,25 @@ pytestmark = pytest.mark.slow
 
 
 def test_quick_from_scratch_campaign(tmp_path):
-    """--quick --from-scratch: the campaign's own full-model points, a surrogate trained on them,
+    """--quick --from-scratch: the campaign's own full-model points (and one active-learning
+    round), a surrogate trained on them,
     the search and the verification; the recommended design verified feasible and better than the
     baseline on the verified robust objective. The issue's target is 2 minutes on 2 cores; the
     bound here leaves room for a loaded CI machine."""
+    import dataclasses
+
+    from optimize.campaign import load
+    spec = load("located", quick=True)
+    # one active-learning round of 12 points (4 candidates x 3 band points), where the surrogate is least sure
+    spec = dataclasses.replace(spec, budget=dataclasses.replace(spec.budget, active_rounds=1, active_batch=12))
     t0 = time.perf_counter()
-    res = run_campaign("located", out=tmp_path / "run", quick=True, from_scratch=True, progress=False)
+    res = run_campaign(spec, out=tmp_path / "run", from_scratch=True, progress=False)
     wall = time.perf_counter() - t0
     assert res.status == "complete"
     run = res.run_dir
     m = json.loads((run / "data" / "initial" / "manifest.json").read_text())
     assert m["counts"]["points"] == 48           # [budget.quick] dataset_points, 16 candidates x 3 band points
+    assert json.loads((run / "data" / "active-1" / "manifest.json").read_text())["counts"]["points"] == 12
     assert (run / "surrogate-r0.pt").exists()
     s = res.summary
     assert s["recommended"]["objective"]["verified"] < s["baseline"]["objective"]["verified"]
