@@ -174,6 +174,7 @@ def main() -> None:
     ap.add_argument("--workers", type=int, default=os.cpu_count() or 2)
     ap.add_argument("--methods", default="campaign,tpe,gp")
     ap.add_argument("--gp-time-limit", type=float, default=600.0, help="s per GPSampler run (default 600)")
+    ap.add_argument("--gp-seeds", type=int, help="seeds of the GPSampler runs (default --seeds)")
     ap.add_argument("--resume", action="store_true", help="keep the runs of an interrupted benchmark (its partial file)")
     ap.add_argument("--out", default="optimize", help="results/NAME.json (default optimize)")
     args = ap.parse_args()
@@ -188,7 +189,7 @@ def main() -> None:
         runs = [r for r in json.loads(partial.read_text()) if r["budget"] in budgets and r["seed"] < args.seeds]
     for m in methods:            # the gp runs last among the methods: the slowest sampler
         for budget in budgets:
-            for seed in range(args.seeds):
+            for seed in range(args.gp_seeds if m == "gp" and args.gp_seeds is not None else args.seeds):
                 if any(r["method"] == m and r["budget"] == budget and r["seed"] == seed for r in runs):
                     continue
                 r = run_campaign_once(seed, budget, args.workers) if m == "campaign" else \
