@@ -189,9 +189,17 @@ def axial_stiffness_seed_eq27(ring: ElasticRing, material: Material) -> float:
 
 
 def torsional_stiffness_seed_eq29(ring: ElasticRing, material: Material) -> float:
-    """Seed Eq. 29 as printed (with its rho0 = d0/2 - L tan(alpha)), N m/rad. Dimensionally wrong."""
-    t, h, d0, G = math.tan(ring.cone_angle_rad), ring.thickness_m, ring.min_aperture_m, material.G
-    rho0 = d0 / 2 - ring.length_m * t
+    """Seed Eq. 29 as printed (with its rho0 = d0/2 - L tan(alpha)), N m/rad. Dimensionally wrong.
+
+    At alpha = 0 (a plain tube, the lower end of the design space) the printed form is 0/0: its
+    bracket vanishes with tan(alpha). The value there is the limit alpha -> 0, from the
+    bracket's derivative in x = 2 rho0 (dx/dt = -2L):
+    pi G h / (2 L [1/(d0 + h) - 2h/(h^2 + (d0 + h)^2)]); below |tan(alpha)| = 1e-6 the printed
+    form loses its digits to cancellation, so the limit serves there too."""
+    t, h, d0, G, L = math.tan(ring.cone_angle_rad), ring.thickness_m, ring.min_aperture_m, material.G, ring.length_m
+    if abs(t) < 1e-6:
+        return abs(math.pi * G * h / (2 * L * (1 / (d0 + h) - 2 * h / (h ** 2 + (d0 + h) ** 2))))
+    rho0 = d0 / 2 - L * t
     bracket = (math.log((h * d0 + h ** 2) / (2 * h * rho0 + h ** 2))
                - 2 * (math.atan((d0 + h) / h) - math.atan((2 * rho0 + h) / h)))
     return abs(t * math.pi * G * h / bracket)

@@ -212,3 +212,15 @@ def test_reference_ring_values_regression(ref):
     assert_allclose([k.axial_N_per_m, k.torsional_Nm_per_rad, k.bending_N_per_m],
                     [337924.07303830114, 83.81791448519799, 61012.4661396714], rtol=1e-9)
     assert np.isfinite(k.bending_euler_bernoulli_N_per_m)
+
+
+def test_seed_eq29_at_zero_cone_angle_is_its_limit(ref):
+    """A plain tube (cone angle 0, the design space's lower end) made the printed Eq. 29 divide
+    0 by 0 (and `webgear design show` / the campaign verification crash); its value there is the
+    limit alpha -> 0, which the printed form approaches at small angles (reference: the printed
+    form at 0.01 deg, where it still has its digits; agreement to the O(alpha) term, 1e-3)."""
+    tube = ref.ring.__class__(**{**ref.ring.__dict__, "cone_angle_deg": 0.0})
+    small = ref.ring.__class__(**{**ref.ring.__dict__, "cone_angle_deg": 0.01})
+    k0 = torsional_stiffness_seed_eq29(tube, RUBBER)
+    assert math.isfinite(k0) and k0 > 0
+    assert_allclose(k0, torsional_stiffness_seed_eq29(small, RUBBER), rtol=1e-3)
