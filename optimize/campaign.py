@@ -37,12 +37,13 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from physics.datagen.store import write_json_atomic as write_json
 from physics.errors import InputError, Problem
 
 from .campaign_parts import (_Bar, _EpochBar, _best_trial, _better, _complete, _feasible, _quality_head,
                              _search_of, _shown, _space_spec, _table_of)
 from .config import constrained
-from .runfolder import RunFolder, write_json
+from .runfolder import RunFolder
 
 SHIPPED = {"located": "optimize/campaigns/located.toml"}
 

@@ -50,20 +50,6 @@ def unit_to_params(problem: Any, U: np.ndarray) -> list[dict[str, Any]]:
     return out
 
 
-def params_to_unit(problem: Any, params: Mapping[str, Any]) -> dict[str, float]:
-    """The unit-cube position of the continuous parameters of one trial."""
-    import optuna.distributions as od
-    out = {}
-    for name, d in problem.distributions().items():
-        if isinstance(d, od.FloatDistribution) and name in params:
-            x = float(params[name])
-            if d.log:
-                out[name] = (np.log(x) - np.log(d.low)) / (np.log(d.high) - np.log(d.low))
-            else:
-                out[name] = (x - d.low) / (d.high - d.low)
-    return out
-
-
 def sample_params(problem: Any, n: int, seed: int) -> list[dict[str, Any]]:
     """``n`` candidates of ``problem``: a scrambled Sobol' sample of its searched variables."""
     dim = len(problem.distributions())
@@ -80,11 +66,6 @@ def points_of(problem: Any, params: list[dict[str, Any]]) -> dict[str, list]:
     as the space's columns (``problem.columns``) in plain lists."""
     cols = problem.columns(params)
     return {k: np.asarray(v).tolist() for k, v in cols.items()}
-
-
-def dataset_spec(space_spec: DatasetSpec, points: Mapping[str, Any], name: str) -> DatasetSpec:
-    """The campaign's spec with ``points`` (checked against the space) under ``name``."""
-    return space_spec.with_points(points, name=name)
 
 
 def generate_points(spec: DatasetSpec, out: Path, executor: Any, progress: bool = True) -> pd.DataFrame:
@@ -123,7 +104,7 @@ def trust_region(spec: Any, problem: Any, incumbent: Mapping[str, Any], radius: 
             else:
                 fixed[name] = incumbent[name]
             continue
-        u = params_to_unit(problem, {name: incumbent[name]})[name]
+        u = problem.unit_params({name: incumbent[name]})[name]
         lo, hi = max(0.0, u - radius), min(1.0, u + radius)
         bounds[name] = (_at(d, lo), _at(d, hi))
     return replace(spec, search=replace(spec.search, bounds=bounds, fixed=fixed, materials=materials))

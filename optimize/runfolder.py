@@ -31,19 +31,14 @@ from typing import Any
 
 from physics import __version__
 from physics.errors import InputError, Problem
-from physics.fileio import atomic_output, git_revision
+from physics.datagen.store import write_json_atomic
+from physics.fileio import git_revision
 
 FORMAT = "webgear-campaign/1"
 
 
 def _now() -> str:
     return datetime.now(timezone.utc).isoformat(timespec="seconds")
-
-
-def write_json(path: Path, data: Any) -> None:
-    """``data`` as indented JSON at ``path``, atomically (a reader never sees half a file)."""
-    with atomic_output(path, overwrite=True) as tmp:
-        tmp.write_text(json.dumps(data, indent=2, default=str) + "\n", encoding="utf-8")
 
 
 def versions() -> dict[str, str]:
@@ -97,7 +92,7 @@ class RunFolder:
         self.save()
 
     def save(self) -> None:
-        write_json(self.manifest_path, self.manifest)
+        write_json_atomic(self.manifest_path, self.manifest)
 
     def file(self, name: str) -> Path:
         """A path inside the folder (never outside it)."""
