@@ -2,7 +2,7 @@
 
     PYTHONPATH=. python benchmarks/statics_batch.py   -> benchmarks/results/statics_batch.json
 
-One core (BLAS threads 1). The per-design reference is build_model (mesh_reuse, short bearing: the
+One core (BLAS and numba threads 1). The per-design reference is build_model (mesh_reuse, short bearing: the
 LTCA basis kept, so the build is mostly the LTCA sweep of the row's bore and load) and
 solve_statics alone on an assembled model.
 """
@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import os
 
-for _v in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
+for _v in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS", "NUMBA_NUM_THREADS"):
     os.environ.setdefault(_v, "1")
 
 import json  # noqa: E402

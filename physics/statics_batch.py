@@ -159,7 +159,7 @@ def _assembly_of(base: Any, options: ModelOptions | None) -> StaticAssembly:
 
 def static_batch(base: Any, X: Mapping[str, Any], table: MeshStiffnessTable | None,
                  options: ModelOptions | None = None, km_N_per_m: np.ndarray | None = None,
-                 assembly: StaticAssembly | None = None, block: int = 4096,
+                 assembly: StaticAssembly | None = None,
                  exact: tuple[Mapping[str, np.ndarray], np.ndarray] | None = None) -> dict[str, np.ndarray]:
     """The static solution of every row of ``X`` on ``base`` (see the module docstring).
 
@@ -236,7 +236,7 @@ def static_batch(base: Any, X: Mapping[str, Any], table: MeshStiffnessTable | No
         e = np.stack([np.full(rows.size, te[0]), te[1] - b(cs.value("gear_pair.errors.timing_error_m"))], axis=1)
         good = np.flatnonzero(inside)
         res, st = iterate_states(a, k_spring[good], km[:, good].T, e[good], t_in[good], clearance[good],
-                                 a.options.spline, block)
+                                 a.options.spline)
         status[rows[good]] = st
         idx = rows[good]
         for k, v in res.items():

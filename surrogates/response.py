@@ -188,10 +188,14 @@ class ResponseSurrogate:
         exact, feasible, reason = exact_columns(self.base, cols, self.mesh)
         st = self._statics(cols, exact, feasible)
         F = self._features(cols, exact, st, checked=True)
-        mean, std = self._mean_std(F, self._offsets(st))
-        proba = self._proba(F)
-        for a in (mean, std, proba):
-            a[~feasible] = np.nan
+        # the networks run on the buildable rows only: the others' learned values are NaN
+        rows = np.flatnonzero(feasible)
+        n = len(feasible)
+        mean, std = (np.full((n, len(self.outputs_)), np.nan) for _ in range(2))
+        proba = np.full((n, len(CLASSES)), np.nan)
+        if rows.size:
+            mean[rows], std[rows] = self._mean_std(F[rows], self._offsets(st)[rows])
+            proba[rows] = self._proba(F[rows])
         exact = {**exact, **{k: st[k] for k in STATIC_EXACT}}
         return ResponsePrediction(list(self.outputs_), mean, std, proba, exact, feasible, reason)
 

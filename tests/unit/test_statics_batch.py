@@ -93,7 +93,9 @@ def test_exact_km_agrees_with_build_model(base, batch, reference):
     assert_allclose(np.abs(reference["spline_engaged"][-2:]), [[0, 1], [1, 0]], atol=0)
     f = r["static_mean_load_imbalance"][built]
     F = reference["mesh_forces_N"][built]
-    assert_allclose(f, np.abs(F[:, 0] - F[:, 1]) / F.mean(axis=1), rtol=1e-9, atol=1e-12)
+    # atol 5e-12: build_model's own imbalance is 1.4e-12 off a 40-digit solve of the same system on
+    # the most balanced row (1.04e-4; the batch 1.4e-13: the difference of two nearly equal forces)
+    assert_allclose(f, np.abs(F[:, 0] - F[:, 1]) / F.mean(axis=1), rtol=1e-9, atol=5e-12)
 
 
 def test_table_against_direct_ltca_and_statics(base, spec, batch, reference):
@@ -123,14 +125,18 @@ def test_bad_input_names_the_key(base, batch):
         static_batch(base, batch, None, options=OPT, km_N_per_m=np.ones((2, 3)))
 
 
-def test_threads_do_not_change_the_result(base, batch, monkeypatch):
-    """Blocks of rows solved on one thread or on several: the same bits (each block alone)."""
-    import physics.statics_solve as ss
+def test_threads_do_not_change_the_result(base, batch):
+    """Rows solved on one thread or on all of numba's: the same bits (each row alone)."""
+    import numba
     km = np.full((2, len(batch["ring.length_m"])), 2.0e8)
-    monkeypatch.setattr(ss, "_cores", lambda: 1)
-    one = static_batch(base, batch, None, options=OPT, km_N_per_m=km, block=4)
-    monkeypatch.setattr(ss, "_cores", lambda: 3)
-    many = static_batch(base, batch, None, options=OPT, km_N_per_m=km, block=4)
+    before = numba.get_num_threads()
+    try:
+        numba.set_num_threads(1)
+        one = static_batch(base, batch, None, options=OPT, km_N_per_m=km)
+        numba.set_num_threads(numba.config.NUMBA_NUM_THREADS)
+        many = static_batch(base, batch, None, options=OPT, km_N_per_m=km)
+    finally:
+        numba.set_num_threads(before)
     for k in one:
         assert np.array_equal(one[k], many[k], equal_nan=True), k
     assert np.isfinite(one["static_mesh_share_1"]).sum() >= 10
