@@ -1,0 +1,128 @@
+"""Linear harmonic balance of a model: the steady response of the model linearised at its static
+solution, in the frequency domain, and the DLC and imbalance it gives.
+
+The nonlinear model's mesh force is F_i = k_i(t) f(delta_i - e_i(t) - r(t)) + c_i d(delta_i)/dt
+(``kernel``). At the static deflection delta_s with both halves in drive contact and
+delta = delta_s + delta', it is
+
+    F_i = k_i(t) (delta_s,i - e_i(t) - b) + k_m,i delta'_i + c_i d(delta'_i)/dt
+          + (k_i(t) - k_m,i) delta'_i - k_i(t) r(t),
+
+and this module keeps everything but the parametric product (k_i - k_m,i) delta'_i, the
+backlash nonlinearity and the spline stops (open: the stops' static state):
+
+* the blocked force g_i(t) = k_i(t) (delta_s,i - e_i(t) - b) minus its mean, periodic in the mesh
+  cycle (stiffness variation times the static compression, and the transmission error), acting
+  on the structure as -h_i g_i(t), is expanded in its harmonics n w_m; each is solved with the
+  dynamic stiffness K - (n w)^2 M + i n w C of ``modal.linear_matrices`` (meshes at k_m, thrust
+  films at their static thickness), and the mesh force harmonic is
+  F_i,n = g_i,n + (k_m,i + i n w c_i) h_i . Q_n;
+* each runout a sin(w t + p) (common to both meshes, blocked force -k_m,i a) and each torque
+  fluctuation (a harmonic torque on its disk) is solved at its own frequency the same way.
+
+The mesh-periodic part is summed into F_i(t) over one mesh period; the runout and torque
+harmonics are incommensurate with it over the analysis window (850 mesh periods with the runouts),
+so their amplitudes add to its peak:
+
+    DLC_i ~ (max_t F_i(t) + sum_k |F_i,k|) / F_static,   imbalance = |DLC_1 - DLC_2| / mean DLC.
+
+Validation (``tests/validation/test_harmonic_balance.py``): with the stiffness variation switched
+off the model is linear as long as no tooth separates, and this DLC agrees with the time
+integration to 2e-4 on the located design and its variants; with the stiffness variation on, the
+parametric term it leaves out makes it 1-2 % low. It costs one ``build_model`` and a few dozen
+26 x 26 complex solves: it is a physics feature for the response surrogate and a check of the
+integrator, not a replacement of the nonlinear model (no contact loss, no sub-harmonics).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .excitation import torque_loads
+from .modal import linear_matrices
+
+__all__ = ["HarmonicResponse", "harmonic_response"]
+
+
+@dataclass(frozen=True)
+class HarmonicResponse:
+    """The linear harmonic-balance estimate of one model (see the module docstring).
+
+    ``dlc`` (2,): peak mesh force over F_static per half; ``imbalance``: |DLC_1 - DLC_2| / mean;
+    ``lsc`` (2,): peak of 2 F_i / (F_1 + F_2) over the mesh cycle (the runouts and torque
+    harmonics load both halves alike and are left out of it); ``rms_acceleration_m_per_s2`` (2,):
+    RMS of d2(delta_i)/dt2 (every harmonic);
+    ``mean_share`` (2,): mean mesh force over F_static; ``mesh_periodic_peak`` (2,): the mesh-cycle
+    part's peak over F_static; ``extra_amplitude`` (2,): the runout and torque harmonics' summed
+    amplitudes over F_static; ``harmonics`` (2, n): |F_i,n| / F_static of the mesh harmonics
+    1 .. n; ``frequencies_rad_per_s``: n w_m."""
+
+    dlc: np.ndarray
+    imbalance: float
+    lsc: np.ndarray
+    rms_acceleration_m_per_s2: np.ndarray
+    mean_share: np.ndarray
+    mesh_periodic_peak: np.ndarray
+    extra_amplitude: np.ndarray
+    harmonics: np.ndarray
+    frequencies_rad_per_s: np.ndarray
+
+
+def _mesh_force_at(model, K, M, C, w: float, f: np.ndarray, blocked: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Mesh-force and mesh-acceleration phasors (2,) for the load phasor ``f`` at ``w`` (rad/s),
+    blocked force parts added."""
+    Q = np.linalg.solve(K - w * w * M + 1j * w * C, f)
+    d = np.array([me.h @ Q for me in model.meshes])
+    F = np.array([blocked[i] + (me.km_N_per_m + 1j * w * me.c_Ns_per_m) * d[i] for i, me in enumerate(model.meshes)])
+    return F, -w * w * d
+
+
+def harmonic_response(model, samples: int = 96) -> HarmonicResponse:
+    """The linear harmonic balance of ``model`` (a ``build_model`` result), with the mesh cycle
+    sampled at ``samples`` phases (harmonics up to samples / 2 - 1 solved)."""
+    if samples < 8 or samples % 2:
+        raise ValueError(f"samples = {samples}: must be an even number >= 8")
+    K, C = linear_matrices(model)
+    M = np.diag(model.M) if model.M.ndim == 1 else model.M
+    Fs = model.F_static_N
+    phi = np.arange(samples) * (2.0 * np.pi / samples)
+    blocked = []
+    for me in model.meshes:
+        d = me.h @ model.q_static
+        blocked.append(me.stiffness(phi) * (d - me.te(phi) - me.half_backlash_m))
+    blocked = np.array(blocked)
+    mean = blocked.mean(axis=1)
+    G = np.fft.rfft(blocked - mean[:, None], axis=1) / samples
+    w_m = model.omega_mesh_rad_per_s
+    n_h = samples // 2 - 1  # the Nyquist term of a real signal has no phase: left out
+    Fh = np.zeros((2, G.shape[1]), complex)
+    ms = np.zeros(2)  # mean square of the mesh accelerations
+    for n in range(1, n_h + 1):
+        f = -(model.meshes[0].h * G[0, n] + model.meshes[1].h * G[1, n])
+        Fh[:, n], acc = _mesh_force_at(model, K, M, C, n * w_m, f, G[:, n])
+        ms += 2.0 * np.abs(acc) ** 2  # a harmonic X e^(i n phi) + c.c. has mean square 2 |X|^2
+    periodic = mean[:, None] + np.fft.irfft(Fh * samples, n=samples, axis=1)
+    extra = np.zeros(2)
+    for a, w, _ in model.runout:
+        g = np.array([-me.km_N_per_m * a for me in model.meshes])
+        f = -(model.meshes[0].h * g[0] + model.meshes[1].h * g[1])
+        F, acc = _mesh_force_at(model, K, M, C, w, f, g)
+        extra += np.abs(F)
+        ms += 0.5 * np.abs(acc) ** 2  # amplitude |acc|: mean square |acc|^2 / 2
+    for dof, a, w, _ in torque_loads(model)[1]:
+        f = np.zeros(len(K), complex)
+        f[dof] = a
+        F, acc = _mesh_force_at(model, K, M, C, w, f, np.zeros(2))
+        extra += np.abs(F)
+        ms += 0.5 * np.abs(acc) ** 2
+    peak = periodic.max(axis=1) / Fs
+    dlc = peak + extra / Fs
+    total = periodic.sum(axis=0)
+    lsc = np.max(2.0 * periodic / np.where(total > 0, total, np.nan), axis=1)
+    return HarmonicResponse(dlc=dlc, imbalance=float(abs(dlc[0] - dlc[1]) / dlc.mean()), lsc=lsc,
+                            rms_acceleration_m_per_s2=np.sqrt(ms), mean_share=mean / Fs,
+                            mesh_periodic_peak=peak, extra_amplitude=extra / Fs,
+                            harmonics=2.0 * np.abs(Fh[:, 1:n_h + 1]) / Fs,
+                            frequencies_rad_per_s=w_m * np.arange(1, n_h + 1))

@@ -1,0 +1,54 @@
+"""physics.dynamics.harmonic (linear harmonic balance) against the time integration of the full model.
+
+Independent methods: the frequency-domain solve of the model linearised at its static solution,
+and ETDRK4 over the 850-mesh-period window. With the stiffness variation switched off and every
+tooth in contact the model is linear, so the two must agree up to the integrator's error and the
+peak's sampling (measured 0.7e-4 to 1.5e-4 on DLC, 1e-5 on the imbalance); tolerance 5e-4. With
+the stiffness variation on, the harmonic balance leaves out the parametric term (k(t) - k_m)
+delta' and is low by 0.6-1.6 % (measured); checked as 0-3 % low.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import webgear  # noqa: F401
+from physics.design import shipped_design
+from physics.dynamics.harmonic import harmonic_response
+from physics.dynamics.model import build_model
+from physics.dynamics.settings import ModelOptions
+from physics.evaluate import evaluate
+
+VARIANTS = ({}, {"ring.thickness_m": 0.004}, {"operating.speed_rpm": 6500.0})
+
+
+@pytest.mark.parametrize("changes", VARIANTS, ids=["located", "thick_ring", "6500rpm"])
+def test_linear_model_agrees_with_the_integrator(changes):
+    d = shipped_design("located")
+    d = d.updated(changes) if changes else d
+    opts = ModelOptions(mesh_reuse=True, bearing="short", stiffness_variation=False)
+    full = evaluate(d, options=opts)
+    assert full.status[0] == "ok" and full.motion[0] == "period-1"
+    assert np.all(full.contact_loss_fraction[0] == 0)  # linear: no tooth separates
+    hb = harmonic_response(build_model(d, options=opts))
+    np.testing.assert_allclose(hb.dlc, full.dlc[0], rtol=0, atol=5e-4)
+    assert abs(hb.imbalance - full.imbalance[0]) < 5e-4
+    np.testing.assert_allclose(hb.rms_acceleration_m_per_s2, full.rms_acceleration_m_per_s2[0], rtol=0.05)
+
+
+def test_stiffness_variation_makes_it_a_little_low():
+    d = shipped_design("located")
+    opts = ModelOptions(mesh_reuse=True, bearing="short")
+    full = evaluate(d, options=opts)
+    hb = harmonic_response(build_model(d, options=opts))
+    rel = hb.dlc / full.dlc[0] - 1
+    assert np.all((rel < 0) & (rel > -0.03)), rel
+    # the static part is exact: the mean share is the static split (mean of k(t) x over the cycle)
+    np.testing.assert_allclose(hb.mean_share.sum(), 2.0, rtol=0.02)
+
+
+def test_samples_must_be_even_and_enough():
+    m = build_model(shipped_design("located"), options=ModelOptions(mesh_reuse=True, bearing="short"))
+    with pytest.raises(ValueError, match="samples = 7"):
+        harmonic_response(m, samples=7)
