@@ -16,12 +16,14 @@ the acceleration operator that removes the free rotation (``plan``). G_nl holds:
 Stiffness and transmission-error tables hold 2N + 1 values per mesh period (the starts and
 midpoints of the N steps and the period's end), so no interpolation is needed.
 
-The step is Cox & Matthews' (2002) ETDRK4 (``etd``) with its matrices stored transposed so
-every product is a contiguous axpy. Every parameter of a batch item lives in two flat arrays
+The step is Cox & Matthews' (2002) ETDRK4 (``etd``), evaluated in the forces' low-rank form
+(``_lowrank``, built once per item from the dense matrices: G_nl is f0 plus a few scalar
+coefficients times fixed load vectors and N reads a few linear functionals of the state, so
+only E y is a dense product). Every parameter of a batch item lives in two flat arrays
 (``ip`` integers, ``fp`` floats) at offsets kept in ``ip``'s header (``system.pack``): numba
 passes array arguments field by field, so few arguments keep the per-call cost low, and all
-vectors of a step are rows of one work array addressed by row number: an array view made in a
-hot loop costs an atomic reference-count update, which dominated the step before.
+vectors of a step are rows of a few work arrays addressed by row number: an array view made in
+a hot loop costs an atomic reference-count update, which dominated the step before.
 
 Every compiled function lives in this one module: numba's on-disk cache is keyed on the source
 file of each function, so a driver in another file would keep stale copies of the offsets and
@@ -169,61 +171,311 @@ def nonlinear(W, zr, t, it, ip, fp, outr, aux, G):
     return nmax
 
 
+# --- the step in the forces' low-rank form -------------------------------------------------
+#
+# Why not the dense ETDRK4 products: N enters the step only through G_nl, which is the
+# constant f0 plus a few scalar coefficients times fixed load vectors (per mesh its force times
+# the direction -h, per spline stop its torque on (a, c), per thrust film its force, per
+# harmonic load its value), and the stages' states enter N only through a few linear readouts
+# (per mesh delta and d(delta)/dt, per spline the wind-up, per film u and v). So every product
+# of the step that is not E y collapses to a matrix of (readouts x coefficients) or
+# (states x coefficients), precomputed once per item (``_lowrank``): a step costs one pass over
+# [E^T | (rho E2)^T | (rho E2 E2)^T] (the state y is its only dense input) and the 3 r columns
+# F_i P_a g_k for the new state, about 4 600 multiply-adds instead of the dense scheme's 16 200
+# (3 m x m + 6 n x m), and no stage state is ever formed. The same ETDRK4 stages in exact
+# arithmetic (rho E2 A = (rho E2 E2) y + (rho E2 Q P_a g) c_u): only the order of the sums
+# differs, so results move at round-off level (measured: DLC, LSC within 4e-11 relative on the
+# located design and random designs of the web_design space; a 1e-15 relative change of the
+# start state alone moves them by 1e-11).
+# In the big pass the inner loop runs over the output (contiguous rows of the transposed
+# matrix) into a separate 1-D accumulator, four inputs per pass so each accumulator element is
+# loaded and stored once per four multiply-adds.
+
+
 @njit(cache=True, error_model="numpy")
-def _axpy_t(mat, row0, W, xr, yr, m_in, m_out):
-    """W[yr] += A W[xr] with A^T stored in mat[row0:row0 + m_in, :m_out]."""
-    for j in range(m_in):
-        xj = W[xr, j]
-        if xj != 0.0:
-            for i in range(m_out):
-                W[yr, i] += mat[row0 + j, i] * xj
-
-
-# rows of the work array
-R_NU, R_NA, R_NB, R_NC, R_A, R_B, R_C, R_E2Y, R_S = 2, 3, 4, 5, 6, 7, 8, 9, 10
-NROWS = 11
+def _sizes(ip):
+    """(q readouts, r coefficients incl. f0) of an item."""
+    nmesh, nsp, nth = ip[I_NMESH], ip[I_NSP], ip[I_NTH]
+    return 2 * nmesh + nsp + 2 * nth, nmesh + nsp + nth + ip[I_NHL] + 1
 
 
 @njit(cache=True, error_model="numpy")
-def etd_step(W, yr, ynr, t, it, h, ip, fp, mat, aux, aux_s, G):
-    """One ETDRK4 step of length h (s) from the state in row yr of W (at t, table index it)
-    into row ynr.
+def _readouts(ip, fp, n):
+    """rho (q x m): the linear readouts of a state that N depends on."""
+    q = _sizes(ip)[0]
+    nmesh, nsp = ip[I_NMESH], ip[I_NSP]
+    rho = np.zeros((q, 2 * n))
+    for i in range(nmesh):
+        oi = ip[O_MIDX] + MAXNNZ * i
+        ov = ip[O_MVAL] + MAXNNZ * i
+        for k in range(ip[ip[O_MNNZ] + i]):
+            rho[2 * i, ip[oi + k]] += fp[ov + k]
+            rho[2 * i + 1, n + ip[oi + k]] += fp[ov + k]
+    for i in range(nsp):
+        rho[2 * nmesh + i, ip[ip[O_SPIJ] + 2 * i]] += 1.0
+        rho[2 * nmesh + i, ip[ip[O_SPIJ] + 2 * i + 1]] -= 1.0
+    for i in range(ip[I_NTH]):
+        dof = ip[ip[O_THDOF] + i]
+        rho[2 * nmesh + nsp + 2 * i, dof] = 1.0
+        rho[2 * nmesh + nsp + 2 * i + 1, n + dof] = 1.0
+    return rho
 
-    mat rows: E^T [0, m), E2^T [m, 2m), Q^T, F1^T, F2^T, F3^T (n rows each, m = 2 n_max).
-    W has ``NROWS`` rows; afterwards row R_NU holds N(y, t) and aux the element values at
-    (y, t); aux_s is scratch."""
+
+@njit(cache=True, error_model="numpy")
+def _lowrank(ip, fp, mat):
+    """The step's matrices in the low-rank form (see above), rows of one array (width m + 2 q):
+
+    [0, m): row j = (E[:, j], (rho E2)[:, j], (rho E2 E2)[:, j]);
+    [m, m + 3 r): F1 P_a g_k, F2 P_a g_k, F3 P_a g_k (k < r), each a row of m;
+    [m + 3 r, m + 4 r): row k = (rho Q P_a g_k (q), rho E2 Q P_a g_k (q), the mesh readouts
+    h_i . (P_a g_k) of the accelerations (nmesh)).
+    Coefficient order: meshes, spline stops, films, harmonic loads, f0 (coefficient 1)."""
     n = ip[I_NDOF]
-    nmax = ip[I_NMAX]
     m = 2 * n
+    nmax = ip[I_NMAX]
     mm = 2 * nmax
-    rE, rE2, rQ, rF1, rF2, rF3 = 0, mm, 2 * mm, 2 * mm + nmax, 2 * mm + 2 * nmax, 2 * mm + 3 * nmax
-    nonlinear(W, yr, t, it, ip, fp, R_NU, aux, G)
+    nmesh, nsp, nth, nhl = ip[I_NMESH], ip[I_NSP], ip[I_NTH], ip[I_NHL]
+    q, r = _sizes(ip)
+    rE, rE2, rQ = 0, mm, 2 * mm
+    # the load vectors g_k and N_k = P_a g_k
+    Pn = np.zeros((r, n))
+    g = np.zeros(n)
+    for k in range(r):
+        for j in range(n):
+            g[j] = 0.0
+        if k < nmesh:
+            oi = ip[O_MIDX] + MAXNNZ * k
+            ov = ip[O_MVAL] + MAXNNZ * k
+            for e in range(ip[ip[O_MNNZ] + k]):
+                g[ip[oi + e]] -= fp[ov + e]
+        elif k < nmesh + nsp:
+            i = k - nmesh
+            g[ip[ip[O_SPIJ] + 2 * i]] -= 1.0
+            g[ip[ip[O_SPIJ] + 2 * i + 1]] += 1.0
+        elif k < nmesh + nsp + nth:
+            g[ip[ip[O_THDOF] + k - nmesh - nsp]] += 1.0
+        elif k < nmesh + nsp + nth + nhl:
+            g[ip[ip[O_HLD] + k - nmesh - nsp - nth]] += 1.0
+        else:
+            for j in range(n):
+                g[j] = fp[ip[O_F0] + j]
+        proj = 0.0
+        for j in range(n):
+            Pn[k, j] = fp[ip[O_MINV] + j] * g[j]
+            proj += fp[ip[O_PHI] + j] * g[j]
+        proj *= fp[S_INVMR]
+        for j in range(n):
+            Pn[k, j] -= fp[ip[O_PHI] + j] * proj
+    rho = _readouts(ip, fp, n)
+    # rho E2 and rho E2 E2 (E2[i, j] = mat[rE2 + j, i])
+    RE2 = np.zeros((q, m))
+    for l in range(q):
+        for j in range(m):
+            s = 0.0
+            for i in range(m):
+                s += rho[l, i] * mat[rE2 + j, i]
+            RE2[l, j] = s
+    RE22 = np.zeros((q, m))
+    for l in range(q):
+        for j in range(m):
+            s = 0.0
+            for i in range(m):
+                s += RE2[l, i] * mat[rE2 + j, i]
+            RE22[l, j] = s
+    w = m + 2 * q
+    lr = np.zeros((m + 4 * r, w))
+    for j in range(m):
+        for i in range(m):
+            lr[j, i] = mat[rE + j, i]
+        for l in range(q):
+            lr[j, m + l] = RE2[l, j]
+            lr[j, m + q + l] = RE22[l, j]
+    # Q P_a g_k, then its readouts; F_i P_a g_k
+    QP = np.zeros(m)
+    for k in range(r):
+        for i in range(m):
+            s = 0.0
+            for j in range(n):
+                s += mat[rQ + j, i] * Pn[k, j]
+            QP[i] = s
+        for l in range(q):
+            a = 0.0
+            b = 0.0
+            for i in range(m):
+                a += rho[l, i] * QP[i]
+                b += RE2[l, i] * QP[i]
+            lr[m + 3 * r + k, l] = a
+            lr[m + 3 * r + k, q + l] = b
+        for f in range(3):
+            r0 = rQ + (f + 1) * nmax
+            for i in range(m):
+                s = 0.0
+                for j in range(n):
+                    s += mat[r0 + j, i] * Pn[k, j]
+                lr[m + f * r + k, i] = s
+        for i in range(nmesh):
+            oi = ip[O_MIDX] + MAXNNZ * i
+            ov = ip[O_MVAL] + MAXNNZ * i
+            a = 0.0
+            for e in range(ip[ip[O_MNNZ] + i]):
+                a += fp[ov + e] * Pn[k, ip[oi + e]]
+            lr[m + 3 * r + k, 2 * q + i] = a
+    return lr
+
+
+@njit(cache=True, error_model="numpy")
+def _loads(t, ip, fp, Z, zr):
+    """Z[zr, :nhl] = the harmonic loads a sin(w t + p) at t, Z[zr, nhl] = the runout error."""
+    o = ip[O_HL]
+    nhl = ip[I_NHL]
+    for k in range(nhl):
+        Z[zr, k] = fp[o + 3 * k] * math.sin(fp[o + 3 * k + 1] * t + fp[o + 3 * k + 2])
+    ro = ip[O_RO]
+    er = 0.0
+    for k in range(ip[I_NRO]):
+        er += fp[ro + 3 * k] * math.sin(fp[ro + 3 * k + 1] * t + fp[ro + 3 * k + 2])
+    Z[zr, nhl] = er
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _coeffs(Z, zr, sr, it, ip, fp, cr, aux):
+    """The coefficients of G_nl (row cr of Z) from the readouts in row zr of Z and the loads
+    in row sr (``_loads``), table index it; the element values into aux as ``nonlinear``."""
+    nmesh, nsp, nth, nhl = ip[I_NMESH], ip[I_NSP], ip[I_NTH], ip[I_NHL]
+    dz = ip[I_DEADZONE]
+    tw = ip[O_TABW]
+    er = Z[sr, nhl]
+    for i in range(nmesh):
+        d = Z[zr, 2 * i]
+        dd = Z[zr, 2 * i + 1]
+        x = d - fp[ip[O_ETAB] + i * tw + it] - er
+        b = fp[ip[O_MB] + i]
+        fx = deadzone(x, b) if dz == 1 else x - b
+        kt = fp[ip[O_KTAB] + i * tw + it]
+        Z[cr, i] = kt * fx - fp[ip[O_MKM] + i] * (d - b)
+        aux[i] = kt * fx + fp[ip[O_MC] + i] * dd
+        aux[2 + i] = d
+        aux[4 + i] = dd
+        aux[6 + i] = x
+    for i in range(nsp):
+        w = Z[zr, 2 * nmesh + i]
+        wc = fp[ip[O_SPW] + i]
+        ts = 0.0
+        if w > wc:
+            ts = fp[ip[O_SPK] + i] * (w - wc)
+        elif w < -wc:
+            ts = fp[ip[O_SPK] + i] * (w + wc)
+        Z[cr, nmesh + i] = ts
+        aux[8 + i] = ts
+    for i in range(nth):
+        s = fp[ip[O_THS] + i]
+        hs = fp[ip[O_THHS] + i]
+        hf = fp[ip[O_THH0] + i] + s * Z[zr, 2 * nmesh + nsp + 2 * i]
+        rr = hs / hf
+        Z[cr, nmesh + nsp + i] = fp[ip[O_THD0] + i] * (rr * rr * rr - 1.0) * Z[zr, 2 * nmesh + nsp + 2 * i + 1]
+        aux[12 + i] = hf / hs
+    o = nmesh + nsp + nth
+    for k in range(nhl):
+        Z[cr, o + k] = Z[sr, k]
+    Z[cr, o + nhl] = 1.0
+
+
+# rows of the step's scratch array Z (``etd_step``)
+Z_CU, Z_CA, Z_CB, Z_CC, Z_Z, Z_LT, Z_LH, Z_LE, Z_P, Z_Y = range(10)
+NZROWS = 10
+
+
+@njit(cache=True, error_model="numpy")
+def etd_step(W, yr, ynr, t, it, h, ip, fp, lr, aux, aux_s, Z):
+    """One ETDRK4 step of length h (s) from the state in row yr of W (at t, table index it)
+    into row ynr, in the low-rank form (``_lowrank``'s lr; Z scratch, ``NZROWS`` x (m + 2 q)).
+
+    Afterwards aux holds the element values at (y, t), aux[10 + i] the part of mesh i's
+    relative acceleration from N(y, t), and row Z_LT of Z the loads at t; aux_s is scratch."""
+    n = ip[I_NDOF]
+    m = 2 * n
+    nmesh, nsp, nth = ip[I_NMESH], ip[I_NSP], ip[I_NTH]
+    q, r = _sizes(ip)
+    w = m + 2 * q
+    _loads(t, ip, fp, Z, Z_LT)
+    _loads(t + 0.5 * h, ip, fp, Z, Z_LH)
+    _loads(t + h, ip, fp, Z, Z_LE)
+    # the readouts of y itself, as ``nonlinear`` forms them
+    for i in range(nmesh):
+        oi = ip[O_MIDX] + MAXNNZ * i
+        ov = ip[O_MVAL] + MAXNNZ * i
+        d = 0.0
+        dd = 0.0
+        for k in range(ip[ip[O_MNNZ] + i]):
+            j = ip[oi + k]
+            d += fp[ov + k] * W[yr, j]
+            dd += fp[ov + k] * W[yr, n + j]
+        Z[Z_Z, 2 * i] = d
+        Z[Z_Z, 2 * i + 1] = dd
+    for i in range(nsp):
+        Z[Z_Z, 2 * nmesh + i] = W[yr, ip[ip[O_SPIJ] + 2 * i]] - W[yr, ip[ip[O_SPIJ] + 2 * i + 1]]
+    for i in range(nth):
+        dof = ip[ip[O_THDOF] + i]
+        Z[Z_Z, 2 * nmesh + nsp + 2 * i] = W[yr, dof]
+        Z[Z_Z, 2 * nmesh + nsp + 2 * i + 1] = W[yr, n + dof]
+    _coeffs(Z, Z_Z, Z_LT, it, ip, fp, Z_CU, aux)
+    # P = [E y, rho E2 y, rho E2 E2 y]: y into a local row, four inputs per pass
+    for j in range(m):
+        Z[Z_Y, j] = W[yr, j]
+    for i in range(w):
+        Z[Z_P, i] = 0.0
+    j = 0
+    while j + 4 <= m:
+        x0 = Z[Z_Y, j]
+        x1 = Z[Z_Y, j + 1]
+        x2 = Z[Z_Y, j + 2]
+        x3 = Z[Z_Y, j + 3]
+        for i in range(w):
+            Z[Z_P, i] += (lr[j, i] * x0 + lr[j + 1, i] * x1) + (lr[j + 2, i] * x2 + lr[j + 3, i] * x3)
+        j += 4
+    while j < m:
+        x0 = Z[Z_Y, j]
+        for i in range(w):
+            Z[Z_P, i] += lr[j, i] * x0
+        j += 1
+    rs = m + 3 * r
+    # stage a: rho (E2 y + Q N_u)
+    for l in range(q):
+        s = Z[Z_P, m + l]
+        for k in range(r):
+            s += lr[rs + k, l] * Z[Z_CU, k]
+        Z[Z_Z, l] = s
+    _coeffs(Z, Z_Z, Z_LH, it + 1, ip, fp, Z_CA, aux_s)
+    for l in range(q):
+        s = Z[Z_P, m + l]
+        for k in range(r):
+            s += lr[rs + k, l] * Z[Z_CA, k]
+        Z[Z_Z, l] = s
+    _coeffs(Z, Z_Z, Z_LH, it + 1, ip, fp, Z_CB, aux_s)
+    # stage c: rho (E2 a + Q (2 N_b - N_u)), a = E2 y + Q N_u
+    for l in range(q):
+        s = Z[Z_P, m + q + l]
+        for k in range(r):
+            s += lr[rs + k, q + l] * Z[Z_CU, k] + lr[rs + k, l] * (2.0 * Z[Z_CB, k] - Z[Z_CU, k])
+        Z[Z_Z, l] = s
+    _coeffs(Z, Z_Z, Z_LE, it + 2, ip, fp, Z_CC, aux_s)
+    for i in range(nmesh):
+        s = 0.0
+        for k in range(r):
+            s += lr[rs + k, 2 * q + i] * Z[Z_CU, k]
+        aux[10 + i] = s
+    # y_new = E y + F1 N_u + F2 2 (N_a + N_b) + F3 N_c
     for i in range(m):
-        W[R_E2Y, i] = 0.0
-    _axpy_t(mat, rE2, W, yr, R_E2Y, m, m)
-    for i in range(m):
-        W[R_A, i] = W[R_E2Y, i]
-    _axpy_t(mat, rQ, W, R_NU, R_A, n, m)
-    nonlinear(W, R_A, t + 0.5 * h, it + 1, ip, fp, R_NA, aux_s, G)
-    for i in range(m):
-        W[R_B, i] = W[R_E2Y, i]
-    _axpy_t(mat, rQ, W, R_NA, R_B, n, m)
-    nonlinear(W, R_B, t + 0.5 * h, it + 1, ip, fp, R_NB, aux_s, G)
-    for i in range(m):
-        W[R_C, i] = 0.0
-    _axpy_t(mat, rE2, W, R_A, R_C, m, m)
-    for i in range(n):
-        W[R_S, i] = 2.0 * W[R_NB, i] - W[R_NU, i]
-    _axpy_t(mat, rQ, W, R_S, R_C, n, m)
-    nonlinear(W, R_C, t + h, it + 2, ip, fp, R_NC, aux_s, G)
-    for i in range(m):
-        W[ynr, i] = 0.0
-    _axpy_t(mat, rE, W, yr, ynr, m, m)
-    _axpy_t(mat, rF1, W, R_NU, ynr, n, m)
-    for i in range(n):
-        W[R_S, i] = 2.0 * (W[R_NA, i] + W[R_NB, i])
-    _axpy_t(mat, rF2, W, R_S, ynr, n, m)
-    _axpy_t(mat, rF3, W, R_NC, ynr, n, m)
+        W[ynr, i] = Z[Z_P, i]
+    for k in range(r):
+        c1 = Z[Z_CU, k]
+        c2 = 2.0 * (Z[Z_CA, k] + Z[Z_CB, k])
+        c3 = Z[Z_CC, k]
+        for i in range(m):
+            W[ynr, i] += (lr[m + k, i] * c1 + lr[m + r + k, i] * c2) + lr[m + 2 * r + k, i] * c3
+
+
+NROWS = 2  # rows of the state array W (the state and the next)
 
 
 ST_STEADY, ST_NOT_STEADY, ST_DIVERGED, ST_FILM = 0, 1, 2, 3
@@ -375,7 +627,8 @@ def run_item(ip, fp, mat, y0, ydir, met, poin, series, yend, res):
     yr, ynr = 0, 1
     for k in range(m):
         W[yr, k] = y0[k]
-    G = np.empty(n)
+    lr = _lowrank(ip, fp, mat)
+    Z = np.zeros((NZROWS, lr.shape[1]))
     aux = np.zeros(16)
     aux_s = np.zeros(16)
     smp = np.zeros(6)
@@ -409,8 +662,8 @@ def run_item(ip, fp, mat, y0, ydir, met, poin, series, yend, res):
         slot = kp % nwin
         for j in range(N):
             t = t0 + (kp * N + j) * h
-            etd_step(W, yr, ynr, t, 2 * j, h, ip, fp, mat, aux, aux_s, G)
-            _metrics(W, yr, t, j, ip, fp, cur, aux, sring, slot * N + j)
+            etd_step(W, yr, ynr, t, 2 * j, h, ip, fp, lr, aux, aux_s, Z)
+            _metrics(W, yr, t, j, ip, fp, cur, aux, sring, slot * N + j, Z)
             yr, ynr = ynr, yr
         for q in range(met.shape[0]):
             per[slot, q] = cur[q]
@@ -472,8 +725,8 @@ def run_item(ip, fp, mat, y0, ydir, met, poin, series, yend, res):
     for kl in range(ip[I_LYAP]):
         for j in range(N):
             t = t0 + (kl * N + j) * h
-            etd_step(W, yr, ynr, t, 2 * j, h, ip, fp, mat, aux, aux_s, G)
-            etd_step(Ws, ysr, ysnr, t, 2 * j, h, ip, fp, mat, auxl, aux_s, G)
+            etd_step(W, yr, ynr, t, 2 * j, h, ip, fp, lr, aux, aux_s, Z)
+            etd_step(Ws, ysr, ysnr, t, 2 * j, h, ip, fp, lr, auxl, aux_s, Z)
             ysr, ysnr = ysnr, ysr
             yr, ynr = ynr, yr
         if not (_film_ok(aux, ip, fmin) and _film_ok(auxl, ip, fmin)):
@@ -488,8 +741,9 @@ def run_item(ip, fp, mat, y0, ydir, met, poin, series, yend, res):
 
 
 @njit(cache=True, error_model="numpy")
-def _metrics(W, yr, t, j, ip, fp, met, aux, series, row):
-    """Accumulate the window metrics for the state y at time t (step j of its mesh period)."""
+def _metrics(W, yr, t, j, ip, fp, met, aux, series, row, Z):
+    """Accumulate the window metrics for the state y at time t (step j of its mesh period),
+    after ``etd_step`` from it: aux and Z's row Z_LT hold the values at (y, t)."""
     n = ip[I_NDOF]
     m = 2 * n
     nmesh = ip[I_NMESH]
@@ -510,10 +764,7 @@ def _metrics(W, yr, t, j, ip, fp, met, aux, series, row):
         oh = ip[O_HROW] + i * 2 * ip[I_NMAX]
         for k in range(m):
             acc += fp[oh + k] * W[yr, k]
-        oi = ip[O_MIDX] + MAXNNZ * i
-        ov = ip[O_MVAL] + MAXNNZ * i
-        for k in range(ip[ip[O_MNNZ] + i]):
-            acc += fp[ov + k] * W[R_NU, ip[oi + k]]
+        acc += aux[10 + i]  # h_i . N(y, t)
         met[M_ASUM + i] += acc
         met[M_ASQ + i] += acc * acc
         x = aux[6 + i]
@@ -556,10 +807,8 @@ def _metrics(W, yr, t, j, ip, fp, met, aux, series, row):
         r = 1.0 / aux[12 + i]
         vz = W[yr, n + ip[ip[O_THDOF] + i]]
         met[M_DSQ] += -fp[ip[O_THD0] + i] * (r * r * r - 1.0) * vz * vz
-    o = ip[O_HL]
     for k in range(ip[I_NHL]):
-        met[M_PH + k] += (fp[o + 3 * k] * math.sin(fp[o + 3 * k + 1] * t + fp[o + 3 * k + 2])
-                          * W[yr, n + ip[ip[O_HLD] + k]])
+        met[M_PH + k] += Z[Z_LT, k] * W[yr, n + ip[ip[O_HLD] + k]]
     dl = 0.0
     for e in range(ip[I_NC]):
         dl += fp[ip[O_CV] + e] * W[yr, n + ip[ip[O_CIJ] + 2 * e]] * W[yr, n + ip[ip[O_CIJ] + 2 * e + 1]]

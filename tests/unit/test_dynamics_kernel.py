@@ -34,7 +34,7 @@ def test_kernel_rhs_equals_reference_rhs(ref, material, extra):
     rhs = ReferenceRHS(m)
     rng = np.random.default_rng(7)
     n = 26
-    W = np.zeros((K.NROWS, 2 * n))
+    W = np.zeros((3, 2 * n))  # the state in row 0, N into row 2
     G = np.zeros(n)
     aux = np.zeros(16)
     scale = np.abs(s.y0) + 1e-6
@@ -51,6 +51,64 @@ def test_kernel_rhs_equals_reference_rhs(ref, material, extra):
         assert_allclose(kernel, ref_, rtol=1e-9, atol=1e-9 * np.abs(ref_).max())
         _, F = rhs.forces(t, y)
         assert_allclose(aux[:2], F, rtol=1e-9, atol=1e-9 * max(abs(F[0]), abs(F[1]), 1.0))
+
+
+def _dense_etdrk4(s, ip, fp, y, t, j):
+    """Cox & Matthews' ETDRK4 step with the dense matrices and ``nonlinear``'s N."""
+    n = len(y) // 2
+    E, E2, Q, F1, F2, F3 = s.mats
+    W = np.zeros((3, 2 * n))
+    aux, G = np.zeros(16), np.zeros(n)
+
+    def N(z, tt, it):
+        W[0] = z
+        K.nonlinear(W, 0, tt, it, ip, fp, 2, aux, G)
+        return W[2, :n].copy()
+
+    h = s.h
+    nu = N(y, t, 2 * j)
+    a = E2 @ y + Q @ nu
+    na = N(a, t + h / 2, 2 * j + 1)
+    b = E2 @ y + Q @ na
+    nb = N(b, t + h / 2, 2 * j + 1)
+    c = E2 @ a + Q @ (2 * nb - nu)
+    nc = N(c, t + h, 2 * j + 2)
+    return E @ y + F1 @ nu + F2 @ (2 * (na + nb)) + F3 @ nc, nu
+
+
+@pytest.mark.parametrize("material,extra", [("silicone_rubber", {}), ("spring_steel", {"gear_pair.stagger_deg": 3.0})])
+def test_lowrank_step_equals_dense_etdrk4(ref, material, extra):
+    """``etd_step`` (the forces' low-rank form) is the dense ETDRK4 step to round-off (about
+    1e-15 of the state's scale measured), at random states with the teeth apart, in back contact
+    and the splines engaged."""
+    d = ref.updated({"ring.material": material, **extra})
+    m = build_model(d, options=ModelOptions(mesh="contact_line", bearing="short"))
+    s = model_system(m)
+    s.build_mats()
+    pk = pack([s])
+    ip, fp, mat = pk.ip[0], pk.fp[0], pk.mat[0]
+    lr = K._lowrank(ip, fp, mat)
+    Z = np.zeros((K.NZROWS, lr.shape[1]))
+    rng = np.random.default_rng(11)
+    n = 26
+    scale = np.abs(s.y0) + 1e-6
+    W = np.zeros((K.NROWS, 2 * n))
+    aux, aux_s = np.zeros(16), np.zeros(16)
+    for trial in range(10):
+        y = s.y0 + rng.standard_normal(2 * n) * scale * 0.3
+        y[~np.isin(np.arange(2 * n) % n, m.alias)] = 0.0
+        j = int(rng.integers(0, s.n_steps))
+        t = j * s.h
+        W[0] = y
+        K.etd_step(W, 0, 1, t, 2 * j, s.h, ip, fp, lr, aux, aux_s, Z)
+        dense, nu = _dense_etdrk4(s, ip, fp, y, t, j)
+        scale_y = np.abs(dense[:n]).max(), np.abs(dense[n:]).max()
+        assert_allclose(W[1, :n], dense[:n], rtol=0, atol=1e-13 * scale_y[0])
+        assert_allclose(W[1, n:], dense[n:], rtol=0, atol=1e-13 * scale_y[1])
+        for i in range(2):  # the mesh accelerations' N part that the metrics use
+            oi, ov = ip[K.O_MIDX] + K.MAXNNZ * i, ip[K.O_MVAL] + K.MAXNNZ * i
+            h_nu = sum(fp[ov + k] * nu[ip[oi + k]] for k in range(ip[ip[K.O_MNNZ] + i]))
+            assert_allclose(aux[10 + i], h_nu, rtol=1e-10, atol=1e-12 * np.abs(nu).max())
 
 
 def test_phi_functions_of_a_scalar():
