@@ -223,12 +223,16 @@ def _readouts(ip, fp, n):
 
 @njit(cache=True, error_model="numpy")
 def _lowrank(ip, fp, mat):
-    """The step's matrices in the low-rank form (see above), rows of one array (width m + 2 q):
+    """The step's matrices in the low-rank form (see above), rows of one array (width
+    m + 2 q + nmesh):
 
-    [0, m): row j = (E[:, j], (rho E2)[:, j], (rho E2 E2)[:, j]);
+    [0, m): row j = (E[:, j], (rho E2)[:, j], (rho E2 E2)[:, j], the metrics' acceleration rows
+    HROW_i[j] (mesh i's relative acceleration from L y));
     [m, m + 3 r): F1 P_a g_k, F2 P_a g_k, F3 P_a g_k (k < r), each a row of m;
     [m + 3 r, m + 4 r): row k = (rho Q P_a g_k (q), rho E2 Q P_a g_k (q), the mesh readouts
-    h_i . (P_a g_k) of the accelerations (nmesh)).
+    h_i . (P_a g_k) of the accelerations (nmesh));
+    [m + 4 r, m + 4 r + n): row b = D[:, b] (n), D the metrics' damping-power form (the ``O_CV``
+    entries summed: v^T D v = sum_e c_e v_i v_j).
     Coefficient order: meshes, spline stops, films, harmonic loads, f0 (coefficient 1)."""
     n = ip[I_NDOF]
     m = 2 * n
@@ -282,14 +286,21 @@ def _lowrank(ip, fp, mat):
             for i in range(m):
                 s += RE2[l, i] * mat[rE2 + j, i]
             RE22[l, j] = s
-    w = m + 2 * q
-    lr = np.zeros((m + 4 * r, w))
+    w = max(m + 2 * q + nmesh, n)
+    lr = np.zeros((m + 4 * r + n, w))
+    od = m + 4 * r
+    for e in range(ip[I_NC]):
+        a = ip[ip[O_CIJ] + 2 * e]
+        b = ip[ip[O_CIJ] + 2 * e + 1]
+        lr[od + b, a] += fp[ip[O_CV] + e]
     for j in range(m):
         for i in range(m):
             lr[j, i] = mat[rE + j, i]
         for l in range(q):
             lr[j, m + l] = RE2[l, j]
             lr[j, m + q + l] = RE22[l, j]
+        for i in range(nmesh):
+            lr[j, m + 2 * q + i] = fp[ip[O_HROW] + i * mm + j]
     # Q P_a g_k, then its readouts; F_i P_a g_k
     QP = np.zeros(m)
     for k in range(r):
@@ -385,18 +396,19 @@ Z_CU, Z_CA, Z_CB, Z_CC, Z_Z, Z_LT, Z_LH, Z_LE, Z_P, Z_Y = range(10)
 NZROWS = 10
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def etd_step(W, yr, ynr, t, it, h, ip, fp, lr, aux, aux_s, Z):
     """One ETDRK4 step of length h (s) from the state in row yr of W (at t, table index it)
     into row ynr, in the low-rank form (``_lowrank``'s lr; Z scratch, ``NZROWS`` x (m + 2 q)).
 
     Afterwards aux holds the element values at (y, t), aux[10 + i] the part of mesh i's
-    relative acceleration from N(y, t), and row Z_LT of Z the loads at t; aux_s is scratch."""
+    relative acceleration from N(y, t), row Z_LT of Z the loads at t and Z[Z_P, m + 2 q + i]
+    the part from L y; aux_s is scratch."""
     n = ip[I_NDOF]
     m = 2 * n
     nmesh, nsp, nth = ip[I_NMESH], ip[I_NSP], ip[I_NTH]
     q, r = _sizes(ip)
-    w = m + 2 * q
+    w = lr.shape[1]
     _loads(t, ip, fp, Z, Z_LT)
     _loads(t + 0.5 * h, ip, fp, Z, Z_LH)
     _loads(t + h, ip, fp, Z, Z_LE)
@@ -419,7 +431,7 @@ def etd_step(W, yr, ynr, t, it, h, ip, fp, lr, aux, aux_s, Z):
         Z[Z_Z, 2 * nmesh + nsp + 2 * i] = W[yr, dof]
         Z[Z_Z, 2 * nmesh + nsp + 2 * i + 1] = W[yr, n + dof]
     _coeffs(Z, Z_Z, Z_LT, it, ip, fp, Z_CU, aux)
-    # P = [E y, rho E2 y, rho E2 E2 y]: y into a local row, four inputs per pass
+    # P = [E y, rho E2 y, rho E2 E2 y, HROW y]: y into a local row, four inputs per pass
     for j in range(m):
         Z[Z_Y, j] = W[yr, j]
     for i in range(w):
@@ -663,7 +675,7 @@ def run_item(ip, fp, mat, y0, ydir, met, poin, series, yend, res):
         for j in range(N):
             t = t0 + (kp * N + j) * h
             etd_step(W, yr, ynr, t, 2 * j, h, ip, fp, lr, aux, aux_s, Z)
-            _metrics(W, yr, t, j, ip, fp, cur, aux, sring, slot * N + j, Z)
+            _metrics(W, yr, t, j, ip, fp, cur, aux, sring, slot * N + j, Z, lr)
             yr, ynr = ynr, yr
         for q in range(met.shape[0]):
             per[slot, q] = cur[q]
@@ -740,8 +752,8 @@ def run_item(ip, fp, mat, y0, ydir, met, poin, series, yend, res):
         yend[k] = W[yr, k]
 
 
-@njit(cache=True, error_model="numpy")
-def _metrics(W, yr, t, j, ip, fp, met, aux, series, row, Z):
+@njit(cache=True, error_model="numpy", inline="always")
+def _metrics(W, yr, t, j, ip, fp, met, aux, series, row, Z, lr):
     """Accumulate the window metrics for the state y at time t (step j of its mesh period),
     after ``etd_step`` from it: aux and Z's row Z_LT hold the values at (y, t)."""
     n = ip[I_NDOF]
@@ -749,6 +761,7 @@ def _metrics(W, yr, t, j, ip, fp, met, aux, series, row, Z):
     nmesh = ip[I_NMESH]
     dz = ip[I_DEADZONE]
     rec = ip[I_REC] == 1
+    oa = m + 2 * _sizes(ip)[0]   # HROW_i y in the step's pass over y
     met[M_NS] += 1.0
     fsum = 0.0
     for i in range(nmesh):
@@ -760,11 +773,7 @@ def _metrics(W, yr, t, j, ip, fp, met, aux, series, row, Z):
         d = aux[2 + i]
         met[M_DMIN + i] = min(met[M_DMIN + i], d)
         met[M_DMAX + i] = max(met[M_DMAX + i], d)
-        acc = 0.0
-        oh = ip[O_HROW] + i * 2 * ip[I_NMAX]
-        for k in range(m):
-            acc += fp[oh + k] * W[yr, k]
-        acc += aux[10 + i]  # h_i . N(y, t)
+        acc = Z[Z_P, oa + i] + aux[10 + i]  # HROW_i y + h_i . N(y, t)
         met[M_ASUM + i] += acc
         met[M_ASQ + i] += acc * acc
         x = aux[6 + i]
@@ -809,10 +818,24 @@ def _metrics(W, yr, t, j, ip, fp, met, aux, series, row, Z):
         met[M_DSQ] += -fp[ip[O_THD0] + i] * (r * r * r - 1.0) * vz * vz
     for k in range(ip[I_NHL]):
         met[M_PH + k] += Z[Z_LT, k] * W[yr, n + ip[ip[O_HLD] + k]]
-    dl = 0.0
-    for e in range(ip[I_NC]):
-        dl += fp[ip[O_CV] + e] * W[yr, n + ip[ip[O_CIJ] + 2 * e]] * W[yr, n + ip[ip[O_CIJ] + 2 * e + 1]]
-    met[M_DLIN] += dl
+    # v^T (D v): D v as axpys over D's columns (contiguous, vectorised) into the scratch row
+    # Z_Y, then one short dot product; the sum over the ~180 (i, j, c) entries with two
+    # gathers each took a fifth of the step
+    od = m + 4 * _sizes(ip)[1]
+    for a in range(n):
+        Z[Z_Y, a] = 0.0
+    for b in range(n):
+        vb = W[yr, n + b]
+        for a in range(n):
+            Z[Z_Y, a] += lr[od + b, a] * vb
+    d0 = 0.0
+    d1 = 0.0
+    for a in range(0, n - 1, 2):
+        d0 += W[yr, n + a] * Z[Z_Y, a]
+        d1 += W[yr, n + a + 1] * Z[Z_Y, a + 1]
+    if n % 2 == 1:
+        d0 += W[yr, 2 * n - 1] * Z[Z_Y, n - 1]
+    met[M_DLIN] += d0 + d1
     pc = 0.0
     for e in range(ip[I_NKS]):
         pc -= fp[ip[O_KSV] + e] * W[yr, n + ip[ip[O_KSIJ] + 2 * e]] * W[yr, ip[ip[O_KSIJ] + 2 * e + 1]]
