@@ -399,7 +399,7 @@ NZROWS = 10
 @njit(cache=True, error_model="numpy", inline="always")
 def etd_step(W, yr, ynr, t, it, h, ip, fp, lr, aux, aux_s, Z):
     """One ETDRK4 step of length h (s) from the state in row yr of W (at t, table index it)
-    into row ynr, in the low-rank form (``_lowrank``'s lr; Z scratch, ``NZROWS`` x (m + 2 q)).
+    into row ynr, in the low-rank form (``_lowrank``'s lr; Z scratch, ``NZROWS`` x lr's width).
 
     Afterwards aux holds the element values at (y, t), aux[10 + i] the part of mesh i's
     relative acceleration from N(y, t), row Z_LT of Z the loads at t and Z[Z_P, m + 2 q + i]
