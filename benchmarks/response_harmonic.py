@@ -5,8 +5,9 @@
     -> benchmarks/results/response_harmonic.json
 
 For every buildable point of both datasets the model is built (``build_model``, the dataset's own
-settings: learned bearing, LTCA reuse) and solved by ``physics.dynamics.harmonic`` (one build and
-47 complex 26 x 26 solves; the full model's time integration is 10-20 times dearer). Then, on
+settings: learned bearing, LTCA reuse) and solved by ``physics.dynamics.harmonic`` (one build,
+Hill's method over 8 mesh harmonics and the higher ones alone: about 50 ms a design, where the
+full model's time integration takes 0.3-0.7 s). Then, on
 the same training and held-out sets, with ``assess_response``'s measures:
 
 1. ``harmonic_alone``: the harmonic balance's own DLC, LSC, imbalance and RMS acceleration

@@ -8,15 +8,18 @@ delta = delta_s + delta', it is
     F_i = k_i(t) (delta_s,i - e_i(t) - b) + k_m,i delta'_i + c_i d(delta'_i)/dt
           + (k_i(t) - k_m,i) delta'_i - k_i(t) r(t),
 
-and this module keeps everything but the parametric product (k_i - k_m,i) delta'_i, the
-backlash nonlinearity and the spline stops (open: the stops' static state):
+and this module keeps everything but the backlash nonlinearity and the spline stops (open: the
+stops' static state), with the parametric product (k_i - k_m,i) delta'_i over the first mesh
+harmonics (Hill's method, ``parametric``; 0: none):
 
 * the blocked force g_i(t) = k_i(t) (delta_s,i - e_i(t) - b) minus its mean, periodic in the mesh
   cycle (stiffness variation times the static compression, and the transmission error), acting
-  on the structure as -h_i g_i(t), is expanded in its harmonics n w_m; each is solved with the
-  dynamic stiffness K - (n w)^2 M + i n w C of ``modal.linear_matrices`` (meshes at k_m, thrust
-  films at their static thickness), and the mesh force harmonic is
-  F_i,n = g_i,n + (k_m,i + i n w c_i) h_i . Q_n;
+  on the structure as -h_i g_i(t), is expanded in its harmonics n w_m. The first ``parametric``
+  harmonics (both signs) are solved together, the stiffness variation's Fourier coefficients
+  dk_i,p coupling harmonic m into n through dk_i,n-m h_i h_i^T; the higher ones each alone with
+  the dynamic stiffness K - (n w)^2 M + i n w C of ``modal.linear_matrices`` (meshes at k_m,
+  thrust films at their static thickness). The mesh force harmonic is
+  F_i,n = g_i,n + (k_m,i + i n w c_i) h_i . Q_n + sum_m dk_i,n-m h_i . Q_m;
 * each runout a sin(w t + p) (common to both meshes, blocked force -k_m,i a) and each torque
   fluctuation (a harmonic torque on its disk) is solved at its own frequency the same way.
 
@@ -28,9 +31,12 @@ so their amplitudes add to its peak:
 
 Validation (``tests/validation/test_harmonic_balance.py``): with the stiffness variation switched
 off the model is linear as long as no tooth separates, and this DLC agrees with the time
-integration to 2e-4 on the located design and its variants; with the stiffness variation on, the
-parametric term it leaves out makes it 1-2 % low. It costs one ``build_model`` and a few dozen
-26 x 26 complex solves: it is a physics feature for the response surrogate and a check of the
+integration to 2e-4 on the located design and its variants; with the stiffness variation on, it
+is 0.2-0.8 % low on DLC and 1-3 % on the RMS acceleration with the default ``parametric=8`` (at
+the mean stiffness alone, ``parametric=0``: 0.2-1.6 % and 4-15 %). What is left is the coupling
+of the stiffness variation with the runout and torque responses and the rectified mean (the
+n = 0 block is not solved). It costs one ``build_model``, one 416 x 416 complex solve and a
+few dozen 26 x 26 ones (20 ms; 4 ms with ``parametric=0``): it is a physics feature for the response surrogate and a check of the
 integrator, not a replacement of the nonlinear model (no contact loss, no sub-harmonics).
 """
 
@@ -79,30 +85,77 @@ def _mesh_force_at(model, K, M, C, w: float, f: np.ndarray, blocked: np.ndarray)
     return F, -w * w * d
 
 
-def harmonic_response(model, samples: int = 96) -> HarmonicResponse:
+def _parametric(model, K, M, C, G: np.ndarray, dk: np.ndarray, w_m: float, P: int) -> tuple[np.ndarray, np.ndarray]:
+    """Hill's method over the mesh harmonics n = +-1 .. +-P: the responses Q_n (2P, ndof) with the
+    parametric coupling sum_m dk_i[n - m] h_i h_i^T Q_m of the stiffness variation (``dk`` (2, S):
+    the Fourier coefficients of k_i - k_m,i, index modulo S), forced by the blocked harmonics ``G``
+    (2, S). The n = 0 block (the mean deflection the products rectify) is left out: its K is
+    singular in the free rotation (and a floating pinion's axial motion), and its effect is of
+    second order in the stiffness variation."""
+    n_dof = len(K)
+    ns = [n for n in range(-P, P + 1) if n != 0]
+    H = np.array([me.h for me in model.meshes])  # (2, ndof)
+    A = np.zeros((len(ns) * n_dof, len(ns) * n_dof), complex)
+    b = np.zeros(len(ns) * n_dof, complex)
+    for a, n in enumerate(ns):
+        w = n * w_m
+        r = slice(a * n_dof, (a + 1) * n_dof)
+        A[r, r] += K - w * w * M + 1j * w * C
+        b[r] = -(H[0] * G[0, n] + H[1] * G[1, n])
+        for c, m in enumerate(ns):
+            cc = slice(c * n_dof, (c + 1) * n_dof)
+            for i in range(2):
+                A[r, cc] += dk[i, n - m] * np.outer(H[i], H[i])
+    return np.array(ns), np.linalg.solve(A, b).reshape(len(ns), n_dof)
+
+
+def harmonic_response(model, samples: int = 96, parametric: int = 8) -> HarmonicResponse:
     """The linear harmonic balance of ``model`` (a ``build_model`` result), with the mesh cycle
-    sampled at ``samples`` phases (harmonics up to samples / 2 - 1 solved)."""
+    sampled at ``samples`` phases (harmonics up to samples / 2 - 1 solved); ``parametric``: the
+    mesh harmonics (1 .. parametric) solved together with the stiffness variation's parametric
+    coupling (Hill's method, ``_parametric``); 0: every harmonic alone at the mean stiffness."""
     if samples < 8 or samples % 2:
         raise ValueError(f"samples = {samples}: must be an even number >= 8")
+    if not 0 <= parametric < samples // 4:
+        raise ValueError(f"parametric = {parametric}: must be in [0, {samples // 4 - 1}] for {samples} samples")
     K, C = linear_matrices(model)
     M = np.diag(model.M) if model.M.ndim == 1 else model.M
     Fs = model.F_static_N
     phi = np.arange(samples) * (2.0 * np.pi / samples)
-    blocked = []
+    blocked, stiff = [], []
     for me in model.meshes:
         d = me.h @ model.q_static
-        blocked.append(me.stiffness(phi) * (d - me.te(phi) - me.half_backlash_m))
+        k = me.stiffness(phi)
+        stiff.append(k - me.km_N_per_m)
+        blocked.append(k * (d - me.te(phi) - me.half_backlash_m))
     blocked = np.array(blocked)
     mean = blocked.mean(axis=1)
-    G = np.fft.rfft(blocked - mean[:, None], axis=1) / samples
+    Gfull = np.fft.fft(blocked - mean[:, None], axis=1) / samples  # index n mod samples
+    dk = np.fft.fft(np.array(stiff), axis=1) / samples
+    G = Gfull[:, :samples // 2 + 1]
     w_m = model.omega_mesh_rad_per_s
     n_h = samples // 2 - 1  # the Nyquist term of a real signal has no phase: left out
     Fh = np.zeros((2, G.shape[1]), complex)
     ms = np.zeros(2)  # mean square of the mesh accelerations
+    hq = {}  # n -> (h_1 Q_n, h_2 Q_n) of the parametric block
+    if parametric:
+        ns, Q = _parametric(model, K, M, C, Gfull, dk, w_m, parametric)
+        hq = {int(n): np.array([me.h @ q for me in model.meshes]) for n, q in zip(ns, Q)}
     for n in range(1, n_h + 1):
-        f = -(model.meshes[0].h * G[0, n] + model.meshes[1].h * G[1, n])
-        Fh[:, n], acc = _mesh_force_at(model, K, M, C, n * w_m, f, G[:, n])
+        if n in hq:
+            d = hq[n]
+            Fh[:, n] = G[:, n] + np.array([(me.km_N_per_m + 1j * n * w_m * me.c_Ns_per_m) * d[i]
+                                           for i, me in enumerate(model.meshes)])
+            acc = -(n * w_m) ** 2 * d
+        else:
+            f = -(model.meshes[0].h * G[0, n] + model.meshes[1].h * G[1, n])
+            Fh[:, n], acc = _mesh_force_at(model, K, M, C, n * w_m, f, G[:, n])
+        # the parametric products dk[n - m] h Q_m of the solved block, in every harmonic
+        for m, d in hq.items():
+            Fh[:, n] += dk[:, (n - m) % samples] * d
         ms += 2.0 * np.abs(acc) ** 2  # a harmonic X e^(i n phi) + c.c. has mean square 2 |X|^2
+    for m, d in hq.items():  # and the mean force they rectify
+        mean = mean + np.real(dk[:, (-m) % samples] * d)
     periodic = mean[:, None] + np.fft.irfft(Fh * samples, n=samples, axis=1)
     extra = np.zeros(2)
     for a, w, _ in model.runout:

@@ -4,8 +4,11 @@ Independent methods: the frequency-domain solve of the model linearised at its s
 and ETDRK4 over the 850-mesh-period window. With the stiffness variation switched off and every
 tooth in contact the model is linear, so the two must agree up to the integrator's error and the
 peak's sampling (measured 0.7e-4 to 1.5e-4 on DLC, 1e-5 on the imbalance); tolerance 5e-4. With
-the stiffness variation on, the harmonic balance leaves out the parametric term (k(t) - k_m)
-delta' and is low by 0.6-1.6 % (measured); checked as 0-3 % low.
+the stiffness variation on, the harmonic balance at the mean stiffness (``parametric=0``) leaves
+out the parametric term (k(t) - k_m) delta' and is low by 0.6-1.6 % on DLC and 13-15 % on the
+RMS acceleration (measured); Hill's method over the first 8 mesh harmonics (the default) brings
+the located design to 0.7 % low on DLC and 1 % on the RMS acceleration (measured; checked as
+0-1.2 % and 3 %).
 """
 
 from __future__ import annotations
@@ -37,18 +40,27 @@ def test_linear_model_agrees_with_the_integrator(changes):
     np.testing.assert_allclose(hb.rms_acceleration_m_per_s2, full.rms_acceleration_m_per_s2[0], rtol=0.05)
 
 
-def test_stiffness_variation_makes_it_a_little_low():
+def test_stiffness_variation_parametric_coupling():
     d = shipped_design("located")
     opts = ModelOptions(mesh_reuse=True, bearing="short")
     full = evaluate(d, options=opts)
-    hb = harmonic_response(build_model(d, options=opts))
-    rel = hb.dlc / full.dlc[0] - 1
-    assert np.all((rel < 0) & (rel > -0.03)), rel
-    # the static part is exact: the mean share is the static split (mean of k(t) x over the cycle)
-    np.testing.assert_allclose(hb.mean_share.sum(), 2.0, rtol=0.02)
+    model = build_model(d, options=opts)
+    mean_k = harmonic_response(model, parametric=0)
+    hill = harmonic_response(model)
+    rel0, rel = mean_k.dlc / full.dlc[0] - 1, hill.dlc / full.dlc[0] - 1
+    assert np.all((rel0 < -0.012) & (rel0 > -0.03)), rel0   # the mean stiffness misses the coupling
+    assert np.all((rel < 0) & (rel > -0.012)), rel          # Hill's method recovers most of it
+    acc0 = mean_k.rms_acceleration_m_per_s2 / full.rms_acceleration_m_per_s2[0] - 1
+    acc = hill.rms_acceleration_m_per_s2 / full.rms_acceleration_m_per_s2[0] - 1
+    assert np.all(acc0 < -0.10), acc0
+    np.testing.assert_allclose(acc, 0, atol=0.03)
+    # the static part is exact: the mean shares are the static split (mean of k(t) x over the cycle)
+    np.testing.assert_allclose(hill.mean_share.sum(), 2.0, rtol=0.02)
 
 
 def test_samples_must_be_even_and_enough():
     m = build_model(shipped_design("located"), options=ModelOptions(mesh_reuse=True, bearing="short"))
     with pytest.raises(ValueError, match="samples = 7"):
         harmonic_response(m, samples=7)
+    with pytest.raises(ValueError, match="parametric = 24"):
+        harmonic_response(m, samples=96, parametric=24)
