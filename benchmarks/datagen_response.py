@@ -1,6 +1,6 @@
 """Throughput of the response data generation (dynamics.full over datasets/specs/web_design.toml).
 
-    python benchmarks/datagen_response.py [--points 64] [--workers 2] [--designs 8]
+    python benchmarks/datagen_response.py [--points 512] [--workers 2] [--designs 8]
 
 1. End to end: ``generate`` on a process pool (sampling, design updates, model building,
    solving, storing) for the first N points of the default spec, in points and in buildable
@@ -129,7 +129,7 @@ def _per_design(spec, n: int) -> dict:
 
 def main() -> None:
     ap = argparse.ArgumentParser()
-    ap.add_argument("--points", type=int, default=64)
+    ap.add_argument("--points", type=int, default=512)
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--designs", type=int, default=8)
     a = ap.parse_args()
