@@ -95,6 +95,7 @@ def _parametric(model, K, M, C, G: np.ndarray, dk: np.ndarray, w_m: float, P: in
     n_dof = len(K)
     ns = [n for n in range(-P, P + 1) if n != 0]
     H = np.array([me.h for me in model.meshes])  # (2, ndof)
+    HH = [np.outer(h, h) for h in H]
     A = np.zeros((len(ns) * n_dof, len(ns) * n_dof), complex)
     b = np.zeros(len(ns) * n_dof, complex)
     for a, n in enumerate(ns):
@@ -105,7 +106,7 @@ def _parametric(model, K, M, C, G: np.ndarray, dk: np.ndarray, w_m: float, P: in
         for c, m in enumerate(ns):
             cc = slice(c * n_dof, (c + 1) * n_dof)
             for i in range(2):
-                A[r, cc] += dk[i, n - m] * np.outer(H[i], H[i])
+                A[r, cc] += dk[i, n - m] * HH[i]
     return np.array(ns), np.linalg.solve(A, b).reshape(len(ns), n_dof)
 
 
