@@ -56,9 +56,10 @@ test: install
 test-slow: install
 	$(BIN)/python -m pytest -m slow -q
 
-# the response surrogate's studies need its datasets: `make response-model` runs them
+# the response surrogate's studies need its datasets: `make response-model` runs two of them,
+# `benchmarks/response_harmonic.py --train DIR --test DIR` the third
 bench: install
-	@for b in benchmarks/[!_]*.py; do case $$b in *response_study.py|*surrogate_response.py) continue;; esac; \
+	@for b in benchmarks/[!_]*.py; do case $$b in *response_study.py|*surrogate_response.py|*response_harmonic.py) continue;; esac; \
 	  echo "== $$b"; PYTHONPATH=. $(BIN)/python $$b || exit 1; done
 
 # the shipped response surrogate, reproducibly: its training and held-out datasets (about an hour
