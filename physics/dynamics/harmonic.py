@@ -8,8 +8,8 @@ delta = delta_s + delta', it is
     F_i = k_i(t) (delta_s,i - e_i(t) - b) + k_m,i delta'_i + c_i d(delta'_i)/dt
           + (k_i(t) - k_m,i) delta'_i - k_i(t) r(t),
 
-and this module keeps everything but the backlash nonlinearity and the spline stops (open: the
-stops' static state), with the parametric product (k_i - k_m,i) delta'_i over the first mesh
+and this module keeps everything but the backlash nonlinearity and the spline stops' engaging
+and letting go (each stop stays in its static state: open, or engaged with its stiffness), with the parametric product (k_i - k_m,i) delta'_i over the first mesh
 harmonics (Hill's method, ``parametric``; 0: none):
 
 * the blocked force g_i(t) = k_i(t) (delta_s,i - e_i(t) - b) minus its mean, periodic in the mesh
@@ -120,6 +120,12 @@ def harmonic_response(model, samples: int = 96, parametric: int = 8) -> Harmonic
     if not 0 <= parametric < samples // 4:
         raise ValueError(f"parametric = {parametric}: must be in [0, {samples // 4 - 1}] for {samples} samples")
     K, C = linear_matrices(model)
+    # a spline stop engaged at rest (a half carrying more than its stop's share of the torque) is
+    # in the linearisation: its stiffness joins the ring's
+    for sp, e in zip(model.splines, np.atleast_1d(model.static.get("spline_engaged", []))):
+        if e != 0:
+            for i, j, sign in ((sp.i, sp.i, 1), (sp.j, sp.j, 1), (sp.i, sp.j, -1), (sp.j, sp.i, -1)):
+                K[i, j] += sign * sp.k_Nm_per_rad
     M = np.diag(model.M) if model.M.ndim == 1 else model.M
     Fs = model.F_static_N
     phi = np.arange(samples) * (2.0 * np.pi / samples)
