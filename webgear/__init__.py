@@ -17,7 +17,8 @@ Designs: ``load_design``, ``reference_design``, ``Design`` (``Design.updated``, 
 ``Operating``, ``design_summary``; ``search_catalogue`` (the materials a design search chooses from:
 the library's physical ones plus a design's own).
 Full model: ``evaluate``, ``build_model``, ``solve``, ``ModelOptions``, ``SolverSettings``,
-``Response``, ``Status``, ``Model``.
+``Response``, ``Status``, ``Model``; ``harmonic_response(build_model(d))``, the model linearised at
+its static solution and solved in the frequency domain (``physics.dynamics.harmonic``).
 Sweeps: ``sweep``, ``material_comparison``, ``SweepResult``.
 Surrogates: ``bundled_bearing()``, the shipped torch surrogate of the journal bearing (a
 ``BearingModel`` to pass as ``ModelOptions(bearing=...)``); ``bundled_response()``, the shipped
@@ -55,6 +56,7 @@ _EXPORTS = {
     "evaluate": "physics.evaluate", "build_model": "physics.dynamics.model", "Model": "physics.dynamics.model",
     "solve": "physics.dynamics.integrate", "ModelOptions": "physics.dynamics.settings",
     "SolverSettings": "physics.dynamics.settings", "Response": "physics.dynamics.response",
+    "harmonic_response": "physics.dynamics.harmonic", "HarmonicResponse": "physics.dynamics.harmonic",
     "Status": "physics.dynamics.response", "sweep": "physics.dynamics.sweep",
     "material_comparison": "physics.dynamics.sweep", "SweepResult": "physics.dynamics.sweep",
     "WebgearError": "physics.errors", "InputError": "physics.errors", "DesignError": "physics.errors",

@@ -119,6 +119,12 @@ def harmonic_response(model, samples: int = 96, parametric: int = 8) -> Harmonic
         raise ValueError(f"samples = {samples}: must be an even number >= 8")
     if not 0 <= parametric < samples // 4:
         raise ValueError(f"parametric = {parametric}: must be in [0, {samples // 4 - 1}] for {samples} samples")
+    contact = np.atleast_1d(model.static.get("mesh_contact", [1, 1]))
+    if np.any(contact != 1):
+        from ..errors import SolverError
+        raise SolverError(f"the harmonic balance linearises both meshes in drive contact; at rest the halves are "
+                          f"{['drive' if c == 1 else 'separated' if c == 0 else 'back' for c in contact]}: "
+                          "only the time integration (webgear simulate) models that")
     K, C = linear_matrices(model)
     # a spline stop engaged at rest (a half carrying more than its stop's share of the torque) is
     # in the linearisation: its stiffness joins the ring's

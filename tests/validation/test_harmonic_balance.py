@@ -64,3 +64,32 @@ def test_samples_must_be_even_and_enough():
         harmonic_response(m, samples=7)
     with pytest.raises(ValueError, match="parametric = 24"):
         harmonic_response(m, samples=96, parametric=24)
+
+
+def test_cli_simulate_harmonic(capsys):
+    """``webgear simulate --harmonic --json`` is ``harmonic_response`` of the same model; flags that
+    only the time integration uses are refused, naming the flag."""
+    import json
+
+    from webgear.cli.main import main
+    code = main(["simulate", "--design", "located", "--harmonic", "--bearing", "short", "--json"])
+    out = json.loads(capsys.readouterr().out)
+    assert code == 0 and out["method"] == "linear harmonic balance"
+    want = harmonic_response(build_model(shipped_design("located"), options=ModelOptions(bearing="short")))
+    np.testing.assert_allclose(out["dlc"], want.dlc, rtol=1e-12)
+    assert abs(out["imbalance"] - want.imbalance) < 1e-12
+    assert main(["simulate", "--design", "located", "--harmonic", "--steps", "32"]) == 2
+    assert "--steps" in capsys.readouterr().err
+    assert main(["simulate", "--design", "located", "--parametric", "4"]) == 2
+    assert "--parametric" in capsys.readouterr().err
+
+
+def test_open_mesh_is_refused():
+    """A half separated at rest is outside the linearisation: a SolverError, not a number."""
+    from physics.errors import SolverError
+    d = shipped_design("located").updated({"gear_pair.errors.timing_error_m": 10e-6, "operating.power_kW": 1.0})
+    m = build_model(d, options=ModelOptions(mesh_reuse=True, bearing="short"))
+    if np.all(np.atleast_1d(m.static["mesh_contact"]) == 1):
+        pytest.fail(f"the constructed design should open a half at rest: {m.static['mesh_contact']}")
+    with pytest.raises(SolverError, match="drive contact"):
+        harmonic_response(m)

@@ -95,11 +95,47 @@ def _design(args):
     return _located(args, d)
 
 
+def _harmonic(args: argparse.Namespace) -> int:
+    """``simulate --harmonic``: the linear harmonic balance instead of the time integration."""
+    from physics.dynamics.harmonic import harmonic_response
+    from physics.dynamics.model import build_model
+    d = _design(args)
+    h = harmonic_response(build_model(d, options=_options(args)), parametric=args.parametric)
+    out = {"design": d.meta.name, "method": "linear harmonic balance", "parametric_harmonics": args.parametric,
+           "dlc": h.dlc.tolist(), "lsc": h.lsc.tolist(), "imbalance": h.imbalance,
+           "rms_acceleration_m_per_s2": h.rms_acceleration_m_per_s2.tolist(), "mean_share": h.mean_share.tolist(),
+           "mesh_periodic_peak": h.mesh_periodic_peak.tolist(), "extra_amplitude": h.extra_amplitude.tolist(),
+           "harmonics": h.harmonics.tolist(), "frequencies_Hz": (h.frequencies_rad_per_s / (2 * np.pi)).tolist()}
+    if args.json:
+        emit_json(out)
+        return 0
+    print(f"design '{d.meta.name}', ring {d.ring.material}, {d.operating.power_kW:g} kW at {d.operating.speed_rpm:g} rpm: "
+          f"linear harmonic balance ({args.parametric} mesh harmonics with the parametric coupling; no tooth "
+          "separation, spline stops in their static state)")
+    rows = [[k] + list(v) for k, v in (("DLC", out["dlc"]), ("LSC (mesh cycle)", out["lsc"]),
+                                       ("RMS rel. acceleration m/s^2", out["rms_acceleration_m_per_s2"]),
+                                       ("mean force / F_static", out["mean_share"]),
+                                       ("1st mesh harmonic / F_static", [x[0] for x in out["harmonics"]]),
+                                       ("runout and torque parts / F_static", out["extra_amplitude"]))]
+    print_table(["quantity", "half 1", "half 2"], rows)
+    print(f"  imbalance {out['imbalance']:.4%}")
+    return 0
+
+
 def _simulate(args: argparse.Namespace) -> int:
     r = Refusals()
     _common_problems(args, r)
     r.needs("--series", args.series and not args.json, "--json", "the series are part of the JSON output")
+    r.integer("--parametric", args.parametric, 0, 23)
+    r.needs("--parametric", args.parametric != 8 and not args.harmonic, "--harmonic", value=args.parametric)
+    if args.harmonic:
+        for flag, given in (("--ics", args.ics != 1), ("--seed", args.seed is not None), ("--series", args.series),
+                            ("--plot", args.plot is not None), ("--steps", args.steps is not None),
+                            ("--no-lyapunov", args.no_lyapunov)):
+            r.conflict(flag, "--harmonic", given, "the harmonic balance does not integrate in time")
     r.done()
+    if args.harmonic:
+        return _harmonic(args)
     check_outputs(args.force, ("--plot", args.plot))
     d = _design(args)
     settings = _settings(args).updated(record_series=True)
@@ -296,6 +332,13 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--material", help="ring material (library key or 'rigid'; default: the design's)")
     p.add_argument("--plot", help="write mesh-force and DLC histories and the spectrum to this PNG")
     p.add_argument("--series", action="store_true", help="include the window's time series in --json (needs --json)")
+    p.add_argument("--harmonic", action="store_true",
+                   help="instead of integrating, solve the model linearised at its static solution in the frequency "
+                        "domain (physics.dynamics.harmonic: no tooth separation, spline stops kept in their static "
+                        "state; within 1-2 %% of the integrated DLC where that holds; milliseconds)")
+    p.add_argument("--parametric", type=int, default=8, metavar="N",
+                   help="with --harmonic: mesh harmonics solved with the stiffness variation's parametric coupling "
+                        "(Hill's method; 0-23, default 8; 0: every harmonic at the mean stiffness)")
     p.set_defaults(func=_simulate)
 
     s = sub.add_parser("sweep", help="run the full model over a range of one parameter",
