@@ -48,6 +48,7 @@ import numpy as np
 
 from .excitation import torque_loads
 from .modal import linear_matrices
+from .statics import reduce, used_slots
 
 __all__ = ["HarmonicResponse", "harmonic_response"]
 
@@ -76,16 +77,16 @@ class HarmonicResponse:
     frequencies_rad_per_s: np.ndarray
 
 
-def _mesh_force_at(model, K, M, C, w: float, f: np.ndarray, blocked: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def _mesh_force_at(model, H, K, M, C, w: float, f: np.ndarray, blocked: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Mesh-force and mesh-acceleration phasors (2,) for the load phasor ``f`` at ``w`` (rad/s),
-    blocked force parts added."""
+    blocked force parts added (H: the mesh directions in the solve's coordinates)."""
     Q = np.linalg.solve(K - w * w * M + 1j * w * C, f)
-    d = np.array([me.h @ Q for me in model.meshes])
+    d = H @ Q
     F = np.array([blocked[i] + (me.km_N_per_m + 1j * w * me.c_Ns_per_m) * d[i] for i, me in enumerate(model.meshes)])
     return F, -w * w * d
 
 
-def _parametric(model, K, M, C, G: np.ndarray, dk: np.ndarray, w_m: float, P: int) -> tuple[np.ndarray, np.ndarray]:
+def _parametric(H, K, M, C, G: np.ndarray, dk: np.ndarray, w_m: float, P: int) -> tuple[np.ndarray, np.ndarray]:
     """Hill's method over the mesh harmonics n = +-1 .. +-P: the responses Q_n (2P, ndof) with the
     parametric coupling sum_m dk_i[n - m] h_i h_i^T Q_m of the stiffness variation (``dk`` (2, S):
     the Fourier coefficients of k_i - k_m,i, index modulo S), forced by the blocked harmonics ``G``
@@ -94,7 +95,6 @@ def _parametric(model, K, M, C, G: np.ndarray, dk: np.ndarray, w_m: float, P: in
     second order in the stiffness variation."""
     n_dof = len(K)
     ns = [n for n in range(-P, P + 1) if n != 0]
-    H = np.array([me.h for me in model.meshes])  # (2, ndof)
     HH = [np.outer(h, h) for h in H]
     A = np.zeros((len(ns) * n_dof, len(ns) * n_dof), complex)
     b = np.zeros(len(ns) * n_dof, complex)
@@ -132,7 +132,11 @@ def harmonic_response(model, samples: int = 96, parametric: int = 8) -> Harmonic
         if e != 0:
             for i, j, sign in ((sp.i, sp.i, 1), (sp.j, sp.j, 1), (sp.i, sp.j, -1), (sp.j, sp.i, -1)):
                 K[i, j] += sign * sp.k_Nm_per_rad
-    M = np.diag(model.M) if model.M.ndim == 1 else model.M
+    # the solve's coordinates are the model's slots: a rigid ring's rim DOFs are its web's
+    T = reduce(model)[0][:, used_slots(model)]
+    K, C = T.T @ K @ T, T.T @ C @ T
+    M = T.T @ (np.diag(model.M) if model.M.ndim == 1 else model.M) @ T
+    H = np.array([me.h for me in model.meshes]) @ T
     Fs = model.F_static_N
     phi = np.arange(samples) * (2.0 * np.pi / samples)
     blocked, stiff = [], []
@@ -152,8 +156,8 @@ def harmonic_response(model, samples: int = 96, parametric: int = 8) -> Harmonic
     ms = np.zeros(2)  # mean square of the mesh accelerations
     hq = {}  # n -> (h_1 Q_n, h_2 Q_n) of the parametric block
     if parametric:
-        ns, Q = _parametric(model, K, M, C, Gfull, dk, w_m, parametric)
-        hq = {int(n): np.array([me.h @ q for me in model.meshes]) for n, q in zip(ns, Q)}
+        ns, Q = _parametric(H, K, M, C, Gfull, dk, w_m, parametric)
+        hq = {int(n): H @ q for n, q in zip(ns, Q)}
     for n in range(1, n_h + 1):
         if n in hq:
             d = hq[n]
@@ -161,8 +165,8 @@ def harmonic_response(model, samples: int = 96, parametric: int = 8) -> Harmonic
                                            for i, me in enumerate(model.meshes)])
             acc = -(n * w_m) ** 2 * d
         else:
-            f = -(model.meshes[0].h * G[0, n] + model.meshes[1].h * G[1, n])
-            Fh[:, n], acc = _mesh_force_at(model, K, M, C, n * w_m, f, G[:, n])
+            f = -(H[0] * G[0, n] + H[1] * G[1, n])
+            Fh[:, n], acc = _mesh_force_at(model, H, K, M, C, n * w_m, f, G[:, n])
         # the parametric products dk[n - m] h Q_m of the solved block, in every harmonic
         for m, d in hq.items():
             Fh[:, n] += dk[:, (n - m) % samples] * d
@@ -173,14 +177,13 @@ def harmonic_response(model, samples: int = 96, parametric: int = 8) -> Harmonic
     extra = np.zeros(2)
     for a, w, _ in model.runout:
         g = np.array([-me.km_N_per_m * a for me in model.meshes])
-        f = -(model.meshes[0].h * g[0] + model.meshes[1].h * g[1])
-        F, acc = _mesh_force_at(model, K, M, C, w, f, g)
+        f = -(H[0] * g[0] + H[1] * g[1])
+        F, acc = _mesh_force_at(model, H, K, M, C, w, f, g)
         extra += np.abs(F)
         ms += 0.5 * np.abs(acc) ** 2  # amplitude |acc|: mean square |acc|^2 / 2
     for dof, a, w, _ in torque_loads(model)[1]:
-        f = np.zeros(len(K), complex)
-        f[dof] = a
-        F, acc = _mesh_force_at(model, K, M, C, w, f, np.zeros(2))
+        f = a * T[dof].astype(complex)
+        F, acc = _mesh_force_at(model, H, K, M, C, w, f, np.zeros(2))
         extra += np.abs(F)
         ms += 0.5 * np.abs(acc) ** 2
     peak = periodic.max(axis=1) / Fs

@@ -58,6 +58,25 @@ def test_stiffness_variation_parametric_coupling():
     np.testing.assert_allclose(hill.mean_share.sum(), 2.0, rtol=0.02)
 
 
+@pytest.mark.parametrize("name, changes", [("located", {"ring.material": "rigid"}), ("reference", {}),
+                                           ("reference", {"ring.material": "rigid"})],
+                         ids=["located_rigid_ring", "reference_floating", "reference_rigid_ring"])
+def test_rigid_ring_and_floating_pinion(name, changes):
+    """A rigid ring (rim and web one body: the model's slots) and a floating pinion on its thrust
+    films (a free axial motion at rest): measured 0.3-0.6 % low on DLC, imbalance within 1e-3,
+    RMS acceleration 0.6-1.3 % low; checked as 0-1.2 %, 2e-3 and 3 %."""
+    d = shipped_design(name)
+    d = d.updated(changes) if changes else d
+    opts = ModelOptions(mesh_reuse=True, bearing="short")
+    full = evaluate(d, options=opts)
+    assert full.status[0] == "ok" and np.all(full.contact_loss_fraction[0] == 0)
+    hb = harmonic_response(build_model(d, options=opts))
+    rel = hb.dlc / full.dlc[0] - 1
+    assert np.all((rel < 0) & (rel > -0.012)), rel
+    assert abs(hb.imbalance - full.imbalance[0]) < 2e-3
+    np.testing.assert_allclose(hb.rms_acceleration_m_per_s2, full.rms_acceleration_m_per_s2[0], rtol=0.03)
+
+
 def test_samples_must_be_even_and_enough():
     m = build_model(shipped_design("located"), options=ModelOptions(mesh_reuse=True, bearing="short"))
     with pytest.raises(ValueError, match="samples = 7"):
