@@ -222,6 +222,19 @@ def _readouts(ip, fp, n):
 
 
 @njit(cache=True, error_model="numpy")
+def _times_transposed(A, mat, row0, m):
+    """A B (q x m) with B^T stored in mat[row0:row0 + m, :m]: (A B)[l, j] = sum_i A[l, i] mat[row0 + j, i]."""
+    out = np.zeros((A.shape[0], m))
+    for l in range(A.shape[0]):
+        for j in range(m):
+            s = 0.0
+            for i in range(m):
+                s += A[l, i] * mat[row0 + j, i]
+            out[l, j] = s
+    return out
+
+
+@njit(cache=True, error_model="numpy")
 def _lowrank(ip, fp, mat):
     """The step's matrices in the low-rank form (see above), rows of one array (width
     m + 2 q + nmesh):
@@ -272,20 +285,8 @@ def _lowrank(ip, fp, mat):
             Pn[k, j] -= fp[ip[O_PHI] + j] * proj
     rho = _readouts(ip, fp, n)
     # rho E2 and rho E2 E2 (E2[i, j] = mat[rE2 + j, i])
-    RE2 = np.zeros((q, m))
-    for l in range(q):
-        for j in range(m):
-            s = 0.0
-            for i in range(m):
-                s += rho[l, i] * mat[rE2 + j, i]
-            RE2[l, j] = s
-    RE22 = np.zeros((q, m))
-    for l in range(q):
-        for j in range(m):
-            s = 0.0
-            for i in range(m):
-                s += RE2[l, i] * mat[rE2 + j, i]
-            RE22[l, j] = s
+    RE2 = _times_transposed(rho, mat, rE2, m)
+    RE22 = _times_transposed(RE2, mat, rE2, m)
     w = max(m + 2 * q + nmesh, n)
     lr = np.zeros((m + 4 * r + n, w))
     od = m + 4 * r
