@@ -79,7 +79,8 @@ def _chunk(args: tuple[list[dict[str, Any]], dict[str, Any]]) -> list[dict[str, 
 
 
 def harmonic_frame(data: str, cache: Path | None, workers: int):
-    """The dataset's frame with the harmonic-balance columns (NaN on infeasible rows)."""
+    """The dataset's frame with the harmonic-balance columns (NaN on infeasible rows), its
+    manifest, space and base design."""
     import pandas as pd
 
     from surrogates.response_quality import response_frame
@@ -105,7 +106,7 @@ def harmonic_frame(data: str, cache: Path | None, workers: int):
         if path is not None:
             path.parent.mkdir(parents=True, exist_ok=True)
             hb.to_parquet(path)
-    return pd.concat([df.reset_index(drop=True), hb.reset_index(drop=True)], axis=1), manifest
+    return pd.concat([df.reset_index(drop=True), hb.reset_index(drop=True)], axis=1), manifest, space, base
 
 
 def harmonic_surrogate_class():
@@ -209,12 +210,10 @@ def main() -> int:
     from surrogates.response_quality import assess_response, slim_manifest
 
     t = time.perf_counter()
-    train, man_tr = harmonic_frame(args.train, args.cache, args.workers)
-    test, man_te = harmonic_frame(args.test, args.cache, args.workers)
+    train, man_tr, space, base = harmonic_frame(args.train, args.cache, args.workers)
+    test, man_te, _, _ = harmonic_frame(args.test, args.cache, args.workers)
     t_hb = time.perf_counter() - t
     n_hb = int(train["hb_dlc_1"].notna().sum() + test["hb_dlc_1"].notna().sum())
-    from surrogates.response_quality import response_frame
-    _, _, space, base = response_frame(args.train)
     result: dict[str, Any] = {"train": man_tr.get("name"), "test": man_te.get("name"),
                               "harmonic_balance_s": t_hb, "harmonic_balance_designs": n_hb,
                               "harmonic_alone": _alone(test)}
