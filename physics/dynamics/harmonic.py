@@ -21,23 +21,38 @@ harmonics (Hill's method, ``parametric``; 0: none):
   thrust films at their static thickness). The mesh force harmonic is
   F_i,n = g_i,n + (k_m,i + i n w c_i) h_i . Q_n + sum_m dk_i,n-m h_i . Q_m;
 * each runout a sin(w t + p) (common to both meshes, blocked force -k_m,i a) and each torque
-  fluctuation (a harmonic torque on its disk) is solved at its own frequency the same way.
+  fluctuation (a harmonic torque on its disk) is solved at its own frequency the same way, with its
+  phase.
 
-The mesh-periodic part is summed into F_i(t) over one mesh period; the runout and torque
-harmonics are incommensurate with it over the analysis window (850 mesh periods with the runouts),
-so their amplitudes add to its peak:
+The forcing repeats after L0 mesh cycles (``excitation.common_period``: 850 for the located design,
+one gear revolution), the window the integrator analyses. The mesh-periodic part and the runout and
+torque parts are summed as time signals over that window, sampled ``samples`` times a mesh cycle:
 
-    DLC_i ~ (max_t F_i(t) + sum_k |F_i,k|) / F_static,   imbalance = |DLC_1 - DLC_2| / mean DLC.
+    F_i(t) = F_mean,i + sum_n F_i,n e^(i n w_m t) + c.c. + sum_k Re(F_i,k e^(i w_k t)),
+    DLC_i = max_t F_i(t) / F_static,   LSC_i = max_t 2 F_i / (F_1 + F_2),
+    imbalance = |DLC_1 - DLC_2| / mean DLC,   RMS acceleration over the window,
+
+so the peak, the load share and the RMS are those of the superposed response (an L0 above
+``_MAX_WINDOW_SAMPLES / samples`` or an incommensurate forcing falls back to the bound
+max F_periodic + sum_k |F_i,k| for the peak and sums of mean squares for the RMS, and leaves the
+parts out of the LSC; ``window_cycles`` is None then). The same sum of each spline stop's
+wind-up w = theta_g - theta_eg (static plus every part) gives ``stop_reach`` = max_t |w| over the
+clearance: a stop open at rest whose reach exceeds 1 engages in the motion, where this linear
+balance no longer holds (the nonlinear model's impacts); see the tests.
 
 Validation (``tests/validation/test_harmonic_balance.py``): with the stiffness variation switched
 off the model is linear as long as no tooth separates, and this DLC agrees with the time
-integration to 2e-4 on the located design and its variants; with the stiffness variation on, it
-is 0.2-0.8 % low on DLC and 1-3 % on the RMS acceleration with the default ``parametric=8`` (at
-the mean stiffness alone, ``parametric=0``: 0.2-1.6 % and 4-15 %). What is left is the coupling
-of the stiffness variation with the runout and torque responses and the rectified mean (the
-n = 0 block is not solved). It costs one ``build_model``, one 416 x 416 complex solve and a
-few dozen 26 x 26 ones (20 ms; 4 ms with ``parametric=0``): it is a physics feature for the response surrogate and a check of the
-integrator, not a replacement of the nonlinear model (no contact loss, no sub-harmonics).
+integration to 1.2e-6 on the located design and its variants (LSC 1.3e-7, RMS acceleration 7e-9
+relative); with the stiffness variation on, it is 0.2-0.8 % low on DLC and 1-1.4 % on the RMS
+acceleration with the default ``parametric=8`` (at the mean stiffness alone, ``parametric=0``:
+0.2-1.6 % and 4-15 %). What is left is the coupling of the stiffness variation with the runout
+and torque responses and the rectified mean (the n = 0 block is not solved); adding the first-order
+product (k_i(t) - k_m,i) (h_i Q_k(t) - r(t)) of the parts without its own response was tried and
+made DLC worse (-0.7 % -> -0.9 % on the located design), so it is left out. It costs one
+``build_model``, one 416 x 416 complex solve, a few dozen 26 x 26 ones and the window's sums
+(27 ms; about 10 ms with ``parametric=0``): it is a physics feature for the response surrogate and a
+check of the integrator, not a replacement of the nonlinear model (no contact loss, no
+sub-harmonics, no stop impacts).
 """
 
 from __future__ import annotations
@@ -46,11 +61,14 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .excitation import torque_loads
+from .excitation import common_period, torque_loads
 from .modal import linear_matrices
 from .statics import reduce, used_slots
 
 __all__ = ["HarmonicResponse", "harmonic_response"]
+
+_MAX_WINDOW_SAMPLES = 400_000
+"""Above this many samples (L0 mesh cycles times ``samples``) the window is not synthesised."""
 
 
 @dataclass(frozen=True)
@@ -58,13 +76,15 @@ class HarmonicResponse:
     """The linear harmonic-balance estimate of one model (see the module docstring).
 
     ``dlc`` (2,): peak mesh force over F_static per half; ``imbalance``: |DLC_1 - DLC_2| / mean;
-    ``lsc`` (2,): peak of 2 F_i / (F_1 + F_2) over the mesh cycle (the runouts and torque
-    harmonics load both halves alike and are left out of it); ``rms_acceleration_m_per_s2`` (2,):
+    ``lsc`` (2,): peak of 2 F_i / (F_1 + F_2) over the window; ``rms_acceleration_m_per_s2`` (2,):
     RMS of d2(delta_i)/dt2 (every harmonic);
     ``mean_share`` (2,): mean mesh force over F_static; ``mesh_periodic_peak`` (2,): the mesh-cycle
     part's peak over F_static; ``extra_amplitude`` (2,): the runout and torque harmonics' summed
     amplitudes over F_static; ``harmonics`` (2, n): |F_i,n| / F_static of the mesh harmonics
-    1 .. n; ``frequencies_rad_per_s``: n w_m."""
+    1 .. n; ``frequencies_rad_per_s``: n w_m; ``stop_reach`` (n_stops,): peak |wind-up| over each
+    spline stop's clearance (> 1 for a stop open at rest: it engages in the motion; empty for a
+    rigid ring); ``window_cycles``: L0, the mesh cycles the signals were summed over (None: the
+    bound, see the module docstring)."""
 
     dlc: np.ndarray
     imbalance: float
@@ -75,15 +95,19 @@ class HarmonicResponse:
     extra_amplitude: np.ndarray
     harmonics: np.ndarray
     frequencies_rad_per_s: np.ndarray
+    stop_reach: np.ndarray
+    window_cycles: int | None
 
 
-def _mesh_force_at(model, H, K, M, C, w: float, f: np.ndarray, blocked: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Mesh-force and mesh-acceleration phasors (2,) for the load phasor ``f`` at ``w`` (rad/s),
-    blocked force parts added (H: the mesh directions in the solve's coordinates)."""
+def _mesh_force_at(model, H, K, M, C, w: float, f: np.ndarray, blocked: np.ndarray
+                   ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Mesh-force and mesh-acceleration phasors (2,) and the response Q (slots) for the load
+    phasor ``f`` at ``w`` (rad/s), blocked force parts added (H: the mesh directions in the solve's
+    coordinates)."""
     Q = np.linalg.solve(K - w * w * M + 1j * w * C, f)
     d = H @ Q
     F = np.array([blocked[i] + (me.km_N_per_m + 1j * w * me.c_Ns_per_m) * d[i] for i, me in enumerate(model.meshes)])
-    return F, -w * w * d
+    return F, -w * w * d, Q
 
 
 def _parametric(H, K, M, C, G: np.ndarray, dk: np.ndarray, w_m: float, P: int) -> tuple[np.ndarray, np.ndarray]:
@@ -94,20 +118,17 @@ def _parametric(H, K, M, C, G: np.ndarray, dk: np.ndarray, w_m: float, P: int) -
     singular in the free rotation (and a floating pinion's axial motion), and its effect is of
     second order in the stiffness variation."""
     n_dof = len(K)
-    ns = [n for n in range(-P, P + 1) if n != 0]
-    HH = [np.outer(h, h) for h in H]
-    A = np.zeros((len(ns) * n_dof, len(ns) * n_dof), complex)
+    ns = np.array([n for n in range(-P, P + 1) if n != 0])
+    HH = np.einsum("ij,ik->ijk", H, H)
+    D = dk[:, (ns[:, None] - ns[None, :]) % dk.shape[1]]  # (2, 2P, 2P): dk_i[n_a - n_c]
+    A = np.einsum("iac,ijk->ajck", D, HH).reshape(len(ns) * n_dof, len(ns) * n_dof)
     b = np.zeros(len(ns) * n_dof, complex)
     for a, n in enumerate(ns):
         w = n * w_m
         r = slice(a * n_dof, (a + 1) * n_dof)
         A[r, r] += K - w * w * M + 1j * w * C
         b[r] = -(H[0] * G[0, n] + H[1] * G[1, n])
-        for c, m in enumerate(ns):
-            cc = slice(c * n_dof, (c + 1) * n_dof)
-            for i in range(2):
-                A[r, cc] += dk[i, n - m] * HH[i]
-    return np.array(ns), np.linalg.solve(A, b).reshape(len(ns), n_dof)
+    return ns, np.linalg.solve(A, b).reshape(len(ns), n_dof)
 
 
 def harmonic_response(model, samples: int = 96, parametric: int = 8) -> HarmonicResponse:
@@ -153,45 +174,82 @@ def harmonic_response(model, samples: int = 96, parametric: int = 8) -> Harmonic
     w_m = model.omega_mesh_rad_per_s
     n_h = samples // 2 - 1  # the Nyquist term of a real signal has no phase: left out
     Fh = np.zeros((2, G.shape[1]), complex)
-    ms = np.zeros(2)  # mean square of the mesh accelerations
-    hq = {}  # n -> (h_1 Q_n, h_2 Q_n) of the parametric block
+    Ah = np.zeros((2, G.shape[1]), complex)  # mesh accelerations d2(delta_i)/dt2
+    # the spline stops' wind-ups w = theta_g - theta_eg in the solve's coordinates, and their
+    # harmonics: a stop that stays open in the linearisation but whose wind-up reaches its
+    # clearance in the motion engages there (the balance cannot follow that; see ``stop_reach``)
+    S = np.array([T[sp.i] - T[sp.j] for sp in model.splines]).reshape(len(model.splines), T.shape[1])
+    Wh = np.zeros((len(S), G.shape[1]), complex)
+    hq = {}  # n -> Q_n of the parametric block
     if parametric:
         ns, Q = _parametric(H, K, M, C, Gfull, dk, w_m, parametric)
-        hq = {int(n): H @ q for n, q in zip(ns, Q)}
+        hq = {int(n): q for n, q in zip(ns, Q)}
     for n in range(1, n_h + 1):
         if n in hq:
-            d = hq[n]
+            q = hq[n]
+            d = H @ q
             Fh[:, n] = G[:, n] + np.array([(me.km_N_per_m + 1j * n * w_m * me.c_Ns_per_m) * d[i]
                                            for i, me in enumerate(model.meshes)])
-            acc = -(n * w_m) ** 2 * d
+            Ah[:, n] = -(n * w_m) ** 2 * d
         else:
             f = -(H[0] * G[0, n] + H[1] * G[1, n])
-            Fh[:, n], acc = _mesh_force_at(model, H, K, M, C, n * w_m, f, G[:, n])
+            Fh[:, n], Ah[:, n], q = _mesh_force_at(model, H, K, M, C, n * w_m, f, G[:, n])
+        Wh[:, n] = S @ q
         # the parametric products dk[n - m] h Q_m of the solved block, in every harmonic
-        for m, d in hq.items():
-            Fh[:, n] += dk[:, (n - m) % samples] * d
-        ms += 2.0 * np.abs(acc) ** 2  # a harmonic X e^(i n phi) + c.c. has mean square 2 |X|^2
-    for m, d in hq.items():  # and the mean force they rectify
-        mean = mean + np.real(dk[:, (-m) % samples] * d)
+        for m, q in hq.items():
+            Fh[:, n] += dk[:, (n - m) % samples] * (H @ q)
+    for m, q in hq.items():  # and the mean force they rectify
+        mean = mean + np.real(dk[:, (-m) % samples] * (H @ q))
     periodic = mean[:, None] + np.fft.irfft(Fh * samples, n=samples, axis=1)
-    extra = np.zeros(2)
-    for a, w, _ in model.runout:
+    acc_periodic = np.fft.irfft(Ah * samples, n=samples, axis=1)
+    w_static = np.array([model.q_static[sp.i] - model.q_static[sp.j] for sp in model.splines])
+    windup_periodic = w_static[:, None] + np.fft.irfft(Wh * samples, n=samples, axis=1)
+    # the runouts a sin(w t + p) and the torque harmonics a sin(w t + p) at their own frequencies:
+    # phasors of a e^(i (p - pi/2)) e^(i w t), the real part taken
+    parts = []  # (w, mesh force (2,), mesh acceleration (2,), wind-ups (n_spl,)) phasors
+    for a, w, p in model.runout:
         g = np.array([-me.km_N_per_m * a for me in model.meshes])
         f = -(H[0] * g[0] + H[1] * g[1])
-        F, acc = _mesh_force_at(model, H, K, M, C, w, f, g)
-        extra += np.abs(F)
-        ms += 0.5 * np.abs(acc) ** 2  # amplitude |acc|: mean square |acc|^2 / 2
-    for dof, a, w, _ in torque_loads(model)[1]:
+        F, acc, q = _mesh_force_at(model, H, K, M, C, w, f, g)
+        z = np.exp(1j * (p - np.pi / 2))
+        parts.append((w, F * z, acc * z, (S @ q) * z))
+    for dof, a, w, p in torque_loads(model)[1]:
         f = a * T[dof].astype(complex)
-        F, acc = _mesh_force_at(model, H, K, M, C, w, f, np.zeros(2))
-        extra += np.abs(F)
-        ms += 0.5 * np.abs(acc) ** 2
-    peak = periodic.max(axis=1) / Fs
-    dlc = peak + extra / Fs
-    total = periodic.sum(axis=0)
-    lsc = np.max(2.0 * periodic / np.where(total > 0, total, np.nan), axis=1)
+        F, acc, q = _mesh_force_at(model, H, K, M, C, w, f, np.zeros(2))
+        z = np.exp(1j * (p - np.pi / 2))
+        parts.append((w, F * z, acc * z, (S @ q) * z))
+    extra = sum((np.abs(pt[1]) for pt in parts), np.zeros(2))
+    L0 = common_period(model) if parts else 1
+    if L0 is not None and L0 * samples <= _MAX_WINDOW_SAMPLES:
+        # the forcing repeats after L0 mesh cycles: sampled over that window (the integrator's),
+        # the linear response's peak, load share and RMS are those of the superposed signals
+        t = np.arange(L0 * samples) * (2.0 * np.pi / (w_m * samples))
+        F_t = np.tile(periodic, (1, L0))
+        A_t = np.tile(acc_periodic, (1, L0))
+        W_t = np.tile(windup_periodic, (1, L0))
+        if parts:
+            # Re(X e^(i w t)) = Re X cos(w t) - Im X sin(w t), all parts as one product
+            E = np.vstack([f(pt[0] * t) for pt in parts for f in (np.cos, np.sin)])
+            for out, k in ((F_t, 1), (A_t, 2), (W_t, 3)):
+                if not len(out):  # no spline stops (a rigid ring)
+                    continue
+                X = np.array([pt[k] for pt in parts]).reshape(len(parts), -1)  # (parts, rows)
+                out += np.column_stack([X.real, -X.imag]).reshape(len(parts), 2, -1).transpose(2, 0, 1).reshape(
+                    X.shape[1], -1) @ E
+        window = True
+    else:
+        # an incommensurate or very long forcing period: the parts' amplitudes add to the peak
+        # (an upper bound of the linear superposition) and their mean squares to the RMS
+        F_t, A_t, W_t, window = periodic, acc_periodic, windup_periodic, False
+    dlc = F_t.max(axis=1) / Fs + (0.0 if window else extra / Fs)
+    ms = np.mean(A_t ** 2, axis=1) + (0.0 if window else sum((0.5 * np.abs(pt[2]) ** 2 for pt in parts), np.zeros(2)))
+    total = F_t.sum(axis=0)
+    lsc = np.max(2.0 * F_t / np.where(total > 0, total, np.nan), axis=1)
+    clear = np.array([sp.clearance_rad for sp in model.splines])
+    reach = np.abs(W_t).max(axis=1) / clear if len(S) else np.zeros(0)
     return HarmonicResponse(dlc=dlc, imbalance=float(abs(dlc[0] - dlc[1]) / dlc.mean()), lsc=lsc,
                             rms_acceleration_m_per_s2=np.sqrt(ms), mean_share=mean / Fs,
-                            mesh_periodic_peak=peak, extra_amplitude=extra / Fs,
+                            mesh_periodic_peak=periodic.max(axis=1) / Fs, extra_amplitude=extra / Fs,
                             harmonics=2.0 * np.abs(Fh[:, 1:n_h + 1]) / Fs,
-                            frequencies_rad_per_s=w_m * np.arange(1, n_h + 1))
+                            frequencies_rad_per_s=w_m * np.arange(1, n_h + 1), stop_reach=reach,
+                            window_cycles=L0 if window else None)

@@ -3,7 +3,9 @@
 Independent methods: the frequency-domain solve of the model linearised at its static solution,
 and ETDRK4 over the 850-mesh-period window. With the stiffness variation switched off and every
 tooth in contact the model is linear, so the two must agree up to the integrator's error and the
-peak's sampling (measured 0.7e-4 to 1.5e-4 on DLC, 1e-5 on the imbalance); tolerance 5e-4. With
+peak's sampling: the balance's signals sampled over the integrator's window of L0 mesh cycles give
+the same peak, load share and RMS (measured 1.0-1.2e-6 on DLC, 1.3e-7 on LSC, 8e-7 on the
+imbalance, 7e-9 relative on the RMS acceleration); tolerances 1e-5 and 1e-6 relative. With
 the stiffness variation on, the harmonic balance at the mean stiffness (``parametric=0``) leaves
 out the parametric term (k(t) - k_m) delta' and is low by 0.6-1.6 % on DLC and 13-15 % on the
 RMS acceleration (measured); Hill's method over the first 8 mesh harmonics (the default) brings
@@ -35,9 +37,30 @@ def test_linear_model_agrees_with_the_integrator(changes):
     assert full.status[0] == "ok" and full.motion[0] == "period-1"
     assert np.all(full.contact_loss_fraction[0] == 0)  # linear: no tooth separates
     hb = harmonic_response(build_model(d, options=opts))
-    np.testing.assert_allclose(hb.dlc, full.dlc[0], rtol=0, atol=5e-4)
-    assert abs(hb.imbalance - full.imbalance[0]) < 5e-4
-    np.testing.assert_allclose(hb.rms_acceleration_m_per_s2, full.rms_acceleration_m_per_s2[0], rtol=0.05)
+    assert hb.window_cycles == 850  # the runouts' common period: one gear revolution, 34 x 25 cycles
+    np.testing.assert_allclose(hb.dlc, full.dlc[0], rtol=0, atol=1e-5)
+    np.testing.assert_allclose(hb.lsc, full.lsc[0], rtol=0, atol=1e-5)
+    assert abs(hb.imbalance - full.imbalance[0]) < 1e-5
+    np.testing.assert_allclose(hb.rms_acceleration_m_per_s2, full.rms_acceleration_m_per_s2[0], rtol=1e-6)
+
+
+@pytest.mark.parametrize("ratio, variation", [(1.15, False), (1.2, True), (1.3, True), (1.3, False)])
+def test_stop_reach_tells_which_spline_stop_engages(ratio, variation):
+    """A spline stop open at rest engages in the motion when its ring's wind-up reaches the
+    clearance: ``stop_reach`` (the balance's peak |wind-up| over the clearance) > 1 must mean a stop
+    the integrator finds engaged part of the time, < 1 one it never finds engaged. Measured on the
+    located design with the stop's engage ratio lowered from 1.4: reach 1.018 / 1.035 on half 2
+    at 1.15 (linear) / 1.2 (stiffness variation on), engaged 8 % / 1.3 % of the time; 0.90 / 0.96
+    at 1.3, never engaged."""
+    d = shipped_design("located").updated({"ring.spline_engage_load_ratio": ratio})
+    opts = ModelOptions(mesh_reuse=True, bearing="short", stiffness_variation=variation)
+    full = evaluate(d, options=opts)
+    assert full.status[0] == "ok" and full.motion[0] == "period-1"
+    hb = harmonic_response(build_model(d, options=opts))
+    engaged = full.spline_engagement_fraction[0] > 0
+    np.testing.assert_array_equal(hb.stop_reach > 1, engaged, err_msg=f"reach {hb.stop_reach}, "
+                                  f"engaged {full.spline_engagement_fraction[0]}")
+    assert engaged.any() == (ratio < 1.25)
 
 
 def test_stiffness_variation_parametric_coupling():

@@ -105,20 +105,28 @@ def _harmonic(args: argparse.Namespace) -> int:
            "dlc": h.dlc.tolist(), "lsc": h.lsc.tolist(), "imbalance": h.imbalance,
            "rms_acceleration_m_per_s2": h.rms_acceleration_m_per_s2.tolist(), "mean_share": h.mean_share.tolist(),
            "mesh_periodic_peak": h.mesh_periodic_peak.tolist(), "extra_amplitude": h.extra_amplitude.tolist(),
-           "harmonics": h.harmonics.tolist(), "frequencies_Hz": (h.frequencies_rad_per_s / (2 * np.pi)).tolist()}
+           "harmonics": h.harmonics.tolist(), "frequencies_Hz": (h.frequencies_rad_per_s / (2 * np.pi)).tolist(),
+           "stop_reach": h.stop_reach.tolist(), "window_mesh_cycles": h.window_cycles}
     if args.json:
         emit_json(out)
         return 0
     print(f"design '{d.meta.name}', ring {d.ring.material}, {d.operating.power_kW:g} kW at {d.operating.speed_rpm:g} rpm: "
           f"linear harmonic balance ({args.parametric} mesh harmonics with the parametric coupling; no tooth "
           "separation, spline stops in their static state)")
-    rows = [[k] + list(v) for k, v in (("DLC", out["dlc"]), ("LSC (mesh cycle)", out["lsc"]),
+    rows = [[k] + list(v) for k, v in (("DLC", out["dlc"]), ("LSC", out["lsc"]),
                                        ("RMS rel. acceleration m/s^2", out["rms_acceleration_m_per_s2"]),
                                        ("mean force / F_static", out["mean_share"]),
                                        ("1st mesh harmonic / F_static", [x[0] for x in out["harmonics"]]),
                                        ("runout and torque parts / F_static", out["extra_amplitude"]))]
+    if len(out["stop_reach"]) == 2:
+        rows.append(["spline stop: peak wind-up / clearance", *out["stop_reach"]])
     print_table(["quantity", "half 1", "half 2"], rows)
-    print(f"  imbalance {out['imbalance']:.4%}")
+    window = (f"over the forcing's period of {h.window_cycles} mesh cycles" if h.window_cycles else
+              "runout and torque amplitudes added to the mesh cycle's peak")
+    print(f"  imbalance {out['imbalance']:.4%} ({window})")
+    if any(r > 1 for r in out["stop_reach"]):
+        print("  a spline stop open at rest reaches its clearance: it engages in the motion, which this linear "
+              "balance does not model; run the time integration (webgear simulate)")
     return 0
 
 
