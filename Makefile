@@ -62,13 +62,18 @@ bench: install
 	@for b in benchmarks/[!_]*.py; do case $$b in *response_study.py|*surrogate_response.py|*response_harmonic.py) continue;; esac; \
 	  echo "== $$b"; PYTHONPATH=. $(BIN)/python $$b || exit 1; done
 
-# the shipped response surrogate, reproducibly: its training and held-out datasets (about an hour
-# on 2 cores; an interrupted run resumes), then the study that trains and writes the model
+# the shipped response surrogates, reproducibly: the training and held-out datasets (about 35 min
+# on 2 cores; an interrupted run resumes), the study that trains and writes the fast tier, the
+# datasets' harmonic balance (about 3 min, resumable) and the harmonic tier
 response-model: install
 	$(BIN)/webgear dataset generate datasets/specs/web_design.toml --out datasets/out/web_design --resume
 	$(BIN)/webgear dataset generate datasets/specs/web_design_holdout.toml --out datasets/out/web_design_holdout --resume
 	PYTHONPATH=. $(BIN)/python benchmarks/response_study.py --train datasets/out/web_design \
 	  --test datasets/out/web_design_holdout --ship surrogates/data/response_located.pt
+	$(BIN)/webgear dataset harmonic datasets/out/web_design
+	$(BIN)/webgear dataset harmonic datasets/out/web_design_holdout
+	$(BIN)/webgear train response --harmonic --data datasets/out/web_design --test datasets/out/web_design_holdout \
+	  --out surrogates/data/response_located_harmonic.pt --force
 
 clean:
 	rm -rf $(VENV) .pytest_cache build *.egg-info demo

@@ -84,6 +84,11 @@ class ResponsePrediction:
     exact: dict[str, np.ndarray]
     feasible: np.ndarray
     reason: np.ndarray
+    trusted: np.ndarray | None = None
+    """The harmonic tier's gate (``surrogates.response_harmonic``): True where the prediction
+    holds (no spline stop engages in the motion); None for the fast tier."""
+    harmonic: dict[str, np.ndarray] | None = None
+    """The harmonic tier's balance values per row (``HB_COLUMNS``); None for the fast tier."""
 
     def column(self, name: str) -> np.ndarray:
         return self.mean[:, self.outputs.index(name)]
@@ -153,7 +158,9 @@ class ResponseSurrogate:
         self.latent_outputs_ = [f"{c}-static" if c in STATIC_OFFSETS else c for c in self.outputs_]
         Yr = Yall[reg][:, present] - self._offsets(st)[reg]
         rows = np.all(np.isfinite(Yr), axis=1)
-        self.reg_, self.transform_, self.std_scale_, rinfo = fit_regression(self, F[reg][rows], Yr[rows], on_epoch)
+        groups = self._calibration_groups()
+        self.reg_, self.transform_, self.std_scale_, rinfo = fit_regression(
+            self, F[reg][rows], Yr[rows], on_epoch, None if groups is None else groups[reg][rows])
         self.cls_, cinfo = fit_classifier(self, F[labels >= 0], labels[labels >= 0], on_epoch)
         self.train_info_ = {"n_points": int(len(F)), "n_regression": int(rows.sum()),
                             "n_regression_incomplete": int((~rows).sum()), "n_classifier": int((labels >= 0).sum()),
@@ -162,6 +169,11 @@ class ResponseSurrogate:
                             "train_s": time.perf_counter() - t0, "fitted": time.strftime("%Y-%m-%dT%H:%M:%S")}
         self.quality_: dict[str, Any] = {}
         return self
+
+    def _calibration_groups(self) -> np.ndarray | None:
+        """An integer per training row when the std is calibrated per group (the harmonic tier:
+        trusted or not); None: one calibration."""
+        return None
 
     # --- prediction ---------------------------------------------------------------------
     def _check_fitted(self) -> None:

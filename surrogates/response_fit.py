@@ -49,10 +49,26 @@ def _train(model: Any, F: np.ndarray, Z: np.ndarray, tr: np.ndarray, val: np.nda
     return net, log
 
 
-def fit_regression(model: Any, F: np.ndarray, Y: np.ndarray, on_epoch: Callable | None
-                   ) -> tuple[NumpyEnsemble, ResponseTransform, np.ndarray, dict[str, Any]]:
-    """The regression ensemble on ok period-1 rows, its transform, its std calibration."""
+def calibration_scale(ratio: np.ndarray) -> np.ndarray:
+    """Per output, the factor that puts ``COVERAGE`` of the validation errors (``ratio``: error
+    over the ensemble spread, rows x outputs) inside 2 std; an output that is exactly reproduced
+    (a fraction that is 0 on every point) keeps its spread as it is."""
     from .response import COVERAGE
+    scale = np.quantile(ratio, COVERAGE, axis=0) / 2.0
+    return np.where(np.isfinite(scale) & (scale > 0), scale, 1.0)
+
+
+MIN_GROUP_VALIDATION = 20
+"""Validation points a calibration group needs for its own factors (else: the overall ones)."""
+
+
+def fit_regression(model: Any, F: np.ndarray, Y: np.ndarray, on_epoch: Callable | None,
+                   groups: np.ndarray | None = None
+                   ) -> tuple[NumpyEnsemble, ResponseTransform, np.ndarray, dict[str, Any]]:
+    """The regression ensemble on ok period-1 rows, its transform, its std calibration.
+    ``groups`` (an integer per row): the calibration is also made per group, in
+    ``info["std_scale_groups"]`` (group -> factors; a group with fewer than
+    ``MIN_GROUP_VALIDATION`` validation rows gets the overall ones)."""
     tr, val = _split(len(F), model.val_fraction, model.seed)
     transform = ResponseTransform.choose(Y[tr], getattr(model, "latent_outputs_", model.outputs_))
     Z = transform.forward(Y)
@@ -62,11 +78,14 @@ def fit_regression(model: Any, F: np.ndarray, Y: np.ndarray, on_epoch: Callable 
     mean = transform.project(Ym.mean(axis=0, dtype=np.float64))
     std = Ym.std(axis=0, ddof=1, dtype=np.float64) if Ym.shape[0] > 1 else np.zeros(Ym.shape[1:])
     ratio = np.abs(mean - Y[val]) / np.maximum(std, 1e-300)
-    # the factor that puts COVERAGE of the validation errors inside 2 std; an output that is
-    # exactly reproduced (a fraction that is 0 on every point) keeps its spread as it is
-    scale = np.quantile(ratio, COVERAGE, axis=0) / 2.0
-    scale = np.where(np.isfinite(scale) & (scale > 0), scale, 1.0)
-    info = {"n_train": int(len(tr)), "n_val": int(len(val)), "epochs_run": log.epochs, "best_epoch": log.best_epoch,
+    scale = calibration_scale(ratio)
+    info: dict[str, Any] = {}
+    if groups is not None:
+        g = np.asarray(groups)[val]
+        info["std_scale_groups"] = {int(k): (calibration_scale(ratio[g == k]) if (g == k).sum() >= MIN_GROUP_VALIDATION
+                                             else scale).tolist() for k in np.unique(groups)}
+        info["n_val_groups"] = {int(k): int((g == k).sum()) for k in np.unique(groups)}
+    info |= {"n_train": int(len(tr)), "n_val": int(len(val)), "epochs_run": log.epochs, "best_epoch": log.best_epoch,
             "best_val_loss": log.best_val_loss, "train_s": log.seconds, "transforms": transform.kinds,
             "std_scale": scale.tolist()}
     return reg, transform, scale, info

@@ -71,6 +71,8 @@ def save_response(model: Any, path: str | os.PathLike[str], overwrite: bool = Fa
             "exact_mean": model.exact_mean_.tolist(), "exact_scale": model.exact_scale_.tolist(),
             "statics": model._statics_meta(),
             "train": model.train_info_, "quality": getattr(model, "quality_", {}), "manifest": manifest}
+    if hasattr(model, "_harmonic_meta"):  # the harmonic tier: the balance's settings and feature scaling
+        meta["harmonic"] = model._harmonic_meta()
     state = {}
     for tag, net in (("reg", model.reg_), ("cls", model.cls_)):
         for i, (w, b) in enumerate(zip(net.weights, net.biases)):
@@ -125,7 +127,10 @@ def load_response(path: str | os.PathLike[str], on_mismatch: str = "error") -> A
     params = dict(meta["params"])
     for k in ("hidden", "cls_hidden"):
         params[k] = tuple(params[k])
-    model = ResponseSurrogate(DesignSpace.from_dict(meta["space"]), base, **params)
+    cls = ResponseSurrogate
+    if meta.get("class") == "HarmonicResponseSurrogate":
+        from .response_harmonic import HarmonicResponseSurrogate as cls
+    model = cls(DesignSpace.from_dict(meta["space"]), base, **params)
     nets = {}
     for tag in ("reg", "cls"):
         n = sum(1 for k in state if k.startswith(f"{tag}.w"))
@@ -135,6 +140,8 @@ def load_response(path: str | os.PathLike[str], on_mismatch: str = "error") -> A
                     np.asarray(meta["std_scale"], float), list(meta["outputs"]), list(meta["dropped"]),
                     np.asarray(meta["exact_mean"], float), np.asarray(meta["exact_scale"], float))
     model._set_statics(meta)
+    if "harmonic" in meta:
+        model._set_harmonic(meta["harmonic"])
     model.manifest_, model.train_info_, model.quality_ = meta["manifest"], meta["train"], meta.get("quality", {})
     model.meta_ = {k: meta[k] for k in ("webgear_version", "physics_model_version", "physics_fingerprint",
                                         "base_design", "base_design_digest")}
@@ -142,15 +149,23 @@ def load_response(path: str | os.PathLike[str], on_mismatch: str = "error") -> A
 
 
 BUNDLED = "response_located.pt"
+BUNDLED_HARMONIC = "response_located_harmonic.pt"
+TIERS = {"fast": BUNDLED, "harmonic": BUNDLED_HARMONIC}
 
 
-def bundled_response(on_mismatch: str = "error") -> Any:
-    """The response surrogate shipped with webgear (``surrogates/data/response_located.pt``)."""
+def bundled_response(on_mismatch: str = "error", tier: str = "fast") -> Any:
+    """A response surrogate shipped with webgear for the located design: ``tier="fast"``
+    (``surrogates/data/response_located.pt``: microseconds a design, for search) or
+    ``"harmonic"`` (``response_located_harmonic.pt``: the harmonic balance per design plus the
+    networks, tens of milliseconds a design, the accurate one; ``surrogates.response_harmonic``)."""
     from importlib import resources
-    ref = resources.files("surrogates") / "data" / BUNDLED
+    if tier not in TIERS:
+        raise InputError(Problem("tier", tier, f"must be one of {sorted(TIERS)}"))
+    name = TIERS[tier]
+    ref = resources.files("surrogates") / "data" / name
     if not ref.is_file():
-        raise InputError(Problem("model", "bundled", f"is not installed (surrogates/data/{BUNDLED} is missing); make "
-                                 f"one with 'webgear train response --data DIR --out surrogates/data/{BUNDLED}' or "
-                                 "pass --model PATH"))
+        raise InputError(Problem("model", "bundled" if tier == "fast" else f"bundled-{tier}", f"is not installed "
+                                 f"(surrogates/data/{name} is missing); make one with 'webgear train response "
+                                 f"--data DIR --out surrogates/data/{name}' or pass --model PATH"))
     with resources.as_file(ref) as p:
         return load_response(p, on_mismatch=on_mismatch)

@@ -53,9 +53,12 @@ def response_frame(data: Any) -> tuple[pd.DataFrame, dict[str, Any], DesignSpace
 
 
 def train_response(data: Any, n_train: int | None = None, exclude: np.ndarray | None = None,
-                   on_epoch: Callable[[str, int, float], None] | None = None, **params: Any) -> ResponseSurrogate:
+                   on_epoch: Callable[[str, int, float], None] | None = None, harmonic: bool = False,
+                   **params: Any) -> ResponseSurrogate:
     """Fit on ``data`` (see ``response_frame``), without the rows ``exclude`` (a held-out part),
-    on its first ``n_train`` points; ``params`` go to ``ResponseSurrogate``."""
+    on its first ``n_train`` points; ``params`` go to ``ResponseSurrogate``. ``harmonic``: the
+    harmonic tier (``surrogates.response_harmonic.HarmonicResponseSurrogate``), which needs the
+    harmonic balance's columns in the frame (``with_harmonic``) or computes them (slow)."""
     df, manifest, space, base = response_frame(data)
     if exclude is not None:
         df = df.drop(index=exclude).reset_index(drop=True)
@@ -63,7 +66,11 @@ def train_response(data: Any, n_train: int | None = None, exclude: np.ndarray | 
         if isinstance(n_train, bool) or not isinstance(n_train, (int, np.integer)) or not 8 <= n_train <= len(df):
             raise InputError(Problem("n_train", n_train, f"must be an integer in [8, {len(df)}] (points in the data)"))
         df = df.iloc[:n_train]
-    model = ResponseSurrogate(space, base, **params)
+    if harmonic:
+        from .response_harmonic import HarmonicResponseSurrogate
+        model = HarmonicResponseSurrogate(space, base, **params)
+    else:
+        model = ResponseSurrogate(space, base, **params)
     return model.fit(df, df, manifest=slim_manifest(manifest), on_epoch=on_epoch)
 
 

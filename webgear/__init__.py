@@ -75,13 +75,16 @@ def bundled_bearing() -> BearingModel:
     return bundled()
 
 
-def bundled_response(on_mismatch: str = "error") -> Any:
-    """The response surrogate shipped with webgear (``surrogates/data/response_located.pt``): a
-    ``ResponseSurrogate`` of the located design; a clear ``InputError`` naming ``webgear train
+def bundled_response(on_mismatch: str = "error", tier: str = "fast") -> Any:
+    """A response surrogate shipped with webgear for the located design: ``tier="fast"``
+    (``surrogates/data/response_located.pt``, a ``ResponseSurrogate``: microseconds a design, for
+    search) or ``"harmonic"`` (``response_located_harmonic.pt``, a ``HarmonicResponseSurrogate``:
+    the linear harmonic balance of each design plus the networks, tens of milliseconds a design,
+    trusted where no spline stop engages); a clear ``InputError`` naming ``webgear train
     response`` while the file is missing. ``on_mismatch="warn"`` loads a model made by other
     physics with a warning instead of refusing it."""
     from surrogates.response_io import bundled_response as _bundled
-    return _bundled(on_mismatch=on_mismatch)
+    return _bundled(on_mismatch=on_mismatch, tier=tier)
 
 
 def load_response(path: Any, on_mismatch: str = "error") -> Any:

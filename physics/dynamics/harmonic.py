@@ -243,8 +243,11 @@ def harmonic_response(model, samples: int = 96, parametric: int = 8) -> Harmonic
         F_t, A_t, W_t, window = periodic, acc_periodic, windup_periodic, False
     dlc = F_t.max(axis=1) / Fs + (0.0 if window else extra / Fs)
     ms = np.mean(A_t ** 2, axis=1) + (0.0 if window else sum((0.5 * np.abs(pt[2]) ** 2 for pt in parts), np.zeros(2)))
+    # as the integrator: instants where the total mesh force is below 1 % of 2 F_static (the
+    # teeth about to separate) have no load share and are skipped; NaN only if every one is
     total = F_t.sum(axis=0)
-    lsc = np.max(2.0 * F_t / np.where(total > 0, total, np.nan), axis=1)
+    shared = total > 0.02 * Fs
+    lsc = (np.max(2.0 * F_t[:, shared] / total[shared], axis=1) if shared.any() else np.full(2, np.nan))
     clear = np.array([sp.clearance_rad for sp in model.splines])
     reach = np.abs(W_t).max(axis=1) / clear if len(S) else np.zeros(0)
     return HarmonicResponse(dlc=dlc, imbalance=float(abs(dlc[0] - dlc[1]) / dlc.mean()), lsc=lsc,

@@ -19,7 +19,15 @@ the points that solved ok with period-1 motion, and a classifier ensemble of the
 stiffness, wind-up and stress margin are computed exactly, never learned. The model file keeps
 the space, the base design, the dataset manifest, the physics fingerprint and the quality
 record. Errors are reported on --test (a held-out dataset) or, without it, on a held-out
-fraction of --data (--holdout)."""
+fraction of --data (--holdout).
+
+With --harmonic it fits the harmonic tier instead (surrogates.response_harmonic): the linear
+harmonic balance of every design (webgear dataset harmonic; computed here first when the dataset
+does not carry it yet, about 30 ms a design) is given to the networks, which learn DLC, LSC and
+RMS acceleration as ratios to the balance's values and the imbalance over the balance's, and
+each prediction is trusted only where no spline stop reaches its clearance. It costs tens of
+milliseconds a design to predict (the fast tier: microseconds); the report adds its errors on
+the trusted designs and the gate's confusion against the full model."""
 
 _FLAGS = {"members": "--members", "epochs": "--epochs", "hidden": "--hidden", "seed": "--seed",
           "patience": "--patience", "batch_size": "--batch-size", "lr": "--lr", "n_train": "--n-train",
@@ -90,6 +98,12 @@ def train_response_cmd(args: argparse.Namespace) -> int:
     from surrogates.response_quality import assess_response, holdout_rows, response_frame, train_response
     with flags_named({"data": "--data", "dataset": "--data"}):
         df, manifest, _, _ = response_frame(args.data)
+        if args.harmonic:
+            from surrogates.response_harmonic import with_harmonic
+            df, manifest = with_harmonic(args.data, progress=not args.json)
+            if args.test:
+                with flags_named({"data": "--test", "dataset": "--test"}):
+                    test_frame = with_harmonic(args.test, progress=not args.json)
     hold = None if args.test else holdout_rows(len(df), args.holdout, args.seed)
     bar = None
     if not args.json:
@@ -108,13 +122,19 @@ def train_response_cmd(args: argparse.Namespace) -> int:
 
     try:
         with flags_named(_FLAGS):
-            model = train_response((df, manifest), n_train=args.n_train, exclude=hold, on_epoch=on_epoch, **params)
+            model = train_response((df, manifest), n_train=args.n_train, exclude=hold, on_epoch=on_epoch,
+                                   harmonic=args.harmonic, **params)
     finally:
         if bar is not None:
             bar.close()
     test = args.test if args.test else (df.iloc[hold].reset_index(drop=True), manifest)
+    if args.harmonic and args.test:
+        test = test_frame
     with flags_named({"data": "--test", "dataset": "--test"}):
         record = assess_response(model, test)
+        if args.harmonic:
+            from surrogates.response_harmonic import gate_record
+            record["gate"] = gate_record(model, test)
     if not args.test:
         record["test_data"] = f"{len(hold)} points held out of {manifest.get('name')} (--holdout {args.holdout})"
     model.quality_ = record
@@ -131,7 +151,24 @@ def train_response_cmd(args: argparse.Namespace) -> int:
         print(f"left out (null on every training point): {', '.join(model.dropped_)}")
     print(f"held-out errors on {record['test_data']} ({record['period_1']['n']} ok period-1 points):")
     _summary(record)
+    if "gate" in record:
+        _gate_summary(record["gate"])
     return 0
+
+
+def _gate_summary(g: dict[str, Any]) -> None:
+    from surrogates.response_quality import TARGETS
+    (ff, fl), (ef, el) = g["gate_confusion"]["counts"]
+    print(f"harmonic tier: {g['n_trusted']} of {g['n_period_1']} ok period-1 test designs trusted (no spline stop "
+          f"reaches its clearance); gate against the full model: stops free {ff} trusted / {fl} flagged, a stop "
+          f"engages {ef} trusted / {el} flagged (balanced accuracy {g['gate_balanced_accuracy']})")
+    rows = []
+    for key, target in TARGETS.items():
+        if key in g["trusted"]["headline"]:
+            v = g["trusted"]["headline"][key]
+            rows.append([key, v, g["flagged"]["headline"][key], target,
+                         "-" if v is None else ("yes" if v <= target else "NO")])
+    print_table(["measure", "trusted", "flagged", "target", "ok (trusted)"], rows)
 
 
 def add_parser(s: argparse._SubParsersAction) -> None:
@@ -152,6 +189,8 @@ def add_parser(s: argparse._SubParsersAction) -> None:
     r.add_argument("--lr", type=float, default=3e-3, help="Adam learning rate (default 3e-3)")
     r.add_argument("--device", choices=["cpu", "cuda"], default="cpu", help="where to train (default cpu, what the "
                    "targets are measured on); prediction always runs on the CPU")
+    r.add_argument("--harmonic", action="store_true", help="fit the harmonic tier (the harmonic balance of each "
+                   "design as the networks' input; see above)")
     r.add_argument("--seed", type=int, default=0, help="seed of initialisation, shuffling and splits (default 0)")
     add_force_arg(r, "an existing --out file")
     r.add_argument("--json", action="store_true", help="machine-readable output (no progress bar)")

@@ -1,4 +1,5 @@
-"""``webgear dataset generate|check|info``: build datasets from specs and inspect them."""
+"""``webgear dataset generate|check|info|harmonic``: build datasets from specs, inspect them, and
+add the harmonic balance's columns the response surrogate's harmonic tier learns from."""
 
 from __future__ import annotations
 
@@ -165,6 +166,34 @@ def _info(args: argparse.Namespace) -> int:
     return 0
 
 
+def _harmonic(args: argparse.Namespace) -> int:
+    import time
+
+    from surrogates.response_harmonic import harmonic_dataset, harmonic_file
+    if args.workers is not None and args.workers < 1:
+        raise InputError(Problem("--workers", args.workers, "must be an integer >= 1"))
+    with flags_named({"dataset": "path", "data": "path"}):
+        from surrogates.response_quality import response_frame
+        df, _, _, _ = response_frame(args.path)
+    target = harmonic_file(args.path)
+    existed = target.exists()
+    t = time.perf_counter()
+    out = harmonic_dataset(args.path, workers=args.workers, progress=not args.json)
+    import pandas as pd
+    hb = pd.read_parquet(out)
+    n_ok = int(hb["hb_dlc_1"].notna().sum())
+    info = {"dataset": str(args.path), "file": str(out), "designs": len(hb), "computed": n_ok,
+            "refused": len(hb) - n_ok, "infeasible_points": int(len(df) - len(hb)), "reused": existed,
+            "elapsed_s": time.perf_counter() - t}
+    if args.json:
+        emit_json(info)
+        return 0
+    print(f"{out}: the harmonic balance of {n_ok} buildable designs ({info['refused']} refused by the model, "
+          f"{info['infeasible_points']} infeasible points skipped)" + (", already there" if existed else
+                                                                     f", {info['elapsed_s']:.0f} s"))
+    return 0
+
+
 def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("dataset", help="generate datasets from specs and inspect them")
     s = p.add_subparsers(dest="action", metavar="ACTION", required=True)
@@ -198,3 +227,15 @@ def register(sub: argparse._SubParsersAction) -> None:
     i.add_argument("path", help="dataset folder")
     i.add_argument("--json", action="store_true", help="machine-readable output")
     i.set_defaults(func=_info)
+    h = s.add_parser("harmonic", help="add the harmonic balance of every buildable point (for train response --harmonic)",
+                     description="Solve the linear harmonic balance (physics.dynamics.harmonic: the model linearised at "
+                                 "its static solution, Hill's method over 8 mesh harmonics, 96 samples a mesh cycle) "
+                                 "of every buildable point of a dynamics.full dataset, with the dataset's own settings, "
+                                 "and store its outputs beside the data (harmonic_s96_p8.parquet). The response "
+                                 "surrogate's harmonic tier (webgear train response --harmonic) learns from them. "
+                                 "Resumable: chunks of 512 points are kept as they finish, and an interrupted run "
+                                 "continues where it stopped. About 30 ms a design per worker.")
+    h.add_argument("path", help="dataset folder (evaluator dynamics.full)")
+    h.add_argument("--workers", type=int, help="worker processes (default: one per CPU)")
+    h.add_argument("--json", action="store_true", help="machine-readable summary (no progress bar)")
+    h.set_defaults(func=_harmonic)

@@ -21,7 +21,14 @@ built. The JSON keys are those of 'webgear simulate --json' for the outputs it p
 A design outside the model's trained space (a variable or a ring-material property outside
 its range, or a base design that differs outside the space) is refused with exit code 2 and
 one line naming it; with --fallback full it is answered by the full model instead
-(physics.evaluate with default settings), and the output says so."""
+(physics.evaluate with default settings), and the output says so.
+
+--model bundled is the fast tier (microseconds a design); --model bundled-harmonic the harmonic
+tier (surrogates.response_harmonic: the design's linear harmonic balance plus the networks, tens
+of milliseconds, within the issue's accuracy targets where it is trusted). The harmonic tier adds
+"trusted" (false where a spline stop reaches its clearance in the motion, which the linear
+balance cannot follow), "stop_reach" and "harmonic_balance"; with --fallback full an untrusted
+design is answered by the full model too."""
 
 PAIRS = {"dlc": ("dlc_1", "dlc_2"), "lsc": ("lsc_1", "lsc_2"),
          "rms_acceleration_m_per_s2": ("rms_acceleration_1_m_per_s2", "rms_acceleration_2_m_per_s2"),
@@ -33,7 +40,11 @@ SINGLE = ("imbalance", "mean_load_imbalance", "thrust_film_min_ratio")
 def _load(path: str, on_mismatch: str) -> Any:
     from surrogates.response_io import bundled_response, load_response
     with flags_named({"model": "--model"}):
-        return bundled_response(on_mismatch) if path == "bundled" else load_response(path, on_mismatch)
+        if path == "bundled":
+            return bundled_response(on_mismatch)
+        if path == "bundled-harmonic":
+            return bundled_response(on_mismatch, tier="harmonic")
+        return load_response(path, on_mismatch)
 
 
 def keyed(outputs: list[str], row: np.ndarray) -> dict[str, Any]:
@@ -54,20 +65,25 @@ def prediction_dict(model: Any, design: Any) -> dict[str, Any]:
     from surrogates.response import CLASSES
     p = model.predict_all(design)
     feasible = bool(p.feasible[0])
-    return {"design": design.meta.name, "source": "surrogate", "feasible": feasible,
-            "infeasible_reason": None if feasible else str(p.reason[0]),
-            **keyed(p.outputs, p.mean[0]), "std": keyed(p.outputs, p.std[0]),
-            "motion_probabilities": {c: float(p.proba[0, i]) for i, c in enumerate(CLASSES)},
-            "exact": {k: float(v[0]) for k, v in p.exact.items()},
-            "not_predicted": list(model.dropped_)}
+    out = {"design": design.meta.name, "source": "surrogate", "tier": getattr(model, "tier", "fast"),
+           "feasible": feasible, "infeasible_reason": None if feasible else str(p.reason[0]),
+           **keyed(p.outputs, p.mean[0]), "std": keyed(p.outputs, p.std[0]),
+           "motion_probabilities": {c: float(p.proba[0, i]) for i, c in enumerate(CLASSES)},
+           "exact": {k: float(v[0]) for k, v in p.exact.items()},
+           "not_predicted": list(model.dropped_)}
+    if p.trusted is not None:
+        out["trusted"] = bool(p.trusted[0])
+        out["stop_reach"] = [float(p.harmonic["hb_reach_1"][0]), float(p.harmonic["hb_reach_2"][0])]
+        out["harmonic_balance"] = {k[3:]: float(v[0]) for k, v in p.harmonic.items()}
+    return out
 
 
-def _fallback(design: Any, err: InputError) -> dict[str, Any]:
+def _fallback(design: Any, why: str) -> dict[str, Any]:
     from physics.evaluate import evaluate
     r = evaluate(design)
     out = r.to_dict()
-    return {"design": design.meta.name, "source": f"full model (physics.evaluate, default settings): the surrogate "
-            f"refused the design: {str(err).splitlines()[0]}", "feasible": True, "infeasible_reason": None, **out}
+    return {"design": design.meta.name, "source": f"full model (physics.evaluate, default settings): {why}",
+            "feasible": True, "infeasible_reason": None, **out}
 
 
 def _predict(args: argparse.Namespace) -> int:
@@ -78,7 +94,12 @@ def _predict(args: argparse.Namespace) -> int:
     except InputError as err:
         if args.fallback != "full":
             raise
-        out = _fallback(d, err)
+        out = _fallback(d, f"the surrogate refused the design: {str(err).splitlines()[0]}")
+    else:
+        if args.fallback == "full" and out.get("trusted") is False and out["feasible"]:
+            reach = ", ".join(f"{r:.3f}" for r in out["stop_reach"])
+            out = {**_fallback(d, f"the harmonic tier does not trust its prediction (spline stop reach {reach} > 1: "
+                                  "a stop engages in the motion)"), "surrogate": out}
     if args.json:
         emit_json(out)
         return 0 if out["feasible"] else 1
@@ -93,6 +114,11 @@ def _predict(args: argparse.Namespace) -> int:
     for key in SINGLE:
         if out.get(key) is not None:
             print(f"  {key} {out[key]:.5g}" + (f" +- {out['std'][key]:.2g} (1 std)" if "std" in out else ""))
+    if "trusted" in out:
+        reach = ", ".join(f"{r:.3f}" for r in out["stop_reach"])
+        print(f"  harmonic tier: {'trusted' if out['trusted'] else 'NOT trusted'} (spline stops' peak wind-up over "
+              f"clearance {reach}" + ("" if out["trusted"] else "; a stop engages in the motion, which the linear "
+                                      "balance cannot follow: use --fallback full or webgear simulate") + ")")
     if "motion_probabilities" in out:
         print("  motion: " + ", ".join(f"{c} {p:.3f}" for c, p in out["motion_probabilities"].items()))
         ex = out["exact"]
@@ -107,10 +133,12 @@ def _predict(args: argparse.Namespace) -> int:
 def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("predict", help="predict a design's responses with the response surrogate",
                        description=_DESCRIPTION, formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("--model", required=True, metavar="MODEL|bundled",
-                   help="response model file (webgear train response --out), or 'bundled' for the shipped one")
+    p.add_argument("--model", required=True, metavar="MODEL|bundled|bundled-harmonic",
+                   help="response model file (webgear train response --out), 'bundled' for the shipped fast tier or "
+                        "'bundled-harmonic' for the shipped harmonic tier")
     add_design_arg(p)
-    p.add_argument("--fallback", choices=["full"], help="answer a design the surrogate refuses with the full model")
+    p.add_argument("--fallback", choices=["full"], help="answer a design the surrogate refuses (or the harmonic tier "
+                   "does not trust) with the full model")
     p.add_argument("--allow-mismatch", action="store_true",
                    help="load a model made by other physics (another physics fingerprint or base design) with a "
                         "warning instead of refusing it")

@@ -1,0 +1,179 @@
+"""The response surrogate's harmonic tier (surrogates.response_harmonic) on a tiny space: the
+harmonic balance's columns beside a dataset (equal to the per-design balance, resumable), the
+tier trained and predicting through the CLI, its gate, save/load, and the full-model fallback of
+a design it does not trust.
+
+Ten points of dynamics.full over the ring thickness and the timing error of the located design
+with the cheapest settings that settle (as test_response_e2e): the numbers are not physics to
+use, but every step a user takes.
+"""
+
+import json
+
+import numpy as np
+import pandas as pd
+import pytest
+from numpy.testing import assert_allclose
+
+from physics.datagen import InProcessExecutor, generate
+from physics.datagen.response import design_of
+from physics.datagen.spec import DatasetSpec
+from physics.design import shipped_design
+from webgear.cli.main import main
+
+SPEC = {
+    "dataset": {"name": "tiny_harmonic", "evaluator": "dynamics.full", "n_points": 10, "seed": 5,
+                "sampler": "sobol", "chunk_size": 10},
+    "settings": {"base_design": "located", "bearing": "short",
+                 "options": {"mesh": "constant", "transmission_error": False, "fluctuations": False},
+                 "solver": {"lyapunov": False, "record_series": False, "steps_per_mesh": 8, "min_window_periods": 8,
+                            "min_transient_periods": 10}},
+    "variables": {"ring.thickness_m": {"low": 0.003, "high": 0.006, "unit": "m"},
+                  "gear_pair.errors.timing_error_m": {"low": -1e-5, "high": 1e-5, "unit": "m"}},
+}
+
+
+@pytest.fixture(scope="module")
+def trained(tmp_path_factory):
+    root = tmp_path_factory.mktemp("harmonic")
+    generate(DatasetSpec.from_dict(SPEC), root / "ds", InProcessExecutor(), progress=False)
+    assert main(["dataset", "harmonic", str(root / "ds"), "--workers", "1", "--json"]) == 0
+    code = main(["train", "response", "--harmonic", "--data", str(root / "ds"), "--out", str(root / "m.pt"),
+                 "--members", "2", "--epochs", "30", "--hidden", "8,8", "--cls-hidden", "4", "--holdout", "0.3",
+                 "--json"])
+    assert code == 0
+    return root
+
+
+def _run(capsys, argv):
+    code = main(argv)
+    out = capsys.readouterr()
+    return code, out.out, out.err
+
+
+def _balance(point):
+    """The per-design path: the dataset's settings, build_model, harmonic_response."""
+    from physics.dynamics.harmonic import harmonic_response
+    from physics.dynamics.model import build_model
+    from surrogates.response_harmonic import _options_of
+    base, opts = _options_of(SPEC["settings"] | {"base_design": "located"})
+    return harmonic_response(build_model(design_of(base, point), options=opts))
+
+
+def test_dataset_columns_are_the_per_design_balance(trained):
+    from surrogates.response_harmonic import HB_COLUMNS, harmonic_file
+    hb = pd.read_parquet(harmonic_file(trained / "ds"))
+    data = pd.read_parquet(trained / "ds" / "data.parquet")
+    assert list(hb.columns) == ["point", *HB_COLUMNS]
+    assert set(hb["point"]) == set(data.loc[data["status"] != "infeasible", "point"])
+    row = data[data["point"] == hb["point"].iloc[3]].iloc[0]
+    h = _balance({k: row[k] for k in SPEC["variables"]})
+    got = hb.iloc[3]
+    assert_allclose([got["hb_dlc_1"], got["hb_dlc_2"], got["hb_imbalance"], got["hb_reach_2"]],
+                    [h.dlc[0], h.dlc[1], h.imbalance, h.stop_reach[1]], rtol=1e-12)
+    assert not (trained / "ds" / "harmonic_s96_p8.parts").exists()  # joined and cleaned up
+
+
+def test_dataset_harmonic_resumes_from_its_stored_parts(trained, tmp_path, monkeypatch):
+    """An interrupted run keeps its finished parts: a rerun reads them instead of solving again."""
+    import shutil
+
+    from surrogates import response_harmonic as rh
+    ds = tmp_path / "ds"
+    shutil.copytree(trained / "ds", ds)
+    done = pd.read_parquet(rh.harmonic_file(ds))
+    rh.harmonic_file(ds).unlink()
+    parts = rh.harmonic_file(ds).with_suffix(".parts")
+    parts.mkdir()
+    done.assign(hb_dlc_1=-1.0).to_parquet(parts / "part_00000.parquet")  # the one 512-point block, marked
+
+    def refuse(*a, **k):
+        raise AssertionError("a stored part was computed again")
+    monkeypatch.setattr(rh, "_chunk", refuse)
+    out = pd.read_parquet(rh.harmonic_dataset(ds, workers=1, progress=False))
+    assert (out["hb_dlc_1"] == -1.0).all() and len(out) == len(done)
+
+
+def test_train_harmonic_writes_the_tier_with_its_gate_record(trained):
+    from surrogates.response_harmonic import HarmonicResponseSurrogate
+    from surrogates.response_io import load_response
+    m = load_response(trained / "m.pt")
+    assert isinstance(m, HarmonicResponseSurrogate) and m.tier == "harmonic"
+    assert (m.samples, m.parametric) == (96, 8)
+    gate = m.quality_["gate"]
+    assert gate["n_period_1"] == m.quality_["period_1"]["n"]
+    assert sum(map(sum, gate["gate_confusion"]["counts"])) == gate["n_period_1"]
+
+
+def test_predict_json_carries_the_gate_and_the_balance(trained, capsys):
+    from surrogates.response_io import load_response
+    code, out, err = _run(capsys, ["predict", "--model", str(trained / "m.pt"), "--design", "located",
+                                   "--set", "ring.thickness_m=0.004", "--json"])
+    assert code == 0, err
+    got = json.loads(out)
+    assert got["tier"] == "harmonic"
+    timing = shipped_design("located").gear_pair.errors.timing_error_m
+    h = _balance({"ring.thickness_m": 0.004, "gear_pair.errors.timing_error_m": timing})
+    assert_allclose(got["stop_reach"], h.stop_reach, rtol=1e-12)
+    assert_allclose(got["harmonic_balance"]["dlc_1"], h.dlc[0], rtol=1e-12)
+    assert got["trusted"] is bool(np.all(h.stop_reach <= 1))
+    p = load_response(trained / "m.pt").predict_all(shipped_design("located").updated({"ring.thickness_m": 0.004}))
+    j = p.outputs.index("dlc_1")
+    assert_allclose(got["dlc"][0], p.mean[0, j], rtol=1e-12)
+    # DLC is the balance's times a learned ratio near 1 (the balance is within a few % of the full model)
+    assert 0.8 < got["dlc"][0] / h.dlc[0] < 1.25
+
+
+def test_columns_given_or_computed_predict_alike_and_round_trip(trained, tmp_path):
+    from surrogates.response_harmonic import HB_COLUMNS, with_harmonic
+    from surrogates.response_io import load_response
+    m = load_response(trained / "m.pt")
+    df, _ = with_harmonic(trained / "ds", compute=False)
+    given = m.predict_all(df)
+    computed = m.predict_all(df.drop(columns=list(HB_COLUMNS)))
+    assert_allclose(computed.mean, given.mean, rtol=1e-12, equal_nan=True)
+    np.testing.assert_array_equal(computed.trusted, given.trusted)
+    m.save(tmp_path / "again.pt")
+    again = load_response(tmp_path / "again.pt").predict_all(df)
+    np.testing.assert_array_equal(again.mean, given.mean)
+    np.testing.assert_array_equal(again.std, given.std)
+
+
+def test_untrusted_design_is_flagged_and_falls_back_to_the_full_model(trained, capsys, monkeypatch):
+    from surrogates import response_harmonic as rh
+    real = rh.harmonic_columns
+
+    def reaching(*a, **k):  # as if the ring's spline stop reached its clearance
+        H = real(*a, **k)
+        H[:, rh.HB_COLUMNS.index("hb_reach_2")] = 1.2
+        return H
+    monkeypatch.setattr(rh, "harmonic_columns", reaching)
+    code, out, err = _run(capsys, ["predict", "--model", str(trained / "m.pt"), "--design", "located", "--json"])
+    assert code == 0, err
+    got = json.loads(out)
+    assert got["trusted"] is False and got["stop_reach"][1] == 1.2
+    code, out, err = _run(capsys, ["predict", "--model", str(trained / "m.pt"), "--design", "located",
+                                   "--fallback", "full", "--json"])
+    assert code == 0, err
+    got = json.loads(out)
+    assert got["source"].startswith("full model") and "spline stop reach" in got["source"]
+    assert got["surrogate"]["trusted"] is False and len(got["dlc"]) == 2
+
+
+def test_harmonic_training_needs_its_columns_or_says_which_command(trained, tmp_path):
+    import shutil
+
+    from physics.errors import InputError
+    from surrogates.response_harmonic import harmonic_file, with_harmonic
+    ds = tmp_path / "ds"
+    shutil.copytree(trained / "ds", ds)
+    harmonic_file(ds).unlink()
+    with pytest.raises(InputError, match="webgear dataset harmonic"):
+        with_harmonic(ds, compute=False)
+
+
+def test_bundled_harmonic_tier_is_named_by_its_tier():
+    from physics.errors import InputError
+    from surrogates.response_io import bundled_response
+    with pytest.raises(InputError, match="tier"):
+        bundled_response(tier="medium")
