@@ -17,7 +17,13 @@ on the same 1383 held-out ok period-1 designs:
    gate's confusion against the full model's spline engagement (``gate_record``);
 
 and the time each takes: the balance per design (the columns' computation), training, and
-prediction of the held-out set.
+prediction of held-out designs with the balance computed (``prediction``). Then
+
+4. ``learning_curve``: the harmonic tier on the first n training points (``--sizes``), its errors on
+   the trusted held-out designs;
+5. ``materials``: both tiers on designs whose ring is a library material no training point had
+   (PEEK, glass/epoxy, Ti-6Al-4V; 96 Sobol' points each, solved by the full model into ``--work``,
+   the folders ``benchmarks/response_study.py`` uses).
 """
 
 from __future__ import annotations
@@ -59,7 +65,14 @@ def main() -> int:
     ap.add_argument("--samples", type=int, default=96)
     ap.add_argument("--parametric", type=int, default=8)
     ap.add_argument("--workers", type=int, default=len(os.sched_getaffinity(0)))
+    ap.add_argument("--sizes", default="512,1024,2048,4096")
+    ap.add_argument("--material-points", type=int, default=96)
+    ap.add_argument("--work", default=os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))),
+                                                   "datasets", "out", "response_study"))
+    ap.add_argument("--prediction-designs", type=int, default=200)
+    ap.add_argument("--skip", default="", help="comma-separated steps to skip: curve,materials,prediction")
     args = ap.parse_args()
+    skip = set(filter(None, args.skip.split(",")))
     import webgear  # noqa: F401
     from surrogates.response import ResponseSurrogate
     from surrogates.response_harmonic import HarmonicResponseSurrogate, gate_record, harmonic_file, with_harmonic
@@ -101,6 +114,57 @@ def main() -> int:
         print(name, rec["headline"], flush=True)
         if "gate" in entry:
             print("  trusted:", entry["gate"]["trusted"]["headline"], entry["gate"]["gate_confusion"]["counts"],
+                  flush=True)
+    harmonic_model = model
+    if "prediction" not in skip:
+        # the tier's own speed: the balance computed for each design (not read from the frame)
+        from surrogates.response_harmonic import HB_COLUMNS
+        rows = test[test["status"] != "infeasible"].head(args.prediction_designs).drop(columns=list(HB_COLUMNS))
+        t = time.perf_counter()
+        harmonic_model.workers = args.workers
+        harmonic_model.predict_all(rows)
+        dt = time.perf_counter() - t
+        result["prediction"] = {"designs": len(rows), "s": dt, "designs_per_s": len(rows) / dt,
+                                "workers": args.workers}
+        print("harmonic tier prediction:", result["prediction"], flush=True)
+    if "curve" not in skip:
+        result["learning_curve"] = []
+        for n in [int(x) for x in args.sizes.split(",") if int(x) <= len(train)]:
+            part = train.iloc[:n]
+            t = time.perf_counter()
+            m = HarmonicResponseSurrogate(space, base, members=args.members, **hb_kw).fit(
+                part, part, manifest=slim_manifest(man_tr))
+            train_s = time.perf_counter() - t
+            g = gate_record(m, (test, man_te))
+            result["learning_curve"].append({"n_points": n, "n_regression": m.train_info_["n_regression"],
+                                             "train_s": train_s, "trusted": g["trusted"]["headline"],
+                                             "all_period_1": assess_response(m, (test, man_te))["headline"]})
+            print("curve", n, result["learning_curve"][-1]["trusted"], flush=True)
+    if "materials" not in skip:
+        from pathlib import Path
+
+        from benchmarks.response_study import MATERIALS, material_points
+        from physics.datagen import LocalPoolExecutor, generate, load_spec
+        from physics.materials import library
+        spec = load_spec(os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "datasets",
+                                      "specs", "web_design.toml"))
+        lib = library()
+        result["materials"] = {}
+        fast = ResponseSurrogate(space, base, members=args.members).fit(train, train, manifest=slim_manifest(man_tr))
+        for i, name in enumerate(MATERIALS):
+            pts = material_points(space, lib[name], args.material_points, 51000 + i)
+            folder = Path(args.work) / f"material_{name}"
+            generate(spec.with_points(pts, name=f"web_design_{name}"), folder, LocalPoolExecutor(args.workers),
+                     resume=folder.exists(), progress=False)
+            frame = with_harmonic(folder, workers=args.workers, progress=False, **hb_kw)
+            g = gate_record(harmonic_model, frame)
+            result["materials"][name] = {
+                "fast_tier": assess_response(fast, frame, parity_points=0)["headline"],
+                "harmonic_tier": assess_response(harmonic_model, frame, parity_points=0)["headline"],
+                "harmonic_tier_trusted": g["trusted"]["headline"], "n_period_1": g["n_period_1"],
+                "n_trusted": g["n_trusted"], "gate_confusion": g["gate_confusion"]["counts"],
+                "calibration_trusted": g["trusted"]["calibration_within_2std"]}
+            print("material", name, result["materials"][name]["harmonic_tier_trusted"], g["gate_confusion"]["counts"],
                   flush=True)
     write("response_harmonic", result)
     return 0

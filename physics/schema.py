@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import dataclasses
 import difflib
+import functools
 import math
 import types
 import typing
@@ -61,8 +62,11 @@ def nonempty(v: str) -> str | None:
 
 # --- types ---------------------------------------------------------------------------------
 
-def _hints(cls: type) -> dict[str, Any]:
-    return typing.get_type_hints(cls)
+@functools.lru_cache(maxsize=None)
+def _hints(cls: type) -> types.MappingProxyType:
+    """The resolved annotations of a dataclass, read-only and cached: resolving them
+    (``typing.get_type_hints``) was a third of the time of building a Design."""
+    return types.MappingProxyType(typing.get_type_hints(cls))
 
 
 def _unwrap_optional(tp: Any) -> tuple[Any, bool]:

@@ -117,10 +117,33 @@ def _parametric(H, K, M, C, G: np.ndarray, dk: np.ndarray, w_m: float, P: int) -
     (2, S). The n = 0 block (the mean deflection the products rectify) is left out: its K is
     singular in the free rotation (and a floating pinion's axial motion), and its effect is of
     second order in the stiffness variation."""
+    ns = np.array([n for n in range(-P, P + 1) if n != 0])
+    D = dk[:, (ns[:, None] - ns[None, :]) % dk.shape[1]]  # (2, 2P, 2P): dk_i[n_a - n_c]
+    # The Hill matrix is block-diagonal, Z_a = K - (n_a w)^2 M + i n_a w C, plus the coupling
+    # sum_i D[i, a, c] h_i h_i^T between blocks: Z + U Cc U^T with U = blockdiag(H^T) (2 columns a
+    # block) and Cc[(a, i), (c, j)] = delta_ij D[i, a, c]. Solved exactly by the Woodbury identity
+    # (Z + U Cc U^T)^-1 = Z^-1 - Z^-1 U (I + Cc U^T Z^-1 U)^-1 Cc U^T Z^-1, which needs only the
+    # 2P blocks (26 x 26, three right-hand sides each) and one 4P x 4P system, not the 52P x 52P
+    # one (tested against the dense solve).
+    w = ns * w_m
+    Z = K[None] - (w * w)[:, None, None] * M[None] + 1j * w[:, None, None] * C[None]
+    b = -(H[0][None, :] * G[0, ns][:, None] + H[1][None, :] * G[1, ns][:, None])  # (2P, ndof)
+    R = np.linalg.solve(Z, np.concatenate([b[:, :, None], np.broadcast_to(H.T, (len(ns),) + H.T.shape)], axis=2))
+    y0, W = R[:, :, 0], R[:, :, 1:]  # Z^-1 b, Z^-1 U (per block)
+    S = np.einsum("ik,akj->aij", H, W)  # U^T Z^-1 U, block a: (2, 2)
+    m = len(ns)
+    CS = np.einsum("iac,cik->aick", D, S).reshape(2 * m, 2 * m)
+    rhs = np.einsum("iac,ci->ai", D, y0 @ H.T).reshape(2 * m)
+    z = np.linalg.solve(np.eye(2 * m) + CS, rhs).reshape(m, 2)
+    return ns, y0 - np.einsum("akj,aj->ak", W, z)
+
+
+def _parametric_dense(H, K, M, C, G: np.ndarray, dk: np.ndarray, w_m: float, P: int) -> tuple[np.ndarray, np.ndarray]:
+    """``_parametric`` by the dense 52P x 52P solve (the reference its test compares with)."""
     n_dof = len(K)
     ns = np.array([n for n in range(-P, P + 1) if n != 0])
     HH = np.einsum("ij,ik->ijk", H, H)
-    D = dk[:, (ns[:, None] - ns[None, :]) % dk.shape[1]]  # (2, 2P, 2P): dk_i[n_a - n_c]
+    D = dk[:, (ns[:, None] - ns[None, :]) % dk.shape[1]]
     A = np.einsum("iac,ijk->ajck", D, HH).reshape(len(ns) * n_dof, len(ns) * n_dof)
     b = np.zeros(len(ns) * n_dof, complex)
     for a, n in enumerate(ns):
@@ -184,20 +207,28 @@ def harmonic_response(model, samples: int = 96, parametric: int = 8) -> Harmonic
     if parametric:
         ns, Q = _parametric(H, K, M, C, Gfull, dk, w_m, parametric)
         hq = {int(n): q for n, q in zip(ns, Q)}
-    for n in range(1, n_h + 1):
-        if n in hq:
-            q = hq[n]
-            d = H @ q
-            Fh[:, n] = G[:, n] + np.array([(me.km_N_per_m + 1j * n * w_m * me.c_Ns_per_m) * d[i]
-                                           for i, me in enumerate(model.meshes)])
-            Ah[:, n] = -(n * w_m) ** 2 * d
-        else:
-            f = -(H[0] * G[0, n] + H[1] * G[1, n])
-            Fh[:, n], Ah[:, n], q = _mesh_force_at(model, H, K, M, C, n * w_m, f, G[:, n])
-        Wh[:, n] = S @ q
-        # the parametric products dk[n - m] h Q_m of the solved block, in every harmonic
-        for m, q in hq.items():
-            Fh[:, n] += dk[:, (n - m) % samples] * (H @ q)
+    # every harmonic's response: the parametric block's, the others each alone (one stacked solve)
+    Qn = np.zeros((n_h + 1, len(K)), complex)
+    for n, q in hq.items():
+        if 1 <= n <= n_h:
+            Qn[n] = q
+    solo = np.array([n for n in range(1, n_h + 1) if n not in hq], int)
+    if solo.size:
+        w = solo * w_m
+        Z = K[None] - (w * w)[:, None, None] * M[None] + 1j * w[:, None, None] * C[None]
+        f = -(H[0][None, :] * G[0, solo][:, None] + H[1][None, :] * G[1, solo][:, None])
+        Qn[solo] = np.linalg.solve(Z, f[:, :, None])[:, :, 0]
+    n_all = np.arange(1, n_h + 1)
+    d = Qn[1:] @ H.T  # (n_h, 2): h_i . Q_n
+    km = np.array([me.km_N_per_m for me in model.meshes])
+    cm = np.array([me.c_Ns_per_m for me in model.meshes])
+    Fh[:, 1:n_h + 1] = G[:, 1:n_h + 1] + ((km[None, :] + 1j * (n_all * w_m)[:, None] * cm[None, :]) * d).T
+    Ah[:, 1:n_h + 1] = (-((n_all * w_m) ** 2)[:, None] * d).T
+    if len(S):
+        Wh[:, 1:n_h + 1] = (Qn[1:] @ S.T).T
+    # the parametric products dk[n - m] h Q_m of the solved block, in every harmonic
+    for m, q in hq.items():
+        Fh[:, 1:n_h + 1] += dk[:, (n_all - m) % samples] * (H @ q)[:, None]
     for m, q in hq.items():  # and the mean force they rectify
         mean = mean + np.real(dk[:, (-m) % samples] * (H @ q))
     periodic = mean[:, None] + np.fft.irfft(Fh * samples, n=samples, axis=1)
@@ -223,26 +254,37 @@ def harmonic_response(model, samples: int = 96, parametric: int = 8) -> Harmonic
     if L0 is not None and L0 * samples <= _MAX_WINDOW_SAMPLES:
         # the forcing repeats after L0 mesh cycles: sampled over that window (the integrator's),
         # the linear response's peak, load share and RMS are those of the superposed signals
-        t = np.arange(L0 * samples) * (2.0 * np.pi / (w_m * samples))
-        F_t = np.tile(periodic, (1, L0))
-        A_t = np.tile(acc_periodic, (1, L0))
-        W_t = np.tile(windup_periodic, (1, L0))
-        if parts:
-            # Re(X e^(i w t)) = Re X cos(w t) - Im X sin(w t), all parts as one product
-            E = np.vstack([f(pt[0] * t) for pt in parts for f in (np.cos, np.sin)])
-            for out, k in ((F_t, 1), (A_t, 2), (W_t, 3)):
-                if not len(out):  # no spline stops (a rigid ring)
-                    continue
-                X = np.array([pt[k] for pt in parts]).reshape(len(parts), -1)  # (parts, rows)
-                out += np.column_stack([X.real, -X.imag]).reshape(len(parts), 2, -1).transpose(2, 0, 1).reshape(
-                    X.shape[1], -1) @ E
-        window = True
+        # every component is a harmonic of the window's fundamental w_m / L0: the mesh harmonic n
+        # at bin n L0, a part at w at bin w L0 / w_m (an integer: L0 is a common period); the
+        # signals over the N = L0 samples points are one inverse real FFT of that spectrum
+        N = L0 * samples
+        bins = [w * L0 / w_m for w, *_ in parts]
+        if all(abs(q - round(q)) < 1e-6 and 0 < round(q) < N // 2 for q in bins):
+            def spectrum(mean_row: np.ndarray, harm: np.ndarray, k: int) -> np.ndarray:
+                X = np.zeros((len(harm), N // 2 + 1), complex)
+                X[:, 0] = mean_row * N
+                X[:, L0 * np.arange(1, n_h + 1)] = harm[:, 1:n_h + 1] * N
+                for q, pt in zip(bins, parts):
+                    X[:, int(round(q))] += pt[k] * (N / 2)
+                return X
+            # forces and wind-ups as signals (their peaks); the accelerations' mean square by
+            # Parseval, x_j = (X_0 + 2 Re sum_k X_k e^(2 pi i k j / N)) / N
+            sig = np.fft.irfft(np.vstack([spectrum(mean, Fh, 1)] + ([spectrum(w_static, Wh, 3)] if len(S) else [])),
+                               n=N, axis=1)
+            F_t, W_t = sig[:2], (sig[2:] if len(S) else windup_periodic)
+            ms_window = 2.0 * np.sum(np.abs(spectrum(np.zeros(2), Ah, 2)) ** 2, axis=1) / N ** 2
+            window = True
+        else:
+            window = False
     else:
+        window = False
+    if not window:
         # an incommensurate or very long forcing period: the parts' amplitudes add to the peak
         # (an upper bound of the linear superposition) and their mean squares to the RMS
-        F_t, A_t, W_t, window = periodic, acc_periodic, windup_periodic, False
+        F_t, W_t = periodic, windup_periodic
     dlc = F_t.max(axis=1) / Fs + (0.0 if window else extra / Fs)
-    ms = np.mean(A_t ** 2, axis=1) + (0.0 if window else sum((0.5 * np.abs(pt[2]) ** 2 for pt in parts), np.zeros(2)))
+    ms = ms_window if window else np.mean(acc_periodic ** 2, axis=1) + sum((0.5 * np.abs(pt[2]) ** 2 for pt in parts),
+                                                                         np.zeros(2))
     # as the integrator: instants where the total mesh force is below 1 % of 2 F_static (the
     # teeth about to separate) have no load share and are skipped; NaN only if every one is
     total = F_t.sum(axis=0)
