@@ -135,3 +135,16 @@ def test_open_mesh_is_refused():
         pytest.fail(f"the constructed design should open a half at rest: {m.static['mesh_contact']}")
     with pytest.raises(SolverError, match="drive contact"):
         harmonic_response(m)
+
+
+@pytest.mark.parametrize("name", ["located", "reference"])
+def test_woodbury_hill_solve_equals_the_dense_one(name, monkeypatch):
+    """Hill's system solved by the Woodbury identity (the 2P diagonal blocks and a 4P x 4P system)
+    is the dense 52P x 52P solve: every output equal to 1e-12."""
+    from physics.dynamics import harmonic as hm
+    model = build_model(shipped_design(name), options=ModelOptions(mesh_reuse=True, bearing="short"))
+    fast = hm.harmonic_response(model)
+    monkeypatch.setattr(hm, "_parametric", hm._parametric_dense)
+    dense = hm.harmonic_response(model)
+    for field in ("dlc", "lsc", "rms_acceleration_m_per_s2", "mean_share", "harmonics", "stop_reach"):
+        np.testing.assert_allclose(getattr(fast, field), getattr(dense, field), rtol=1e-12, atol=1e-14)
