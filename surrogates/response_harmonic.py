@@ -22,9 +22,11 @@ network cannot place from a few thousand points, are physics the balance solves.
   1383 period-1 designs, of which 4 engage a stop for at most 0.06 % of the time, and stops 239,
   all of which engage.
 
-The balance needs the design's model (``build_model``) and a 416 x 416 complex solve: about
-30-60 ms a design, against 0.1-0.3 s for the full model's time integration and microseconds for
-the fast tier. This tier is for the designs a campaign ranks and verifies, not for search.
+The balance needs the design's model (``build_model``, 20-40 ms with the learned bearing) and
+its own solves (about 17 ms): tens of designs a second on 2 cores, against 0.1-0.3 s a design for
+the full model's time integration and microseconds for the fast tier. This tier is for the designs
+a campaign ranks and verifies, not for search. Measured in ``docs/response.md`` ("The harmonic
+tier") and ``benchmarks/results/response_harmonic.json``.
 
 ``harmonic_columns`` computes the balance for a list of space points (a process pool, a progress
 bar); ``harmonic_dataset`` stores them beside a dataset (``harmonic_s96_p8.parquet``), chunk by
