@@ -44,7 +44,13 @@ import numpy as np
 
 from physics.errors import InputError, Problem
 
+from physics.plugins import register_bearing_model
+
 from .response import ResponsePrediction, ResponseSurrogate
+
+# a dataset's `bearing = "surrogate"` resolves to the bundled bearing surrogate (as `import
+# webgear` and `import optimize` register it; a worker process may have imported neither)
+register_bearing_model("surrogate", "surrogates.bearing:bundled")
 
 HB_COLUMNS = tuple(f"hb_{k}_{i}" for i in (1, 2) for k in ("dlc", "lsc", "rms", "mean", "peak", "extra", "h1", "h2",
                                                          "h3", "reach")) + ("hb_imbalance",)
@@ -80,7 +86,6 @@ def _options_of(settings: Mapping[str, Any]):
 
 
 def _chunk(args: tuple[list[dict[str, Any]], dict[str, Any], int, int]) -> np.ndarray:
-    import webgear  # noqa: F401 -- registers the bearing surrogate
     from physics.datagen.response import design_of
     from physics.dynamics.harmonic import harmonic_response
     from physics.dynamics.model import build_model
