@@ -152,6 +152,9 @@ def test_untrusted_design_is_flagged_and_falls_back_to_the_full_model(trained, c
     assert code == 0, err
     got = json.loads(out)
     assert got["trusted"] is False and got["stop_reach"][1] == 1.2
+    assert "reaches its clearance" in got["untrusted_reason"]
+    code, out, err = _run(capsys, ["predict", "--model", str(trained / "m.pt"), "--design", "located"])
+    assert code == 0 and "NOT trusted" in out and "--fallback full" in out
     code, out, err = _run(capsys, ["predict", "--model", str(trained / "m.pt"), "--design", "located",
                                    "--fallback", "full", "--json"])
     assert code == 0, err
@@ -177,3 +180,19 @@ def test_bundled_harmonic_tier_is_named_by_its_tier():
     from surrogates.response_io import bundled_response
     with pytest.raises(InputError, match="tier"):
         bundled_response(tier="medium")
+
+
+def test_design_the_balance_refuses_gets_no_numbers_and_says_why(trained, capsys, monkeypatch):
+    """A buildable design whose balance cannot be solved (a half open at rest): NaN predictions
+    (null in JSON), not trusted, and the reason; never a number from a NaN input."""
+    from surrogates import response_harmonic as rh
+    from surrogates.response_io import load_response
+    monkeypatch.setattr(rh, "harmonic_columns", lambda settings, rows, *a, **k: np.full((len(rows), len(rh.HB_COLUMNS)),
+                                                                                       np.nan))
+    p = load_response(trained / "m.pt").predict_all(shipped_design("located"))
+    assert p.feasible[0] and not p.trusted[0] and np.isnan(p.mean[0]).all() and np.isnan(p.std[0]).all()
+    code, out, err = _run(capsys, ["predict", "--model", str(trained / "m.pt"), "--design", "located", "--json"])
+    assert code == 0, err
+    got = json.loads(out)
+    assert got["dlc"] == [None, None] and got["trusted"] is False
+    assert "could not be solved" in got["untrusted_reason"]

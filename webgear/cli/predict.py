@@ -75,6 +75,12 @@ def prediction_dict(model: Any, design: Any) -> dict[str, Any]:
         out["trusted"] = bool(p.trusted[0])
         out["stop_reach"] = [float(p.harmonic["hb_reach_1"][0]), float(p.harmonic["hb_reach_2"][0])]
         out["harmonic_balance"] = {k[3:]: float(v[0]) for k, v in p.harmonic.items()}
+        if not out["trusted"] and feasible:
+            solved = all(np.isfinite(v[0]) for v in p.harmonic.values())
+            out["untrusted_reason"] = (
+                f"a spline stop reaches its clearance in the motion (reach {max(out['stop_reach']):.3f} > 1), which "
+                "the linear harmonic balance cannot follow" if solved else
+                "the harmonic balance could not be solved for this design (a half separated at rest): no prediction")
     return out
 
 
@@ -97,9 +103,8 @@ def _predict(args: argparse.Namespace) -> int:
         out = _fallback(d, f"the surrogate refused the design: {str(err).splitlines()[0]}")
     else:
         if args.fallback == "full" and out.get("trusted") is False and out["feasible"]:
-            reach = ", ".join(f"{r:.3f}" for r in out["stop_reach"])
-            out = {**_fallback(d, f"the harmonic tier does not trust its prediction (spline stop reach {reach} > 1: "
-                                  "a stop engages in the motion)"), "surrogate": out}
+            out = {**_fallback(d, f"the harmonic tier does not trust its prediction: {out['untrusted_reason']}"),
+                   "surrogate": out}
     if args.json:
         emit_json(out)
         return 0 if out["feasible"] else 1
@@ -117,8 +122,8 @@ def _predict(args: argparse.Namespace) -> int:
     if "trusted" in out:
         reach = ", ".join(f"{r:.3f}" for r in out["stop_reach"])
         print(f"  harmonic tier: {'trusted' if out['trusted'] else 'NOT trusted'} (spline stops' peak wind-up over "
-              f"clearance {reach}" + ("" if out["trusted"] else "; a stop engages in the motion, which the linear "
-                                      "balance cannot follow: use --fallback full or webgear simulate") + ")")
+              f"clearance {reach})" + ("" if out["trusted"] or not out["feasible"] else
+                                       f": {out['untrusted_reason']}; use --fallback full or webgear simulate"))
     if "motion_probabilities" in out:
         print("  motion: " + ", ".join(f"{c} {p:.3f}" for c, p in out["motion_probabilities"].items()))
         ex = out["exact"]
