@@ -33,6 +33,7 @@ from __future__ import annotations
 
 import hashlib
 import json
+import time
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -188,6 +189,8 @@ class Runner:
 
     def _run(self) -> CampaignResult:
         from .problem import SearchProblem
+        if self.spec.budget.rank_pool:
+            self.harmonic_tier()  # refused before any work when the shipped harmonic tier does not serve
         surrogate = self.surrogate_stage()
         spec_r = self.spec
         problem = SearchProblem.from_spec(spec_r, surrogate.space, surrogate.base)
@@ -402,13 +405,73 @@ class Runner:
         self._begin(f"verify-r{r}")
         from .select import select_candidates
         b = self.spec.budget
-        cands = select_candidates(study, problem, b.top_k, b.min_distance)
+        ranking = None
+        if b.rank_pool:
+            pool = select_candidates(study, problem, b.rank_pool, b.min_distance)
+            cands, ranking = self.rank_candidates(problem, surrogate, pool, b.top_k)
+        else:
+            cands = select_candidates(study, problem, b.top_k, b.min_distance)
         table = self.verify_candidates(f"r{r}", problem, surrogate, cands, r, study)
+        if ranking is not None:
+            table["ranking"] = ranking
         write_json(path, table)
         self.write_back(study, table)
         self._end({"candidates": len(cands), "disagree": sum(c["disagrees"] for c in table["candidates"]),
                    "verified_feasible": sum(c["verified_feasible"] for c in table["candidates"])})
         return table
+
+    def harmonic_tier(self) -> Any:
+        """The shipped harmonic tier of the response surrogate, when it serves this campaign (its
+        space and base design); an ``InputError`` naming ``budget.rank_pool`` otherwise."""
+        from physics.datagen.response import design_digest
+        from physics.errors import Problem
+        from surrogates.response_io import bundled_response
+        if getattr(self, "_harmonic", None) is None:
+            try:
+                h = bundled_response(tier="harmonic")
+            except InputError as err:
+                raise InputError(Problem("budget.rank_pool", self.spec.budget.rank_pool, f"needs the shipped harmonic "
+                                         f"tier: {err.problems[0]}")) from None
+            if h.space != self.space_spec.space or design_digest(h.base) != design_digest(self.base):
+                raise InputError(Problem("budget.rank_pool", self.spec.budget.rank_pool, "needs the shipped harmonic "
+                                         "tier, whose design space and base design are not this campaign's: set it "
+                                         "to 0"))
+            self._harmonic = h
+        return self._harmonic
+
+    def rank_candidates(self, problem: Any, surrogate: Any, pool: list[dict[str, Any]], k: int
+                        ) -> tuple[list[dict[str, Any]], dict[str, Any]]:
+        """The ``k`` of ``pool`` (distinct candidates, best first on the search's surrogate) to
+        verify: re-ranked by the harmonic tier's objective (several: its Pareto order, as
+        ``select_candidates``) where it is trusted in every scenario and feasible, ahead of the rest
+        in their search order. Returns them and the ranking record."""
+        import numpy as np
+
+        from .evaluation import from_prediction
+        from .results import _num as _f
+        from .results import _plain
+        h = self.harmonic_tier()
+        t0 = time.perf_counter()
+        pred = h.predict_all(problem.columns(pool), progress=self.progress)
+        ev = from_prediction(problem, pred, pool)
+        fast = problem.evaluate_surrogate(surrogate, pool)
+        n, s = len(pool), len(problem.scenarios)
+        trusted = np.asarray(pred.trusted, bool).reshape(n, s).all(axis=1)
+        good = trusted & np.asarray(ev.feasible, bool) & np.all(np.isfinite(ev.objectives), axis=1)
+        idx = np.flatnonzero(good)
+        if ev.objectives.shape[1] == 1:
+            ranked = idx[np.argsort(ev.objectives[good, 0], kind="stable")]
+        else:  # several objectives: the harmonic tier's Pareto front first, spread along it (as select)
+            from .select import _pareto_order
+            ranked = idx[_pareto_order(ev.objectives[good])] if idx.size else idx
+        order = [int(i) for i in ranked] + [i for i in range(n) if not good[i]]
+        chosen = order[:k]
+        rows = [{"params": _plain({**problem.fixed, **pool[i]}), "search_rank": i,
+                 "objective_search": _f(fast.objectives[i, 0]), "objective_harmonic": _f(ev.objectives[i, 0]),
+                 "objective_harmonic_std": _f(ev.objectives_std[i, 0]), "trusted": bool(trusted[i]),
+                 "feasible_harmonic": bool(ev.feasible[i]), "chosen": i in chosen} for i in range(n)]
+        return [pool[i] for i in chosen], {"tier": "harmonic", "pool": n, "top_k": k, "seconds": time.perf_counter() - t0,
+                                           "trusted": int(trusted.sum()), "candidates": rows}
 
     def write_back(self, study: Any, table: dict[str, Any]) -> None:
         """Verified values into the search study (a study user attribute per trial) and into the

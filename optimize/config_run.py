@@ -18,7 +18,7 @@ from .specs import EXECUTOR_KINDS, SAMPLERS, STORAGE_KINDS, Budget, ExecutorSpec
 
 # fields that count things (rounds may be 0: no active learning, no refinement)
 _COUNTS = {"dataset_points": 1, "active_rounds": 0, "active_batch": 1, "trials": 1, "batch_size": 1, "top_k": 1,
-           "refine_rounds": 0, "refine_points": 1}
+           "refine_rounds": 0, "refine_points": 1, "rank_pool": 0}
 QUICK = {"dataset_points": 48, "active_rounds": 0, "trials": 256, "batch_size": 64, "top_k": 2,
          "refine_rounds": 0, "refine_points": 16}
 """What ``--quick`` changes when a file has no ``[budget.quick]``: a campaign from the shipped
@@ -56,6 +56,9 @@ def read_budget(t: Mapping[str, Any], R: Reader, path: str = "budget", base: Bud
     out = replace(base, **vals)
     if out.top_k > out.trials:
         R.add(f"{path}.top_k", out.top_k, f"must be <= trials = {out.trials} (candidates come from the trials)")
+    if out.rank_pool and not out.top_k < out.rank_pool <= out.trials:
+        R.add(f"{path}.rank_pool", out.rank_pool, f"must be 0 (off) or in ({out.top_k}, {out.trials}]: more than "
+              f"top_k = {out.top_k} candidates to rank, at most trials = {out.trials}")
     return out
 
 
@@ -63,7 +66,11 @@ def quick_budget(t: Mapping[str, Any], budget: Budget, R: Reader) -> Budget:
     """The ``--quick`` budget: ``[budget.quick]`` over ``[budget]``, or ``QUICK`` when the file has none."""
     q = t.get("quick")
     if q is None:
-        return replace(budget, **QUICK)
+        out = replace(budget, **QUICK)
+        if out.rank_pool and not out.top_k < out.rank_pool <= out.trials:
+            R.add("budget.rank_pool", out.rank_pool, f"must also fit the --quick budget (top_k {out.top_k}, trials "
+                  f"{out.trials}): set [budget.quick] rank_pool")
+        return out
     if not isinstance(q, Mapping):
         R.add("budget.quick", q, "must be a table ([budget.quick]) of budget fields")
         return budget

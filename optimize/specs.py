@@ -106,6 +106,8 @@ class Budget:
     trials: int = 1000               # surrogate trials per search round
     batch_size: int = 64             # trials asked and evaluated together
     top_k: int = 5                   # candidates verified per round
+    rank_pool: int = 0               # 0: off; N > top_k: the N best distinct candidates re-ranked on the
+                                     # shipped harmonic tier of the response surrogate, its top_k verified
     min_distance: float = 0.05       # distinct candidates: this far apart in the unit cube (Euclidean)
     refine_rounds: int = 2
     refine_points: int = 64          # new full-model points per refinement round, in the trust region

@@ -7,6 +7,7 @@ the same seed (resume)."""
 import csv
 import json
 import shutil
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -197,3 +198,38 @@ def test_trust_region_bounds_stay_inside_the_space():
     lo, hi = narrowed.search.bounds["web.mass_factor"]
     assert hi <= 10.0 and lo == pytest.approx(10.0 ** (1 - 0.3))   # 0.15 of the log range 0.1-10 below 10
     SearchProblem.from_spec(dataclasses.replace(narrowed), s.space, s.base)   # accepted by the space
+
+
+def test_rank_pool_verifies_the_harmonic_tiers_best(tmp_path):
+    """``[budget] rank_pool``: the best distinct candidates of the search re-ranked on the shipped
+    harmonic tier, the top_k of them (trusted and feasible first, by its objective) verified."""
+    import dataclasses
+
+    spec = load("located", quick=True)
+    spec = dataclasses.replace(spec, budget=dataclasses.replace(spec.budget, trials=64, batch_size=32, rank_pool=6,
+                                                                top_k=2))
+    r = Runner(spec, tmp_path / "run", resume=False, quick=True, from_scratch=False, progress=False)
+    s = r.surrogate_stage()
+    from optimize.problem import SearchProblem
+    p = SearchProblem.from_spec(spec, s.space, s.base)
+    study = r.search_stage(0, p, s)
+    table = r.verify_stage(0, p, s, study)
+    rank = table["ranking"]
+    assert rank["tier"] == "harmonic" and rank["pool"] == 6 and rank["top_k"] == 2
+    rows = rank["candidates"]
+    chosen = [c for c in rows if c["chosen"]]
+    assert len(chosen) == 2
+    good = sorted((c for c in rows if c["trusted"] and c["feasible_harmonic"]), key=lambda c: c["objective_harmonic"])
+    assert len(good) >= 2, rows   # the quick search's best are designs the harmonic tier trusts
+    assert [c["params"] for c in chosen] == [c["params"] for c in good[:2]]
+    # the verified candidates are the chosen ones, in that order
+    assert [c["params"] for c in table["candidates"]] == [c["params"] for c in chosen]
+    assert all(c["objective_verified"] is not None for c in table["candidates"])
+
+
+def test_rank_pool_is_checked_with_the_budget(tmp_path):
+    f = tmp_path / "c.toml"
+    src = (Path(__file__).resolve().parents[2] / "optimize" / "campaigns" / "located.toml").read_text()
+    f.write_text(src.replace("rank_pool = 40 ", "rank_pool = 3 ", 1))   # not more than top_k = 4
+    with pytest.raises(InputError, match="budget.rank_pool"):
+        load(str(f))
