@@ -33,6 +33,23 @@ HEAD = ["candidate", "trial", "ring", "quantity (unit)", "kind", "predicted +- s
         "met (verified)", "disagrees"]
 
 
+def _ranking_table(rnd: dict[str, Any]) -> Table:
+    """The round's ranking on the harmonic tier (``[budget] rank_pool``): the pool in search order,
+    with each candidate's objective on both tiers and, for the chosen, the verified one."""
+    rk = rnd["ranking"]
+    verified = {repr(sorted(c["params"].items())): c.get("objective_verified") for c in rnd["candidates"]}
+    rows = [[c["search_rank"], c["params"].get("ring.material", ""), c["objective_search"],
+             _pm(c["objective_harmonic"], c.get("objective_harmonic_std")), c["trusted"], c["feasible_harmonic"],
+             c["chosen"], verified.get(repr(sorted(c["params"].items()))) if c["chosen"] else None]
+            for c in rk["candidates"]]
+    return Table(["search rank (-)", "ring (-)", "objective, search (-)", "objective, harmonic tier +- std (-)",
+                  "trusted (-)", "feasible (-)", "verified next (-)", "objective, verified (-)"], rows,
+                 f"Round {rnd['round']}: the {rk['pool']} best distinct candidates of the search re-ranked on the "
+                 f"response surrogate's harmonic tier ({rk['trusted']} trusted in every scenario; "
+                 f"{rk.get('seconds', 0):.1f} s); its best {rk['top_k']} trusted and feasible ones were verified.",
+                 digits=4)
+
+
 def verification_section(R: RunRecords) -> Section:
     blocks: list[Any] = [
         "Each candidate is verified with the full model and "
@@ -47,6 +64,8 @@ def verification_section(R: RunRecords) -> Section:
     blocks.append(Table(HEAD, rows, "The baseline: the base design, and the base geometry with the catalogue material "
                                     "the surrogate predicts best.", digits=4))
     for rnd in R.rounds:
+        if rnd.get("ranking"):
+            blocks.append(_ranking_table(rnd))
         rows = []
         for c in rnd["candidates"]:
             rows += _quantity_rows(f"r{rnd['round']} #{c['candidate']}", c)

@@ -170,3 +170,14 @@ def test_recommended_section_runs_the_full_model(campaign_run):
     assert len(figs) == 3
     for f in figs:
         assert len(f.fig.axes) >= 2   # baseline and recommended side by side
+
+
+def test_verification_shows_the_harmonic_tiers_ranking(report, campaign_run):
+    """The shipped campaign's --quick budget ranks 8 candidates on the harmonic tier: the
+    verification section says so, with the pool and which went to the full model."""
+    _, html, _ = report
+    rnd = json.loads((campaign_run.run_dir / "verification" / "r0.json").read_text())
+    assert rnd["ranking"]["pool"] == 8 and sum(c["chosen"] for c in rnd["ranking"]["candidates"]) == 2
+    section = html[html.index('id="verification"'):]
+    assert "the 8 best distinct candidates of the search re-ranked on the response surrogate" in section
+    assert "objective, harmonic tier +- std (-)" in section
