@@ -23,8 +23,13 @@ prediction of held-out designs with the balance computed (``prediction``). Then
    the trusted held-out designs;
 5. ``materials``: both tiers on designs whose ring is a library material no training point had
    (PEEK, glass/epoxy, Ti-6Al-4V; 96 Sobol' points each, solved by the full model into ``--work``,
-   the folders ``benchmarks/response_study.py`` uses).
+   the folders ``benchmarks/response_study.py`` uses);
+6. ``baselines``: scikit-learn on the harmonic tier's own features and latent outputs (the ratios
+   to the balance, the imbalance over it), errors on the trusted held-out designs:
+   ``HistGradientBoostingRegressor`` per output and a ``GaussianProcessRegressor`` (anisotropic RBF
+   + white noise) on 300 training points.
 """
+
 
 from __future__ import annotations
 
@@ -39,6 +44,72 @@ import numpy as np
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
 from benchmarks._harness import write  # noqa: E402
+
+
+def harmonic_baselines(model, train, test, gp_points: int = 300, seed: int = 0) -> dict[str, Any]:
+    """Gradient boosting and a GP on the harmonic tier's features and latent outputs, scored like
+    ``gate_record``'s trusted headline (p95 of each output on the trusted ok period-1 test rows)."""
+    import warnings
+
+    from sklearn.ensemble import HistGradientBoostingRegressor
+    from sklearn.exceptions import ConvergenceWarning
+    from sklearn.gaussian_process import GaussianProcessRegressor
+    from sklearn.gaussian_process.kernels import RBF, ConstantKernel, WhiteKernel
+
+    from surrogates.response import classes_of
+    from surrogates.response_exact import exact_columns
+    from surrogates.response_harmonic import HB_COLUMNS, RATIO
+    from surrogates.response_net import project
+    from surrogates.response_quality import errors_of
+
+    def xy(df, trusted_only):
+        labels = classes_of(df["status"].to_numpy(object), df["motion"].to_numpy(object))
+        Y = np.column_stack([df[c].to_numpy(float) for c in model.outputs_])
+        H = np.column_stack([df[c].to_numpy(float) for c in HB_COLUMNS])
+        cols = model.encoder.columns({k: df[k].to_numpy() for k in model.space.names})
+        exact, feasible, _ = exact_columns(model.base, cols, model.mesh)
+        st = model._statics(cols, exact, feasible)
+        model._hb_now = H
+        try:
+            F, O = model._features(cols, exact, st), model._offsets(st)
+        finally:
+            del model._hb_now
+        R = np.ones_like(Y)
+        for j, c in enumerate(model.outputs_):
+            hb = RATIO.get(c.replace("_m_per_s2", ""))
+            if hb is not None:
+                R[:, j] = H[:, HB_COLUMNS.index(hb)]
+        rows = (labels == 0) & np.all(np.isfinite(Y), axis=1) & np.all(np.isfinite(H), axis=1)
+        if trusted_only:
+            rows &= model._trusted(H)
+        return F[rows].astype(float), Y[rows], O[rows], R[rows]
+
+    Ftr, Ytr, Otr, Rtr = xy(train, False)
+    Fte, Yte, Ote, Rte = xy(test, True)
+    Ztr = model.transform_.forward(Ytr / Rtr - Otr)
+    heads = {"imbalance": "imbalance_abs_p95", "dlc": "dlc_rel_p95", "lsc": "lsc_rel_p95",
+             "rms_acceleration": "rms_acceleration_rel_p95"}
+
+    def score(Z):
+        pred = project(model.outputs_, (model.transform_.inverse(Z) + Ote) * Rte)
+        p95 = {c: float(np.percentile(errors_of(c, pred[:, j], Yte[:, j]), 95)) for j, c in enumerate(model.outputs_)}
+        return {h: max(v for c, v in p95.items() if c == k or c.startswith(k + "_")) for k, h in heads.items()}
+
+    out: dict[str, Any] = {"n_train": int(len(Ftr)), "n_test_trusted": int(len(Fte))}
+    t0 = time.perf_counter()
+    Zh = np.column_stack([HistGradientBoostingRegressor(random_state=seed).fit(Ftr, Ztr[:, j]).predict(Fte)
+                          for j in range(Ztr.shape[1])])
+    out["hist_gradient_boosting"] = {"fit_s": time.perf_counter() - t0, "trusted": score(Zh)}
+    pick = np.random.default_rng(seed).permutation(len(Ftr))[:gp_points]
+    kernel = ConstantKernel() * RBF(length_scale=np.ones(Ftr.shape[1]), length_scale_bounds=(1e-2, 1e3)) \
+        + WhiteKernel(1e-3, (1e-8, 1.0))
+    t0 = time.perf_counter()
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", ConvergenceWarning)
+        gp = GaussianProcessRegressor(kernel, normalize_y=True, random_state=seed).fit(Ftr[pick], Ztr[pick])
+    out["gaussian_process"] = {"fit_s": time.perf_counter() - t0, "n_train": int(len(pick)),
+                               "trusted": score(gp.predict(Fte))}
+    return out
 
 
 def _alone(test_df, keep=None) -> dict[str, Any]:
@@ -70,7 +141,7 @@ def main() -> int:
     ap.add_argument("--work", default=os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))),
                                                    "datasets", "out", "response_study"))
     ap.add_argument("--prediction-designs", type=int, default=200)
-    ap.add_argument("--skip", default="", help="comma-separated steps to skip: curve,materials,prediction")
+    ap.add_argument("--skip", default="", help="comma-separated steps to skip: curve,materials,prediction,baselines")
     args = ap.parse_args()
     skip = set(filter(None, args.skip.split(",")))
     import webgear  # noqa: F401
@@ -116,6 +187,10 @@ def main() -> int:
             print("  trusted:", entry["gate"]["trusted"]["headline"], entry["gate"]["gate_confusion"]["counts"],
                   flush=True)
     harmonic_model = model
+    if "baselines" not in skip:
+        result["baselines"] = harmonic_baselines(harmonic_model, train, test)
+        print("baselines (trusted):", {k: v["trusted"] for k, v in result["baselines"].items() if isinstance(v, dict)},
+              flush=True)
     if "prediction" not in skip:
         # the tier's own speed: the balance computed for each design (not read from the frame)
         from surrogates.response_harmonic import HB_COLUMNS
