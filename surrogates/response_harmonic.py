@@ -104,7 +104,7 @@ def _chunk(args: tuple[list[dict[str, Any]], dict[str, Any], int, int]) -> np.nd
 
 
 def _one_thread() -> None:
-    # the 26 x 26 and 416 x 416 solves are far faster on one BLAS thread per worker than with
+    # the small stacked solves are far faster on one BLAS thread per worker than with
     # every worker's BLAS spreading over every core
     from threadpoolctl import threadpool_limits
     threadpool_limits(1)

@@ -49,8 +49,10 @@ acceleration with the default ``parametric=8`` (at the mean stiffness alone, ``p
 and torque responses and the rectified mean (the n = 0 block is not solved); adding the first-order
 product (k_i(t) - k_m,i) (h_i Q_k(t) - r(t)) of the parts without its own response was tried and
 made DLC worse (-0.7 % -> -0.9 % on the located design), so it is left out. It costs one
-``build_model``, one 416 x 416 complex solve, a few dozen 26 x 26 ones and the window's sums
-(27 ms; about 10 ms with ``parametric=0``): it is a physics feature for the response surrogate and a
+``build_model`` and about 17 ms on one thread: Hill's 416 x 416 system by the Woodbury identity
+(``_parametric``: 16 blocks of 26 x 26 and one 32 x 32 system; the dense solve, 37 ms with the old
+window sum, is kept as ``_parametric_dense`` for its test), the other harmonics as one stacked
+solve, and the window's inverse FFT. It is the response surrogate's harmonic tier's physics and a
 check of the integrator, not a replacement of the nonlinear model (no contact loss, no
 sub-harmonics, no stop impacts).
 """
