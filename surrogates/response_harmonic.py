@@ -230,7 +230,9 @@ def with_harmonic(data: str | os.PathLike[str], samples: int = DEFAULT_SAMPLES, 
     df, manifest, _, _ = response_frame(str(data))
     hb = pd.read_parquet(path)
     df = df.drop(columns=[c for c in HB_COLUMNS if c in df.columns]).merge(hb, on="point", how="left")
-    return df.sort_values("point", ignore_index=True), manifest
+    df = df.sort_values("point", ignore_index=True)
+    df.attrs["harmonic_settings"] = {"samples": int(samples), "parametric": int(parametric)}
+    return df, manifest
 
 
 class HarmonicResponseSurrogate(ResponseSurrogate):
@@ -253,6 +255,12 @@ class HarmonicResponseSurrogate(ResponseSurrogate):
         """The balance's columns (n, len(HB_COLUMNS)) of ``X``: taken from ``X`` when it is a table
         that carries them (``with_harmonic``), computed for its buildable rows otherwise."""
         if not hasattr(X, "ring") and not isinstance(X, (list, tuple)) and all(c in X for c in HB_COLUMNS):
+            made = (getattr(X, "attrs", None) or {}).get("harmonic_settings")
+            mine = {"samples": self.samples, "parametric": self.parametric}
+            if made is not None and dict(made) != mine:
+                raise InputError(Problem("harmonic columns", made, f"were made with other harmonic-balance settings "
+                                         f"than this model's {mine}: join the dataset with with_harmonic(folder, "
+                                         f"samples={self.samples}, parametric={self.parametric})"))
             return np.column_stack([np.asarray(X[c], float) for c in HB_COLUMNS])
         cols = self.values(X)
         n = len(next(iter(cols.values())))

@@ -163,6 +163,18 @@ def test_untrusted_design_is_flagged_and_falls_back_to_the_full_model(trained, c
     assert got["surrogate"]["trusted"] is False and len(got["dlc"]) == 2
 
 
+def test_columns_of_other_balance_settings_are_refused(trained):
+    from physics.errors import InputError
+    from surrogates.response_harmonic import with_harmonic
+    from surrogates.response_io import load_response
+    m = load_response(trained / "m.pt")
+    df, _ = with_harmonic(trained / "ds", compute=False)
+    assert df.attrs["harmonic_settings"] == {"samples": 96, "parametric": 8}
+    df.attrs["harmonic_settings"] = {"samples": 48, "parametric": 4}   # as with_harmonic(..., 48, 4) makes them
+    with pytest.raises(InputError, match="other harmonic-balance settings"):
+        m.predict_all(df)
+
+
 def test_harmonic_training_needs_its_columns_or_says_which_command(trained, tmp_path):
     import shutil
 
