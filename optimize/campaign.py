@@ -33,7 +33,6 @@ from __future__ import annotations
 
 import hashlib
 import json
-import time
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -217,12 +216,13 @@ class Runner:
         return self.finish_stage(best, frames_note)
 
     # --- stage 1: the surrogate ----------------------------------------------------------------
-    def shipped_match(self) -> tuple[Any, str]:
-        """The shipped surrogate if it serves this campaign, else None, and why."""
+    def shipped_match(self, tier: str = "fast") -> tuple[Any, str]:
+        """The shipped surrogate (``tier``: "fast", or "harmonic" for the ranking) if it serves this
+        campaign, else None, and why."""
         from physics.datagen.response import design_digest
         from surrogates.response_io import bundled_response
         try:
-            s = bundled_response()
+            s = bundled_response(tier=tier)
         except InputError as err:
             return None, f"no shipped surrogate ({err})"
         if s.space != self.space_spec.space:
@@ -408,7 +408,8 @@ class Runner:
         ranking = None
         if b.rank_pool:
             pool = select_candidates(study, problem, b.rank_pool, b.min_distance)
-            cands, ranking = self.rank_candidates(problem, surrogate, pool, b.top_k)
+            from .rank import rank_candidates
+            cands, ranking = rank_candidates(problem, surrogate, self.harmonic_tier(), pool, b.top_k, self.progress)
         else:
             cands = select_candidates(study, problem, b.top_k, b.min_distance)
         table = self.verify_candidates(f"r{r}", problem, surrogate, cands, r, study)
@@ -421,57 +422,15 @@ class Runner:
         return table
 
     def harmonic_tier(self) -> Any:
-        """The shipped harmonic tier of the response surrogate, when it serves this campaign (its
-        space and base design); an ``InputError`` naming ``budget.rank_pool`` otherwise."""
-        from physics.datagen.response import design_digest
-        from physics.errors import Problem
-        from surrogates.response_io import bundled_response
+        """The shipped harmonic tier of the response surrogate, when it serves this campaign;
+        an ``InputError`` naming ``budget.rank_pool`` otherwise."""
         if getattr(self, "_harmonic", None) is None:
-            try:
-                h = bundled_response(tier="harmonic")
-            except InputError as err:
-                raise InputError(Problem("budget.rank_pool", self.spec.budget.rank_pool, f"needs the shipped harmonic "
-                                         f"tier: {err.problems[0]}")) from None
-            if h.space != self.space_spec.space or design_digest(h.base) != design_digest(self.base):
-                raise InputError(Problem("budget.rank_pool", self.spec.budget.rank_pool, "needs the shipped harmonic "
-                                         "tier, whose design space and base design are not this campaign's: set it "
-                                         "to 0"))
+            h, why = self.shipped_match("harmonic")
+            if h is None:
+                raise InputError(Problem("budget.rank_pool", self.spec.budget.rank_pool,
+                                         f"needs the shipped harmonic tier: {why} (set it to 0)"))
             self._harmonic = h
         return self._harmonic
-
-    def rank_candidates(self, problem: Any, surrogate: Any, pool: list[dict[str, Any]], k: int
-                        ) -> tuple[list[dict[str, Any]], dict[str, Any]]:
-        """The ``k`` of ``pool`` (distinct candidates, best first on the search's surrogate) to
-        verify: re-ranked by the harmonic tier's objective (several: its Pareto order, as
-        ``select_candidates``) where it is trusted in every scenario and feasible, ahead of the rest
-        in their search order. Returns them and the ranking record."""
-        import numpy as np
-
-        from .evaluation import from_prediction
-        from .results import _num as _f
-        from .results import _plain
-        h = self.harmonic_tier()
-        t0 = time.perf_counter()
-        pred = h.predict_all(problem.columns(pool), progress=self.progress)
-        ev = from_prediction(problem, pred, pool)
-        fast = problem.evaluate_surrogate(surrogate, pool)
-        n, s = len(pool), len(problem.scenarios)
-        trusted = np.asarray(pred.trusted, bool).reshape(n, s).all(axis=1)
-        good = trusted & np.asarray(ev.feasible, bool) & np.all(np.isfinite(ev.objectives), axis=1)
-        idx = np.flatnonzero(good)
-        if ev.objectives.shape[1] == 1:
-            ranked = idx[np.argsort(ev.objectives[good, 0], kind="stable")]
-        else:  # several objectives: the harmonic tier's Pareto front first, spread along it (as select)
-            from .select import _pareto_order
-            ranked = idx[_pareto_order(ev.objectives[good])] if idx.size else idx
-        order = [int(i) for i in ranked] + [i for i in range(n) if not good[i]]
-        chosen = order[:k]
-        rows = [{"params": _plain({**problem.fixed, **pool[i]}), "search_rank": i,
-                 "objective_search": _f(fast.objectives[i, 0]), "objective_harmonic": _f(ev.objectives[i, 0]),
-                 "objective_harmonic_std": _f(ev.objectives_std[i, 0]), "trusted": bool(trusted[i]),
-                 "feasible_harmonic": bool(ev.feasible[i]), "chosen": i in chosen} for i in range(n)]
-        return [pool[i] for i in chosen], {"tier": "harmonic", "pool": n, "top_k": k, "seconds": time.perf_counter() - t0,
-                                           "trusted": int(trusted.sum()), "candidates": rows}
 
     def write_back(self, study: Any, table: dict[str, Any]) -> None:
         """Verified values into the search study (a study user attribute per trial) and into the

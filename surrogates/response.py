@@ -170,6 +170,10 @@ class ResponseSurrogate:
         self.quality_: dict[str, Any] = {}
         return self
 
+    def _prepare(self, X: Any, cols: Mapping[str, np.ndarray], feasible: np.ndarray) -> None:
+        """Per-batch inputs a subclass needs beyond the space's columns, once the rows' exact
+        feasibility is known (the harmonic tier: each buildable row's harmonic balance)."""
+
     def _calibration_groups(self) -> np.ndarray | None:
         """An integer per training row when the std is calibrated per group (the harmonic tier:
         trusted or not); None: one calibration."""
@@ -198,6 +202,7 @@ class ResponseSurrogate:
         cols = self.values(X)
         self.encoder.check(cols)
         exact, feasible, reason = exact_columns(self.base, cols, self.mesh)
+        self._prepare(X, cols, feasible)
         st = self._statics(cols, exact, feasible)
         F = self._features(cols, exact, st, checked=True)
         # the networks run on the buildable rows only: the others' learned values are NaN

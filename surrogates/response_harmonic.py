@@ -251,9 +251,11 @@ class HarmonicResponseSurrogate(ResponseSurrogate):
         return {**super().get_params(), "samples": self.samples, "parametric": self.parametric}
 
     # --- the balance's columns of a batch -----------------------------------------------
-    def harmonic(self, X: Any, feasible: np.ndarray | None = None, progress: bool = False) -> np.ndarray:
+    def harmonic(self, X: Any, feasible: np.ndarray | None = None, progress: bool = False,
+                 cols: Mapping[str, np.ndarray] | None = None) -> np.ndarray:
         """The balance's columns (n, len(HB_COLUMNS)) of ``X``: taken from ``X`` when it is a table
-        that carries them (``with_harmonic``), computed for its buildable rows otherwise."""
+        that carries them (``with_harmonic``), computed for its buildable rows (``feasible``; None:
+        all) otherwise; ``cols``: ``X``'s space columns when the caller has read them already."""
         if not hasattr(X, "ring") and not isinstance(X, (list, tuple)) and all(c in X for c in HB_COLUMNS):
             made = (getattr(X, "attrs", None) or {}).get("harmonic_settings")
             mine = {"samples": self.samples, "parametric": self.parametric}
@@ -262,7 +264,7 @@ class HarmonicResponseSurrogate(ResponseSurrogate):
                                          f"than this model's {mine}: join the dataset with with_harmonic(folder, "
                                          f"samples={self.samples}, parametric={self.parametric})"))
             return np.column_stack([np.asarray(X[c], float) for c in HB_COLUMNS])
-        cols = self.values(X)
+        cols = self.values(X) if cols is None else cols
         n = len(next(iter(cols.values())))
         out = np.full((n, len(HB_COLUMNS)), np.nan)
         rows = np.arange(n) if feasible is None else np.flatnonzero(feasible)
@@ -319,17 +321,13 @@ class HarmonicResponseSurrogate(ResponseSurrogate):
         """As ``ResponseSurrogate.predict_all``, with the balance of every buildable row computed
         (or read from ``X``), the learned ratios applied, and ``trusted`` (both spline stops'
         reach at most 1) and the balance's own values (``harmonic``) in the prediction."""
-        self._check_fitted()
-        cols = self.values(X)
-        self.encoder.check(cols)
-        from .response_exact import exact_columns
-        _, feasible, _ = exact_columns(self.base, cols, self.mesh)
-        self._hb_now = self.harmonic(X, feasible, progress)
+        self._progress = progress
         try:
-            p = super().predict_all(X)
-        finally:
+            p = super().predict_all(X)  # calls _prepare once the rows' feasibility is known
             H = self._hb_now
-            del self._hb_now
+        finally:
+            self.__dict__.pop("_hb_now", None)
+            del self._progress
         for j, c in enumerate(self.outputs_):
             hb = RATIO.get(c.replace("_m_per_s2", ""))
             if hb is not None:
@@ -345,6 +343,9 @@ class HarmonicResponseSurrogate(ResponseSurrogate):
         p.mean[bad] = np.nan
         p.std[bad] = np.nan
         return p
+
+    def _prepare(self, X: Any, cols: Mapping[str, np.ndarray], feasible: np.ndarray) -> None:
+        self._hb_now = self.harmonic(X, feasible, getattr(self, "_progress", False), cols=cols)
 
     def _features(self, cols, exact, statics, checked=False):
         F = super()._features(cols, exact, statics, checked)

@@ -51,7 +51,7 @@ product (k_i(t) - k_m,i) (h_i Q_k(t) - r(t)) of the parts without its own respon
 made DLC worse (-0.7 % -> -0.9 % on the located design), so it is left out. It costs one
 ``build_model`` and about 17 ms on one thread: Hill's 416 x 416 system by the Woodbury identity
 (``_parametric``: 16 blocks of 26 x 26 and one 32 x 32 system; the dense solve, 37 ms with the old
-window sum, is kept as ``_parametric_dense`` for its test), the other harmonics as one stacked
+window sum, is the reference of its test), the other harmonics as one stacked
 solve, and the window's inverse FFT. It is the response surrogate's harmonic tier's physics and a
 check of the integrator, not a replacement of the nonlinear model (no contact loss, no
 sub-harmonics, no stop impacts).
@@ -138,22 +138,6 @@ def _parametric(H, K, M, C, G: np.ndarray, dk: np.ndarray, w_m: float, P: int) -
     rhs = np.einsum("iac,ci->ai", D, y0 @ H.T).reshape(2 * m)
     z = np.linalg.solve(np.eye(2 * m) + CS, rhs).reshape(m, 2)
     return ns, y0 - np.einsum("akj,aj->ak", W, z)
-
-
-def _parametric_dense(H, K, M, C, G: np.ndarray, dk: np.ndarray, w_m: float, P: int) -> tuple[np.ndarray, np.ndarray]:
-    """``_parametric`` by the dense 52P x 52P solve (the reference its test compares with)."""
-    n_dof = len(K)
-    ns = np.array([n for n in range(-P, P + 1) if n != 0])
-    HH = np.einsum("ij,ik->ijk", H, H)
-    D = dk[:, (ns[:, None] - ns[None, :]) % dk.shape[1]]
-    A = np.einsum("iac,ijk->ajck", D, HH).reshape(len(ns) * n_dof, len(ns) * n_dof)
-    b = np.zeros(len(ns) * n_dof, complex)
-    for a, n in enumerate(ns):
-        w = n * w_m
-        r = slice(a * n_dof, (a + 1) * n_dof)
-        A[r, r] += K - w * w * M + 1j * w * C
-        b[r] = -(H[0] * G[0, n] + H[1] * G[1, n])
-    return ns, np.linalg.solve(A, b).reshape(len(ns), n_dof)
 
 
 def harmonic_response(model, samples: int = 96, parametric: int = 8) -> HarmonicResponse:

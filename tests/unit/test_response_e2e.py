@@ -17,16 +17,9 @@ from physics.datagen.spec import DatasetSpec
 from physics.design import shipped_design
 from webgear.cli.main import main
 
-SPEC = {
-    "dataset": {"name": "tiny_response", "evaluator": "dynamics.full", "n_points": 10, "seed": 3,
-                "sampler": "sobol", "chunk_size": 10},
-    "settings": {"base_design": "located", "bearing": "short",
-                 "options": {"mesh": "constant", "transmission_error": False, "fluctuations": False},
-                 "solver": {"lyapunov": False, "record_series": False, "steps_per_mesh": 8, "min_window_periods": 8,
-                            "min_transient_periods": 10}},
-    "variables": {"ring.thickness_m": {"low": 0.003, "high": 0.006, "unit": "m"},
-                  "gear_pair.errors.timing_error_m": {"low": -1e-5, "high": 1e-5, "unit": "m"}},
-}
+from response_helpers import tiny_spec
+
+SPEC = tiny_spec("tiny_response", seed=3)
 
 
 @pytest.fixture(scope="module")

@@ -137,6 +137,22 @@ def test_open_mesh_is_refused():
         harmonic_response(m)
 
 
+def _parametric_dense(H, K, M, C, G: np.ndarray, dk: np.ndarray, w_m: float, P: int) -> tuple[np.ndarray, np.ndarray]:
+    """``harmonic._parametric`` by the dense 52P x 52P solve: the reference."""
+    n_dof = len(K)
+    ns = np.array([n for n in range(-P, P + 1) if n != 0])
+    HH = np.einsum("ij,ik->ijk", H, H)
+    D = dk[:, (ns[:, None] - ns[None, :]) % dk.shape[1]]
+    A = np.einsum("iac,ijk->ajck", D, HH).reshape(len(ns) * n_dof, len(ns) * n_dof)
+    b = np.zeros(len(ns) * n_dof, complex)
+    for a, n in enumerate(ns):
+        w = n * w_m
+        r = slice(a * n_dof, (a + 1) * n_dof)
+        A[r, r] += K - w * w * M + 1j * w * C
+        b[r] = -(H[0] * G[0, n] + H[1] * G[1, n])
+    return ns, np.linalg.solve(A, b).reshape(len(ns), n_dof)
+
+
 @pytest.mark.parametrize("name", ["located", "reference"])
 def test_woodbury_hill_solve_equals_the_dense_one(name, monkeypatch):
     """Hill's system solved by the Woodbury identity (the 2P diagonal blocks and a 4P x 4P system)
@@ -144,7 +160,7 @@ def test_woodbury_hill_solve_equals_the_dense_one(name, monkeypatch):
     from physics.dynamics import harmonic as hm
     model = build_model(shipped_design(name), options=ModelOptions(mesh_reuse=True, bearing="short"))
     fast = hm.harmonic_response(model)
-    monkeypatch.setattr(hm, "_parametric", hm._parametric_dense)
+    monkeypatch.setattr(hm, "_parametric", _parametric_dense)
     dense = hm.harmonic_response(model)
     for field in ("dlc", "lsc", "rms_acceleration_m_per_s2", "mean_share", "harmonics", "stop_reach"):
         np.testing.assert_allclose(getattr(fast, field), getattr(dense, field), rtol=1e-12, atol=1e-14)

@@ -1,0 +1,44 @@
+"""Ranking a verification's candidates on the response surrogate's harmonic tier (``[budget]
+rank_pool``): the search's best distinct candidates predicted again by the tier, over every
+scenario of the objective, so that the full model verifies the ones the more accurate model
+thinks best."""
+
+from __future__ import annotations
+
+import time
+from typing import Any
+
+import numpy as np
+
+from .evaluation import from_prediction
+from .results import _num as _f
+from .results import _plain
+
+
+def rank_candidates(problem: Any, surrogate: Any, harmonic: Any, pool: list[dict[str, Any]], k: int,
+                    progress: bool = False) -> tuple[list[dict[str, Any]], dict[str, Any]]:
+    """The ``k`` of ``pool`` (distinct candidates, best first on the search's ``surrogate``) to
+    verify: re-ranked by the ``harmonic`` tier's objective (several: its Pareto order, as
+    ``select_candidates``) where it is trusted in every scenario and feasible, ahead of the rest
+    in their search order. Returns them and the ranking record."""
+    t0 = time.perf_counter()
+    pred = harmonic.predict_all(problem.columns(pool), progress=progress)
+    ev = from_prediction(problem, pred, pool)
+    fast = problem.evaluate_surrogate(surrogate, pool)
+    n, s = len(pool), len(problem.scenarios)
+    trusted = np.asarray(pred.trusted, bool).reshape(n, s).all(axis=1)
+    good = trusted & np.asarray(ev.feasible, bool) & np.all(np.isfinite(ev.objectives), axis=1)
+    idx = np.flatnonzero(good)
+    if ev.objectives.shape[1] == 1:
+        ranked = idx[np.argsort(ev.objectives[good, 0], kind="stable")]
+    else:  # several objectives: the harmonic tier's Pareto front first, spread along it (as select)
+        from .select import _pareto_order
+        ranked = idx[_pareto_order(ev.objectives[good])] if idx.size else idx
+    order = [int(i) for i in ranked] + [i for i in range(n) if not good[i]]
+    chosen = order[:k]
+    rows = [{"params": _plain({**problem.fixed, **pool[i]}), "search_rank": i,
+             "objective_search": _f(fast.objectives[i, 0]), "objective_harmonic": _f(ev.objectives[i, 0]),
+             "objective_harmonic_std": _f(ev.objectives_std[i, 0]), "trusted": bool(trusted[i]),
+             "feasible_harmonic": bool(ev.feasible[i]), "chosen": i in chosen} for i in range(n)]
+    return [pool[i] for i in chosen], {"tier": "harmonic", "pool": n, "top_k": k, "seconds": time.perf_counter() - t0,
+                                       "trusted": int(trusted.sum()), "candidates": rows}
