@@ -14,6 +14,10 @@ cannot be built) in two halves:
   campaigns search there, and that is the tenth of the space where the accuracy target is
   stated separately.
 
+A model with a gate (the harmonic tier's ``trusted``: both spline stops free in its balance)
+is taught only where it answers: its flagged candidates go to the full model at prediction time,
+so no point is spent on them.
+
 Each half is chosen greedily with a minimum distance in the unit cube of the space (a batch of
 near-copies teaches as much as one point). The batch is evaluated by ``physics.datagen.generate``
 on given points (``DatasetSpec.with_points``) into ``OUT/round_K``: chunked, on any executor, and
@@ -53,11 +57,17 @@ def unit_coordinates(space: DesignSpace, values: dict[str, np.ndarray]) -> np.nd
 
 
 def scores(pred: Any) -> tuple[np.ndarray, np.ndarray]:
-    """(disagreement, optimiser interest x disagreement) of each candidate; -inf where infeasible."""
+    """(disagreement, optimiser interest x disagreement) of each candidate; -inf where infeasible
+    (and, for a gated model, where the prediction is not trusted)."""
     outs = [o for o in KEY_OUTPUTS if o in pred.outputs]
     ok = np.asarray(pred.feasible, bool)
     if not ok.any():
         raise InputError(Problem("candidates", 0, "hold no buildable design: widen the space or add candidates"))
+    trusted = getattr(pred, "trusted", None)
+    if trusted is not None:
+        ok = ok & np.asarray(trusted, bool)
+        if not ok.any():
+            raise InputError(Problem("candidates", 0, "hold no design the model trusts: add candidates"))
     spread = np.zeros(len(ok))
     for o in outs:
         s = pred.std[:, pred.outputs.index(o)]
@@ -114,7 +124,8 @@ class ActiveResult:
 
 def run_active(spec: Any, initial: pd.DataFrame, fit: Callable[[pd.DataFrame], Any], out: str | Path, *,
                batch: int, rounds: int, n_candidates: int = 16384, seed: int = 0, executor_factory: Callable[[], Any],
-               progress: bool = True, on_round: Callable[[int, Any, pd.DataFrame], None] | None = None) -> ActiveResult:
+               progress: bool = True, on_round: Callable[[int, Any, pd.DataFrame], None] | None = None,
+               frame_of: Callable[[Path], pd.DataFrame] | None = None) -> ActiveResult:
     """Grow ``initial`` (a dataset frame of ``spec``'s evaluator) by ``rounds`` batches of ``batch``.
 
     Parameters
@@ -131,6 +142,10 @@ def run_active(spec: Any, initial: pd.DataFrame, fit: Callable[[pd.DataFrame], A
         A new executor for each round (``physics.datagen`` executors are context managers).
     on_round : callable, optional
         Called with (round, model trained before it, data after it).
+    frame_of : callable, optional
+        ``frame_of(folder) -> DataFrame``: a round's rows as ``fit`` needs them (the harmonic
+        tier: ``with_harmonic(folder)[0]``, the balance's columns computed and stored beside the
+        round's data); default the generated data as they are.
     """
     if batch < 2 or rounds < 0:
         raise InputError([Problem("batch", batch, "must be >= 2")] if batch < 2 else
@@ -145,7 +160,7 @@ def run_active(spec: Any, initial: pd.DataFrame, fit: Callable[[pd.DataFrame], A
         folder = out / f"round_{r}"
         rspec = spec.with_points(pts, name=f"{spec.name}_active_{r}")
         res = generate(rspec, folder, executor_factory(), resume=folder.exists(), progress=progress)
-        new = res.data.copy()
+        new = (res.data if frame_of is None else frame_of(folder)).copy()
         new["point"] = new["point"] + int(data["point"].max()) + 1
         new["source"] = f"active round {r}"
         data = pd.concat([data, new], ignore_index=True)

@@ -50,6 +50,22 @@ def test_scores_rank_by_spread_and_never_pick_infeasible():
     assert w[1] > w[2]                       # same spread, but lower imbalance: where an optimiser looks
 
 
+def test_a_gated_model_is_taught_only_where_it_is_trusted():
+    # the harmonic tier's flagged designs go to the full model: no point is spent on them
+    spec = _spec()
+    X = {"ld": np.array([0.5, 0.5, 1.0, 0.3]), "eccentricity": np.array([0.1, 0.5, 0.5, 0.95]),
+         "cavitation": np.array(["reynolds"] * 4, dtype=object)}
+    p = Oracle(spec.space).predict_all(X)
+    p.trusted = np.array([True, False, True, True])
+    d, w = scores(p)
+    assert np.isneginf(d[1]) and np.isneginf(w[1])  # the most uncertain, but flagged
+    assert np.isneginf(d[3])                        # trusted but not buildable
+    assert np.isfinite(d[[0, 2]]).all() and np.isfinite(w[[0, 2]]).all()
+    p.trusted = np.zeros(4, bool)
+    with pytest.raises(InputError, match="trusts"):
+        scores(p)
+
+
 def test_greedy_batch_keeps_its_distance():
     U = np.array([[0.0, 0.0], [0.01, 0.0], [0.5, 0.5], [1.0, 1.0]])
     score = np.array([4.0, 3.0, 2.0, -np.inf])
@@ -86,6 +102,24 @@ def test_loop_evaluates_each_round_and_resumes(tmp_path):
     again = run_active(spec, init, fit, tmp_path / "al", batch=4, rounds=2, n_candidates=256, seed=1,
                        executor_factory=InProcessExecutor, progress=False)
     pd.testing.assert_frame_equal(again.data, res.data)
+
+
+def test_each_round_goes_through_frame_of(tmp_path):
+    # the harmonic tier's rounds get their balance columns this way (with_harmonic(folder))
+    spec = _spec()
+    init = generate(spec, tmp_path / "init", InProcessExecutor(), progress=False).data
+    seen = []
+
+    def frame_of(folder):
+        seen.append(Path(folder).name)
+        df = pd.read_parquet(Path(folder) / "data.parquet")
+        return df.assign(extra=1.0)
+
+    res = run_active(spec, init, lambda d: Oracle(spec.space), tmp_path / "al", batch=4, rounds=2, n_candidates=256,
+                     seed=1, executor_factory=InProcessExecutor, progress=False, frame_of=frame_of)
+    assert seen == ["round_1", "round_2"]
+    assert res.data["extra"].iloc[16:].eq(1.0).all() and res.data["extra"].iloc[:16].isna().all()
+    assert res.data["point"].is_unique
 
 
 def test_bad_loop_arguments_are_refused():
