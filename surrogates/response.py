@@ -161,6 +161,7 @@ class ResponseSurrogate:
         groups = self._calibration_groups()
         self.reg_, self.transform_, self.std_scale_, rinfo = fit_regression(
             self, F[reg][rows], Yr[rows], on_epoch, None if groups is None else groups[reg][rows])
+        self._fit_more(F[reg][rows], Yr[rows], None if groups is None else groups[reg][rows], on_epoch)
         self.cls_, cinfo = fit_classifier(self, F[labels >= 0], labels[labels >= 0], on_epoch)
         self.train_info_ = {"n_points": int(len(F)), "n_regression": int(rows.sum()),
                             "n_regression_incomplete": int((~rows).sum()), "n_classifier": int((labels >= 0).sum()),
@@ -173,6 +174,10 @@ class ResponseSurrogate:
     def _prepare(self, X: Any, cols: Mapping[str, np.ndarray], feasible: np.ndarray) -> None:
         """Per-batch inputs a subclass needs beyond the space's columns, once the rows' exact
         feasibility is known (the harmonic tier: each buildable row's harmonic balance)."""
+
+    def _fit_more(self, F: np.ndarray, Y: np.ndarray, groups: np.ndarray | None, on_epoch: Callable | None) -> None:
+        """More regression ensembles on the same rows (features ``F``, latent outputs ``Y``):
+        none here; the harmonic tier fits one on its trusted rows."""
 
     def _calibration_groups(self) -> np.ndarray | None:
         """An integer per training row when the std is calibrated per group (the harmonic tier:
@@ -280,12 +285,17 @@ class ResponseSurrogate:
         return self._mean_std(np.asarray(F, dtype=np.float32), offsets)[0]
 
     def _mean_std(self, F: np.ndarray, offsets: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
-        Ym = self.transform_.inverse(self.reg_(F))
+        return self._ensemble(self.reg_, self.transform_, self.std_scale_, F, offsets)
+
+    def _ensemble(self, reg: NumpyEnsemble, transform: ResponseTransform, scale: np.ndarray, F: np.ndarray,
+                  offsets: np.ndarray | None) -> tuple[np.ndarray, np.ndarray]:
+        """Mean and calibrated std (``scale``) of one regression ensemble, physical units."""
+        Ym = transform.inverse(reg(F))
         mean = Ym.mean(axis=0, dtype=np.float64)
         std = Ym.std(axis=0, ddof=1, dtype=np.float64) if Ym.shape[0] > 1 else np.zeros(Ym.shape[1:])
         if offsets is not None:
             mean = mean + np.nan_to_num(offsets)
-        return project(self.outputs_, mean), std * self.std_scale_
+        return project(self.outputs_, mean), std * np.asarray(scale, float)
 
     def _proba(self, F: np.ndarray) -> np.ndarray:
         L = self.cls_(F)

@@ -63,16 +63,17 @@ MIN_GROUP_VALIDATION = 20
 
 
 def fit_regression(model: Any, F: np.ndarray, Y: np.ndarray, on_epoch: Callable | None,
-                   groups: np.ndarray | None = None
+                   groups: np.ndarray | None = None, tag: str = "regression"
                    ) -> tuple[NumpyEnsemble, ResponseTransform, np.ndarray, dict[str, Any]]:
     """The regression ensemble on ok period-1 rows, its transform, its std calibration.
     ``groups`` (an integer per row): the calibration is also made per group, in
     ``info["std_scale_groups"]`` (group -> factors; a group with fewer than
-    ``MIN_GROUP_VALIDATION`` validation rows gets the overall ones)."""
+    ``MIN_GROUP_VALIDATION`` validation rows gets the overall ones); ``tag``: the name
+    ``on_epoch`` is called with."""
     tr, val = _split(len(F), model.val_fraction, model.seed)
     transform = ResponseTransform.choose(Y[tr], getattr(model, "latent_outputs_", model.outputs_))
     Z = transform.forward(Y)
-    net, log = _train(model, F, Z, tr, val, model.hidden, model.seed, "regression", on_epoch)
+    net, log = _train(model, F, Z, tr, val, model.hidden, model.seed, tag, on_epoch)
     reg = NumpyEnsemble.from_torch(net)
     Ym = transform.inverse(reg(F[val]))
     mean = transform.project(Ym.mean(axis=0, dtype=np.float64))

@@ -20,7 +20,13 @@ network cannot place from a few thousand points, are physics the balance solves.
   computed); elsewhere it is given but flagged, and ``webgear predict --fallback full`` runs the
   full model. The gate is physics, not learned: on the shipped held-out set it passes 1144 of
   1383 period-1 designs, of which 4 engage a stop for at most 0.06 % of the time, and stops 239,
-  all of which engage.
+  all of which engage;
+* answers trusted and flagged designs with **two regression ensembles**: one trained on the
+  trusted training designs alone (``reg_trusted_``), one on every period-1 design (``reg_``,
+  for the flagged). Trained together, the flagged designs' 10-20x larger residuals (the stops'
+  impacts) cost the trusted ones a factor 3 (imbalance p95 0.0023 against 0.0007, LSC 0.23 %
+  against 0.045 % on the shipped held-out set). Each ensemble's std is calibrated on its own
+  group's validation points.
 
 The balance needs the design's model (``build_model``, 20-40 ms with the learned bearing) and
 its own solves (about 17 ms): tens of designs a second on 2 cores, against 0.1-0.3 s a design for
@@ -47,6 +53,7 @@ from physics.errors import InputError, Problem
 from physics.plugins import register_bearing_model
 
 from .response import ResponsePrediction, ResponseSurrogate
+from .response_net import ResponseTransform
 
 # a dataset's `bearing = "surrogate"` resolves to the bundled bearing surrogate (as `import
 # webgear` and `import optimize` register it; a worker process may have imported neither)
@@ -60,6 +67,8 @@ RATIO = {f"{k}_{i}": f"hb_{h}_{i}" for i in (1, 2) for k, h in (("dlc", "dlc"), 
                                                                ("rms_acceleration", "rms"))}
 """Outputs learned as their ratio to the balance's value."""
 DEFAULT_SAMPLES, DEFAULT_PARAMETRIC = 96, 8
+MIN_TRUSTED = 4
+"""Trusted ok period-1 training points the trusted regression needs at least (as the base regression)."""
 CHUNK = 64
 
 
@@ -304,7 +313,23 @@ class HarmonicResponseSurrogate(ResponseSurrogate):
             del self._hb_now
         groups = self.train_info_["regression"]["std_scale_groups"]
         self.std_scale_groups_ = np.array([groups.get(k, list(self.std_scale_)) for k in (0, 1)], float)
+        self.train_info_["regression_trusted"] = self.__dict__.pop("_trusted_info")
+        self.train_info_["n_regression_trusted"] = self.train_info_["regression_trusted"]["n_train"] + \
+            self.train_info_["regression_trusted"]["n_val"]
         return self
+
+    def _fit_more(self, F: np.ndarray, Y: np.ndarray, groups: np.ndarray | None, on_epoch=None) -> None:
+        # the trusted designs' own ensemble: trained with the flagged ones, whose learned ratios
+        # are 10-20x larger (the stops' impacts), the shared networks were 3x less accurate on the
+        # trusted ones (imbalance p95 0.0023 against 0.0007 on the shipped held-out set)
+        from .response_fit import fit_regression
+        t = np.asarray(groups) == 0
+        if t.sum() < MIN_TRUSTED:
+            raise InputError(Problem("data", f"{int(t.sum())} trusted ok period-1 points", f"must hold at least "
+                                     f"{MIN_TRUSTED} ok period-1 points whose spline stops stay free in the harmonic "
+                                     "balance to train the harmonic tier's trusted regression"))
+        self.reg_trusted_, self.transform_trusted_, self.std_scale_trusted_, self._trusted_info = fit_regression(
+            self, F[t], Y[t], on_epoch, tag="regression (trusted)")
 
     def _calibration_groups(self) -> np.ndarray:
         # the std is calibrated apart on the trusted rows (0) and the flagged ones (1): the
@@ -327,6 +352,7 @@ class HarmonicResponseSurrogate(ResponseSurrogate):
             H = self._hb_now
         finally:
             self.__dict__.pop("_hb_now", None)
+            self.__dict__.pop("_trusted_rows", None)
             del self._progress
         for j, c in enumerate(self.outputs_):
             hb = RATIO.get(c.replace("_m_per_s2", ""))
@@ -335,9 +361,6 @@ class HarmonicResponseSurrogate(ResponseSurrogate):
                 p.mean[:, j] *= v
                 p.std[:, j] *= v
         p.trusted = p.feasible & self._trusted(H)
-        # the std calibrated on its own group's validation errors
-        g = (~p.trusted).astype(int)
-        p.std *= self.std_scale_groups_[g] / np.asarray(self.std_scale_, float)
         p.harmonic = {c: H[:, j] for j, c in enumerate(HB_COLUMNS)}
         bad = p.feasible & ~np.isfinite(H).all(axis=1)  # the balance refused a buildable design
         p.mean[bad] = np.nan
@@ -346,6 +369,20 @@ class HarmonicResponseSurrogate(ResponseSurrogate):
 
     def _prepare(self, X: Any, cols: Mapping[str, np.ndarray], feasible: np.ndarray) -> None:
         self._hb_now = self.harmonic(X, feasible, getattr(self, "_progress", False), cols=cols)
+        self._trusted_rows = self._trusted(self._hb_now)[np.asarray(feasible, bool)]  # _mean_std's rows
+
+    def _mean_std(self, F: np.ndarray, offsets: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+        # trusted rows: the ensemble trained on trusted designs, with its own calibration; flagged
+        # rows: the one trained on every period-1 design, calibrated on the flagged validation rows
+        t = getattr(self, "_trusted_rows", None)
+        t = np.zeros(len(F), bool) if t is None else t
+        mean, std = (np.full((len(F), len(self.outputs_)), np.nan) for _ in range(2))
+        for rows, net, tr, scale in ((t, self.reg_trusted_, self.transform_trusted_, self.std_scale_trusted_),
+                                     (~t, self.reg_, self.transform_, self.std_scale_groups_[1])):
+            if rows.any():
+                mean[rows], std[rows] = self._ensemble(net, tr, scale, F[rows],
+                                                       None if offsets is None else offsets[rows])
+        return mean, std
 
     def _features(self, cols, exact, statics, checked=False):
         F = super()._features(cols, exact, statics, checked)
@@ -362,7 +399,20 @@ class HarmonicResponseSurrogate(ResponseSurrogate):
     def _harmonic_meta(self) -> dict[str, Any]:
         return {"samples": self.samples, "parametric": self.parametric, "mean": self.hb_mean_.tolist(),
                 "scale": self.hb_scale_.tolist(), "columns": list(HB_COLUMNS),
-                "std_scale_groups": self.std_scale_groups_.tolist()}
+                "std_scale_groups": self.std_scale_groups_.tolist(),
+                "trusted": {"transform": self.transform_trusted_.to_dict(),
+                            "std_scale": np.asarray(self.std_scale_trusted_, float).tolist()}}
+
+    def extra_nets(self) -> dict[str, Any]:
+        """The ensembles a model file stores beside ``reg`` and ``cls``."""
+        return {"reg_trusted": self.reg_trusted_}
+
+    def _set_extra_nets(self, nets: Mapping[str, Any]) -> None:
+        if "reg_trusted" not in nets:
+            raise InputError(Problem("model", "no trusted regression", "was made by an older webgear (one regression "
+                                     "for trusted and flagged designs): retrain it with 'webgear train response "
+                                     "--harmonic'"))
+        self.reg_trusted_ = nets["reg_trusted"]
 
     def _set_harmonic(self, meta: Mapping[str, Any]) -> None:
         if list(meta["columns"]) != list(HB_COLUMNS):
@@ -371,6 +421,12 @@ class HarmonicResponseSurrogate(ResponseSurrogate):
         self.samples, self.parametric = int(meta["samples"]), int(meta["parametric"])
         self.hb_mean_, self.hb_scale_ = np.asarray(meta["mean"], float), np.asarray(meta["scale"], float)
         self.std_scale_groups_ = np.asarray(meta["std_scale_groups"], float)
+        if "trusted" not in meta:
+            raise InputError(Problem("model", "no trusted regression", "was made by an older webgear (one regression "
+                                     "for trusted and flagged designs): retrain it with 'webgear train response "
+                                     "--harmonic'"))
+        self.transform_trusted_ = ResponseTransform.from_dict(meta["trusted"]["transform"])
+        self.std_scale_trusted_ = np.asarray(meta["trusted"]["std_scale"], float)
 
 
 def _plain(v: Any) -> Any:

@@ -1,7 +1,8 @@
 """Response-surrogate model files: weights plus everything needed to trust them.
 
 One ``torch.save`` file (read back with ``weights_only=True``: tensors and plain data, no code
-is unpickled) holding the two ensembles' stacked weights and a JSON text with: the dataset's
+is unpickled) holding the ensembles' stacked weights (regression and classifier; the harmonic
+tier's trusted regression beside them) and a JSON text with: the dataset's
 space, the base design (its name, its digest ``design_digest`` and its full TOML text, so a
 model of a user's base design loads anywhere), the slim dataset manifest, the output
 transforms and std calibration, the hyperparameters and training summary, the webgear version,
@@ -74,7 +75,8 @@ def save_response(model: Any, path: str | os.PathLike[str], overwrite: bool = Fa
     if hasattr(model, "_harmonic_meta"):  # the harmonic tier: the balance's settings and feature scaling
         meta["harmonic"] = model._harmonic_meta()
     state = {}
-    for tag, net in (("reg", model.reg_), ("cls", model.cls_)):
+    nets = {"reg": model.reg_, "cls": model.cls_, **(model.extra_nets() if hasattr(model, "extra_nets") else {})}
+    for tag, net in nets.items():
         for i, (w, b) in enumerate(zip(net.weights, net.biases)):
             state[f"{tag}.w{i}"], state[f"{tag}.b{i}"] = torch.from_numpy(w.copy()), torch.from_numpy(b.copy())
     return write_blob(p, FORMAT, meta, state)
@@ -132,7 +134,7 @@ def load_response(path: str | os.PathLike[str], on_mismatch: str = "error") -> A
         from .response_harmonic import HarmonicResponseSurrogate as cls
     model = cls(DesignSpace.from_dict(meta["space"]), base, **params)
     nets = {}
-    for tag in ("reg", "cls"):
+    for tag in sorted({k.split(".")[0] for k in state}):
         n = sum(1 for k in state if k.startswith(f"{tag}.w"))
         nets[tag] = NumpyEnsemble([state[f"{tag}.w{i}"].numpy() for i in range(n)],
                                   [state[f"{tag}.b{i}"].numpy() for i in range(n)])
@@ -142,6 +144,7 @@ def load_response(path: str | os.PathLike[str], on_mismatch: str = "error") -> A
     model._set_statics(meta)
     if "harmonic" in meta:
         model._set_harmonic(meta["harmonic"])
+        model._set_extra_nets({k: v for k, v in nets.items() if k not in ("reg", "cls")})
     model.manifest_, model.train_info_, model.quality_ = meta["manifest"], meta["train"], meta.get("quality", {})
     model.meta_ = {k: meta[k] for k in ("webgear_version", "physics_model_version", "physics_fingerprint",
                                         "base_design", "base_design_digest")}

@@ -201,3 +201,77 @@ def test_design_the_balance_refuses_gets_no_numbers_and_says_why(trained, capsys
     got = json.loads(out)
     assert got["dlc"] == [None, None] and got["trusted"] is False
     assert "could not be solved" in got["untrusted_reason"]
+
+
+def test_trusted_and_flagged_rows_are_answered_by_their_own_ensembles(trained):
+    """Trusted rows: the ensemble trained on trusted designs only, with its calibration; flagged
+    rows: the one trained on every period-1 design, calibrated on the flagged validation rows."""
+    from surrogates import response_harmonic as rh
+    from surrogates.response_harmonic import HB_COLUMNS, with_harmonic
+    from surrogates.response_io import load_response
+    m = load_response(trained / "m.pt")
+    info = m.train_info_
+    assert 4 <= info["n_regression_trusted"] <= info["n_regression"]
+    df, _ = with_harmonic(trained / "ds", compute=False)
+    df = df[df["status"] != "infeasible"].reset_index(drop=True)
+    p = m.predict_all(df)
+    assert p.trusted.any()
+    flagged = df.copy()
+    flagged["hb_reach_1"] = 1.5  # the same designs, as if a stop reached its clearance
+    q = m.predict_all(flagged)
+    assert not q.trusted.any()
+    t = np.flatnonzero(p.trusted)
+
+    def features(frame):  # by hand: the balance's features, the static offsets
+        from surrogates.response_exact import exact_columns
+        m._hb_now = frame[list(HB_COLUMNS)].to_numpy(float)
+        try:
+            cols = m.values(frame)
+            exact, feasible, _ = exact_columns(m.base, cols, m.mesh)
+            st = m._statics(cols, exact, feasible)
+            return m._features(cols, exact, st), m._offsets(st)
+        finally:
+            del m._hb_now
+    ratio = [j for j, c in enumerate(m.outputs_) if rh.RATIO.get(c.replace("_m_per_s2", ""))]
+    keep = [j for j in range(len(m.outputs_)) if j not in ratio]   # not scaled by the balance afterwards
+    F, O = features(df)
+    want_t = m._ensemble(m.reg_trusted_, m.transform_trusted_, m.std_scale_trusted_, F[t], O[t])
+    assert_allclose(p.mean[t][:, keep], want_t[0][:, keep], rtol=1e-12)
+    assert_allclose(p.std[t][:, keep], want_t[1][:, keep], rtol=1e-12)
+    F, O = features(flagged)
+    want_f = m._ensemble(m.reg_, m.transform_, m.std_scale_groups_[1], F[t], O[t])
+    assert_allclose(q.mean[t][:, keep], want_f[0][:, keep], rtol=1e-12)
+    assert_allclose(q.std[t][:, keep], want_f[1][:, keep], rtol=1e-12)
+    # (the tiny set's period-1 designs are all trusted, so both ensembles learned the same rows):
+    # shifting the trusted ensemble's output layer moves the trusted answers only
+    from surrogates.response_net import NumpyEnsemble
+    net = m.reg_trusted_
+    m.reg_trusted_ = NumpyEnsemble(net.weights, net.biases[:-1] + [net.biases[-1] + 0.5])
+    p2, q2 = m.predict_all(df), m.predict_all(flagged)
+    # (the tiny set's balance is exact to 1e-8: the learned parts are that small, hence exact equality)
+    assert not np.array_equal(p2.mean[t], p.mean[t])
+    np.testing.assert_array_equal(q2.mean, q.mean)
+
+
+def test_a_harmonic_model_file_without_the_trusted_regression_is_refused(trained, tmp_path):
+    """Files of the earlier single-regression harmonic tier: refused, naming the command that remakes them."""
+    from physics.errors import InputError
+    from surrogates.checkpoint import write_blob
+    from surrogates.response_io import FORMAT, load_response, read_response_meta
+    meta, state = read_response_meta(trained / "m.pt")
+    meta["harmonic"].pop("trusted")
+    old = {k: v for k, v in state.items() if not k.startswith("reg_trusted.")}
+    write_blob(tmp_path / "old.pt", FORMAT, meta, old)
+    with pytest.raises(InputError, match="webgear train response --harmonic"):
+        load_response(tmp_path / "old.pt")
+
+
+def test_too_few_trusted_training_points_are_refused(trained):
+    from physics.errors import InputError
+    from surrogates.response_harmonic import HarmonicResponseSurrogate, with_harmonic
+    from surrogates.response_io import load_response
+    m = load_response(trained / "m.pt")
+    df, man = with_harmonic(trained / "ds", compute=False)
+    df["hb_reach_2"] = 2.0  # no design trusted
+    with pytest.raises(InputError, match="trusted ok period-1 points"):
+        HarmonicResponseSurrogate(m.space, m.base, members=2, epochs=5, hidden=(8,)).fit(df, df, manifest=man)

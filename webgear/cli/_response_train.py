@@ -106,18 +106,19 @@ def train_response_cmd(args: argparse.Namespace) -> int:
                     test_frame = with_harmonic(args.test, progress=not args.json)
     hold = None if args.test else holdout_rows(len(df), args.holdout, args.seed)
     bar = None
+    # the ensembles in the order they train (the harmonic tier has one more regression, on its
+    # trusted designs); each gets args.epochs of the bar, early stopping jumps to the next
+    stages = ["regression", "regression (trusted)", "classifier"] if args.harmonic else ["regression", "classifier"]
     if not args.json:
         from tqdm import tqdm
-        bar = tqdm(total=2 * args.epochs, unit="epoch", desc="training regression")
-    done = {"regression": 0, "classifier": 0}
+        bar = tqdm(total=len(stages) * args.epochs, unit="epoch", desc="training regression")
 
     def on_epoch(tag: str, epoch: int, val: float) -> None:
         if bar is not None:
-            if tag == "classifier" and done["classifier"] == 0:  # the regression stopped early
-                bar.n = args.epochs
-                bar.set_description("training classifier")
-            done[tag] = epoch
-            bar.update(args.epochs + epoch - bar.n if tag == "classifier" else epoch - bar.n)
+            k = stages.index(tag)
+            if bar.desc != f"training {tag}":
+                bar.set_description(f"training {tag}")
+            bar.update(k * args.epochs + epoch - bar.n)
             bar.set_postfix(val_loss=f"{val:.2e}")
 
     try:
