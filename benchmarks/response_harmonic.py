@@ -25,7 +25,8 @@ prediction of held-out designs with the balance computed (``prediction``). Then
    (PEEK, glass/epoxy, Ti-6Al-4V; 96 Sobol' points each, solved by the full model into ``--work``,
    the folders ``benchmarks/response_study.py`` uses);
 6. ``baselines``: scikit-learn on the harmonic tier's own features and latent outputs (the ratios
-   to the balance, the imbalance over it), errors on the trusted held-out designs:
+   to the balance, the imbalance over it), trained on the trusted training designs (the rows of
+   the tier's trusted ensemble), errors on the trusted held-out designs:
    ``HistGradientBoostingRegressor`` per output and a ``GaussianProcessRegressor`` (anisotropic RBF
    + white noise) on 300 training points.
 """
@@ -84,14 +85,17 @@ def harmonic_baselines(model, train, test, gp_points: int = 300, seed: int = 0) 
             rows &= model._trusted(H)
         return F[rows].astype(float), Y[rows], O[rows], R[rows]
 
-    Ftr, Ytr, Otr, Rtr = xy(train, False)
+    # trained on the rows the tier's trusted ensemble learns (the trusted training designs), in its
+    # latent outputs: the same data and targets as the networks that answer the scored designs
+    Ftr, Ytr, Otr, Rtr = xy(train, True)
     Fte, Yte, Ote, Rte = xy(test, True)
-    Ztr = model.transform_.forward(Ytr / Rtr - Otr)
+    tf = model.transform_trusted_
+    Ztr = tf.forward(Ytr / Rtr - Otr)
     heads = {"imbalance": "imbalance_abs_p95", "dlc": "dlc_rel_p95", "lsc": "lsc_rel_p95",
              "rms_acceleration": "rms_acceleration_rel_p95"}
 
     def score(Z):
-        pred = project(model.outputs_, (model.transform_.inverse(Z) + Ote) * Rte)
+        pred = project(model.outputs_, (tf.inverse(Z) + Ote) * Rte)
         p95 = {c: float(np.percentile(errors_of(c, pred[:, j], Yte[:, j]), 95)) for j, c in enumerate(model.outputs_)}
         return {h: max(v for c, v in p95.items() if c == k or c.startswith(k + "_")) for k, h in heads.items()}
 
