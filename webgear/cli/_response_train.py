@@ -25,7 +25,9 @@ With --harmonic it fits the harmonic tier instead (surrogates.response_harmonic)
 harmonic balance of every design (webgear dataset harmonic; computed here first when the dataset
 does not carry it yet, about 30 ms a design) is given to the networks, which learn DLC, LSC and
 RMS acceleration as ratios to the balance's values and the imbalance over the balance's, and
-each prediction is trusted only where no spline stop reaches its clearance. It costs tens of
+each prediction is trusted only where no spline stop reaches its clearance (trusted designs are
+answered by a regression trained on the trusted designs alone, the flagged ones by one trained on
+every period-1 design). It costs tens of
 milliseconds a design to predict (the fast tier: microseconds); the report adds its errors on
 the trusted designs and the gate's confusion against the full model."""
 
