@@ -1,0 +1,144 @@
+"""Can a fast network learn the harmonic balance? The data a distilled fast tier would need.
+
+    PYTHONPATH=. python benchmarks/response_distill.py --train datasets/out/web_design \\
+        --test datasets/out/web_design_holdout [--points 16384] [--sizes 1000,2000,4000,9000]
+    -> benchmarks/results/response_distill.json
+
+The harmonic tier is accurate because each design's linear harmonic balance is an input, and slow
+for the same reason (tens of designs a second). A fast tier that met the accuracy targets at
+100,000 designs a second would have to learn the balance itself. This measures how fast a network
+of the fast tier's shape (``ResponseSurrogate``: encoded design, exact ring quantities and static
+split as inputs, 5 x 64-64 members) learns the balance's own DLC, LSC, RMS acceleration and
+imbalance as the training set grows:
+
+1. ``--points`` fresh Sobol' points of the training dataset's space (seed ``--seed``), their exact
+   feasibility, and the balance of every buildable one (``harmonic_columns``, the datasets'
+   settings; stored in ``--work`` and reused);
+2. the network trained on the first n trusted ones (both spline stops free in the balance) for
+   each n of ``--sizes``, its outputs being the balance's;
+3. p95 errors against the balance on the held-out dataset's trusted designs, and each measure's
+   log-log slope over the sizes with the training-set size at which it would reach the accuracy
+   target if that slope held (an extrapolation, not a measurement).
+
+What the network misses here adds to what the harmonic tier misses against the full model.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+import time
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+
+from benchmarks._harness import write  # noqa: E402
+
+ROOT = Path(__file__).resolve().parent.parent
+TARGETS = {"imbalance_abs_p95": 0.005, "dlc_rel_p95": 0.01, "lsc_rel_p95": 0.005, "rms_acceleration_rel_p95": 0.05}
+
+
+def balance_points(train: str, n: int, seed: int, work: Path, workers: int):
+    """The buildable points of ``n`` Sobol' points of the dataset's space with their balance (cached)."""
+    import pandas as pd
+
+    from physics.datagen import sample
+    from surrogates.response_encoding import ResponseEncoder
+    from surrogates.response_exact import exact_columns
+    from surrogates.response_harmonic import HB_COLUMNS, _plain, harmonic_columns
+    from surrogates.response_quality import response_frame
+    import json
+    path = work / f"hb_sobol_{n}_{seed}.parquet"
+    timing_file = path.with_suffix(".timing.json")
+    if path.exists():
+        return pd.read_parquet(path), (json.loads(timing_file.read_text()) if timing_file.exists() else None)
+    _, man, space, base = response_frame(train)
+    cand = sample(space, n, seed)
+    cand.pop("stratum")
+    cols = ResponseEncoder(space, base).columns({k: np.asarray(cand[k]) for k in space.names})
+    _, feasible, _ = exact_columns(base, cols, "ltca")
+    idx = np.flatnonzero(feasible)
+    rows = [{k: _plain(cand[k][i]) for k in space.names} for i in idx]
+    t = time.perf_counter()
+    H = harmonic_columns(man["evaluator"]["settings"], rows, workers=workers, progress=True)
+    dt = time.perf_counter() - t
+    df = pd.DataFrame({k: np.asarray(cand[k])[idx] for k in space.names})
+    for j, c in enumerate(HB_COLUMNS):
+        df[c] = H[:, j]
+    work.mkdir(parents=True, exist_ok=True)
+    df.to_parquet(path)
+    timing = {"designs": len(rows), "s": dt, "designs_per_s": len(rows) / dt, "workers": workers}
+    timing_file.write_text(json.dumps(timing))
+    return df, timing
+
+
+def as_responses(df, names):
+    """The trusted rows of a frame with the balance's columns, the balance's values as the outputs."""
+    import numpy as np
+
+    from surrogates.response_harmonic import HB_COLUMNS
+    ok = df[list(HB_COLUMNS)].notna().all(axis=1) & (np.fmax(df["hb_reach_1"], df["hb_reach_2"]) <= 1)
+    d = df[ok].reset_index(drop=True).copy()
+    for i in (1, 2):
+        d[f"dlc_{i}"], d[f"lsc_{i}"] = d[f"hb_dlc_{i}"], d[f"hb_lsc_{i}"]
+        d[f"rms_acceleration_{i}_m_per_s2"] = d[f"hb_rms_{i}"]
+    d["imbalance"], d["status"], d["motion"] = d["hb_imbalance"], "ok", "period-1"
+    outs = [f"{k}_{i}" for i in (1, 2) for k in ("dlc", "lsc")] + [f"rms_acceleration_{i}_m_per_s2" for i in (1, 2)]
+    return d[list(names) + outs + ["imbalance", "status", "motion"]]
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--train", required=True)
+    ap.add_argument("--test", required=True)
+    ap.add_argument("--points", type=int, default=16384)
+    ap.add_argument("--seed", type=int, default=777)
+    ap.add_argument("--sizes", default="1000,2000,4000,9000")
+    ap.add_argument("--workers", type=int, default=len(os.sched_getaffinity(0)))
+    ap.add_argument("--work", default=str(ROOT / "datasets" / "out" / "response_study"))
+    args = ap.parse_args()
+    import webgear  # noqa: F401
+    from surrogates.response import ResponseSurrogate
+    from surrogates.response_harmonic import with_harmonic
+    from surrogates.response_quality import response_frame, slim_manifest
+
+    _, man, space, base = response_frame(args.train)
+    big, timing = balance_points(args.train, args.points, args.seed, Path(args.work), args.workers)
+    test, _ = with_harmonic(args.test, workers=args.workers, progress=False)
+    train = as_responses(big, space.names)
+    held = as_responses(test[test["status"] != "infeasible"], space.names)
+    p95 = lambda e: float(np.percentile(e, 95))  # noqa: E731
+    curve = []
+    for n in [int(x) for x in args.sizes.split(",") if int(x) <= len(train)]:
+        part = train.iloc[:n]
+        m = ResponseSurrogate(space, base).fit(part, part, manifest=slim_manifest(man))
+        p = m.predict_all(held)
+        o = {k: p.mean[:, p.outputs.index(k)] for k in p.outputs}
+
+        def rel(k: str) -> float:
+            return p95(np.maximum(*(np.abs(o[k.format(i)] / held[k.format(i)].to_numpy() - 1) for i in (1, 2))))
+        curve.append({"n_train": n, "train_s": m.train_info_["train_s"],
+                      "imbalance_abs_p95": p95(np.abs(o["imbalance"] - held["imbalance"].to_numpy())),
+                      "dlc_rel_p95": rel("dlc_{}"), "lsc_rel_p95": rel("lsc_{}"),
+                      "rms_acceleration_rel_p95": rel("rms_acceleration_{}_m_per_s2")})
+        print("n", n, {k: round(v, 5) for k, v in curve[-1].items()}, flush=True)
+    extrapolation: dict[str, Any] = {}
+    if len(curve) >= 2:
+        ns = np.log([c["n_train"] for c in curve])
+        for key, target in TARGETS.items():
+            slope, icpt = np.polyfit(ns, np.log([c[key] for c in curve]), 1)
+            extrapolation[key] = {"slope": float(slope), "target": target,
+                                  "n_at_target": float(np.exp((np.log(target) - icpt) / slope)) if slope < 0 else None}
+    write("response_distill", {"train_space_of": man.get("name"), "test": "trusted designs of " + str(args.test),
+                               "n_test": int(len(held)), "points": args.points, "seed": args.seed,
+                               "trusted_training_designs": int(len(train)), "balance_timing": timing,
+                               "curve": curve, "extrapolation": extrapolation})
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
