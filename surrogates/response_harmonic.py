@@ -384,6 +384,17 @@ class HarmonicResponseSurrogate(ResponseSurrogate):
                                                        None if offsets is None else offsets[rows])
         return mean, std
 
+    def predict_all_features(self, F: np.ndarray, offsets: np.ndarray | None = None,
+                             trusted: np.ndarray | None = None) -> np.ndarray:
+        """As ``ResponseSurrogate.predict_all_features`` (the networks' means: DLC, LSC and RMS as
+        their ratios to the balance, not yet multiplied by it), with ``trusted`` (a bool per row;
+        None: none) choosing which ensemble answers each row."""
+        self._trusted_rows = np.zeros(len(F), bool) if trusted is None else np.asarray(trusted, bool)
+        try:
+            return super().predict_all_features(F, offsets)
+        finally:
+            del self._trusted_rows
+
     def _features(self, cols, exact, statics, checked=False):
         F = super()._features(cols, exact, statics, checked)
         Z = (self._hb_features(self._hb_now) - self.hb_mean_) / self.hb_scale_

@@ -238,8 +238,10 @@ def test_trusted_and_flagged_rows_are_answered_by_their_own_ensembles(trained):
     want_t = m._ensemble(m.reg_trusted_, m.transform_trusted_, m.std_scale_trusted_, F[t], O[t])
     assert_allclose(p.mean[t][:, keep], want_t[0][:, keep], rtol=1e-12)
     assert_allclose(p.std[t][:, keep], want_t[1][:, keep], rtol=1e-12)
+    assert_allclose(m.predict_all_features(F[t], O[t], trusted=np.ones(len(t), bool)), want_t[0], rtol=1e-12)
     F, O = features(flagged)
     want_f = m._ensemble(m.reg_, m.transform_, m.std_scale_groups_[1], F[t], O[t])
+    assert_allclose(m.predict_all_features(F[t], O[t]), want_f[0], rtol=1e-12)
     assert_allclose(q.mean[t][:, keep], want_f[0][:, keep], rtol=1e-12)
     assert_allclose(q.std[t][:, keep], want_f[1][:, keep], rtol=1e-12)
     # (the tiny set's period-1 designs are all trusted, so both ensembles learned the same rows):
