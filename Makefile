@@ -57,10 +57,10 @@ test-slow: install
 	$(BIN)/python -m pytest -m slow -q
 
 # the response surrogate's studies need its datasets: `make response-model` runs two of them,
-# `benchmarks/response_harmonic.py`, `response_harmonic_active.py` and `response_distill.py`
+# `benchmarks/response_harmonic.py`, `response_active.py` and `response_distill.py`
 # (--train DIR --test DIR) the others
 bench: install
-	@for b in benchmarks/[!_]*.py; do case $$b in *response_study.py|*surrogate_response.py|*response_harmonic*.py|*response_distill.py) continue;; esac; \
+	@for b in benchmarks/[!_]*.py; do case $$b in *response_study.py|*surrogate_response.py|*response_harmonic.py|*response_active.py|*response_distill.py) continue;; esac; \
 	  echo "== $$b"; PYTHONPATH=. $(BIN)/python $$b || exit 1; done
 
 # the shipped response surrogates, reproducibly: the training and held-out datasets (about 35 min
