@@ -24,8 +24,8 @@ network cannot place from a few thousand points, are physics the balance solves.
 * answers trusted and flagged designs with **two regression ensembles**: one trained on the
   trusted training designs alone (``reg_trusted_``), one on every period-1 design (``reg_``,
   for the flagged). Trained together, the flagged designs' 10-20x larger residuals (the stops'
-  impacts) cost the trusted ones a factor 3 (imbalance p95 0.0023 against 0.0007, LSC 0.23 %
-  against 0.045 % on the shipped held-out set). Each ensemble's std is calibrated on its own
+  impacts) cost the trusted ones a factor 3-5 (imbalance p95 0.0023 against 0.0007, LSC 0.23 %
+  against 0.044 % on the shipped held-out set). Each ensemble's std is calibrated on its own
   group's validation points.
 
 The balance needs the design's model (``build_model``, 20-40 ms with the learned bearing) and
@@ -68,6 +68,8 @@ RATIO = {f"{k}_{i}": f"hb_{h}_{i}" for i in (1, 2) for k, h in (("dlc", "dlc"), 
 """Outputs learned as their ratio to the balance's value."""
 DEFAULT_SAMPLES, DEFAULT_PARAMETRIC = 96, 8
 MIN_TRUSTED = 4
+_OLD_FILE = Problem("model", "no trusted regression", "was made by an older webgear (one regression for trusted and "
+                    "flagged designs): retrain it with 'webgear train response --harmonic'")
 """Trusted ok period-1 training points the trusted regression needs at least (as the base regression)."""
 CHUNK = 64
 
@@ -320,8 +322,8 @@ class HarmonicResponseSurrogate(ResponseSurrogate):
 
     def _fit_more(self, F: np.ndarray, Y: np.ndarray, groups: np.ndarray | None, on_epoch=None) -> None:
         # the trusted designs' own ensemble: trained with the flagged ones, whose learned ratios
-        # are 10-20x larger (the stops' impacts), the shared networks were 3x less accurate on the
-        # trusted ones (imbalance p95 0.0023 against 0.0007 on the shipped held-out set)
+        # are 10-20x larger (the stops' impacts), the shared networks were 3-5x less accurate on
+        # the trusted ones (imbalance p95 0.0023 against 0.0007 on the shipped held-out set)
         from .response_fit import fit_regression
         t = np.asarray(groups) == 0
         if t.sum() < MIN_TRUSTED:
@@ -420,9 +422,7 @@ class HarmonicResponseSurrogate(ResponseSurrogate):
 
     def _set_extra_nets(self, nets: Mapping[str, Any]) -> None:
         if "reg_trusted" not in nets:
-            raise InputError(Problem("model", "no trusted regression", "was made by an older webgear (one regression "
-                                     "for trusted and flagged designs): retrain it with 'webgear train response "
-                                     "--harmonic'"))
+            raise InputError(_OLD_FILE)
         self.reg_trusted_ = nets["reg_trusted"]
 
     def _set_harmonic(self, meta: Mapping[str, Any]) -> None:
@@ -433,9 +433,7 @@ class HarmonicResponseSurrogate(ResponseSurrogate):
         self.hb_mean_, self.hb_scale_ = np.asarray(meta["mean"], float), np.asarray(meta["scale"], float)
         self.std_scale_groups_ = np.asarray(meta["std_scale_groups"], float)
         if "trusted" not in meta:
-            raise InputError(Problem("model", "no trusted regression", "was made by an older webgear (one regression "
-                                     "for trusted and flagged designs): retrain it with 'webgear train response "
-                                     "--harmonic'"))
+            raise InputError(_OLD_FILE)
         self.transform_trusted_ = ResponseTransform.from_dict(meta["trusted"]["transform"])
         self.std_scale_trusted_ = np.asarray(meta["trusted"]["std_scale"], float)
 

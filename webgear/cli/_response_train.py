@@ -115,10 +115,13 @@ def train_response_cmd(args: argparse.Namespace) -> int:
         from tqdm import tqdm
         bar = tqdm(total=len(stages) * args.epochs, unit="epoch", desc="training regression")
 
+    shown = {"stage": stages[0]}
+
     def on_epoch(tag: str, epoch: int, val: float) -> None:
         if bar is not None:
             k = stages.index(tag)
-            if bar.desc != f"training {tag}":
+            if shown["stage"] != tag:
+                shown["stage"] = tag
                 bar.set_description(f"training {tag}")
             bar.update(k * args.epochs + epoch - bar.n)
             bar.set_postfix(val_loss=f"{val:.2e}")
