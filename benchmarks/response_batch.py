@@ -1,4 +1,4 @@
-"""Batch prediction of the shipped response surrogate: designs per second (issue 11: >= 100,000/s).
+"""Batch prediction of the shipped response surrogate: designs per second (target: >= 100,000/s).
 
     PYTHONPATH=. python benchmarks/response_batch.py [--n 100000]   -> benchmarks/results/response_batch.json
 

@@ -3,7 +3,7 @@
     python benchmarks/surrogate_response.py DATASET [--test DATASET] [--out benchmarks/results/surrogate_response.json]
 
 1. accuracy: a model with the default hyper-parameters trained on DATASET (less a 20 % hold-out
-   when --test is absent), its quality record on the held-out points (issue 11's targets);
+   when --test is absent), its quality record on the held-out points (against the accuracy targets);
 2. baselines: HistGradientBoosting and a Gaussian process on the same split (``baselines``);
 3. learning curve: held-out errors against the number of training points (prefixes of DATASET);
 4. training time of a 5-member model on ~5000 points: DATASET's buildable points replicated with

@@ -1,5 +1,5 @@
 """A campaign's search problem: what optuna searches, on which scenarios, and how a candidate
-becomes surrogate columns and a full-model Design (issue 12, section 2).
+becomes surrogate columns and a full-model Design.
 
 ``SearchProblem.from_spec(spec, surrogate_space, base)`` reads a ``CampaignSpec``:
 

@@ -1,9 +1,9 @@
-"""The exact ring quantities of a batch of designs, vectorised over columns (issue 11, section 3).
+"""The exact ring quantities of a batch of designs, vectorised over columns.
 
 ``exact_quantities(base, X)`` gives, for every row of a batch ``X`` (dotted design keys -> 1-D
 arrays, see ``physics.ring_batch_columns``), what ``physics.datagen.response.analytic_of`` gives
 for the Design ``design_of(base, row)``: ring stiffnesses, static wind-up, largest shear stress and
-its margin, on each row's load path -- plus what the campaigns' exact constraints need (issue 12):
+its margin, on each row's load path -- plus what the campaigns' exact constraints need:
 the spline clearance, the ring's outer diameter and its rim backup ratio, the allowable stress.
 ``feasibility(base, X)`` says which rows are designs that can be built (``physics.ring_batch_fit``).
 
@@ -43,7 +43,7 @@ EXACT_OUTPUTS = {
     "ring_axial_stiffness_N_per_m": "N/m", "ring_torsional_stiffness_Nm_per_rad": "N m/rad",
     "ring_lateral_stiffness_N_per_m": "N/m", "ring_static_windup_rad": "rad",
     "ring_max_shear_stress_Pa": "Pa", "ring_shear_stress_margin": "-",
-    # for the campaigns' exact constraints (issue 12)
+    # for the campaigns' exact constraints
     "ring_allowable_shear_stress_Pa": "Pa", "ring_spline_clearance_rad": "rad",
     "ring_outer_diameter_m": "m", "ring_rim_backup_ratio": "-", "ring_torque_Nm": "N m",
 }

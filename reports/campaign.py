@@ -1,7 +1,7 @@
 """The campaign report: ``campaign_report(run_dir) -> Document`` from a campaign run folder
 (``webgear campaign run``), rendered by ``reports.render``; ``webgear report campaign RUN_DIR``.
 
-Sections (issue 13): the problem, the data, the surrogate, the search, verification, the
+Sections: the problem, the data, the surrogate, the search, verification, the
 recommended design, provenance. Everything is read from the run folder (``reports.campaign_data``)
 except what the report computes itself, each said in its section: the Sobol' indices of the
 objective on the surrogate (``reports.campaign_search``), and the recommended and baseline designs'

@@ -28,7 +28,7 @@ SOBOL_BASE_POINTS = 256
 
 def _optuna_fig(plot: Any, *args: Any, size: tuple[float, float] = (6.5, 3.6), **kw: Any) -> Figure:
     """An optuna.visualization.matplotlib view as a Figure (its experimental warning silenced:
-    the views are what the issue asks for, and their API is optuna's to change)."""
+    the views are the report's, and their API is optuna's to change)."""
     import matplotlib
     import optuna
     # rc_context: optuna's views switch matplotlib to its 'ggplot' style globally; it stays theirs

@@ -7,7 +7,7 @@
   coefficient crosses zero, the matrix norm is the scale the dynamics feels.
 - Calibration: the fraction of errors inside two predicted standard deviations.
 
-Targets (issue 6): S and every coefficient within 2 % at the 99th percentile and 5 % at worst,
+Targets: S and every coefficient within 2 % at the 99th percentile and 5 % at worst,
 attitude within 0.5 degree, calibration between 90 % and 99 %.
 """
 

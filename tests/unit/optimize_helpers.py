@@ -15,7 +15,7 @@ BAND = Band(TIMING, -5e-6, 5e-6, 3)
 def make_spec(*, objective: ObjectiveSpec | None = None, constraints: ConstraintsSpec | None = None,
               search: SearchSpec | None = None, sampler: SamplerSpec | None = None,
               materials: dict[str, Any] | None = None, **budget: Any) -> CampaignSpec:
-    """The default campaign of issue 12: robust imbalance over the +-5 um timing band."""
+    """The default campaign: robust imbalance over the +-5 um timing band."""
     return CampaignSpec(
         name="test", base_design="located", space="web_design", space_table={},
         objective=objective or ObjectiveSpec(bands=(BAND,)),

@@ -17,7 +17,7 @@ def test_simulate_with_bundled_surrogate_matches_reynolds(capsys):
         out[bearing] = json.loads(capsys.readouterr().out)
     s, r = out["surrogate"], out["reynolds"]
     assert s["status"] == r["status"] == "ok"
-    # issue 6: DLC and LSC within 0.5 % between the two bearing models
+    # DLC and LSC within 0.5 % between the two bearing models
     assert_allclose(s["dlc"], r["dlc"], rtol=5e-3)
     assert_allclose(s["lsc"], r["lsc"], rtol=5e-3)
 

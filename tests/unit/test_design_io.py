@@ -8,7 +8,7 @@ from physics.design import Design, load_design, reference_design
 
 
 def test_reference_values(ref):
-    # exactly the values of the reference.toml
+    # exactly the values of the shipped reference.toml
     assert ref.operating.power_kW == 100.0 and ref.operating.speed_rpm == 8000.0
     assert (ref.gear_pair.teeth_pinion, ref.gear_pair.teeth_gear) == (25, 34)
     assert_allclose([ref.groove.pinion.diameter_m, ref.groove.gear.diameter_m, ref.groove.gear.bore_m],

@@ -1,4 +1,4 @@
-"""Series and spectra stay per item: the thrust-film retry with finer steps (issue 10, 4) and
+"""Series and spectra stay per item: the thrust-film retry with finer steps and
 batches whose items have different step sizes or windows."""
 
 import numpy as np

@@ -22,19 +22,19 @@ def test_json_values_against_hand_numbers_and_the_library(capsys, ref):
     b 20 mm, x = 0; 100 kW at 8000 rpm). By hand:
 
     * alpha_t = atan(tan 20 / cos 25) = 21.8802 deg; tan beta_b = tan 25 cos alpha_t: beta_b = 23.3990 deg;
-    * eps_beta = b sin(beta) / (pi m_n) = 20 sin 25 / (2 pi) = 1.345236; eps_alpha = 1.44059 (issue #4,
+    * eps_beta = b sin(beta) / (pi m_n) = 20 sin 25 / (2 pi) = 1.345236; eps_alpha = 1.44059 (stated,
       also the textbook sum of the two tip-circle path lengths minus a sin(alpha_t), over p_bt);
     * T_half = P / (2 w) = 1e5 / (2 * 837.758) = 59.6831 N m; at the reference circle r_1 = m_n z_1 /
       (2 cos beta) = 27.5844 mm: F_t = 2163.65 N and F_n = F_t / (cos alpha_n cos beta) = 2540.537 N
       (the code takes the base-circle route T / (r_b1 cos beta_b): the same force by another identity);
-    * ISO 6336-1 line load F_t / b = 108.183 N/mm; c_gamma_alpha b = 3.256e8 N/m (issue #4) and on the
+    * ISO 6336-1 line load F_t / b = 108.183 N/mm; c_gamma_alpha b = 3.256e8 N/m (stated) and on the
       normal line / cos^2(beta_b) = 3.256e8 / 0.842287;
     * w_m = 2 pi 8000 * 25 / 60 = 20943.95 rad/s; the rigid-tooth limit of the stiffness fluctuation is
-      the issue's 17.8 %.
+      the reference's 17.8 %.
 
     The LTCA numbers are those of ``mesh_excitation`` called directly (its validation is
     tests/validation/test_mesh_ltca.py), and the Fourier coefficients must rebuild the samples.
-    Tolerances: hand numbers 1e-5 (six digits carried); the issue's 3.256e8 and 17.8 % to their
+    Tolerances: hand numbers 1e-5 (six digits carried); the reference's 3.256e8 and 17.8 % to their
     digits; library values and JSON 1e-15 (a float's JSON round trip is exact)."""
     code, out, _ = _run(capsys, "mesh", "--design", "reference", "--json")
     assert code == 0

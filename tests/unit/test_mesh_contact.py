@@ -1,6 +1,6 @@
 """Conry-Seireg contact solvers on small generated problems: agreement, KKT, edge cases.
 
-Tolerance: 1e-6 relative between the solvers (issue #4); KKT residuals 1e-9.
+Tolerance: 1e-6 relative between the solvers; KKT residuals 1e-9.
 """
 
 import numpy as np

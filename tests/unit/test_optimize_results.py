@@ -54,7 +54,7 @@ def test_recommended_file_round_trips_at_the_base_errors(tmp_path):
 
 @pytest.mark.slow   # the campaign's own recommended file is reproduced in the default suite (test_campaign_run)
 def test_recommended_file_reproduces_through_the_cli(tmp_path, capsys):
-    """issue 12: 'webgear simulate --design' at default settings reproduces the file to 1e-6
+    """'webgear simulate --design' at default settings reproduces the file to 1e-6
     (reference: simulate_dict of the design in memory; the CLI re-reads the file)."""
     from webgear.cli.main import main
     design = _candidate().updated({"gear_pair.errors.timing_error_m": 5e-6})

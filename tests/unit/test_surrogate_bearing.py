@@ -47,7 +47,7 @@ def test_learns_the_fixture_on_a_held_out_sobol_set(trained, data):
     # a deliberately small 3 x (48, 48) ensemble, 150 epochs on 768 points (2 s): observed S p99
     # 2.4 %, coefficients p99 1.8 % of the matrix norm, attitude worst 0.6 deg, coverage 95 %;
     # the tolerances leave a factor ~2.5 for machine variation (the shipped model is judged by
-    # benchmarks/surrogate_bearing.py against the targets)
+    # benchmarks/surrogate_bearing.py against the targets)
     assert rep["errors"]["sommerfeld"]["p99"] < 0.06
     assert rep["coefficients_p99"] < 0.05
     assert rep["errors"]["attitude_deg"]["max"] < 1.5

@@ -5,7 +5,7 @@ coefficients of oil-lubricated journal bearings, in Topics in Fluid Film Bearing
 Rotor Bearing System Design and Optimization, ASME, pp. 1-28: isoviscous finite-length
 solutions with Swift-Stieber cavitation; two 20-degree grooves at the horizontal split,
 load vertical between them (grooves at +-90 deg from the load line). The L/D = 0.5 rows
-are those of the issue; the others are the rows the ROSS project tests against.
+are the reference's; the others are the rows the ROSS project tests against.
 """
 
 import math

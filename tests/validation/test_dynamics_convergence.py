@@ -52,7 +52,7 @@ def test_agrees_with_solve_ivp(ref):
     dlc = F.max(axis=0) / m.F_static_N
     lsc = (2 * F / F.sum(axis=1, keepdims=True)).max(axis=0)
     rms = acc.std(axis=0)
-    # tolerance: 0.1 % (the issue's); met to ~1e-6
+    # tolerance: 0.1 % (the requirement); met to ~1e-6
     assert_allclose(fast.dlc[0], dlc, rtol=1e-3)
     assert_allclose(fast.lsc[0], lsc, rtol=1e-3)
     assert_allclose(fast.rms_acceleration_m_per_s2[0], rms, rtol=1e-3)

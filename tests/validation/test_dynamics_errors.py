@@ -1,5 +1,5 @@
 """The design's errors (``[gear_pair.errors]``) in the statics and the dynamics, against
-geometric and independent linear references (issue 9, section 1)."""
+geometric and independent linear references."""
 
 import math
 
@@ -43,7 +43,7 @@ def test_floating_pinion_absorbs_timing_error_by_its_axial_shift(ref, T):
         dz = -T / (2 sin(beta_b)),   |dz| = T / (2 sin(beta_b)),
 
     towards half 1 (-Z) for T > 0. Reference: that value, exact in statics (1e-9 relative);
-    the dynamic mean shares equal to 1e-3 (the issue's tolerance)."""
+    the dynamic mean shares equal to 1e-3 (the reference's tolerance)."""
     sb = math.sin(helical_geometry(ref.gear_pair).base_helix_angle_rad)
     m0, m = build_model(ref), build_model(_timing(ref, T))
     assert min(m.static["thrust_film_m"]) > 0  # the films stay open
@@ -90,7 +90,7 @@ def _independent_share_change_per_m(design, model):
 
 def test_located_pinion_share_change_matches_independent_statics(ref):
     """Located pinion, rigid ring: the static share change per micrometre of timing error against
-    the superposition of compliances above (reference), 1 % (the issue's tolerance)."""
+    the superposition of compliances above (reference), 1 % (the reference's tolerance)."""
     d = _located_rigid(ref)
     m0 = build_model(d)
     expected = _independent_share_change_per_m(d, m0) * 1e-6

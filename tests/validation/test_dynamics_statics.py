@@ -19,7 +19,7 @@ def test_without_excitation_the_response_is_static(ref, material):
     d = ref.updated({"ring.material": material})
     r = evaluate(d, options=STATIC, settings=SHORT)
     assert r.status == ["ok"], r.message
-    # reference: DLC = LSC = 1 exactly; tolerance 1e-3 (the issue's), met to ~1e-8
+    # reference: DLC = LSC = 1 exactly; tolerance 1e-3 (the requirement), met to ~1e-8
     assert_allclose(r.dlc[0], 1.0, atol=1e-3)
     assert_allclose(r.lsc[0], 1.0, atol=1e-3)
     g = helical_geometry(d.gear_pair)

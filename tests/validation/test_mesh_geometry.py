@@ -1,4 +1,4 @@
-"""Involute helical geometry and the plane of action against the issue's reference values and
+"""Involute helical geometry and the plane of action against the reference's reference values and
 exact limits.
 
 Tolerances: published geometry 1e-5 relative (the values are given to 6 significant digits);
@@ -16,7 +16,7 @@ from physics.mesh.geometry import PlaneOfAction, helical_geometry, plane_of_acti
 
 def test_reference_pair_geometry(ref):
     g = helical_geometry(ref.gear_pair)
-    assert_allclose(g.contact_ratio_transverse, 1.44059, rtol=1e-5)   # issue #4, 1e-5
+    assert_allclose(g.contact_ratio_transverse, 1.44059, rtol=1e-5)   # the reference's stated value, 1e-5
     assert_allclose(g.contact_ratio_overlap, 1.34524, rtol=1e-5)
     assert_allclose(g.centre_distance_m, 65.0993e-3, rtol=1e-5)
     assert_allclose(g.base_diameter_pinion_m, 51.1948e-3, rtol=1e-5)
@@ -56,7 +56,7 @@ def test_contact_length_mean_is_exact(ref):
 def test_rigid_limit_reference_half(ref):
     g = helical_geometry(ref.gear_pair)
     ea, eb = g.contact_ratio_transverse, g.contact_ratio_overlap
-    assert_allclose(rigid_fluctuation(ea, eb), 0.178, atol=5e-4)      # the issue's 17.8 %
+    assert_allclose(rigid_fluctuation(ea, eb), 0.178, atol=5e-4)      # the reference's 17.8 %
     assert_allclose(_rigid_ratio(plane_of_action(g), ea, eb), rigid_fluctuation(ea, eb), rtol=1e-9)
 
 

@@ -1,4 +1,4 @@
-"""ISO 6336-1 method B stiffness against the ISO/TR 6336-30 worked example and the issue's value
+"""ISO 6336-1 method B stiffness against the ISO/TR 6336-30 worked example and the reference's value
 for the reference half. Tolerance 1e-4 relative (the published figures carry 7 digits)."""
 
 import math
@@ -29,7 +29,7 @@ def test_tr_6336_30_worked_example():
 
 def test_reference_half_mesh_stiffness(ref):
     iso = iso6336_stiffness(ref.gear_pair)
-    assert_allclose(iso.mesh_transverse_N_per_m, 3.256e8, rtol=1e-4)          # c_gamma_alpha b, issue #4
+    assert_allclose(iso.mesh_transverse_N_per_m, 3.256e8, rtol=1e-4)          # c_gamma_alpha b, stated value
     cb = math.cos(helical_geometry(ref.gear_pair).base_helix_angle_rad)
     assert_allclose(iso.mesh_normal_N_per_m, iso.mesh_transverse_N_per_m / cb ** 2, rtol=1e-14)
     assert_allclose(iso.mesh_beta_N_per_mm_um, 0.85 * iso.mesh_alpha_N_per_mm_um, rtol=1e-14)

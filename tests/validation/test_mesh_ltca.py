@@ -2,7 +2,7 @@
 linearity, modifications, convergence with slices and positions.
 
 Tolerances: exact limits 1e-9 (round-off of sums over ~100 points); the two contact solvers
-1e-6 relative (the issue's requirement); ISO 6336 25 % (the issue's bound: ISO's C_M = 0.8 and
+1e-6 relative (the reference's requirement); ISO 6336 25 % (the reference's bound: ISO's C_M = 0.8 and
 its fitted q' make it an engineering estimate, not a reference solution).
 """
 
@@ -156,7 +156,7 @@ def _iso_ratio(pair, positions, seed=0):
 @pytest.mark.parametrize("geo", [(17, 68, 26.7, 0.22, -0.08, 3e-3, 15), (38, 88, 17.1, 0.35, -0.15, 2e-3, 12),
                                  (23, 51, 9.6, 0.31, -0.27, 4e-3, 10), (34, 95, 32.4, 0.37, 0.17, 2.5e-3, 20)])
 def test_iso6336_agreement_across_geometries(geo):
-    # observed 0.99-1.07 for these; the issue's bound is 25 %
+    # observed 0.99-1.07 for these; the reference's bound is 25 %
     assert abs(_iso_ratio(_pair(*geo), 32) - 1) < 0.25
 
 

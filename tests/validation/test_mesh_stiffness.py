@@ -1,7 +1,7 @@
 """mesh_excitation: the contract the dynamics uses (record fields, phase, load, cache) and the
 Fourier series against LTCA solutions between the samples.
 
-Tolerances: Fourier reconstruction 1 % RMS (issue #4) on off-grid LTCA positions; identities
+Tolerances: Fourier reconstruction 1 % RMS (the reference's stated value) on off-grid LTCA positions; identities
 1e-12; the stagger phase exact.
 """
 

@@ -1,6 +1,6 @@
 """The shipped bearing surrogate against the Reynolds solver it was trained on.
 
-Tolerances are the issue's worst-case targets (S within 5 % relative, each coefficient within
+Tolerances are the reference's worst-case targets (S within 5 % relative, each coefficient within
 5 % of its matrix norm, attitude within 0.5 degree); the held-out test set of 2048 points
 (benchmarks/surrogate_bearing.py, docs/surrogates.md) shows the model an order of magnitude
 inside them.

@@ -25,7 +25,7 @@ one line naming it; with --fallback full it is answered by the full model instea
 
 --model bundled is the fast tier (microseconds a design); --model bundled-harmonic the harmonic
 tier (surrogates.response_harmonic: the design's linear harmonic balance plus the networks, tens
-of milliseconds, within the issue's accuracy targets where it is trusted). The harmonic tier adds
+of milliseconds, within the accuracy targets where it is trusted). The harmonic tier adds
 "trusted" (false where a spline stop reaches its clearance in the motion, which the linear
 balance cannot follow), "stop_reach" and "harmonic_balance"; with --fallback full an untrusted
 design is answered by the full model too."""
