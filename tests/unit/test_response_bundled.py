@@ -1,7 +1,8 @@
-"""The shipped response surrogates (surrogates/data/response_located.pt and its harmonic tier, made by
-``make response-model``): it loads on a fresh clone with the installed physics, carries its
-quality record, and answers for the located design what the full model says, within its own
-stated uncertainty."""
+"""The shipped response surrogates (surrogates/data/response_located.pt and
+response_located_harmonic.pt, made by ``make response-model``): they load on a fresh clone with
+the installed physics, carry their quality records, and answer for the located design what the
+full model says, within their own stated uncertainty (the harmonic tier: within the accuracy
+targets too)."""
 
 import math
 
