@@ -40,5 +40,11 @@ def rank_candidates(problem: Any, surrogate: Any, harmonic: Any, pool: list[dict
              "objective_search": _f(fast.objectives[i, 0]), "objective_harmonic": _f(ev.objectives[i, 0]),
              "objective_harmonic_std": _f(ev.objectives_std[i, 0]), "trusted": bool(trusted[i]),
              "feasible_harmonic": bool(ev.feasible[i]), "chosen": i in chosen} for i in range(n)]
+    # what the tier is worth where it is trusted, from its own held-out quality record: kept with the
+    # ranking, so a report shows the record of the model that ranked, not of one installed later
+    gate = (getattr(harmonic, "quality_", None) or {}).get("gate") or {}
+    model = {"trusted_headline": (gate.get("trusted") or {}).get("headline"), "n_trusted_test": gate.get("n_trusted"),
+             "n_period_1_test": gate.get("n_period_1"),
+             "gate_confusion": (gate.get("gate_confusion") or {}).get("counts")}
     return [pool[i] for i in chosen], {"tier": "harmonic", "pool": n, "top_k": k, "seconds": time.perf_counter() - t0,
-                                       "trusted": int(trusted.sum()), "candidates": rows}
+                                       "trusted": int(trusted.sum()), "candidates": rows, "model": _plain(model)}

@@ -50,6 +50,25 @@ def _ranking_table(rnd: dict[str, Any]) -> Table:
                  digits=4)
 
 
+def _ranking_quality(rk: dict[str, Any]) -> Table | None:
+    """The ranking tier's held-out errors on the designs it trusts (its quality record, kept with
+    the ranking); None for a record without one."""
+    m = rk.get("model") or {}
+    head = m.get("trusted_headline")
+    if not head:
+        return None
+    from surrogates.response_quality import TARGETS
+    conf = m.get("gate_confusion")
+    gate = (f"; the gate against the full model: stops free {conf[0][0]} trusted / {conf[0][1]} flagged, a stop "
+            f"engages {conf[1][0]} trusted / {conf[1][1]} flagged") if conf else ""
+    return Table(["headline error, trusted designs (95th percentile)", "value (-)", "target (-)", "meets"],
+                 [[k, v, TARGETS.get(k), None if TARGETS.get(k) is None or v is None else v <= TARGETS[k]]
+                  for k, v in head.items()],
+                 f"The harmonic tier that ranked: its own held-out errors on the {m.get('n_trusted_test')} of "
+                 f"{m.get('n_period_1_test')} ok period-1 test designs it trusts (absolute for the imbalance, "
+                 f"relative for DLC, LSC and RMS acceleration){gate}.", digits=4)
+
+
 def verification_section(R: RunRecords) -> Section:
     blocks: list[Any] = [
         "Each candidate is verified with the full model and "
@@ -66,6 +85,9 @@ def verification_section(R: RunRecords) -> Section:
     for rnd in R.rounds:
         if rnd.get("ranking"):
             blocks.append(_ranking_table(rnd))
+            quality = _ranking_quality(rnd["ranking"])
+            if quality is not None:
+                blocks.append(quality)
         rows = []
         for c in rnd["candidates"]:
             rows += _quantity_rows(f"r{rnd['round']} #{c['candidate']}", c)

@@ -216,6 +216,10 @@ def test_rank_pool_verifies_the_harmonic_tiers_best(tmp_path):
     table = r.verify_stage(0, p, s, study)
     rank = table["ranking"]
     assert rank["tier"] == "harmonic" and rank["pool"] == 6 and rank["top_k"] == 2
+    # the ranking tier's own quality record travels with the ranking (the report shows it)
+    from surrogates.response_quality import TARGETS
+    assert rank["model"]["n_trusted_test"] >= 1000
+    assert all(rank["model"]["trusted_headline"][k] <= TARGETS[k] for k in ("imbalance_abs_p95", "dlc_rel_p95"))
     rows = rank["candidates"]
     chosen = [c for c in rows if c["chosen"]]
     assert len(chosen) == 2

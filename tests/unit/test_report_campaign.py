@@ -181,3 +181,4 @@ def test_verification_shows_the_harmonic_tiers_ranking(report, campaign_run):
     section = html[html.index('id="verification"'):]
     assert "the 8 best distinct candidates of the search re-ranked on the response surrogate" in section
     assert "objective, harmonic tier +- std (-)" in section
+    assert "The harmonic tier that ranked: its own held-out errors on the" in section
