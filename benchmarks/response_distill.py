@@ -78,8 +78,6 @@ def balance_points(train: str, n: int, seed: int, work: Path, workers: int):
 
 def as_responses(df, names):
     """The trusted rows of a frame with the balance's columns, the balance's values as the outputs."""
-    import numpy as np
-
     from surrogates.response_harmonic import HB_COLUMNS
     ok = df[list(HB_COLUMNS)].notna().all(axis=1) & (np.fmax(df["hb_reach_1"], df["hb_reach_2"]) <= 1)
     d = df[ok].reset_index(drop=True).copy()

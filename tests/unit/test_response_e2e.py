@@ -17,7 +17,7 @@ from physics.datagen.spec import DatasetSpec
 from physics.design import shipped_design
 from webgear.cli.main import main
 
-from response_helpers import tiny_spec
+from response_helpers import TINY_TRAIN, run_cli as _run, tiny_spec
 
 SPEC = tiny_spec("tiny_response", seed=3)
 
@@ -26,16 +26,10 @@ SPEC = tiny_spec("tiny_response", seed=3)
 def trained(tmp_path_factory):
     root = tmp_path_factory.mktemp("response")
     generate(DatasetSpec.from_dict(SPEC), root / "ds", InProcessExecutor(), progress=False)
-    code = main(["train", "response", "--data", str(root / "ds"), "--out", str(root / "m.pt"), "--members", "2",
-                 "--epochs", "30", "--hidden", "8,8", "--cls-hidden", "4", "--holdout", "0.3", "--json"])
+    code = main(["train", "response", "--data", str(root / "ds"), "--out", str(root / "m.pt"), *TINY_TRAIN,
+                 "--json"])
     assert code == 0
     return root
-
-
-def _run(capsys, argv):
-    code = main(argv)
-    out = capsys.readouterr()
-    return code, out.out, out.err
 
 
 def test_train_writes_a_model_with_its_quality_record(trained, capsys):

@@ -21,7 +21,7 @@ from physics.datagen.spec import DatasetSpec
 from physics.design import shipped_design
 from webgear.cli.main import main
 
-from response_helpers import tiny_spec
+from response_helpers import TINY_TRAIN, run_cli as _run, tiny_spec
 
 SPEC = tiny_spec("tiny_harmonic", seed=5)
 
@@ -32,16 +32,9 @@ def trained(tmp_path_factory):
     generate(DatasetSpec.from_dict(SPEC), root / "ds", InProcessExecutor(), progress=False)
     assert main(["dataset", "harmonic", str(root / "ds"), "--workers", "1", "--json"]) == 0
     code = main(["train", "response", "--harmonic", "--data", str(root / "ds"), "--out", str(root / "m.pt"),
-                 "--members", "2", "--epochs", "30", "--hidden", "8,8", "--cls-hidden", "4", "--holdout", "0.3",
-                 "--json"])
+                 *TINY_TRAIN, "--json"])
     assert code == 0
     return root
-
-
-def _run(capsys, argv):
-    code = main(argv)
-    out = capsys.readouterr()
-    return code, out.out, out.err
 
 
 def _balance(point):
