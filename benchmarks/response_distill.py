@@ -1,8 +1,9 @@
 """Can a fast network learn the harmonic balance? The data a distilled fast tier would need.
 
     PYTHONPATH=. python benchmarks/response_distill.py --train datasets/out/web_design \\
-        --test datasets/out/web_design_holdout [--points 16384] [--sizes 1000,2000,4000,9000]
-    -> benchmarks/results/response_distill.json
+        --test datasets/out/web_design_holdout [--points 65536] [--sizes 1000,2000,4000,9000,18000,36000] \\
+        [--hidden 64,64] [--batch-size 128] [--balance-only]
+    -> benchmarks/results/response_distill.json (response_distill_h<widths>_b<batch>.json for other networks)
 
 The harmonic tier is accurate because each design's linear harmonic balance is an input, and slow
 for the same reason (tens of designs a second). A fast tier that met the accuracy targets at
@@ -13,9 +14,10 @@ imbalance as the training set grows:
 
 1. ``--points`` fresh Sobol' points of the training dataset's space (seed ``--seed``), their exact
    feasibility, and the balance of every buildable one (``harmonic_columns``, the datasets'
-   settings; stored in ``--work`` and reused);
-2. the network trained on the first n trusted ones (both spline stops free in the balance) for
-   each n of ``--sizes``, its outputs being the balance's;
+   settings; stored in ``--work`` block by block and reused, ``--balance-only`` to stop there);
+2. the network (``--hidden``, ``--batch-size``) trained on the first n trusted ones (both spline
+   stops free in the balance) for each n of ``--sizes``, its outputs being the balance's, with its
+   training time (the shipped model must train in under 5 minutes on 2 cores);
 3. p95 errors against the balance on the held-out dataset's trusted designs, and each measure's
    log-log slope over the sizes with the training-set size at which it would reach the accuracy
    target if that slope held (an extrapolation, not a measurement).
@@ -42,8 +44,20 @@ ROOT = Path(__file__).resolve().parent.parent
 TARGETS = {"imbalance_abs_p95": 0.005, "dlc_rel_p95": 0.01, "lsc_rel_p95": 0.005, "rms_acceleration_rel_p95": 0.05}
 
 
+BLOCK = 8192
+"""Candidates per cached block: an interrupted run keeps every finished block."""
+
+
 def balance_points(train: str, n: int, seed: int, work: Path, workers: int):
-    """The buildable points of ``n`` Sobol' points of the dataset's space with their balance (cached)."""
+    """The buildable points of ``n`` Sobol' points of the dataset's space with their balance.
+
+    Computed in blocks of ``BLOCK`` candidates, each stored in ``work`` as it finishes
+    (``hb_sobol_<seed>_<start>-<end>.parquet``, its timing beside it) and reused: the scrambled
+    Sobol' sequence of a seed is a prefix sequence, so a larger ``n`` only computes the new blocks
+    and an interrupted run resumes at the first missing one. Returns the frame and the timing
+    summed over the blocks (each as it was measured when computed)."""
+    import json
+
     import pandas as pd
 
     from physics.datagen import sample
@@ -51,29 +65,38 @@ def balance_points(train: str, n: int, seed: int, work: Path, workers: int):
     from surrogates.response_exact import exact_columns
     from surrogates.response_harmonic import HB_COLUMNS, _plain, harmonic_columns
     from surrogates.response_quality import response_frame
-    import json
-    path = work / f"hb_sobol_{n}_{seed}.parquet"
-    timing_file = path.with_suffix(".timing.json")
-    if path.exists():
-        return pd.read_parquet(path), (json.loads(timing_file.read_text()) if timing_file.exists() else None)
+    if n % BLOCK:
+        raise SystemExit(f"--points = {n}: must be a multiple of {BLOCK}")
     _, man, space, base = response_frame(train)
     cand = sample(space, n, seed)
     cand.pop("stratum")
     cols = ResponseEncoder(space, base).columns({k: np.asarray(cand[k]) for k in space.names})
     _, feasible, _ = exact_columns(base, cols, "ltca")
-    idx = np.flatnonzero(feasible)
-    rows = [{k: _plain(cand[k][i]) for k in space.names} for i in idx]
-    t = time.perf_counter()
-    H = harmonic_columns(man["evaluator"]["settings"], rows, workers=workers, progress=True)
-    dt = time.perf_counter() - t
-    df = pd.DataFrame({k: np.asarray(cand[k])[idx] for k in space.names})
-    for j, c in enumerate(HB_COLUMNS):
-        df[c] = H[:, j]
     work.mkdir(parents=True, exist_ok=True)
-    df.to_parquet(path)
-    timing = {"designs": len(rows), "s": dt, "designs_per_s": len(rows) / dt, "workers": workers}
-    timing_file.write_text(json.dumps(timing))
-    return df, timing
+    frames, timing = [], {"designs": 0, "s": 0.0, "workers": workers, "blocks": 0}
+    for start in range(0, n, BLOCK):
+        path = work / f"hb_sobol_{seed}_{start}-{start + BLOCK}.parquet"
+        timing_file = path.with_suffix(".timing.json")
+        if not path.exists():
+            idx = start + np.flatnonzero(feasible[start:start + BLOCK])
+            rows = [{k: _plain(cand[k][i]) for k in space.names} for i in idx]
+            t = time.perf_counter()
+            H = harmonic_columns(man["evaluator"]["settings"], rows, workers=workers, progress=True)
+            dt = time.perf_counter() - t
+            df = pd.DataFrame({k: np.asarray(cand[k])[idx] for k in space.names})
+            for j, c in enumerate(HB_COLUMNS):
+                df[c] = H[:, j]
+            df.to_parquet(path.with_suffix(".tmp"))
+            path.with_suffix(".tmp").replace(path)
+            timing_file.write_text(json.dumps({"designs": len(rows), "s": dt, "workers": workers}))
+        frames.append(pd.read_parquet(path))
+        if timing_file.exists():
+            t = json.loads(timing_file.read_text())
+            timing["designs"] += t["designs"]
+            timing["s"] += t["s"]
+            timing["blocks"] += 1
+    timing["designs_per_s"] = timing["designs"] / timing["s"] if timing["s"] else None
+    return pd.concat(frames, ignore_index=True), timing
 
 
 def as_responses(df, names):
@@ -93,9 +116,12 @@ def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--train", required=True)
     ap.add_argument("--test", required=True)
-    ap.add_argument("--points", type=int, default=16384)
+    ap.add_argument("--points", type=int, default=65536)
     ap.add_argument("--seed", type=int, default=777)
-    ap.add_argument("--sizes", default="1000,2000,4000,9000")
+    ap.add_argument("--sizes", default="1000,2000,4000,9000,18000,36000")
+    ap.add_argument("--hidden", default="64,64", help="hidden widths of the networks (the fast tier's: 64,64)")
+    ap.add_argument("--batch-size", type=int, default=128, help="training batch (the fast tier's: 128)")
+    ap.add_argument("--balance-only", action="store_true", help="compute and store the balances, train nothing")
     ap.add_argument("--workers", type=int, default=len(os.sched_getaffinity(0)))
     ap.add_argument("--work", default=str(ROOT / "datasets" / "out" / "response_study"))
     args = ap.parse_args()
@@ -106,6 +132,10 @@ def main() -> int:
 
     _, man, space, base = response_frame(args.train)
     big, timing = balance_points(args.train, args.points, args.seed, Path(args.work), args.workers)
+    if args.balance_only:
+        print(timing)
+        return 0
+    hidden = tuple(int(x) for x in args.hidden.split(","))
     test, _ = with_harmonic(args.test, workers=args.workers, progress=False)
     train = as_responses(big, space.names)
     held = as_responses(test[test["status"] != "infeasible"], space.names)
@@ -113,7 +143,8 @@ def main() -> int:
     curve = []
     for n in [int(x) for x in args.sizes.split(",") if int(x) <= len(train)]:
         part = train.iloc[:n]
-        m = ResponseSurrogate(space, base).fit(part, part, manifest=slim_manifest(man))
+        m = ResponseSurrogate(space, base, hidden=hidden, batch_size=args.batch_size)
+        m.fit(part, part, manifest=slim_manifest(man))
         p = m.predict_all(held)
         o = {k: p.mean[:, p.outputs.index(k)] for k in p.outputs}
 
@@ -131,10 +162,13 @@ def main() -> int:
             slope, icpt = np.polyfit(ns, np.log([c[key] for c in curve]), 1)
             extrapolation[key] = {"slope": float(slope), "target": target,
                                   "n_at_target": float(np.exp((np.log(target) - icpt) / slope)) if slope < 0 else None}
-    write("response_distill", {"train_space_of": man.get("name"), "test": "trusted designs of " + str(args.test),
-                               "n_test": int(len(held)), "points": args.points, "seed": args.seed,
-                               "trusted_training_designs": int(len(train)), "balance_timing": timing,
-                               "curve": curve, "extrapolation": extrapolation})
+    default = hidden == (64, 64) and args.batch_size == 128
+    name = "response_distill" + ("" if default else f"_h{'x'.join(map(str, hidden))}_b{args.batch_size}")
+    write(name, {"hidden": list(hidden), "batch_size": args.batch_size, "train_space_of": man.get("name"),
+                 "test": "trusted designs of " + str(args.test), "n_test": int(len(held)), "points": args.points,
+                 "seed": args.seed,
+                 "trusted_training_designs": int(len(train)), "balance_timing": timing,
+                 "curve": curve, "extrapolation": extrapolation})
     return 0
 
 
