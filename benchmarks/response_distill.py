@@ -18,9 +18,11 @@ imbalance as the training set grows:
 2. the network (``--hidden``, ``--batch-size``) trained on the first n trusted ones (both spline
    stops free in the balance) for each n of ``--sizes``, its outputs being the balance's, with its
    training time (the shipped model must train in under 5 minutes on 2 cores);
-3. p95 errors against the balance on the held-out dataset's trusted designs, and each measure's
-   log-log slope over the sizes with the training-set size at which it would reach the accuracy
-   target if that slope held (an extrapolation, not a measurement).
+3. p95 errors against the balance on the held-out dataset's trusted designs (DLC, LSC and RMS as
+   the quality record measures them, the worse half's p95, and the stricter p95 of each design's
+   worse half beside them), and each measure's log-log slope over the sizes with the training-set
+   size at which it would reach the accuracy target if that slope held (an extrapolation, not a
+   measurement).
 
 What the network misses here adds to what the harmonic tier misses against the full model.
 """
@@ -148,13 +150,22 @@ def main() -> int:
         p = m.predict_all(held)
         o = {k: p.mean[:, p.outputs.index(k)] for k in p.outputs}
 
-        def rel(k: str) -> float:
-            return p95(np.maximum(*(np.abs(o[k.format(i)] / held[k.format(i)].to_numpy() - 1) for i in (1, 2))))
+        def errors(k: str) -> list[np.ndarray]:
+            return [np.abs(o[k.format(i)] / held[k.format(i)].to_numpy() - 1) for i in (1, 2)]
+
+        def rel(k: str) -> float:  # the quality record's measure: the worse half's p95
+            return max(p95(e) for e in errors(k))
+
+        def rel_design(k: str) -> float:  # stricter: the p95 of each design's worse half
+            return p95(np.maximum(*errors(k)))
         curve.append({"n_train": n, "train_s": m.train_info_["train_s"],
                       "imbalance_abs_p95": p95(np.abs(o["imbalance"] - held["imbalance"].to_numpy())),
                       "dlc_rel_p95": rel("dlc_{}"), "lsc_rel_p95": rel("lsc_{}"),
-                      "rms_acceleration_rel_p95": rel("rms_acceleration_{}_m_per_s2")})
-        print("n", n, {k: round(v, 5) for k, v in curve[-1].items()}, flush=True)
+                      "rms_acceleration_rel_p95": rel("rms_acceleration_{}_m_per_s2"),
+                      "per_design_worse_half": {k: rel_design(f) for k, f in (
+                          ("dlc_rel_p95", "dlc_{}"), ("lsc_rel_p95", "lsc_{}"),
+                          ("rms_acceleration_rel_p95", "rms_acceleration_{}_m_per_s2"))}})
+        print("n", n, {k: (round(v, 5) if isinstance(v, float) else v) for k, v in curve[-1].items()}, flush=True)
     extrapolation: dict[str, Any] = {}
     if len(curve) >= 2:
         ns = np.log([c["n_train"] for c in curve])
