@@ -43,15 +43,16 @@ sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 from benchmarks._harness import write  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent
-TARGETS = {"imbalance_abs_p95": 0.005, "dlc_rel_p95": 0.01, "lsc_rel_p95": 0.005, "rms_acceleration_rel_p95": 0.05}
-
-
+RELATIVE = (("dlc_rel_p95", "dlc_{}"), ("lsc_rel_p95", "lsc_{}"),
+            ("rms_acceleration_rel_p95", "rms_acceleration_{}_m_per_s2"))
+"""The relative measures: their quality-record key and the output of each half."""
 BLOCK = 8192
 """Candidates per cached block: an interrupted run keeps every finished block."""
 
 
-def balance_points(train: str, n: int, seed: int, work: Path, workers: int):
-    """The buildable points of ``n`` Sobol' points of the dataset's space with their balance.
+def balance_points(man: dict, space, base, n: int, seed: int, work: Path, workers: int):
+    """The buildable points of ``n`` Sobol' points of a dataset's ``space`` (its manifest ``man``
+    and base design ``base``, as ``response_frame`` reads them) with their balance.
 
     Computed in blocks of ``BLOCK`` candidates, each stored in ``work`` as it finishes
     (``hb_sobol_<seed>_<start>-<end>.parquet``, its timing beside it) and reused: the scrambled
@@ -66,10 +67,8 @@ def balance_points(train: str, n: int, seed: int, work: Path, workers: int):
     from surrogates.response_encoding import ResponseEncoder
     from surrogates.response_exact import exact_columns
     from surrogates.response_harmonic import HB_COLUMNS, _plain, harmonic_columns
-    from surrogates.response_quality import response_frame
     if n % BLOCK:
         raise SystemExit(f"--points = {n}: must be a multiple of {BLOCK}")
-    _, man, space, base = response_frame(train)
     cand = sample(space, n, seed)
     cand.pop("stratum")
     cols = ResponseEncoder(space, base).columns({k: np.asarray(cand[k]) for k in space.names})
@@ -130,10 +129,10 @@ def main() -> int:
     import webgear  # noqa: F401
     from surrogates.response import ResponseSurrogate
     from surrogates.response_harmonic import with_harmonic
-    from surrogates.response_quality import response_frame, slim_manifest
+    from surrogates.response_quality import TARGETS, response_frame, slim_manifest
 
     _, man, space, base = response_frame(args.train)
-    big, timing = balance_points(args.train, args.points, args.seed, Path(args.work), args.workers)
+    big, timing = balance_points(man, space, base, args.points, args.seed, Path(args.work), args.workers)
     if args.balance_only:
         print(timing)
         return 0
@@ -160,16 +159,14 @@ def main() -> int:
             return p95(np.maximum(*errors(k)))
         curve.append({"n_train": n, "train_s": m.train_info_["train_s"],
                       "imbalance_abs_p95": p95(np.abs(o["imbalance"] - held["imbalance"].to_numpy())),
-                      "dlc_rel_p95": rel("dlc_{}"), "lsc_rel_p95": rel("lsc_{}"),
-                      "rms_acceleration_rel_p95": rel("rms_acceleration_{}_m_per_s2"),
-                      "per_design_worse_half": {k: rel_design(f) for k, f in (
-                          ("dlc_rel_p95", "dlc_{}"), ("lsc_rel_p95", "lsc_{}"),
-                          ("rms_acceleration_rel_p95", "rms_acceleration_{}_m_per_s2"))}})
+                      **{k: rel(f) for k, f in RELATIVE},
+                      "per_design_worse_half": {k: rel_design(f) for k, f in RELATIVE}})
         print("n", n, {k: (round(v, 5) if isinstance(v, float) else v) for k, v in curve[-1].items()}, flush=True)
     extrapolation: dict[str, Any] = {}
     if len(curve) >= 2:
         ns = np.log([c["n_train"] for c in curve])
-        for key, target in TARGETS.items():
+        for key in ("imbalance_abs_p95", *(k for k, _ in RELATIVE)):
+            target = TARGETS[key]
             slope, icpt = np.polyfit(ns, np.log([c[key] for c in curve]), 1)
             extrapolation[key] = {"slope": float(slope), "target": target,
                                   "n_at_target": float(np.exp((np.log(target) - icpt) / slope)) if slope < 0 else None}
