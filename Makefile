@@ -70,11 +70,11 @@ response-model: install
 	$(BIN)/webgear dataset generate datasets/specs/web_design.toml --out datasets/out/web_design --resume
 	$(BIN)/webgear dataset generate datasets/specs/web_design_holdout.toml --out datasets/out/web_design_holdout --resume
 	PYTHONPATH=. $(BIN)/python benchmarks/response_study.py --train datasets/out/web_design \
-	  --test datasets/out/web_design_holdout --ship surrogates/data/response_located.pt
+	  --test datasets/out/web_design_holdout --ship webgear/surrogates/data/response_located.pt
 	$(BIN)/webgear dataset harmonic datasets/out/web_design
 	$(BIN)/webgear dataset harmonic datasets/out/web_design_holdout
 	$(BIN)/webgear train response --harmonic --data datasets/out/web_design --test datasets/out/web_design_holdout \
-	  --out surrogates/data/response_located_harmonic.pt --force
+	  --out webgear/surrogates/data/response_located_harmonic.pt --force
 
 clean:
 	rm -rf $(VENV) .pytest_cache build *.egg-info demo

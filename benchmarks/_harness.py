@@ -1,5 +1,5 @@
 """Shared benchmark plumbing: machine description, best-of timing, atomic JSON output
-(``physics.fileio.atomic_output``, stamped with ``physics.fileio.git_revision``)."""
+(``webgear.physics.fileio.atomic_output``, stamped with ``webgear.physics.fileio.git_revision``)."""
 
 from __future__ import annotations
 
@@ -11,7 +11,7 @@ import time
 from pathlib import Path
 from typing import Any, Callable
 
-from physics.fileio import atomic_output, git_revision
+from webgear.physics.fileio import atomic_output, git_revision
 
 RESULTS = Path(__file__).resolve().parent / "results"
 

@@ -1,6 +1,6 @@
 """Journal-bearing equilibrium + 8 coefficients: webgear against ROSS, side by side.
 
-The reference bearing of ``physics/data/reference.toml`` (D 40 mm, L 20 mm, c 40 um,
+The reference bearing of ``webgear/physics/data/reference.toml`` (D 40 mm, L 20 mm, c 40 um,
 mu 0.02 Pa s) under W = 2000 N at 2000, 4000, 8000, 12000 rpm, with one 350-degree land
 and its 10-degree groove at the top (load down, between... i.e. opposite the groove),
 isoviscous, Swift-Stieber cavitation. ROSS (PyPI ``ross-rotordynamics``, needs Python
@@ -146,9 +146,9 @@ def run_ross(jb) -> dict | None:
 
 
 def run_webgear(jb, grid=None, repeats: int = 5) -> dict:
-    from physics.bearing.grid import AxialGrooves
-    from physics.bearing.journal import ReynoldsBearing, journal_coefficients
-    from physics.bearing.warm import WarmStarts
+    from webgear.physics.bearing.grid import AxialGrooves
+    from webgear.physics.bearing.journal import ReynoldsBearing, journal_coefficients
+    from webgear.physics.bearing.warm import WarmStarts
     grooves = AxialGrooves(1, math.radians(10.0), math.pi)  # groove opposite the load
     model = ReynoldsBearing(grooves, grid)  # cold
     t = time.perf_counter()
@@ -187,7 +187,7 @@ LADDER = [(48, 8), (60, 10), (80, 12), (100, 14), (120, 16), (140, 20)]
 def equal_convergence(jb, fine: dict, ross_err: list[dict]) -> dict:
     """The fastest grid of ``LADDER`` whose mesh error (max |dK|, |dC| over the matrix's largest
     entry, against the 400 x 56 reference) is no larger than ROSS's at every speed."""
-    from physics.bearing.grid import Grid
+    from webgear.physics.bearing.grid import Grid
     tried = []
     best = None
     for nc, na in LADDER:
@@ -204,7 +204,7 @@ def equal_convergence(jb, fine: dict, ross_err: list[dict]) -> dict:
 
 
 def write_result(result: dict) -> None:
-    from physics.fileio import atomic_output, git_revision
+    from webgear.physics.fileio import atomic_output, git_revision
     result = {**result, "git_revision": git_revision()}
     with atomic_output(OUT, overwrite=True) as tmp:
         tmp.write_text(json.dumps(result, indent=2) + "\n", encoding="utf-8")
@@ -212,8 +212,8 @@ def write_result(result: dict) -> None:
 
 def main() -> None:
     sys.path.insert(0, str(ROOT))
-    from physics.bearing.grid import Grid
-    from physics.design import reference_design
+    from webgear.physics.bearing.grid import Grid
+    from webgear.physics.design import reference_design
     jb = reference_design().bearing.journal
     ross = run_ross(jb)
     if ross is None:
@@ -233,7 +233,7 @@ def main() -> None:
         "benchmark": "journal bearing equilibrium + 8 coefficients, reference bearing, W = 2000 N",
         "machine": {"platform": platform.platform(), "processor": platform.processor(), "cpus": os.cpu_count(),
                     "python": sys.version.split()[0]},
-        "commands": {"webgear": "physics.bearing.journal.journal_coefficients (grooves: 1 x 10 deg opposite the load)",
+        "commands": {"webgear": "webgear.physics.bearing.journal.journal_coefficients (grooves: 1 x 10 deg opposite the load)",
                      "ross": f"ross.FixedGeometryBearing(pad_arc=350 deg, pivot_angle=270 deg, thermal_type=None, "
                              f"{ROSS_MESH})", "run": "PYTHONPATH=. python benchmarks/bearing.py"},
         "speeds_rpm": SPEEDS,

@@ -4,9 +4,9 @@
 
 1. End to end: ``generate`` on a process pool (sampling, design updates, model building,
    solving, storing) for the first N points of the default spec, in points and in buildable
-   designs per second, with today's defaults (the LTCA reuse of ``physics.mesh.reuse`` and the
+   designs per second, with today's defaults (the LTCA reuse of ``webgear.physics.mesh.reuse`` and the
    NumPy forward of the bearing surrogate) and, in the same run, the old path (``mesh_reuse =
-   false`` and the surrogate through torch, ``surrogates.bearing:bundled_torch``). The figure
+   false`` and the surrogate through torch, ``webgear.surrogates.bearing:bundled_torch``). The figure
    before either, 0.34 points/s, was measured at commit 990c5cf (32 points).
 2. In this process, on a few buildable designs of the same spec: where a design's time goes
    (model building with and without the reuse and with either bearing engine; the solve), and
@@ -33,15 +33,15 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 import webgear  # noqa: F401,E402 -- registers the bundled bearing surrogate
 from _harness import machine, write  # noqa: E402
-from physics.datagen import LocalPoolExecutor, generate, load_spec, sample  # noqa: E402
-from physics.datagen.response import design_of, resolve_settings  # noqa: E402
-from physics.dynamics.integrate import solve  # noqa: E402
-from physics.dynamics.model import build_model  # noqa: E402
-from physics.mesh.stiffness import mesh_excitation  # noqa: E402
-from physics.plugins import load_target  # noqa: E402
+from webgear.physics.datagen import LocalPoolExecutor, generate, load_spec, sample  # noqa: E402
+from webgear.physics.datagen.response import design_of, resolve_settings  # noqa: E402
+from webgear.physics.dynamics.integrate import solve  # noqa: E402
+from webgear.physics.dynamics.model import build_model  # noqa: E402
+from webgear.physics.mesh.stiffness import mesh_excitation  # noqa: E402
+from webgear.physics.plugins import load_target  # noqa: E402
 
 SPEC = Path(__file__).resolve().parents[1] / "datasets" / "specs" / "web_design.toml"
-OLD = {"options": {"mesh_reuse": False}, "bearing_loader": "surrogates.bearing:bundled_torch"}
+OLD = {"options": {"mesh_reuse": False}, "bearing_loader": "webgear.surrogates.bearing:bundled_torch"}
 BEFORE = {"points_per_s": 0.338, "commit": "990c5cf", "points": 32, "workers": 2}
 
 

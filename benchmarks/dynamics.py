@@ -28,13 +28,13 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 import numpy as np  # noqa: E402
 
 from benchmarks._harness import best_time, write  # noqa: E402
-from physics.design import reference_design  # noqa: E402
-from physics.dynamics.integrate import solve  # noqa: E402
-from physics.dynamics.model import build_model  # noqa: E402
-from physics.dynamics.plan import model_system  # noqa: E402
-from physics.dynamics.reference import ReferenceRHS  # noqa: E402
-from physics.dynamics.settings import SolverSettings  # noqa: E402
-from physics.dynamics.sweep import sweep  # noqa: E402
+from webgear.physics.design import reference_design  # noqa: E402
+from webgear.physics.dynamics.integrate import solve  # noqa: E402
+from webgear.physics.dynamics.model import build_model  # noqa: E402
+from webgear.physics.dynamics.plan import model_system  # noqa: E402
+from webgear.physics.dynamics.reference import ReferenceRHS  # noqa: E402
+from webgear.physics.dynamics.settings import SolverSettings  # noqa: E402
+from webgear.physics.dynamics.sweep import sweep  # noqa: E402
 
 BASELINE_PERIODS = 6
 FAST = SolverSettings(lyapunov=False, record_series=False)
@@ -43,8 +43,8 @@ FAST = SolverSettings(lyapunov=False, record_series=False)
 def backend_choice() -> dict:
     """Per-step cost of the numba kernel vs a batched torch (CPU) ETDRK4 step."""
     import torch
-    from physics.dynamics import kernel as K
-    from physics.dynamics.system import pack
+    from webgear.physics.dynamics import kernel as K
+    from webgear.physics.dynamics.system import pack
     m = build_model(reference_design())
     s = model_system(m, FAST)
     s.min_transient = s.max_transient = 200
@@ -221,14 +221,17 @@ def _baseline_kernel(checkout: Path):
     the same packed header (the errors' entries come after the ones it knows), so both run the very
     same packed system in one process."""
     import importlib.util
-    spec = importlib.util.spec_from_file_location("baseline_kernel", checkout / "physics" / "dynamics" / "kernel.py")
+    path = checkout / "webgear" / "physics" / "dynamics" / "kernel.py"
+    if not path.exists():   # a checkout from before the packages moved under webgear/
+        path = checkout / "physics" / "dynamics" / "kernel.py"
+    spec = importlib.util.spec_from_file_location("baseline_kernel", path)
     mod = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(mod)
     return mod
 
 
 def _packed(changes: dict, periods: int):
-    from physics.dynamics.system import pack
+    from webgear.physics.dynamics.system import pack
     m = build_model(reference_design().updated(changes))
     s = model_system(m, FAST)
     s.min_transient = s.max_transient = periods - 1
@@ -243,7 +246,7 @@ def errors_speed(baseline: Path | None = None, rounds: int = 60, periods: int = 
     and the baseline kernel run once in turn. On a loaded machine the best and the median of each
     case scatter by tens of per cent; the slowdowns are the median over the rounds of the ratio of
     runs next to each other in time (which see the same load), with its interquartile range."""
-    from physics.dynamics import kernel as K
+    from webgear.physics.dynamics import kernel as K
     kernels = {name: (K, *_packed(c, periods)) for name, c in ERROR_CASES.items()}
     out: dict = {"timing": "CPU time per step (process_time), one process, cases interleaved round by round",
                  "rounds": rounds, "mesh_periods_per_run": periods}

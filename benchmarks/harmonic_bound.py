@@ -3,9 +3,9 @@
     PYTHONPATH=. python benchmarks/harmonic_bound.py [--designs 2000]
     -> benchmarks/results/harmonic_bound.json
 
-The response surrogate's harmonic tier computes ``physics.dynamics.harmonic`` per design: a
+The response surrogate's harmonic tier computes ``webgear.physics.dynamics.harmonic`` per design: a
 ``build_model`` and the balance's own solves. A batched balance (the rows' dynamic matrices from
-patterns, as ``physics.statics_batch`` does for the stiffness) would remove the model building;
+patterns, as ``webgear.physics.statics_batch`` does for the stiffness) would remove the model building;
 what it cannot remove is the arithmetic of the solves. This measures that floor on the located
 design's real matrices (perturbed per row so that nothing is cached): per design the 16 Hill
 blocks and the 39 other mesh harmonics of the default settings
@@ -39,12 +39,12 @@ def main() -> int:
     from threadpoolctl import threadpool_limits
     threadpool_limits(1)
     import webgear  # noqa: F401
-    from physics.design import shipped_design
-    from physics.dynamics.harmonic import harmonic_response
-    from physics.dynamics.model import build_model
-    from physics.dynamics.modal import linear_matrices
-    from physics.dynamics.settings import ModelOptions
-    from physics.dynamics.statics import reduce, used_slots
+    from webgear.physics.design import shipped_design
+    from webgear.physics.dynamics.harmonic import harmonic_response
+    from webgear.physics.dynamics.model import build_model
+    from webgear.physics.dynamics.modal import linear_matrices
+    from webgear.physics.dynamics.settings import ModelOptions
+    from webgear.physics.dynamics.statics import reduce, used_slots
 
     d = shipped_design("located")
     opts = ModelOptions(mesh_reuse=True, bearing="short")

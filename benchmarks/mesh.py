@@ -14,9 +14,9 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 import numpy as np  # noqa: E402
 
 from benchmarks._harness import best_time, write  # noqa: E402
-from physics.design import reference_design  # noqa: E402
-from physics.mesh.ltca import MeshModel, MeshSettings  # noqa: E402
-from physics.mesh.stiffness import body_radii_m, nominal_normal_load_N  # noqa: E402
+from webgear.physics.design import reference_design  # noqa: E402
+from webgear.physics.mesh.ltca import MeshModel, MeshSettings  # noqa: E402
+from webgear.physics.mesh.stiffness import body_radii_m, nominal_normal_load_N  # noqa: E402
 
 POSITIONS = 64
 MODS = {"gear_pair.modifications.tip_relief_m": 15e-6, "gear_pair.modifications.tip_relief_length_m": 2e-3,

@@ -2,7 +2,7 @@
 
     python benchmarks/optimize.py [--budgets 100,300] [--seeds 3] [--reference-factor 5] [--workers 2]
 
-The problem is the default campaign (optimize/campaigns/located.toml): the worst imbalance over
+The problem is the default campaign (webgear/optimize/campaigns/located.toml): the worst imbalance over
 the +-5 um timing-error band (3 band points) of the located design, with its exact and learned
 limits. With the same budget of full-model evaluations -- every band point of every design
 counts, and for the campaign also its training data, its refinement data, the baseline
@@ -46,7 +46,7 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-import optimize  # noqa: F401,E402 -- registers the bundled bearing surrogate for dynamics.full
+import webgear.optimize  # noqa: F401,E402 -- registers the bundled bearing surrogate for dynamics.full
 from _harness import write  # noqa: E402
 
 SCENARIOS = 3
@@ -54,7 +54,7 @@ SCENARIOS = 3
 
 def campaign_spec(seed: int, budget: int) -> Any:
     """The default campaign with budgets that spend ``budget`` full-model evaluations in all."""
-    from optimize.campaign import load
+    from webgear.optimize.campaign import load
     spec = load("located")
     s = SCENARIOS
     top_k = 3
@@ -71,7 +71,7 @@ def campaign_spec(seed: int, budget: int) -> Any:
 
 
 def run_campaign_once(seed: int, budget: int, workers: int) -> dict[str, Any]:
-    from optimize.campaign import run_campaign
+    from webgear.optimize.campaign import run_campaign
     spec = campaign_spec(seed, budget)
     spec = dataclasses.replace(spec, executor=dataclasses.replace(spec.executor, kind="process", workers=workers))
     t0 = time.perf_counter()
@@ -102,20 +102,20 @@ def direct(sampler_name: str, seed: int, budget: int, workers: int, time_limit_s
     (stopping early, and saying so, past ``time_limit_s``: GPSampler's own cost grows with the
     trials and the constraints, seconds per suggestion here)."""
     import optuna
-    from optimize.campaign import load
-    from optimize.problem import SearchProblem
-    from optimize.verify import verify
-    from physics.datagen import LocalPoolExecutor
-    from surrogates.response_io import bundled_response
+    from webgear.optimize.campaign import load
+    from webgear.optimize.problem import SearchProblem
+    from webgear.optimize.verify import verify
+    from webgear.physics.datagen import LocalPoolExecutor
+    from webgear.surrogates.response_io import bundled_response
     spec = load("located")
     shipped = bundled_response()
     space = shipped.space
-    from physics.design import load_design
+    from webgear.physics.design import load_design
     problem = SearchProblem.from_spec(spec, space, load_design(spec.base_design))
     vspec = dataclasses.replace(spec.verification, bearing="surrogate")
 
-    from optimize.samplers import make_sampler
-    from optimize.specs import SamplerSpec
+    from webgear.optimize.samplers import make_sampler
+    from webgear.optimize.specs import SamplerSpec
     # the campaign's own sampler factory: constraints through Trial.set_constraint (optuna 5)
     sampler = make_sampler(SamplerSpec(sampler_name), False, True, seed)
     optuna.logging.set_verbosity(optuna.logging.WARNING)

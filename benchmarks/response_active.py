@@ -6,7 +6,7 @@
         --initial 1024 --batch 1024 --candidates 16384
     -> benchmarks/results/response_active_{tier}.json
 
-For each starting size N0 (``--initial``): ``surrogates.active.run_active`` starts from the first
+For each starting size N0 (``--initial``): ``webgear.surrogates.active.run_active`` starts from the first
 N0 Sobol' points of the training set and adds ``--rounds`` batches of ``--batch`` points (default
 N0 / 2), each chosen from ``--candidates`` fresh Sobol' candidates by the tier's own spread (half
 where the ensemble disagrees most, half weighted by the chance of a low-imbalance period-1 design;
@@ -56,11 +56,11 @@ def main() -> int:
     ap.add_argument("--work", default=str(ROOT / "datasets" / "out" / "response_study"))
     args = ap.parse_args()
     import webgear  # noqa: F401
-    from physics.datagen import LocalPoolExecutor, load_spec
-    from surrogates.active import run_active
-    from surrogates.response import ResponseSurrogate
-    from surrogates.response_harmonic import HarmonicResponseSurrogate, gate_record, with_harmonic
-    from surrogates.response_quality import assess_response, response_frame, slim_manifest
+    from webgear.physics.datagen import LocalPoolExecutor, load_spec
+    from webgear.surrogates.active import run_active
+    from webgear.surrogates.response import ResponseSurrogate
+    from webgear.surrogates.response_harmonic import HarmonicResponseSurrogate, gate_record, with_harmonic
+    from webgear.surrogates.response_quality import assess_response, response_frame, slim_manifest
 
     hb_kw = {"samples": args.samples, "parametric": args.parametric}
     harmonic = args.tier == "harmonic"

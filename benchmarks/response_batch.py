@@ -3,8 +3,8 @@
     PYTHONPATH=. python benchmarks/response_batch.py [--n 100000]   -> benchmarks/results/response_batch.json
 
 100,000 designs drawn uniformly from the model's space (seeded) go through ``predict_all``:
-encoding and range check, the exact ring quantities and feasibility (``physics.ring_batch``), the
-batched exact statics (``physics.statics_batch``), both ensembles. Best of 5, wall and CPU time,
+encoding and range check, the exact ring quantities and feasibility (``webgear.physics.ring_batch``), the
+batched exact statics (``webgear.physics.statics_batch``), both ensembles. Best of 5, wall and CPU time,
 the load average beside them (the machine may be shared).
 
 Baseline in the same run: the statics' earlier state iteration, stacked numpy matrices and
@@ -51,9 +51,9 @@ def _lapack_solve(a: Any, params: np.ndarray, force: np.ndarray, block: int = 40
 
 
 def lapack_iterate_states(a, k_spring, km, e, t_in, clearance, spline, max_iter: int = 20):
-    """The earlier ``physics.statics_solve.iterate_states``: all rows at once, re-solving the rows
+    """The earlier ``webgear.physics.statics_solve.iterate_states``: all rows at once, re-solving the rows
     whose states changed."""
-    from physics.statics_solve import _outputs
+    from webgear.physics.statics_solve import _outputs
     n, b, ks = len(t_in), a.half_backlash_m, a.spline_k_Nm_per_rad
     contact = np.ones((n, 2), np.int8)
     engaged = np.zeros((n, 2), np.int8)
@@ -101,9 +101,9 @@ def main() -> int:
     ap.add_argument("--n", type=int, default=100_000)
     ap.add_argument("--repeat", type=int, default=5)
     args = ap.parse_args()
-    import physics.statics_batch as sb
+    import webgear.physics.statics_batch as sb
     import webgear
-    from surrogates.response_exact import exact_columns
+    from webgear.surrogates.response_exact import exact_columns
 
     model = webgear.bundled_response()
     space = model.space

@@ -63,10 +63,10 @@ def balance_points(man: dict, space, base, n: int, seed: int, work: Path, worker
 
     import pandas as pd
 
-    from physics.datagen import sample
-    from surrogates.response_encoding import ResponseEncoder
-    from surrogates.response_exact import exact_columns
-    from surrogates.response_harmonic import HB_COLUMNS, _plain, harmonic_columns
+    from webgear.physics.datagen import sample
+    from webgear.surrogates.response_encoding import ResponseEncoder
+    from webgear.surrogates.response_exact import exact_columns
+    from webgear.surrogates.response_harmonic import HB_COLUMNS, _plain, harmonic_columns
     if n % BLOCK:
         raise SystemExit(f"--points = {n}: must be a multiple of {BLOCK}")
     cand = sample(space, n, seed)
@@ -102,7 +102,7 @@ def balance_points(man: dict, space, base, n: int, seed: int, work: Path, worker
 
 def as_responses(df, names):
     """The trusted rows of a frame with the balance's columns, the balance's values as the outputs."""
-    from surrogates.response_harmonic import HB_COLUMNS
+    from webgear.surrogates.response_harmonic import HB_COLUMNS
     ok = df[list(HB_COLUMNS)].notna().all(axis=1) & (np.fmax(df["hb_reach_1"], df["hb_reach_2"]) <= 1)
     d = df[ok].reset_index(drop=True).copy()
     for i in (1, 2):
@@ -127,9 +127,9 @@ def main() -> int:
     ap.add_argument("--work", default=str(ROOT / "datasets" / "out" / "response_study"))
     args = ap.parse_args()
     import webgear  # noqa: F401
-    from surrogates.response import ResponseSurrogate
-    from surrogates.response_harmonic import with_harmonic
-    from surrogates.response_quality import TARGETS, response_frame, slim_manifest
+    from webgear.surrogates.response import ResponseSurrogate
+    from webgear.surrogates.response_harmonic import with_harmonic
+    from webgear.surrogates.response_quality import TARGETS, response_frame, slim_manifest
 
     _, man, space, base = response_frame(args.train)
     big, timing = balance_points(man, space, base, args.points, args.seed, Path(args.work), args.workers)

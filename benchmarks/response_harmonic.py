@@ -57,11 +57,11 @@ def harmonic_baselines(model, train, test, gp_points: int = 300, seed: int = 0) 
     from sklearn.gaussian_process import GaussianProcessRegressor
     from sklearn.gaussian_process.kernels import RBF, ConstantKernel, WhiteKernel
 
-    from surrogates.response import classes_of
-    from surrogates.response_exact import exact_columns
-    from surrogates.response_harmonic import HB_COLUMNS, RATIO
-    from surrogates.response_net import project
-    from surrogates.response_quality import errors_of
+    from webgear.surrogates.response import classes_of
+    from webgear.surrogates.response_exact import exact_columns
+    from webgear.surrogates.response_harmonic import HB_COLUMNS, RATIO
+    from webgear.surrogates.response_net import project
+    from webgear.surrogates.response_quality import errors_of
 
     def xy(df, trusted_only):
         labels = classes_of(df["status"].to_numpy(object), df["motion"].to_numpy(object))
@@ -149,9 +149,9 @@ def main() -> int:
     args = ap.parse_args()
     skip = set(filter(None, args.skip.split(",")))
     import webgear  # noqa: F401
-    from surrogates.response import ResponseSurrogate
-    from surrogates.response_harmonic import HarmonicResponseSurrogate, gate_record, harmonic_file, with_harmonic
-    from surrogates.response_quality import assess_response, slim_manifest
+    from webgear.surrogates.response import ResponseSurrogate
+    from webgear.surrogates.response_harmonic import HarmonicResponseSurrogate, gate_record, harmonic_file, with_harmonic
+    from webgear.surrogates.response_quality import assess_response, slim_manifest
 
     hb_kw = {"samples": args.samples, "parametric": args.parametric}
     timing: dict[str, Any] = {}
@@ -165,7 +165,7 @@ def main() -> int:
             timing[f"harmonic_balance_{tag}"] = {"designs": n, "s": time.perf_counter() - t,
                                                  "designs_per_s": n / (time.perf_counter() - t)}
     (train, man_tr), (test, man_te) = frames["train"], frames["test"]
-    from surrogates.response_quality import response_frame
+    from webgear.surrogates.response_quality import response_frame
     _, _, space, base = response_frame(args.train)
     reach = np.fmax(test["hb_reach_1"].to_numpy(float), test["hb_reach_2"].to_numpy(float))
     result: dict[str, Any] = {"train": man_tr.get("name"), "test": man_te.get("name"), "harmonic_settings": hb_kw,
@@ -197,7 +197,7 @@ def main() -> int:
               flush=True)
     if "prediction" not in skip:
         # the tier's own speed: the balance computed for each design (not read from the frame)
-        from surrogates.response_harmonic import HB_COLUMNS
+        from webgear.surrogates.response_harmonic import HB_COLUMNS
         rows = test[test["status"] != "infeasible"].head(args.prediction_designs).drop(columns=list(HB_COLUMNS))
         t = time.perf_counter()
         harmonic_model.workers = args.workers
@@ -223,8 +223,8 @@ def main() -> int:
         from pathlib import Path
 
         from benchmarks.response_study import MATERIALS, material_points
-        from physics.datagen import LocalPoolExecutor, generate, load_spec
-        from physics.materials import library
+        from webgear.physics.datagen import LocalPoolExecutor, generate, load_spec
+        from webgear.physics.materials import library
         spec = load_spec(os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "datasets",
                                       "specs", "web_design.toml"))
         lib = library()

@@ -2,7 +2,7 @@
 learning against Sobol' at equal budget, and the model file itself.
 
     python benchmarks/response_study.py --train datasets/out/web_design --test datasets/out/web_design_holdout \
-        [--work datasets/out/response_study] [--ship surrogates/data/response_located.pt]
+        [--work datasets/out/response_study] [--ship webgear/surrogates/data/response_located.pt]
 
 (``make response-model`` generates both datasets -- ``webgear dataset generate`` resumes -- and
 runs this.) Steps, each written to ``benchmarks/results/response_study.json``:
@@ -15,7 +15,7 @@ runs this.) Steps, each written to ``benchmarks/results/response_study.json``:
 4. materials no training point had: the library's PEEK, glass/epoxy and titanium rings on
    Sobol' points of the space (geometry, grooves, web, timing, operating point), solved by the
    full model here and predicted;
-5. active learning (``surrogates.active``) from the first ``--al-initial`` points, against the
+5. active learning (``webgear.surrogates.active``) from the first ``--al-initial`` points, against the
    first ``al_initial + rounds * batch`` Sobol' points: errors on the held-out set, overall and
    in the lowest-imbalance tenth.
 """
@@ -45,7 +45,7 @@ def _headline(rec: dict) -> dict:
 
 def material_points(space, material, n: int, seed: int) -> dict:
     """Sobol' points of ``space`` with the virtual material set to a library material's properties."""
-    from physics.datagen import sample
+    from webgear.physics.datagen import sample
     pts = sample(space, n, seed)
     pts.pop("stratum")
     props = {"material.youngs_modulus_Pa": material.E, "material.poisson_ratio": material.nu,
@@ -62,7 +62,7 @@ def main() -> int:
     ap.add_argument("--test", required=True)
     ap.add_argument("--spec", default=str(ROOT / "datasets/specs/web_design.toml"))
     ap.add_argument("--work", default=str(ROOT / "datasets/out/response_study"))
-    ap.add_argument("--ship", default=None, help="write the shipped model here (e.g. surrogates/data/response_located.pt)")
+    ap.add_argument("--ship", default=None, help="write the shipped model here (e.g. webgear/surrogates/data/response_located.pt)")
     ap.add_argument("--sizes", default="512,1024,2048,4096")
     ap.add_argument("--material-points", type=int, default=96)
     ap.add_argument("--al-initial", type=int, default=512)
@@ -75,12 +75,12 @@ def main() -> int:
 
     import webgear  # noqa: F401 -- registers the bundled bearing surrogate for the evaluations
     from _harness import write
-    from physics.datagen import LocalPoolExecutor, generate, load_spec
-    from physics.materials import library
-    from surrogates.active import run_active
-    from surrogates.response import ResponseSurrogate
-    from surrogates.response_io import slim_manifest
-    from surrogates.response_quality import assess_response, baselines, learning_curve, response_frame, train_response
+    from webgear.physics.datagen import LocalPoolExecutor, generate, load_spec
+    from webgear.physics.materials import library
+    from webgear.surrogates.active import run_active
+    from webgear.surrogates.response import ResponseSurrogate
+    from webgear.surrogates.response_io import slim_manifest
+    from webgear.surrogates.response_quality import assess_response, baselines, learning_curve, response_frame, train_response
     from surrogate_response import _speed
 
     work = Path(a.work)

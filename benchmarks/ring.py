@@ -13,9 +13,9 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 from scipy.integrate import quad  # noqa: E402
 
 from benchmarks._harness import best_time, write  # noqa: E402
-from physics.design import reference_design  # noqa: E402
-from physics.materials import SEED_RING_MATERIALS, builtin_materials  # noqa: E402
-from physics.ring import cowper_kappa, ring_stiffness  # noqa: E402
+from webgear.physics.design import reference_design  # noqa: E402
+from webgear.physics.materials import SEED_RING_MATERIALS, builtin_materials  # noqa: E402
+from webgear.physics.ring import cowper_kappa, ring_stiffness  # noqa: E402
 
 
 def quad_stiffness(ring, mat):

@@ -1,4 +1,4 @@
-"""Exact ring quantities + feasibility of a batch (``physics.ring_batch``) against the per-design
+"""Exact ring quantities + feasibility of a batch (``webgear.physics.ring_batch``) against the per-design
 path (``design_of`` + ``analytic_of``/``ring_summary``), for the default spec's variables
 (datasets/specs/web_design.toml). One core (numba and BLAS pinned to one thread). Records the
 agreement (largest relative difference per quantity, feasible-flag agreement and the reasons) on
@@ -24,13 +24,13 @@ import numpy as np  # noqa: E402
 
 import webgear  # noqa: E402,F401 -- registers the bearing the spec names
 from benchmarks._harness import best_time, write  # noqa: E402
-from physics.datagen.response import analytic_of, design_of  # noqa: E402
-from physics.datagen.sampling import sample  # noqa: E402
-from physics.datagen.spec import load_spec  # noqa: E402
-from physics.design import shipped_design  # noqa: E402
-from physics.errors import InputError  # noqa: E402
-from physics.ring_batch import exact_batch  # noqa: E402
-from physics.summary import ring_summary  # noqa: E402
+from webgear.physics.datagen.response import analytic_of, design_of  # noqa: E402
+from webgear.physics.datagen.sampling import sample  # noqa: E402
+from webgear.physics.datagen.spec import load_spec  # noqa: E402
+from webgear.physics.design import shipped_design  # noqa: E402
+from webgear.physics.errors import InputError  # noqa: E402
+from webgear.physics.ring_batch import exact_batch  # noqa: E402
+from webgear.physics.summary import ring_summary  # noqa: E402
 
 N_AGREE, N_SPEED, N_PER_DESIGN = 400, 1 << 20, 40
 

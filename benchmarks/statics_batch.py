@@ -1,4 +1,4 @@
-"""Speed of physics.statics_batch.static_batch against the per-design statics (build_model).
+"""Speed of webgear.physics.statics_batch.static_batch against the per-design statics (build_model).
 
     PYTHONPATH=. python benchmarks/statics_batch.py   -> benchmarks/results/statics_batch.json
 
@@ -22,15 +22,15 @@ from pathlib import Path  # noqa: E402
 import numpy as np  # noqa: E402
 
 import webgear  # noqa: E402,F401
-from physics.datagen.response import design_of  # noqa: E402
-from physics.datagen.sampling import sample  # noqa: E402
-from physics.datagen.spec import load_spec  # noqa: E402
-from physics.design import shipped_design  # noqa: E402
-from physics.dynamics.model import build_model  # noqa: E402
-from physics.dynamics.settings import ModelOptions  # noqa: E402
-from physics.dynamics.statics import solve_statics  # noqa: E402
-from physics.statics_batch import static_assembly, static_batch  # noqa: E402
-from physics.statics_table import space_table  # noqa: E402
+from webgear.physics.datagen.response import design_of  # noqa: E402
+from webgear.physics.datagen.sampling import sample  # noqa: E402
+from webgear.physics.datagen.spec import load_spec  # noqa: E402
+from webgear.physics.design import shipped_design  # noqa: E402
+from webgear.physics.dynamics.model import build_model  # noqa: E402
+from webgear.physics.dynamics.settings import ModelOptions  # noqa: E402
+from webgear.physics.dynamics.statics import solve_statics  # noqa: E402
+from webgear.physics.statics_batch import static_assembly, static_batch  # noqa: E402
+from webgear.physics.statics_table import space_table  # noqa: E402
 
 
 def main(n: int = 2 ** 16, n_ref: int = 40) -> dict:

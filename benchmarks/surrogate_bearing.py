@@ -25,11 +25,11 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from benchmarks._harness import best_time, write  # noqa: E402
-from physics.datagen import LocalPoolExecutor, generate, get_evaluator, load_spec  # noqa: E402
-from surrogates.bearing import OUTPUTS, BearingSurrogate  # noqa: E402
-from surrogates.metrics import bearing_errors, coverage, summarise  # noqa: E402
-from surrogates.train import assess_bearing, bearing_frame  # noqa: E402
-from surrogates.transforms import InputScaler  # noqa: E402
+from webgear.physics.datagen import LocalPoolExecutor, generate, get_evaluator, load_spec  # noqa: E402
+from webgear.surrogates.bearing import OUTPUTS, BearingSurrogate  # noqa: E402
+from webgear.surrogates.metrics import bearing_errors, coverage, summarise  # noqa: E402
+from webgear.surrogates.train import assess_bearing, bearing_frame  # noqa: E402
+from webgear.surrogates.transforms import InputScaler  # noqa: E402
 
 
 def ensure(data: Path, spec: Path) -> Path:

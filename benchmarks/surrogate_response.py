@@ -67,8 +67,8 @@ def main() -> int:
     args = ap.parse_args()
     import torch
 
-    from physics.fileio import atomic_output
-    from surrogates.response_quality import (assess_response, baselines, holdout_rows, learning_curve,
+    from webgear.physics.fileio import atomic_output
+    from webgear.surrogates.response_quality import (assess_response, baselines, holdout_rows, learning_curve,
                                              response_frame, train_response)
     df, manifest, space, base = response_frame(args.data)
     hold = None if args.test else holdout_rows(len(df), 0.2, 0)

@@ -1,6 +1,6 @@
 import pytest
 
-from physics.design import reference_design
+from webgear.physics.design import reference_design
 
 
 @pytest.fixture

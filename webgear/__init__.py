@@ -18,12 +18,12 @@ Designs: ``load_design``, ``reference_design``, ``Design`` (``Design.updated``, 
 the library's physical ones plus a design's own).
 Full model: ``evaluate``, ``build_model``, ``solve``, ``ModelOptions``, ``SolverSettings``,
 ``Response``, ``Status``, ``Model``; ``harmonic_response(build_model(d))``, the model linearised at
-its static solution and solved in the frequency domain (``physics.dynamics.harmonic``).
+its static solution and solved in the frequency domain (``webgear.physics.dynamics.harmonic``).
 Sweeps: ``sweep``, ``material_comparison``, ``SweepResult``.
 Surrogates: ``bundled_bearing()``, the shipped torch surrogate of the journal bearing (a
 ``BearingModel`` to pass as ``ModelOptions(bearing=...)``); ``bundled_response()``, the shipped
 response surrogate of the located design (DLC, LSC, imbalance, motion class over the design
-space, ``surrogates.response``), and ``load_response(path)`` for one you trained
+space, ``webgear.surrogates.response``), and ``load_response(path)`` for one you trained
 (``webgear train response``).
 Campaigns: ``campaign(config, out)`` runs one (search on the response surrogate, verification on
 the full model; the recommended design in ``RUN_DIR/recommended.toml``), ``load_campaign(path)``
@@ -40,28 +40,28 @@ from __future__ import annotations
 import importlib
 from typing import TYPE_CHECKING, Any
 
-from physics import __version__
-from physics.plugins import register_bearing_model
+from webgear.physics import __version__
+from webgear.physics.plugins import register_bearing_model
 
-# a spec's `bearing = "surrogate"` (physics.datagen dynamics.full) resolves to this; the target is a
+# a spec's `bearing = "surrogate"` (webgear.physics.datagen dynamics.full) resolves to this; the target is a
 # string, so physics itself never imports surrogates
-register_bearing_model("surrogate", "surrogates.bearing:bundled")
+register_bearing_model("surrogate", "webgear.surrogates.bearing:bundled")
 
 if TYPE_CHECKING:
-    from physics.bearing.protocol import BearingModel
+    from webgear.physics.bearing.protocol import BearingModel
 
 _EXPORTS = {
-    "Design": "physics.design", "Operating": "physics.design", "load_design": "physics.design",
-    "reference_design": "physics.design", "design_summary": "physics.summary",
-    "evaluate": "physics.evaluate", "build_model": "physics.dynamics.model", "Model": "physics.dynamics.model",
-    "solve": "physics.dynamics.integrate", "ModelOptions": "physics.dynamics.settings",
-    "SolverSettings": "physics.dynamics.settings", "Response": "physics.dynamics.response",
-    "harmonic_response": "physics.dynamics.harmonic", "HarmonicResponse": "physics.dynamics.harmonic",
-    "Status": "physics.dynamics.response", "sweep": "physics.dynamics.sweep",
-    "material_comparison": "physics.dynamics.sweep", "SweepResult": "physics.dynamics.sweep",
-    "WebgearError": "physics.errors", "InputError": "physics.errors", "DesignError": "physics.errors",
-    "SolverError": "physics.errors", "Problem": "physics.errors", "search_catalogue": "physics.materials",
-    "load_campaign": "optimize.config", "campaign_status": "optimize.campaign", "CampaignResult": "optimize.campaign",
+    "Design": "webgear.physics.design", "Operating": "webgear.physics.design", "load_design": "webgear.physics.design",
+    "reference_design": "webgear.physics.design", "design_summary": "webgear.physics.summary",
+    "evaluate": "webgear.physics.evaluate", "build_model": "webgear.physics.dynamics.model", "Model": "webgear.physics.dynamics.model",
+    "solve": "webgear.physics.dynamics.integrate", "ModelOptions": "webgear.physics.dynamics.settings",
+    "SolverSettings": "webgear.physics.dynamics.settings", "Response": "webgear.physics.dynamics.response",
+    "harmonic_response": "webgear.physics.dynamics.harmonic", "HarmonicResponse": "webgear.physics.dynamics.harmonic",
+    "Status": "webgear.physics.dynamics.response", "sweep": "webgear.physics.dynamics.sweep",
+    "material_comparison": "webgear.physics.dynamics.sweep", "SweepResult": "webgear.physics.dynamics.sweep",
+    "WebgearError": "webgear.physics.errors", "InputError": "webgear.physics.errors", "DesignError": "webgear.physics.errors",
+    "SolverError": "webgear.physics.errors", "Problem": "webgear.physics.errors", "search_catalogue": "webgear.physics.materials",
+    "load_campaign": "webgear.optimize.config", "campaign_status": "webgear.optimize.campaign", "CampaignResult": "webgear.optimize.campaign",
 }
 """Public name -> the module that defines it (loaded on first attribute access)."""
 
@@ -69,27 +69,27 @@ __all__ = ["__version__", "bundled_bearing", "bundled_response", "campaign", "lo
 
 
 def bundled_bearing() -> BearingModel:
-    """The journal-bearing surrogate shipped with webgear (``surrogates.bundled``): a trained
+    """The journal-bearing surrogate shipped with webgear (``webgear.surrogates.bundled``): a trained
     ensemble behind the ``BearingModel`` protocol, with its uncertainty; imports torch."""
-    from surrogates import bundled
+    from webgear.surrogates import bundled
     return bundled()
 
 
 def bundled_response(on_mismatch: str = "error", tier: str = "fast") -> Any:
     """A response surrogate shipped with webgear for the located design: ``tier="fast"``
-    (``surrogates/data/response_located.pt``, a ``ResponseSurrogate``: microseconds a design, for
+    (``webgear/surrogates/data/response_located.pt``, a ``ResponseSurrogate``: microseconds a design, for
     search) or ``"harmonic"`` (``response_located_harmonic.pt``, a ``HarmonicResponseSurrogate``:
     the linear harmonic balance of each design plus the networks, tens of milliseconds a design,
     trusted where no spline stop engages); a clear ``InputError`` naming ``webgear train
     response`` while the file is missing. ``on_mismatch="warn"`` loads a model made by other
     physics with a warning instead of refusing it."""
-    from surrogates.response_io import bundled_response as _bundled
+    from webgear.surrogates.response_io import bundled_response as _bundled
     return _bundled(on_mismatch=on_mismatch, tier=tier)
 
 
 def load_response(path: Any, on_mismatch: str = "error") -> Any:
     """A response surrogate from a model file (``webgear train response --out PATH``)."""
-    from surrogates.response_io import load_response as _load
+    from webgear.surrogates.response_io import load_response as _load
     return _load(path, on_mismatch=on_mismatch)
 
 
@@ -100,7 +100,7 @@ def campaign(config: Any = "located", out: Any = None, *, resume: bool = False, 
     ``out`` (default ``runs/NAME``). Returns a ``CampaignResult`` (``run_dir``, ``summary`` as in
     summary.json, ``status``, ``timings_s``); the recommended design is
     ``result.run_dir / "recommended.toml"``."""
-    from optimize.campaign import run_campaign
+    from webgear.optimize.campaign import run_campaign
     return run_campaign(config, out, resume=resume, quick=quick, from_scratch=from_scratch, progress=progress)
 
 

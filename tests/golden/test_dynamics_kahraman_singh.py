@@ -13,7 +13,7 @@ Kahraman & Singh (1990) describe for this oscillator (checked in ``test_jump_fre
 import numpy as np
 from numpy.testing import assert_allclose
 
-from physics.dynamics.oscillator import KSParameters, jumps, ks_frequency_sweep, response
+from webgear.physics.dynamics.oscillator import KSParameters, jumps, ks_frequency_sweep, response
 
 SWEEP = KSParameters(zeta=0.05, Fm=0.1, F=(0.01, 0.004, 0.002), a=(0.2, 0.1, 0.05))
 OMEGAS = np.round(np.arange(0.3, 1.2 + 1e-9, 0.0025), 6)

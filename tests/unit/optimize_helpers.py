@@ -1,11 +1,11 @@
-"""CampaignSpec records built directly from optimize.specs (the TOML reader is optimize.config)."""
+"""CampaignSpec records built directly from webgear.optimize.specs (the TOML reader is webgear.optimize.config)."""
 
 from __future__ import annotations
 
 from dataclasses import replace
 from typing import Any
 
-from optimize.specs import (Band, Budget, CampaignSpec, ConstraintsSpec, ExactLimits, ExecutorSpec, LearnedLimit,
+from webgear.optimize.specs import (Band, Budget, CampaignSpec, ConstraintsSpec, ExactLimits, ExecutorSpec, LearnedLimit,
                             ObjectiveSpec, SamplerSpec, SearchSpec, StorageSpec, VerificationSpec)
 
 TIMING = "gear_pair.errors.timing_error_m"

@@ -1,5 +1,5 @@
 """One worker process of tests/unit/test_optimize_storage.py: joins a study and runs
-``optimize.workers.run_trials`` on a cheap analytic objective.
+``webgear.optimize.workers.run_trials`` on a cheap analytic objective.
 
 Usage: python optimize_storage_worker.py CONFIG_JSON SUMMARY_FILE. With ``hang`` set, the worker writes the
 numbers of its first batch's trials to that file and then sleeps (to be killed mid-trial).
@@ -17,9 +17,9 @@ from pathlib import Path
 
 import optuna
 
-from optimize.specs import StorageSpec
-from optimize.storage import open_storage
-from optimize.workers import run_trials
+from webgear.optimize.specs import StorageSpec
+from webgear.optimize.storage import open_storage
+from webgear.optimize.workers import run_trials
 
 
 def objective(x: float, y: float) -> float:

@@ -1,4 +1,4 @@
-"""Active learning (surrogates.active): the acquisition, the diverse batch, and the loop through
+"""Active learning (webgear.surrogates.active): the acquisition, the diverse batch, and the loop through
 the real data-generation pipeline (on the seconds-long Ocvirk evaluator, with a stand-in model
 whose uncertainty is known, so the chosen points can be checked)."""
 
@@ -9,10 +9,10 @@ import pandas as pd
 import pytest
 from numpy.testing import assert_allclose
 
-from physics.datagen import InProcessExecutor, generate, load_spec
-from physics.errors import InputError
-from surrogates.active import greedy_diverse, propose, run_active, scores, unit_coordinates
-from surrogates.response import ResponsePrediction
+from webgear.physics.datagen import InProcessExecutor, generate, load_spec
+from webgear.physics.errors import InputError
+from webgear.surrogates.active import greedy_diverse, propose, run_active, scores, unit_coordinates
+from webgear.surrogates.response import ResponsePrediction
 
 SPEC = Path(__file__).resolve().parents[2] / "datasets" / "specs" / "bearing_ocvirk_demo.toml"
 

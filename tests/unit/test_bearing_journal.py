@@ -6,11 +6,11 @@ import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
-from physics.bearing.film import solve_film
-from physics.bearing.grid import AxialGrooves, Grid, plain_mesh
-from physics.bearing.journal import (ReynoldsBearing, coefficients_at_eccentricity, journal_coefficients)
-from physics.bearing.protocol import BearingModel
-from physics.errors import InputError
+from webgear.physics.bearing.film import solve_film
+from webgear.physics.bearing.grid import AxialGrooves, Grid, plain_mesh
+from webgear.physics.bearing.journal import (ReynoldsBearing, coefficients_at_eccentricity, journal_coefficients)
+from webgear.physics.bearing.protocol import BearingModel
+from webgear.physics.errors import InputError
 
 
 @pytest.fixture(scope="module")

@@ -7,15 +7,15 @@ import math
 import pytest
 from numpy.testing import assert_allclose
 
-from physics.bearing.analytic import ShortBearing
-from physics.bearing.journal import journal_coefficients
-from physics.design import JournalBearing, shipped_design
-from physics.dynamics.model import build_model
-from physics.dynamics.response import Status
-from physics.dynamics.settings import SolverSettings
-from physics.errors import InputError
-from physics.evaluate import evaluate
-from surrogates.bearing import SurrogateRangeWarning, bundled
+from webgear.physics.bearing.analytic import ShortBearing
+from webgear.physics.bearing.journal import journal_coefficients
+from webgear.physics.design import JournalBearing, shipped_design
+from webgear.physics.dynamics.model import build_model
+from webgear.physics.dynamics.response import Status
+from webgear.physics.dynamics.settings import SolverSettings
+from webgear.physics.errors import InputError
+from webgear.physics.evaluate import evaluate
+from webgear.surrogates.bearing import SurrogateRangeWarning, bundled
 
 JB = JournalBearing(diameter_m=0.04, length_m=0.02, radial_clearance_m=40e-6, viscosity_Pa_s=0.02)
 RPM = 3000.0

@@ -7,9 +7,9 @@ import pytest
 from numpy.testing import assert_allclose
 from scipy.integrate import quad, solve_bvp
 
-from physics.bearing.thrust import (seed_stiffness, squeeze_film_damping, squeeze_film_force,
+from webgear.physics.bearing.thrust import (seed_stiffness, squeeze_film_damping, squeeze_film_force,
                                     squeeze_film_pressure, supply_force, thrust_pair_force)
-from physics.errors import InputError
+from webgear.physics.errors import InputError
 
 MU = 0.02
 

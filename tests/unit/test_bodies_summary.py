@@ -4,9 +4,9 @@ import math
 
 from numpy.testing import assert_allclose
 
-from physics.bodies import gear_rim, pinion_half, ring_body, web_node
-from physics.ring import ring_stiffness
-from physics.summary import design_summary, design_torques
+from webgear.physics.bodies import gear_rim, pinion_half, ring_body, web_node
+from webgear.physics.ring import ring_stiffness
+from webgear.physics.summary import design_summary, design_torques
 
 
 def test_pinion_half_mass_by_hand(ref):

@@ -1,4 +1,5 @@
-"""The one-way flow of docs/architecture.md: physics <- surrogates <- optimize <- reports <- CLI."""
+"""The one-way flow of docs/architecture.md: physics <- surrogates <- optimize <- reports <- CLI,
+all under the one package ``webgear`` (whose front door, ``webgear/__init__.py``, and CLI sit last)."""
 
 import ast
 from pathlib import Path
@@ -6,35 +7,79 @@ from pathlib import Path
 import pytest
 
 ROOT = Path(__file__).resolve().parents[2]
+PKG = ROOT / "webgear"
 FORBIDDEN = {
-    "physics": {"surrogates", "optimize", "reports", "webgear"},
-    "surrogates": {"optimize", "reports", "webgear"},
-    "optimize": {"reports", "webgear"},
-    "reports": {"webgear"},
+    "physics": {"webgear.surrogates", "webgear.optimize", "webgear.reports", "webgear.cli", "webgear"},
+    "surrogates": {"webgear.optimize", "webgear.reports", "webgear.cli", "webgear"},
+    "optimize": {"webgear.reports", "webgear.cli", "webgear"},
+    "reports": {"webgear.cli", "webgear"},
 }
+# the old top-level names: nothing may import them any more
+OLD = {"physics", "surrogates", "optimize", "reports"}
 
 
 def _imports(path: Path) -> set[str]:
+    """Absolute module names imported by ``path`` (``from webgear import x`` counts as ``webgear``)."""
     tree = ast.parse(path.read_text(encoding="utf-8"))
     out = set()
     for node in ast.walk(tree):
         if isinstance(node, ast.Import):
-            out |= {a.name.split(".")[0] for a in node.names}
+            out |= {a.name for a in node.names}
         elif isinstance(node, ast.ImportFrom) and node.level == 0 and node.module:
-            out.add(node.module.split(".")[0])
+            out.add(node.module)
     return out
+
+
+def _hits(names: set[str], forbidden: set[str]) -> list[str]:
+    """The forbidden packages among ``names``: ``webgear`` alone is the front door, so it matches
+    only ``webgear`` itself; the others match their submodules too."""
+    return sorted({f for f in forbidden for n in names
+                   if n == f or (f != "webgear" and n.startswith(f + "."))})
 
 
 @pytest.mark.parametrize("package", sorted(FORBIDDEN))
 def test_package_imports_stay_upstream(package):
-    pkg = ROOT / package
-    if not pkg.exists():
-        pytest.skip(f"{package}/ does not exist yet")
-    bad = {str(f.relative_to(ROOT)): sorted(_imports(f) & FORBIDDEN[package]) for f in pkg.rglob("*.py")}
+    pkg = PKG / package
+    assert pkg.is_dir(), f"webgear/{package}/ is missing"
+    files = list(pkg.rglob("*.py"))
+    assert files
+    bad = {str(f.relative_to(ROOT)): _hits(_imports(f), FORBIDDEN[package]) for f in files}
     bad = {k: v for k, v in bad.items() if v}
     assert not bad, f"imports against the data flow: {bad}"
 
 
+def test_the_check_sees_a_forbidden_import():
+    assert _hits({"webgear.optimize.campaign", "numpy"}, FORBIDDEN["surrogates"]) == ["webgear.optimize"]
+    assert _hits({"webgear"}, FORBIDDEN["physics"]) == ["webgear"]
+    assert _hits({"webgear.physics.design"}, FORBIDDEN["physics"]) == []
+
+
+def test_nothing_imports_the_old_top_level_names():
+    files = [f for d in ("webgear", "tests", "benchmarks") for f in (ROOT / d).rglob("*.py")]
+    bad = {str(f.relative_to(ROOT)): sorted({n.split(".")[0] for n in _imports(f)} & OLD) for f in files}
+    bad = {k: v for k, v in bad.items() if v}
+    assert not bad, f"imports of the old top-level packages: {bad}"
+
+
 def test_physics_does_not_import_optuna():
-    bad = [str(f) for f in (ROOT / "physics").rglob("*.py") if "optuna" in _imports(f)]
+    files = list((PKG / "physics").rglob("*.py"))
+    assert files
+    bad = [str(f) for f in files if any(n.split(".")[0] == "optuna" for n in _imports(f))]
     assert not bad
+
+
+def test_a_target_named_in_the_old_layout_keeps_its_fingerprint_and_loads():
+    """Model files and datasets written before the packages moved under ``webgear`` name their
+    bearing loader ``surrogates.bearing:bundled``: the fingerprint is the same as for the new name
+    (the shipped models are not refused), and the target still loads."""
+    from webgear.physics.fingerprint import physics_fingerprint
+    from webgear.physics.plugins import canonical_target, load_target, package_relative
+    assert canonical_target("surrogates.bearing:bundled") == "webgear.surrogates.bearing:bundled"
+    assert canonical_target("webgear.surrogates.bearing:bundled") == "webgear.surrogates.bearing:bundled"
+    assert canonical_target("mypackage.bearings:mine") == "mypackage.bearings:mine"
+    assert package_relative("webgear.surrogates.bearing:bundled") == "surrogates.bearing:bundled"
+    old = {"bearing": "surrogate", "bearing_loader": "surrogates.bearing:bundled", "solver": {"x": 1}}
+    new = {**old, "bearing_loader": "webgear.surrogates.bearing:bundled"}
+    other = {**old, "bearing_loader": "mypackage.bearings:mine"}
+    assert physics_fingerprint(old) == physics_fingerprint(new) != physics_fingerprint(other)
+    assert load_target("surrogates.bearing:bundled") is load_target("webgear.surrogates.bearing:bundled")

@@ -1,4 +1,4 @@
-"""The campaign file reader (optimize.config): the shipped default campaign, and every kind of
+"""The campaign file reader (webgear.optimize.config): the shipped default campaign, and every kind of
 bad file reported at once, one problem each, naming the field, the value and what is allowed."""
 
 from __future__ import annotations
@@ -8,13 +8,13 @@ import math
 
 import pytest
 
-from optimize.config import (DEFAULT_CAMPAIGN, LEARNED_OUTPUTS, campaign_from_dict, constrained, load_campaign,
+from webgear.optimize.config import (DEFAULT_CAMPAIGN, LEARNED_OUTPUTS, campaign_from_dict, constrained, load_campaign,
                              quick, searched_variables)
-from optimize.config_run import BEARINGS, QUICK
-from optimize.specs import Band, Budget, ExactLimits, ExecutorSpec, LearnedLimit, SamplerSpec, SearchSpec, \
+from webgear.optimize.config_run import BEARINGS, QUICK
+from webgear.optimize.specs import Band, Budget, ExactLimits, ExecutorSpec, LearnedLimit, SamplerSpec, SearchSpec, \
     StorageSpec, VerificationSpec
-from physics.errors import InputError
-from physics.tomlio import read_toml
+from webgear.physics.errors import InputError
+from webgear.physics.tomlio import read_toml
 
 SHIPPED = read_toml(DEFAULT_CAMPAIGN)
 ROOT = DEFAULT_CAMPAIGN.parent
@@ -66,7 +66,7 @@ def test_shipped_campaign_loads_with_its_documented_values():
     assert spec.constraints.exact == ExactLimits() and spec.constraints.k_std == 2.0
     assert (spec.sampler, spec.storage, spec.executor, spec.verification) == \
         (SamplerSpec(), StorageSpec(), ExecutorSpec(), VerificationSpec())
-    assert spec.space_table == read_toml(ROOT.parents[1] / "datasets" / "specs" / "web_design.toml")["variables"]
+    assert spec.space_table == read_toml(ROOT.parents[2] / "datasets" / "specs" / "web_design.toml")["variables"]
     assert constrained(spec.constraints)
 
 
@@ -100,15 +100,15 @@ def test_quick_budget_from_the_file_and_from_code():
 
 
 def test_lists_kept_equal_to_their_owners():
-    from physics.datagen.response import BEARINGS as physics_bearings
-    from surrogates.response import REGRESSION
+    from webgear.physics.datagen.response import BEARINGS as physics_bearings
+    from webgear.surrogates.response import REGRESSION
     assert list(LEARNED_OUTPUTS) == REGRESSION
     assert BEARINGS == physics_bearings
 
 
 def test_searched_variables_default_and_fixed():
     spec = load(table(search__fixed={"ring.load_path": "axial", "ring.material": "spring_steel"}))
-    from physics.space import DesignSpace
+    from webgear.physics.space import DesignSpace
     names = searched_variables(spec.search, DesignSpace.from_dict(spec.space_table))
     assert "ring.load_path" not in names and "ring.material" not in names
     assert "ring.length_m" in names and not any(n.startswith(("material.", "operating.", "gear_pair.")) for n in names)
@@ -124,9 +124,9 @@ def test_multi_objective_and_a_campaigns_own_material_load():
 
 
 def test_relative_base_design_and_space_paths(tmp_path):
-    from physics.design import shipped_design
+    from webgear.physics.design import shipped_design
     (tmp_path / "mine.toml").write_text(shipped_design("located").to_toml(), encoding="utf-8")
-    (tmp_path / "space.toml").write_text((ROOT.parents[1] / "datasets" / "specs" / "web_design.toml")
+    (tmp_path / "space.toml").write_text((ROOT.parents[2] / "datasets" / "specs" / "web_design.toml")
                                          .read_text(encoding="utf-8"), encoding="utf-8")
     t = table(campaign__base_design="mine.toml", campaign__space="space.toml")
     spec = campaign_from_dict(t, source=str(tmp_path / "c.toml"))
@@ -212,7 +212,7 @@ def test_learned_limit_out_of_range_or_unknown():
 
 def test_empty_search_space_after_fixing():
     base = load(table())
-    from physics.space import DesignSpace
+    from webgear.physics.space import DesignSpace
     names = searched_variables(base.search, DesignSpace.from_dict(base.space_table))
     values = {"ring.material": "spring_steel", "ring.load_path": "axial"}
     space = DesignSpace.from_dict(base.space_table)
@@ -276,7 +276,7 @@ def test_storage_url_unreachable_through_check_url():
 
     def fake(url):
         seen.append(url)
-        from physics.errors import Problem
+        from webgear.physics.errors import Problem
         raise InputError(Problem("storage.url", url, "cannot be reached (connection refused)"))
 
     url = "postgresql+psycopg://webgear@db.invalid:5432/campaigns"

@@ -13,8 +13,8 @@ import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
-from optimize.campaign import Runner, load, run_campaign
-from physics.errors import InputError
+from webgear.optimize.campaign import Runner, load, run_campaign
+from webgear.physics.errors import InputError
 from webgear.cli.main import main
 
 
@@ -94,7 +94,7 @@ def test_a_worker_joins_a_running_search(campaign_run, tmp_path):
     folder and completes the study's budget (here raised by 32 trials)."""
     import optuna
 
-    from optimize.campaign import join_worker
+    from webgear.optimize.campaign import join_worker
     copy = tmp_path / "run"
     shutil.copytree(campaign_run.run_dir, copy)
     m = json.loads((copy / "manifest.json").read_text())
@@ -114,7 +114,7 @@ def test_interrupted_search_resumes_to_the_same_trials(tmp_path, monkeypatch):
     as an uninterrupted run of the same seed (the sampler is re-seeded per batch)."""
     import dataclasses
 
-    import optimize.search as search
+    import webgear.optimize.search as search
     spec = load("located", quick=True)
     spec = dataclasses.replace(spec, budget=dataclasses.replace(spec.budget, trials=64, batch_size=32))
 
@@ -126,7 +126,7 @@ def test_interrupted_search_resumes_to_the_same_trials(tmp_path, monkeypatch):
     def search_only(out, resume):
         r = Runner(spec, out, resume=resume, quick=True, from_scratch=False, progress=False)
         s = r.surrogate_stage()
-        from optimize.problem import SearchProblem
+        from webgear.optimize.problem import SearchProblem
         p = SearchProblem.from_spec(spec, s.space, s.base)
         return r.search_stage(0, p, s)
 
@@ -168,7 +168,7 @@ def test_a_bad_campaign_file_exits_2_before_any_work(tmp_path, capsys):
 
 def test_python_front_door_matches_the_cli(campaign_run):
     import webgear
-    from optimize.campaign import resolve_config
+    from webgear.optimize.campaign import resolve_config
     assert webgear.campaign_status(campaign_run.run_dir)["best_verified"]["objective"] == pytest.approx(
         campaign_run.summary["recommended"]["objective"]["verified"])
     spec = webgear.load_campaign(resolve_config("located"), quick=True)
@@ -187,9 +187,9 @@ def test_trust_region_bounds_stay_inside_the_space():
     (exp(log(10)) rounds to 10.000000000000007)."""
     import dataclasses
 
-    from optimize.data import trust_region
-    from optimize.problem import SearchProblem
-    from surrogates.response_io import bundled_response
+    from webgear.optimize.data import trust_region
+    from webgear.optimize.problem import SearchProblem
+    from webgear.surrogates.response_io import bundled_response
     spec = load("located", quick=True)
     s = bundled_response()
     p = SearchProblem.from_spec(spec, s.space, s.base)
@@ -210,14 +210,14 @@ def test_rank_pool_verifies_the_harmonic_tiers_best(tmp_path):
                                                                 top_k=2))
     r = Runner(spec, tmp_path / "run", resume=False, quick=True, from_scratch=False, progress=False)
     s = r.surrogate_stage()
-    from optimize.problem import SearchProblem
+    from webgear.optimize.problem import SearchProblem
     p = SearchProblem.from_spec(spec, s.space, s.base)
     study = r.search_stage(0, p, s)
     table = r.verify_stage(0, p, s, study)
     rank = table["ranking"]
     assert rank["tier"] == "harmonic" and rank["pool"] == 6 and rank["top_k"] == 2
     # the ranking tier's own quality record travels with the ranking (the report shows it)
-    from surrogates.response_quality import TARGETS
+    from webgear.surrogates.response_quality import TARGETS
     assert rank["model"]["n_trusted_test"] >= 1000
     assert all(rank["model"]["trusted_headline"][k] <= TARGETS[k] for k in ("imbalance_abs_p95", "dlc_rel_p95"))
     rows = rank["candidates"]
@@ -233,7 +233,7 @@ def test_rank_pool_verifies_the_harmonic_tiers_best(tmp_path):
 
 def test_rank_pool_is_checked_with_the_budget(tmp_path):
     f = tmp_path / "c.toml"
-    src = (Path(__file__).resolve().parents[2] / "optimize" / "campaigns" / "located.toml").read_text()
+    src = (Path(__file__).resolve().parents[2] / "webgear" / "optimize" / "campaigns" / "located.toml").read_text()
     f.write_text(src.replace("rank_pool = 40 ", "rank_pool = 3 ", 1))   # not more than top_k = 4
     with pytest.raises(InputError, match="budget.rank_pool"):
         load(str(f))

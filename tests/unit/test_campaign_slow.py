@@ -6,7 +6,7 @@ import time
 import pytest
 from numpy.testing import assert_allclose
 
-from optimize.campaign import run_campaign
+from webgear.optimize.campaign import run_campaign
 
 pytestmark = pytest.mark.slow
 
@@ -19,7 +19,7 @@ def test_quick_from_scratch_campaign(tmp_path):
     bound here leaves room for a loaded CI machine."""
     import dataclasses
 
-    from optimize.campaign import load
+    from webgear.optimize.campaign import load
     spec = load("located", quick=True)
     # one active-learning round of 12 points (4 candidates x 3 band points), where the surrogate is least sure
     spec = dataclasses.replace(spec, budget=dataclasses.replace(spec.budget, active_rounds=1, active_batch=12))
@@ -39,7 +39,7 @@ def test_quick_from_scratch_campaign(tmp_path):
 
 
 def test_ctrl_c_in_verification_then_resume_gives_the_uninterrupted_result(campaign_run, tmp_path, monkeypatch):
-    import optimize.verify as verify_mod
+    import webgear.optimize.verify as verify_mod
     real = verify_mod.verify
     calls = {"n": 0}
 
@@ -69,7 +69,7 @@ def test_refinement_round_retrains_in_a_trust_region_and_verifies_again(tmp_path
     recommended design is the best verified one of both rounds."""
     import dataclasses
 
-    from optimize.campaign import load
+    from webgear.optimize.campaign import load
     spec = load("located", quick=True)
     spec = dataclasses.replace(spec, budget=dataclasses.replace(spec.budget, refine_rounds=1, refine_points=24),
                                verification=dataclasses.replace(spec.verification, z=0.0))

@@ -78,7 +78,7 @@ def test_corrupt_model_file(capsys, bad_files, cmd, flag):
 
 def test_loader_is_shared(bad_files):
     """Designs, specs and materials (and later campaigns) read TOML through one loader."""
-    from physics.errors import InputError
-    from physics.tomlio import read_toml
+    from webgear.physics.errors import InputError
+    from webgear.physics.tomlio import read_toml
     with pytest.raises(InputError, match="not UTF-8"):
         read_toml(bad_files["binary"])

@@ -6,9 +6,9 @@ import math
 import pytest
 from numpy.testing import assert_allclose
 
-from physics.design import Design
-from physics.materials import builtin_materials
-from physics.ring import torsional_stiffness_exact
+from webgear.physics.design import Design
+from webgear.physics.materials import builtin_materials
+from webgear.physics.ring import torsional_stiffness_exact
 from webgear.cli.main import main
 
 REQUIRED = ["ring.axial_stiffness_N_per_m", "ring.torsional_stiffness_Nm_per_rad", "ring.bending_stiffness_N_per_m",
@@ -68,7 +68,7 @@ def test_set_override(capsys):
 def test_check_good_and_bad(capsys, tmp_path):
     assert _run(capsys, "design", "check", "reference")[0] == 0
     bad = tmp_path / "bad.toml"
-    from physics.design import reference_design
+    from webgear.physics.design import reference_design
     bad.write_text(reference_design().to_toml().replace("thickness_m = 0.005", "thickness_m = -0.005"))
     code, out, err = _run(capsys, "design", "check", str(bad))
     assert code == 2 and out == ""

@@ -7,7 +7,7 @@ import json
 
 import pytest
 
-from physics.design import reference_design, shipped_designs
+from webgear.physics.design import reference_design, shipped_designs
 from webgear.cli.main import main
 
 SPEC = "datasets/specs/bearing_ocvirk_demo.toml"
@@ -96,8 +96,8 @@ def test_training_hyperparameters(capsys, tmp_path, flag, value, expect):
 
 
 def test_training_problems_from_python():
-    from physics.errors import InputError
-    from surrogates.train import check_hyperparameters, hyperparameter_problems
+    from webgear.physics.errors import InputError
+    from webgear.surrogates.train import check_hyperparameters, hyperparameter_problems
     assert hyperparameter_problems({"lr": 3e-3, "members": 5, "hidden": (64, 64), "epochs": 10}) == []
     with pytest.raises(InputError, match="lr = -1"):
         check_hyperparameters({"lr": -1.0})
@@ -177,10 +177,10 @@ def test_shipped_designs_by_name(capsys):
 
 
 def test_shipped_design_names_come_from_the_files(monkeypatch, tmp_path):
-    """A new file in physics/data is a new name, with nothing else to change."""
+    """A new file in webgear/physics/data is a new name, with nothing else to change."""
     import importlib.resources as res
 
-    import physics.design as pd
+    import webgear.physics.design as pd
     data = tmp_path / "data"
     data.mkdir()
     text = reference_design().updated({"meta.name": "located"}).to_toml()

@@ -6,7 +6,7 @@ import stat
 
 from numpy.testing import assert_allclose
 
-from physics.design import reference_design
+from webgear.physics.design import reference_design
 from webgear.cli.main import main
 
 

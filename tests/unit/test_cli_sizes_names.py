@@ -7,7 +7,7 @@ from pathlib import Path
 
 import pytest
 
-from physics.datagen.spec import load_spec, memory_bytes, name_problems, size_problems
+from webgear.physics.datagen.spec import load_spec, memory_bytes, name_problems, size_problems
 from webgear.cli.main import main
 
 SPEC = Path("datasets/specs/bearing_ocvirk_demo.toml")
@@ -47,7 +47,7 @@ def test_memory_estimate_by_hand(tmp_path):
 
 def test_sobol_limit(tmp_path):
     """scipy's Sobol' engine has 30 bits: at most 2^30 points per stratum (2 strata here)."""
-    from physics.errors import InputError
+    from webgear.physics.errors import InputError
     with pytest.raises(InputError, match="must be <= 2147483648 with sampler 'sobol'"):
         load_spec(_spec(tmp_path, n_points=2**32))
 
@@ -70,7 +70,7 @@ def test_plain_names_pass(name):
 
 
 def test_default_out_is_contained(monkeypatch, tmp_path):
-    from physics.errors import InputError
+    from webgear.physics.errors import InputError
     from webgear.cli.dataset import default_out
     monkeypatch.chdir(tmp_path)
     assert default_out("ok") == Path("datasets/out/ok")

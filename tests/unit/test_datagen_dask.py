@@ -7,7 +7,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from physics.datagen import DaskExecutor, DatasetSpec, InProcessExecutor, generate, load_dataset
+from webgear.physics.datagen import DaskExecutor, DatasetSpec, InProcessExecutor, generate, load_dataset
 
 distributed = pytest.importorskip("distributed")
 

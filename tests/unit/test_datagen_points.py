@@ -7,9 +7,9 @@ import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
-from physics.datagen import InProcessExecutor, generate, load_spec
-from physics.datagen.sampling import given_strata, sample
-from physics.errors import InputError
+from webgear.physics.datagen import InProcessExecutor, generate, load_spec
+from webgear.physics.datagen.sampling import given_strata, sample
+from webgear.physics.errors import InputError
 
 SPEC = Path(__file__).resolve().parents[2] / "datasets" / "specs" / "bearing_ocvirk_demo.toml"
 

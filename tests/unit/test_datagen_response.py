@@ -8,12 +8,12 @@ import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
-from physics.datagen import InProcessExecutor, generate, load_dataset
-from physics.datagen.response import design_of, make_full
-from physics.datagen.spec import DatasetSpec
-from physics.design import shipped_design
-from physics.errors import DesignError, InputError
-from physics.tomlio import read_toml
+from webgear.physics.datagen import InProcessExecutor, generate, load_dataset
+from webgear.physics.datagen.response import design_of, make_full
+from webgear.physics.datagen.spec import DatasetSpec
+from webgear.physics.design import shipped_design
+from webgear.physics.errors import DesignError, InputError
+from webgear.physics.tomlio import read_toml
 
 SPEC = "datasets/specs/web_design_test.toml"
 
@@ -44,7 +44,7 @@ def test_point_to_design_with_virtual_material_and_radial_path():
     # allowable = strain x G, G = E / (2 (1 + nu)) = 1.7857e9 Pa
     assert_allclose(m.allowable_shear_stress_Pa, 0.05 * 5e9 / 2.8, rtol=1e-12)
     # the same validation as a file: the round trip through TOML gives the same design
-    from physics.design import Design
+    from webgear.physics.design import Design
     assert Design.from_dict(read_toml_text(d.to_toml())) == d
 
 
@@ -123,8 +123,8 @@ def test_resume_after_interruption_gives_the_same_dataset(tmp_path):
 def test_base_design_may_be_a_file(tmp_path):
     """A campaign's own base design (a file) serves dynamics.full like a shipped one: the file's
     design is the base, recorded by its digest; a missing file is refused naming the setting."""
-    from physics.datagen.response import design_digest, resolve_settings
-    from physics.design import shipped_design
+    from webgear.physics.datagen.response import design_digest, resolve_settings
+    from webgear.physics.design import shipped_design
     d = shipped_design("located").updated({"web.mass_factor": 2.0})
     f = tmp_path / "base.toml"
     f.write_text(d.to_toml(), encoding="utf-8")

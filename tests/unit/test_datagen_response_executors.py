@@ -13,7 +13,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from physics.datagen import DatasetSpec, InProcessExecutor, LocalPoolExecutor, Store, generate, load_dataset
+from webgear.physics.datagen import DatasetSpec, InProcessExecutor, LocalPoolExecutor, Store, generate, load_dataset
 
 SOLVER = {"max_transient_periods": 40, "min_transient_periods": 10, "window_periods": 16, "max_common_period": 16,
           "lyapunov": False, "record_series": False}
@@ -71,7 +71,7 @@ def test_dask_worker_killed_mid_chunk_loses_and_duplicates_nothing(tmp_path, ref
     pytest.importorskip("distributed")
     from distributed import Client, LocalCluster
 
-    from physics.datagen import DaskExecutor
+    from webgear.physics.datagen import DaskExecutor
     killed = {}
     with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster, \
             Client(cluster) as client:
@@ -97,15 +97,15 @@ def test_dask_worker_killed_mid_chunk_loses_and_duplicates_nothing(tmp_path, ref
 
 def test_learned_bearing_is_the_default_and_reynolds_works():
     import webgear  # noqa: F401 -- registers the bundled bearing surrogate
-    from physics.datagen.response import make_full, resolve_settings
-    from surrogates.bearing import BearingSurrogate
+    from webgear.physics.datagen.response import make_full, resolve_settings
+    from webgear.surrogates.bearing import BearingSurrogate
     resolved, _, opts, _ = resolve_settings({})
     assert resolved["bearing"] == "surrogate" and resolved["bearing_loader"]
     assert resolved["options"]["mesh_reuse"] is True
     values = {"ring.thickness_m": np.array([0.004]), "operating.power_kW": np.array([90.0]),
               "gear_pair.errors.timing_error_m": np.array([2e-6])}
     seen = {}
-    from physics.dynamics import model as model_module
+    from webgear.physics.dynamics import model as model_module
     build = model_module.build_model
 
     def spy(design, operating=None, options=None, warm=None):

@@ -5,8 +5,8 @@ import pytest
 from numpy.testing import assert_allclose
 from scipy.stats import qmc
 
-from physics.datagen.sampling import sample
-from physics.space import DesignSpace
+from webgear.physics.datagen.sampling import sample
+from webgear.physics.space import DesignSpace
 
 SPACE = DesignSpace.from_dict({"a": {"low": 0.0, "high": 1.0}, "b": {"low": 1.0, "high": 100.0, "scale": "log"},
                                "c": {"levels": ["p", "q", "r"]}})

@@ -4,9 +4,9 @@ import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
-from physics.design import reference_design
-from physics.errors import InputError
-from physics.space import Categorical, Continuous, DesignSpace
+from webgear.physics.design import reference_design
+from webgear.physics.errors import InputError
+from webgear.physics.space import Categorical, Continuous, DesignSpace
 
 TABLE = {"ld": {"low": 0.25, "high": 2.0, "scale": "log"},
          "eccentricity": {"low": 0.02, "high": 0.95, "scale": "logit"},

@@ -5,8 +5,8 @@ import json
 
 import pytest
 
-from physics.datagen import DatasetSpec, load_spec
-from physics.errors import InputError
+from webgear.physics.datagen import DatasetSpec, load_spec
+from webgear.physics.errors import InputError
 from webgear.cli.main import main
 
 GOOD = {"dataset": {"name": "t", "evaluator": "bearing.ocvirk", "n_points": 32, "seed": 1, "chunk_size": 8},
@@ -86,7 +86,7 @@ def test_shipped_specs_are_valid():
     assert specs
     for p in specs:
         if "reynolds" in p.name:
-            pytest.importorskip("physics.bearing.journal")
+            pytest.importorskip("webgear.physics.bearing.journal")
         s = load_spec(p)
         assert s.n_points >= 1
         json.dumps(s.to_dict())

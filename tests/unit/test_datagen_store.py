@@ -6,12 +6,12 @@ import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
-from physics import __version__
-from physics.datagen import DatasetSpec, InProcessExecutor, generate, load_dataset
-from physics.datagen import evaluators as E
-from physics.bearing.analytic import ShortBearing
-from physics.errors import InputError
-from physics.space import DesignSpace
+from webgear.physics import __version__
+from webgear.physics.datagen import DatasetSpec, InProcessExecutor, generate, load_dataset
+from webgear.physics.datagen import evaluators as E
+from webgear.physics.bearing.analytic import ShortBearing
+from webgear.physics.errors import InputError
+from webgear.physics.space import DesignSpace
 from webgear.cli.main import main
 
 SPEC = {"dataset": {"name": "t", "evaluator": "bearing.ocvirk", "n_points": 40, "seed": 3, "chunk_size": 16},
@@ -104,7 +104,7 @@ def test_cli_generate_and_info(tmp_path, capsys):
 
 
 def test_a_damaged_store_is_a_data_error_that_says_what_is_wrong(tmp_path):
-    from physics.datagen import Store
+    from webgear.physics.datagen import Store
 
     def stop(res):
         raise KeyboardInterrupt

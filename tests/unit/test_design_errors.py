@@ -5,8 +5,8 @@ import tomllib
 
 import pytest
 
-from physics.design import Design, ElasticRing, reference_design
-from physics.errors import DesignError, InputError
+from webgear.physics.design import Design, ElasticRing, reference_design
+from webgear.physics.errors import DesignError, InputError
 
 
 @pytest.fixture

@@ -7,8 +7,8 @@ import tomllib
 import pytest
 from numpy.testing import assert_allclose
 
-from physics.design import Design, reference_design
-from physics.errors import DesignError
+from webgear.physics.design import Design, reference_design
+from webgear.physics.errors import DesignError
 from webgear.cli.main import main
 
 

@@ -4,7 +4,7 @@ import tomllib
 
 from numpy.testing import assert_allclose
 
-from physics.design import Design, load_design, reference_design
+from webgear.physics.design import Design, load_design, reference_design
 
 
 def test_reference_values(ref):

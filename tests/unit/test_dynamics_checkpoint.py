@@ -2,9 +2,9 @@
 
 from numpy.testing import assert_allclose, assert_array_equal
 
-from physics.dynamics import integrate
-from physics.dynamics.settings import ModelOptions, SolverSettings
-from physics.dynamics.sweep import sweep
+from webgear.physics.dynamics import integrate
+from webgear.physics.dynamics.settings import ModelOptions, SolverSettings
+from webgear.physics.dynamics.sweep import sweep
 
 FAST = SolverSettings(lyapunov=False, record_series=False)
 STEADY = ModelOptions(fluctuations=False, mesh="constant")

@@ -2,7 +2,7 @@
 
 import numpy as np
 
-from physics.dynamics.classify import classify, distinct_points, section_period
+from webgear.physics.dynamics.classify import classify, distinct_points, section_period
 
 K = np.arange(400)
 

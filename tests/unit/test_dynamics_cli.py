@@ -7,8 +7,8 @@ import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
-from physics.materials import builtin_materials
-from physics.ring import torsional_stiffness_exact
+from webgear.physics.materials import builtin_materials
+from webgear.physics.ring import torsional_stiffness_exact
 from webgear.cli.main import main
 
 KEYS = ("dlc", "lsc", "imbalance", "mean_mesh_force_N", "max_mesh_force_N", "rms_acceleration_m_per_s2",

@@ -6,12 +6,12 @@ import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
-from physics.bearing.journal import journal_coefficients
-from physics.bearing.thrust import squeeze_film_force
-from physics.dynamics.analytic_mesh import analytic_mesh, contact_line_length
-from physics.dynamics.components import ShortBearing, journal_state, thrust_film
-from physics.dynamics.settings import ModelOptions
-from physics.mesh.geometry import helical_geometry
+from webgear.physics.bearing.journal import journal_coefficients
+from webgear.physics.bearing.thrust import squeeze_film_force
+from webgear.physics.dynamics.analytic_mesh import analytic_mesh, contact_line_length
+from webgear.physics.dynamics.components import ShortBearing, journal_state, thrust_film
+from webgear.physics.dynamics.settings import ModelOptions
+from webgear.physics.mesh.geometry import helical_geometry
 
 
 def _short_bearing_forces(X, Y, Xd, Yd, mu=0.02, w=800.0, R=0.02, L=0.01, c=40e-6, n=20000):
@@ -52,7 +52,7 @@ def test_short_bearing_model_in_lunds_frame():
 
 @pytest.mark.parametrize("angle_deg,rotation", [(-111.88, 1), (68.12, -1), (0.0, 1)])
 def test_journal_state_converts_the_load_angle(ref, angle_deg, rotation):
-    """Our angle is from +X toward +Y; physics.bearing.frames measures from straight down."""
+    """Our angle is from +X toward +Y; webgear.physics.bearing.frames measures from straight down."""
     jb = ref.bearing.journal
     st = journal_state(ref, ModelOptions(bearing="reynolds"), 2300.0, math.radians(angle_deg), 838.0, rotation)
     bc = journal_coefficients(jb, 2300.0, 838.0 * 60 / (2 * math.pi), math.radians(angle_deg) + math.pi / 2, rotation)
@@ -65,7 +65,7 @@ def test_journal_state_converts_the_load_angle(ref, angle_deg, rotation):
 
 
 def test_thrust_film_kernel_form_equals_squeeze_film_force(ref):
-    """The kernel evaluates W = D0 (h0/h)^3 dh/dt + W_p; seed Eq. 23 through physics.bearing."""
+    """The kernel evaluates W = D0 (h0/h)^3 dh/dt + W_p; seed Eq. 23 through webgear.physics.bearing."""
     th = thrust_film(ref)
     plate, mu = ref.bearing.thrust, ref.bearing.journal.viscosity_Pa_s
     rng = np.random.default_rng(1)
@@ -93,8 +93,8 @@ def test_contact_line_model_fluctuation(ref):
 
 
 def test_ltca_mesh_excites_with_the_unloaded_te(ref):
-    from physics.dynamics.components import mesh_halves
-    from physics.mesh.stiffness import mesh_excitation
+    from webgear.physics.dynamics.components import mesh_halves
+    from webgear.physics.mesh.stiffness import mesh_excitation
     halves = mesh_halves(ref, ModelOptions())
     hm = mesh_excitation(ref)
     phi = np.linspace(0, 2 * np.pi, 33)

@@ -6,13 +6,13 @@ import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
-from physics.dynamics import kernel as K
-from physics.dynamics.etd import etd_matrices, phi_functions, spectral_radius, step_matrix
-from physics.dynamics.model import build_model
-from physics.dynamics.plan import model_system
-from physics.dynamics.reference import ReferenceRHS
-from physics.dynamics.settings import ModelOptions
-from physics.dynamics.system import pack
+from webgear.physics.dynamics import kernel as K
+from webgear.physics.dynamics.etd import etd_matrices, phi_functions, spectral_radius, step_matrix
+from webgear.physics.dynamics.model import build_model
+from webgear.physics.dynamics.plan import model_system
+from webgear.physics.dynamics.reference import ReferenceRHS
+from webgear.physics.dynamics.settings import ModelOptions
+from webgear.physics.dynamics.system import pack
 
 
 def test_deadzone():

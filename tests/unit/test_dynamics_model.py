@@ -6,12 +6,12 @@ import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
-from physics.dynamics import dofs
-from physics.dynamics.components import LinearBearing
-from physics.dynamics.modal import linearise
-from physics.dynamics.model import build_model
-from physics.dynamics.settings import ModelOptions, SolverSettings
-from physics.errors import InputError
+from webgear.physics.dynamics import dofs
+from webgear.physics.dynamics.components import LinearBearing
+from webgear.physics.dynamics.modal import linearise
+from webgear.physics.dynamics.model import build_model
+from webgear.physics.dynamics.settings import ModelOptions, SolverSettings
+from webgear.physics.errors import InputError
 
 ISO_BEARING = LinearBearing(((3e8, 0.0), (0.0, 3e8)), ((2e4, 0.0), (0.0, 2e4)))
 FAST = ModelOptions(mesh="contact_line", bearing=ISO_BEARING)
@@ -70,7 +70,7 @@ def test_mean_torques_balance_only_with_z2_over_z1(ref):
 
 def test_static_mesh_forces_carry_the_input_torque(ref):
     m = build_model(ref, options=FAST)
-    from physics.mesh.geometry import helical_geometry
+    from webgear.physics.mesh.geometry import helical_geometry
     g = helical_geometry(ref.gear_pair)
     arm = g.base_radius_pinion_m * math.cos(g.base_helix_angle_rad)
     assert_allclose(sum(m.static["mesh_forces_N"]) * arm, m.torque_in_Nm, rtol=1e-9)
@@ -94,7 +94,7 @@ def test_located_pinion_shares_unequally(ref):
 
 
 def test_ring_windup_matches_ring_summary(ref):
-    from physics.summary import ring_summary
+    from webgear.physics.summary import ring_summary
     m = build_model(ref, options=FAST)
     assert_allclose(np.degrees(np.abs(m.static["ring_windup_rad"])), ring_summary(ref)["static_windup_deg"],
                     rtol=1e-6)
@@ -128,5 +128,5 @@ def test_bad_settings_name_the_field():
     with pytest.raises(InputError, match="options.mesh"):
         ModelOptions(mesh="fem")
     with pytest.raises(InputError, match="options.bearing"):
-        build_model(__import__("physics.design", fromlist=["x"]).reference_design(),
+        build_model(__import__("webgear.physics.design", fromlist=["x"]).reference_design(),
                     options=ModelOptions(mesh="constant", bearing="surrogate"))

@@ -4,9 +4,9 @@ batches whose items have different step sizes or windows."""
 import numpy as np
 from numpy.testing import assert_allclose
 
-from physics.dynamics import build_model, integrate, solve
-from physics.dynamics.kernel import ST_FILM
-from physics.dynamics.settings import ModelOptions, SolverSettings
+from webgear.physics.dynamics import build_model, integrate, solve
+from webgear.physics.dynamics.kernel import ST_FILM
+from webgear.physics.dynamics.settings import ModelOptions, SolverSettings
 
 OPTS = ModelOptions(fluctuations=False, mesh="constant", bearing="short")
 FAST = SolverSettings(lyapunov=False, record_series=True, min_transient_periods=5, max_transient_periods=20,

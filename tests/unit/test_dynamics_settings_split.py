@@ -6,12 +6,12 @@ import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
-from physics.dynamics import integrate, model as model_module
-from physics.dynamics.components import LinearBearing
-from physics.dynamics.model import build_model
-from physics.dynamics.response import Status
-from physics.dynamics.settings import ModelOptions, SolverSettings
-from physics.errors import InputError
+from webgear.physics.dynamics import integrate, model as model_module
+from webgear.physics.dynamics.components import LinearBearing
+from webgear.physics.dynamics.model import build_model
+from webgear.physics.dynamics.response import Status
+from webgear.physics.dynamics.settings import ModelOptions, SolverSettings
+from webgear.physics.errors import InputError
 
 CHEAP = ModelOptions(mesh="contact_line", bearing=LinearBearing(((3e8, 0.0), (0.0, 3e8)), ((2e4, 0.0), (0.0, 2e4))),
                      fluctuations=False)
@@ -73,8 +73,8 @@ def test_a_non_periodic_attractor_is_a_successful_solve():
     """Status from the kernel's code and the evidence: no repetition with a chaotic or
     quasi-periodic motion is "ok" (such an attractor never repeats; the window describes it),
     without that evidence "not_steady"; a thinning film or a runaway state is "diverged"."""
-    from physics.dynamics.kernel import ST_DIVERGED, ST_FILM, ST_NOT_STEADY, ST_STEADY
-    from physics.dynamics.metrics import _status
+    from webgear.physics.dynamics.kernel import ST_DIVERGED, ST_FILM, ST_NOT_STEADY, ST_STEADY
+    from webgear.physics.dynamics.metrics import _status
     assert _status(ST_STEADY, "period-1", 100, None, 0.1)[0] == Status.OK
     for motion in ("chaotic", "quasi-periodic"):
         st, msg = _status(ST_NOT_STEADY, motion, 3000, None, 0.1)

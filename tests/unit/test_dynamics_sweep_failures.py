@@ -4,9 +4,9 @@ import math
 
 import pytest
 
-from physics.dynamics.settings import ModelOptions, SolverSettings
-from physics.dynamics.sweep import sweep
-from physics.errors import InputError
+from webgear.physics.dynamics.settings import ModelOptions, SolverSettings
+from webgear.physics.dynamics.sweep import sweep
+from webgear.physics.errors import InputError
 
 FAST = SolverSettings(lyapunov=False, record_series=False)
 STEADY = ModelOptions(fluctuations=False)

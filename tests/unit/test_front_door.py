@@ -7,9 +7,9 @@ import sys
 import pytest
 
 import webgear
-from physics.dynamics.components import LinearBearing
-from physics.dynamics.settings import ModelOptions, SolverSettings
-from physics.errors import InputError
+from webgear.physics.dynamics.components import LinearBearing
+from webgear.physics.dynamics.settings import ModelOptions, SolverSettings
+from webgear.physics.errors import InputError
 
 HEAVY = ("dask", "pandas", "pyarrow", "optuna", "torch")
 

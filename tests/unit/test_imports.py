@@ -14,10 +14,10 @@ HEAVY = ("pandas", "pyarrow", "dask", "distributed", "torch")
 
 CODE = """
 import json, sys
-import physics.dynamics, physics.evaluate, physics.dynamics.sweep, physics.bearing.sweep, physics.summary
-from physics.design import reference_design
-from physics.dynamics.settings import ModelOptions, SolverSettings
-from physics.evaluate import evaluate
+import webgear.physics.dynamics, webgear.physics.evaluate, webgear.physics.dynamics.sweep, webgear.physics.bearing.sweep, webgear.physics.summary
+from webgear.physics.design import reference_design
+from webgear.physics.dynamics.settings import ModelOptions, SolverSettings
+from webgear.physics.evaluate import evaluate
 s = SolverSettings(lyapunov=False, record_series=False, min_transient_periods=2,
                    max_transient_periods=4, window_periods=2, min_window_periods=2, poincare_samples=2)
 evaluate(reference_design(), options=ModelOptions(mesh="contact_line"), settings=s)   # Reynolds bearings, statics, integration
@@ -30,5 +30,5 @@ def test_model_imports_no_pandas_pyarrow_or_dask():
                          env={"PYTHONPATH": str(ROOT), "PATH": "/usr/bin:/bin"})
     assert out.returncode == 0, out.stderr
     loaded = set(json.loads(out.stdout.strip().splitlines()[-1]))
-    assert "physics" in loaded and "numpy" in loaded   # the check itself sees imports
+    assert "webgear" in loaded and "numpy" in loaded   # the check itself sees imports
     assert loaded.isdisjoint(HEAVY), sorted(loaded & set(HEAVY))

@@ -3,8 +3,8 @@
 import pytest
 from numpy.testing import assert_allclose
 
-from physics.errors import DesignError
-from physics.materials import Material, builtin_materials, library, load_materials
+from webgear.physics.errors import DesignError
+from webgear.physics.materials import Material, builtin_materials, library, load_materials
 
 
 @pytest.mark.parametrize("name", sorted(builtin_materials()))

@@ -14,17 +14,17 @@ import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
-from physics.design import shipped_design
-from physics.errors import DesignError, InputError
-from physics.materials import (Material, builtin_materials, library, load_materials, material_from_table,
+from webgear.physics.design import shipped_design
+from webgear.physics.errors import DesignError, InputError
+from webgear.physics.materials import (Material, builtin_materials, library, load_materials, material_from_table,
                                search_catalogue)
-from physics.summary import ring_summary
+from webgear.physics.summary import ring_summary
 
 NEW = ("polyurethane_93a", "peek", "glass_epoxy_qi", "ti6al4v")
 LIB = builtin_materials()
 SPEC = Path(__file__).resolve().parents[2] / "datasets" / "specs" / "web_design.toml"
 
-# Physical ranges of each material class, from the sources cited in physics/materials.py:
+# Physical ranges of each material class, from the sources cited in webgear/physics/materials.py:
 # (E Pa, nu, rho kg/m^3, damping ratio, allowable shear stress Pa)
 RANGES = {
     "polyurethane_93a": ((20e6, 45e6), (0.49, 0.4999), (1100, 1250), (0.05, 0.15), (2e6, 10e6)),  # 90-95 A
@@ -155,7 +155,7 @@ def test_physical_flag_typo_suggests():
 # --- the located ring in each new material -----------------------------------------------------
 
 def _hand_ring(d, G):
-    """Wind-up (deg) and peak stress (Pa) of the located ring by hand, independently of physics.ring.
+    """Wind-up (deg) and peak stress (Pa) of the located ring by hand, independently of webgear.physics.ring.
 
     Ring torque: half the output torque, T = P / omega_in * z2 / z1 / 2. Torsion of the conical
     tube with constant wall h and mean radius r(z) = r_s + z tan(alpha), r_s = d0/2 + h/2: the
@@ -207,9 +207,9 @@ def test_located_ring_quoted_values(name):
 
 @pytest.mark.parametrize("name", NEW)
 def test_located_model_builds_with_each_new_ring(name):
-    from physics.dynamics.components import LinearBearing
-    from physics.dynamics.model import build_model
-    from physics.dynamics.settings import ModelOptions
+    from webgear.physics.dynamics.components import LinearBearing
+    from webgear.physics.dynamics.model import build_model
+    from webgear.physics.dynamics.settings import ModelOptions
     d = shipped_design("located").updated({"ring.material": name})
     fast = ModelOptions(mesh="contact_line", bearing=LinearBearing(((3e8, 0.0), (0.0, 3e8)),
                                                                    ((2e4, 0.0), (0.0, 2e4))))

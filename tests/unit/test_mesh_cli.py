@@ -7,7 +7,7 @@ import math
 import numpy as np
 from numpy.testing import assert_allclose
 
-from physics.mesh.stiffness import mesh_excitation
+from webgear.physics.mesh.stiffness import mesh_excitation
 from webgear.cli.main import main
 
 

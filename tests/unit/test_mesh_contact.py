@@ -7,8 +7,8 @@ import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
-from physics.errors import SolverError
-from physics.mesh.contact import kkt_residual, solve_active_set, solve_cvxpy
+from webgear.physics.errors import SolverError
+from webgear.physics.mesh.contact import kkt_residual, solve_active_set, solve_cvxpy
 
 
 def problem(n: int, seed: int, spread: float = 2e-6):

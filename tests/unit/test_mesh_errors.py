@@ -2,9 +2,9 @@
 
 import pytest
 
-from physics.errors import DesignError, InputError
-from physics.mesh.ltca import MeshModel, MeshSettings
-from physics.mesh.stiffness import body_radii_m, mesh_excitation, mesh_stiffness
+from webgear.physics.errors import DesignError, InputError
+from webgear.physics.mesh.ltca import MeshModel, MeshSettings
+from webgear.physics.mesh.stiffness import body_radii_m, mesh_excitation, mesh_stiffness
 
 
 @pytest.mark.parametrize("changes, field, words", [

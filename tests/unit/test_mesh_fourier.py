@@ -10,8 +10,8 @@ import pytest
 from numpy.testing import assert_allclose
 from scipy.interpolate import CubicSpline
 
-from physics.errors import InputError
-from physics.mesh.fourier import fourier_series_value, rms_error, spline_fourier
+from webgear.physics.errors import InputError
+from webgear.physics.mesh.fourier import fourier_series_value, rms_error, spline_fourier
 
 
 def samples(P=40, seed=3):

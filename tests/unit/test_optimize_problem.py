@@ -1,4 +1,4 @@
-"""optimize.problem / optimize.evaluation against the shipped surrogate and hand-computed values."""
+"""webgear.optimize.problem / webgear.optimize.evaluation against the shipped surrogate and hand-computed values."""
 
 from __future__ import annotations
 
@@ -10,12 +10,12 @@ import pytest
 from numpy.testing import assert_allclose
 
 from optimize_helpers import BAND, TIMING, ConstraintsSpec, LearnedLimit, ObjectiveSpec, SearchSpec, make_spec, Band
-from optimize.problem import SearchProblem
-from physics.bodies import web_node
-from physics.errors import InputError
-from physics.materials import builtin_materials
-from physics.ring_batch import exact_quantities
-from physics.summary import ring_summary
+from webgear.optimize.problem import SearchProblem
+from webgear.physics.bodies import web_node
+from webgear.physics.errors import InputError
+from webgear.physics.materials import builtin_materials
+from webgear.physics.ring_batch import exact_quantities
+from webgear.physics.summary import ring_summary
 
 SPEED = "operating.speed_rpm"
 # a buildable located-like candidate (the located ring, other grooves, another metal)
@@ -27,7 +27,7 @@ GOOD = {"ring.material": "spring_steel", "ring.length_m": 0.015, "ring.min_apert
 
 @pytest.fixture(scope="module")
 def surrogate():
-    from surrogates.response_io import bundled_response
+    from webgear.surrogates.response_io import bundled_response
     return bundled_response()
 
 

@@ -1,4 +1,4 @@
-"""optimize.results: the recommended design file reproduces through ``webgear simulate``, and the
+"""webgear.optimize.results: the recommended design file reproduces through ``webgear simulate``, and the
 summary speaks simulate's JSON keys."""
 
 import json
@@ -8,11 +8,11 @@ import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
-from optimize.results import (DesignReport, predicted_dict, simulate_dict, summary, write_recommended,
+from webgear.optimize.results import (DesignReport, predicted_dict, simulate_dict, summary, write_recommended,
                               write_summary)
-from physics.design import Design, shipped_design
-from physics.dynamics.settings import SolverSettings
-from physics.errors import InputError
+from webgear.physics.design import Design, shipped_design
+from webgear.physics.dynamics.settings import SolverSettings
+from webgear.physics.errors import InputError
 
 
 def _same(a, b, path="", rtol=1e-6):

@@ -1,4 +1,4 @@
-"""optimize.samplers / optimize.search: studies over the shipped surrogate, batch evaluation."""
+"""webgear.optimize.samplers / webgear.optimize.search: studies over the shipped surrogate, batch evaluation."""
 
 from __future__ import annotations
 
@@ -9,10 +9,10 @@ from numpy.testing import assert_allclose
 
 from optimize_helpers import ConstraintsSpec, ExactLimits, LearnedLimit, ObjectiveSpec, SamplerSpec, SearchSpec, \
     BAND, make_spec
-from optimize.problem import SearchProblem
-from optimize.samplers import make_sampler
-from optimize.search import create_study, make_batch_evaluator, pareto_front, run_batches
-from physics.errors import InputError
+from webgear.optimize.problem import SearchProblem
+from webgear.optimize.samplers import make_sampler
+from webgear.optimize.search import create_study, make_batch_evaluator, pareto_front, run_batches
+from webgear.physics.errors import InputError
 
 UNCONSTRAINED = ConstraintsSpec(exact=ExactLimits(shear_safety_factor=None, max_windup_deg=None, ring_fits=False,
                                                   spline_free=False))
@@ -20,7 +20,7 @@ UNCONSTRAINED = ConstraintsSpec(exact=ExactLimits(shear_safety_factor=None, max_
 
 @pytest.fixture(scope="module")
 def surrogate():
-    from surrogates.response_io import bundled_response
+    from webgear.surrogates.response_io import bundled_response
     return bundled_response()
 
 

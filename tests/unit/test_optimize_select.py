@@ -1,4 +1,4 @@
-"""optimize.select: top-k distinct feasible candidates, single- and multi-objective."""
+"""webgear.optimize.select: top-k distinct feasible candidates, single- and multi-objective."""
 
 from __future__ import annotations
 
@@ -9,8 +9,8 @@ import pytest
 from numpy.testing import assert_allclose
 
 from optimize_helpers import make_spec
-from optimize.problem import SearchProblem
-from optimize.select import distance, select_candidates, table_of
+from webgear.optimize.problem import SearchProblem
+from webgear.optimize.select import distance, select_candidates, table_of
 
 BASE = {"ring.material": "beryllium_copper", "ring.length_m": 0.015, "ring.min_aperture_m": 0.048,
         "ring.thickness_m": 0.005, "ring.cone_angle_deg": 3.0, "ring.load_path": "axial",
@@ -24,7 +24,7 @@ def _p(**kw):
 
 @pytest.fixture(scope="module")
 def problem():
-    from surrogates.response_io import bundled_response
+    from webgear.surrogates.response_io import bundled_response
     s = bundled_response()
     return SearchProblem.from_spec(make_spec(), s.space, s.base)
 

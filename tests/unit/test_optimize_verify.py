@@ -1,4 +1,4 @@
-"""optimize.verify: 2 candidates x 2 band points on the full model, against evaluate() called
+"""webgear.optimize.verify: 2 candidates x 2 band points on the full model, against evaluate() called
 directly; the disagreement test with and without the bearing effect; verification.csv."""
 
 from __future__ import annotations
@@ -12,14 +12,14 @@ import pytest
 from numpy.testing import assert_allclose
 
 from optimize_helpers import TIMING, Band, ConstraintsSpec, LearnedLimit, ObjectiveSpec, make_spec
-from optimize.problem import SearchProblem
-from optimize.results import write_verification_csv
-from optimize.specs import ExecutorSpec, VerificationSpec
-from optimize.verify import bearing_effect, compare, verify
-from physics.datagen.response import design_of
-from physics.dynamics.settings import ModelOptions, SolverSettings
-from physics.evaluate import evaluate
-from physics.summary import ring_summary
+from webgear.optimize.problem import SearchProblem
+from webgear.optimize.results import write_verification_csv
+from webgear.optimize.specs import ExecutorSpec, VerificationSpec
+from webgear.optimize.verify import bearing_effect, compare, verify
+from webgear.physics.datagen.response import design_of
+from webgear.physics.dynamics.settings import ModelOptions, SolverSettings
+from webgear.physics.evaluate import evaluate
+from webgear.physics.summary import ring_summary
 
 SERIAL = ExecutorSpec(kind="serial")
 NO_LYAP = SolverSettings(lyapunov=False, record_series=False)
@@ -34,7 +34,7 @@ OTHER = {**LOCATED, "ring.material": "spring_steel", "groove.pinion.length_m": 0
 
 @pytest.fixture(scope="module")
 def surrogate():
-    from surrogates.response_io import bundled_response
+    from webgear.surrogates.response_io import bundled_response
     return bundled_response()
 
 
@@ -59,7 +59,7 @@ def test_scenario_designs_are_the_candidate_design_updated(problem):
 
 
 def test_verified_values_equal_evaluate(problem, result):
-    """Reference: physics.evaluate at default options (no mesh reuse) without the Lyapunov estimate;
+    """Reference: webgear.physics.evaluate at default options (no mesh reuse) without the Lyapunov estimate;
     the verification's mesh reuse differs by round-off only (measured < 3e-14 relative)."""
     designs = [problem.design(c, sc) for c in (LOCATED, OTHER) for sc in problem.scenarios]
     r = evaluate(designs, options=ModelOptions(), settings=NO_LYAP)
@@ -128,7 +128,7 @@ def test_verification_csv(tmp_path, result):
 
 def test_bearing_effect_is_surrogate_minus_reynolds(problem):
     """Reference: evaluate() with the bundled bearing surrogate and with the Reynolds solver."""
-    from surrogates.bearing import bundled
+    from webgear.surrogates.bearing import bundled
     design = problem.design(LOCATED)
     eff = bearing_effect(problem, design, executor_spec=SERIAL)
     a = evaluate(design, options=ModelOptions(bearing=bundled()), settings=NO_LYAP)

@@ -1,4 +1,4 @@
-"""The campaign report (reports.campaign, reports.render, webgear report campaign), made from the
+"""The campaign report (webgear.reports.campaign, webgear.reports.render, webgear report campaign), made from the
 tiny campaign of the session fixture ``campaign_run``: the HTML parses, has every section, refers
 to nothing outside itself and embeds every figure; the PDF opens, has the sections as its outline,
 and every page renders; a real browser (headless Chromium) loads the HTML without a console error
@@ -26,7 +26,7 @@ SECTIONS = {"problem": "The problem", "data": "The data", "surrogate": "The surr
 
 def need(tool: str) -> str:
     """The tool's path; skip (or fail under WEBGEAR_REQUIRE_CHROMIUM=1) when it is missing."""
-    from reports.render import find_chromium
+    from webgear.reports.render import find_chromium
     path = find_chromium() if tool == "chromium" else shutil.which(tool)
     if path is None:
         msg = (f"{tool} is not installed: the report's browser and PDF tests need headless Chromium and poppler "
@@ -40,7 +40,7 @@ def need(tool: str) -> str:
 @pytest.fixture(scope="module")
 def report(campaign_run, tmp_path_factory):
     """The report made by the CLI (--json) in-process: (json result, html text, pdf path or None)."""
-    from reports.render import find_chromium
+    from webgear.reports.render import find_chromium
     from webgear.cli.main import main
     out = tmp_path_factory.mktemp("report")
     args = ["report", "campaign", str(campaign_run.run_dir), "--out", str(out / "report.html"), "--json",
@@ -142,7 +142,7 @@ def test_browser_loads_without_console_error_and_draws(report, tmp_path):
 def test_number_format_and_svg_embedding():
     from matplotlib.figure import Figure
 
-    from reports.render import format_number, svg_of
+    from webgear.reports.render import format_number, svg_of
     assert str(format_number(1.5e-6, 4)) == "1.500&times;10<sup>-6</sup>"
     assert str(format_number(-0.0123456, 3)) == "&minus;0.0123"
     assert str(format_number(float("nan"))) == "&ndash;" and str(format_number(None)) == "&ndash;"
@@ -163,7 +163,7 @@ def test_number_format_and_svg_embedding():
 def test_recommended_section_runs_the_full_model(campaign_run):
     """The full-model part (histories, spectra, speed sweep of the baseline and the recommended
     design): about a minute or two on two cores, so slow."""
-    from reports.campaign import campaign_report
+    from webgear.reports.campaign import campaign_report
     doc = campaign_report(campaign_run.run_dir, sobol=False)
     rec = next(s for s in doc.sections if s.id == "recommended")
     figs = [b for b in rec.blocks if type(b).__name__ == "Figure"]

@@ -1,8 +1,8 @@
-"""The paper report (reports.paper): built from demo CSVs, one section per seed study with a figure
-and tables, seed numbers from reports.paper_claims, webgear numbers from the CSVs.
+"""The paper report (webgear.reports.paper): built from demo CSVs, one section per seed study with a figure
+and tables, seed numbers from webgear.reports.paper_claims, webgear numbers from the CSVs.
 
 tests/data/paper_demo/ holds the CSVs of one `make demo` run (the demo's sweep commands, see
-reports.paper_data.DEMO_SWEEPS); regenerate with `make demo && cp demo/*.csv tests/data/paper_demo/`.
+webgear.reports.paper_data.DEMO_SWEEPS); regenerate with `make demo && cp demo/*.csv tests/data/paper_demo/`.
 The tests check the report against whatever CSVs are there, so a regenerated set passes unchanged.
 """
 
@@ -16,11 +16,11 @@ import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
-from physics.dynamics.sweep import SEED_TABLE3
-from reports import paper_claims as pc
-from reports.document import Figure, Section, Table
-from reports.paper import paper_report
-from reports.paper_data import BEARING_SWEEP, DEMO_SWEEPS, make_csv, read_csv
+from webgear.physics.dynamics.sweep import SEED_TABLE3
+from webgear.reports import paper_claims as pc
+from webgear.reports.document import Figure, Section, Table
+from webgear.reports.paper import paper_report
+from webgear.reports.paper_data import BEARING_SWEEP, DEMO_SWEEPS, make_csv, read_csv
 
 ROOT = Path(__file__).resolve().parents[2]
 DEMO = ROOT / "tests" / "data" / "paper_demo"

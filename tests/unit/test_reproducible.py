@@ -1,7 +1,7 @@
 """Same input, same output: bit for bit, whatever ran before, in this process or another.
 
 The Reynolds solver remembers nothing between calls unless the caller passes a ``WarmStarts``
-(``physics.bearing.warm``); a sweep owns one. So a solve, a model evaluation and a sweep repeat
+(``webgear.physics.bearing.warm``); a sweep owns one. So a solve, a model evaluation and a sweep repeat
 exactly (``np.array_equal`` / ``==`` on the float bits), not just to the search tolerance.
 """
 
@@ -13,11 +13,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from physics.bearing.journal import journal_coefficients
-from physics.bearing.sweep import speed_sweep
-from physics.dynamics.settings import ModelOptions, SolverSettings
-from physics.dynamics.sweep import sweep
-from physics.evaluate import evaluate
+from webgear.physics.bearing.journal import journal_coefficients
+from webgear.physics.bearing.sweep import speed_sweep
+from webgear.physics.dynamics.settings import ModelOptions, SolverSettings
+from webgear.physics.dynamics.sweep import sweep
+from webgear.physics.evaluate import evaluate
 
 ROOT = Path(__file__).resolve().parents[2]
 # Reynolds bearings (the warm-started solver) in a model that is cheap to integrate
@@ -52,7 +52,7 @@ def _hex(values: dict) -> dict:
 
 @pytest.fixture(scope="module")
 def first():
-    from physics.design import reference_design
+    from webgear.physics.design import reference_design
     return _all(reference_design())
 
 
@@ -67,7 +67,7 @@ def test_same_input_same_bits_after_other_solves(ref, first):
 
 
 def test_same_bits_in_another_process(first):
-    code = ("import json; from physics.design import reference_design; import tests.unit.test_reproducible as t; "
+    code = ("import json; from webgear.physics.design import reference_design; import tests.unit.test_reproducible as t; "
             "print(json.dumps(t._hex(t._all(reference_design()))))")
     out = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True, timeout=600,
                          env={"PYTHONPATH": str(ROOT), "PATH": "/usr/bin:/bin", "PYTHONHASHSEED": "123"})

@@ -1,4 +1,4 @@
-"""The shipped response surrogates (surrogates/data/response_located.pt and
+"""The shipped response surrogates (webgear/surrogates/data/response_located.pt and
 response_located_harmonic.pt, made by ``make response-model``): they load on a fresh clone with
 the installed physics, carry their quality records, and answer for the located design what the
 full model says, within their own stated uncertainty (the harmonic tier: within the accuracy
@@ -10,9 +10,9 @@ import numpy as np
 import pytest
 
 import webgear
-from physics.design import shipped_design
-from physics.evaluate import evaluate
-from surrogates.response_io import read_response_meta
+from webgear.physics.design import shipped_design
+from webgear.physics.evaluate import evaluate
+from webgear.surrogates.response_io import read_response_meta
 
 
 @pytest.fixture(scope="module")
@@ -51,7 +51,7 @@ def test_bundled_model_predicts_the_located_design_like_the_full_model(model):
 
 def test_bundled_file_records_the_physics_that_made_it():
     from importlib import resources
-    path = resources.files("surrogates") / "data" / "response_located.pt"
+    path = resources.files("webgear.surrogates") / "data" / "response_located.pt"
     meta, state = read_response_meta(path)
     assert meta["physics_fingerprint"] and meta["base_design_digest"]
     assert meta["settings"]["bearing"] == "surrogate" and meta["settings"]["options"]["mesh_reuse"] is True
@@ -66,7 +66,7 @@ def harmonic():
 def test_bundled_harmonic_tier_meets_the_targets_where_trusted(harmonic):
     """Its own quality record (``make response-model``'s held-out set): the trusted designs'
     p95 errors within the accuracy targets, the gate measured against the full model."""
-    from surrogates.response_quality import TARGETS
+    from webgear.surrogates.response_quality import TARGETS
     gate = harmonic.quality_["gate"]
     assert gate["n_trusted"] >= 1000 and gate["gate_balanced_accuracy"] > 0.95
     head = gate["trusted"]["headline"]
@@ -85,7 +85,7 @@ def test_bundled_harmonic_tier_predicts_like_the_full_model(harmonic, changes):
     Tolerance: the accuracy targets (imbalance 0.005 absolute; DLC 1 %, LSC 0.5 %, RMS
     acceleration 5 % relative), and imbalance, DLC and LSC within 3 calibrated std; measured:
     0.0007 / 0.07 % / 0.04 % / 0.4 % at most, 1.6 std at most."""
-    from surrogates.response_harmonic import _options_of
+    from webgear.surrogates.response_harmonic import _options_of
     d = shipped_design("located").updated(changes) if changes else shipped_design("located")
     p = harmonic.predict_all(d)
     assert p.feasible[0] and p.trusted[0]

@@ -11,10 +11,10 @@ import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
-from physics.datagen import InProcessExecutor, generate
-from physics.datagen.response import analytic_of
-from physics.datagen.spec import DatasetSpec
-from physics.design import shipped_design
+from webgear.physics.datagen import InProcessExecutor, generate
+from webgear.physics.datagen.response import analytic_of
+from webgear.physics.datagen.spec import DatasetSpec
+from webgear.physics.design import shipped_design
 from webgear.cli.main import main
 
 from response_helpers import TINY_TRAIN, run_cli as _run, tiny_spec
@@ -33,7 +33,7 @@ def trained(tmp_path_factory):
 
 
 def test_train_writes_a_model_with_its_quality_record(trained, capsys):
-    from surrogates.response_io import load_response
+    from webgear.surrogates.response_io import load_response
     m = load_response(trained / "m.pt")
     rec = m.quality_
     assert rec["n_test"] == 3 and "held out" in rec["test_data"]  # 30 % of 10 points
@@ -44,7 +44,7 @@ def test_train_writes_a_model_with_its_quality_record(trained, capsys):
 
 
 def test_predict_json_matches_python_and_exact_part(trained, capsys):
-    from surrogates.response_io import load_response
+    from webgear.surrogates.response_io import load_response
     code, out, err = _run(capsys, ["predict", "--model", str(trained / "m.pt"), "--design", "located",
                                    "--set", "ring.thickness_m=0.004", "--json"])
     assert code == 0, err
@@ -84,8 +84,8 @@ def test_train_refusals_before_work(trained, capsys):
 
 def test_predict_falls_back_to_the_full_model_when_asked(trained, capsys):
     """A design the surrogate refuses (a key outside its space), with --fallback full: answered by
-    the full model at default settings, the same numbers as physics.evaluate (reference, 1e-12)."""
-    from physics.evaluate import evaluate
+    the full model at default settings, the same numbers as webgear.physics.evaluate (reference, 1e-12)."""
+    from webgear.physics.evaluate import evaluate
     code, out, err = _run(capsys, ["predict", "--model", str(trained / "m.pt"), "--design", "located",
                                    "--set", "ring.length_m=0.012", "--fallback", "full", "--json"])
     assert code == 0, err

@@ -1,4 +1,4 @@
-"""The response surrogate's harmonic tier (surrogates.response_harmonic) on a tiny space: the
+"""The response surrogate's harmonic tier (webgear.surrogates.response_harmonic) on a tiny space: the
 harmonic balance's columns beside a dataset (equal to the per-design balance, resumable), the
 tier trained and predicting through the CLI, its gate, save/load, and the full-model fallback of
 a design it does not trust.
@@ -15,10 +15,10 @@ import pandas as pd
 import pytest
 from numpy.testing import assert_allclose
 
-from physics.datagen import InProcessExecutor, generate
-from physics.datagen.response import design_of
-from physics.datagen.spec import DatasetSpec
-from physics.design import shipped_design
+from webgear.physics.datagen import InProcessExecutor, generate
+from webgear.physics.datagen.response import design_of
+from webgear.physics.datagen.spec import DatasetSpec
+from webgear.physics.design import shipped_design
 from webgear.cli.main import main
 
 from response_helpers import TINY_TRAIN, run_cli as _run, tiny_spec
@@ -39,15 +39,15 @@ def trained(tmp_path_factory):
 
 def _balance(point):
     """The per-design path: the dataset's settings, build_model, harmonic_response."""
-    from physics.dynamics.harmonic import harmonic_response
-    from physics.dynamics.model import build_model
-    from surrogates.response_harmonic import _options_of
+    from webgear.physics.dynamics.harmonic import harmonic_response
+    from webgear.physics.dynamics.model import build_model
+    from webgear.surrogates.response_harmonic import _options_of
     base, opts = _options_of(SPEC["settings"] | {"base_design": "located"})
     return harmonic_response(build_model(design_of(base, point), options=opts))
 
 
 def test_dataset_columns_are_the_per_design_balance(trained):
-    from surrogates.response_harmonic import HB_COLUMNS, harmonic_file
+    from webgear.surrogates.response_harmonic import HB_COLUMNS, harmonic_file
     hb = pd.read_parquet(harmonic_file(trained / "ds"))
     data = pd.read_parquet(trained / "ds" / "data.parquet")
     assert list(hb.columns) == ["point", *HB_COLUMNS]
@@ -64,7 +64,7 @@ def test_dataset_harmonic_resumes_from_its_stored_parts(trained, tmp_path, monke
     """An interrupted run keeps its finished parts: a rerun reads them instead of solving again."""
     import shutil
 
-    from surrogates import response_harmonic as rh
+    from webgear.surrogates import response_harmonic as rh
     ds = tmp_path / "ds"
     shutil.copytree(trained / "ds", ds)
     done = pd.read_parquet(rh.harmonic_file(ds))
@@ -81,8 +81,8 @@ def test_dataset_harmonic_resumes_from_its_stored_parts(trained, tmp_path, monke
 
 
 def test_train_harmonic_writes_the_tier_with_its_gate_record(trained):
-    from surrogates.response_harmonic import HarmonicResponseSurrogate
-    from surrogates.response_io import load_response
+    from webgear.surrogates.response_harmonic import HarmonicResponseSurrogate
+    from webgear.surrogates.response_io import load_response
     m = load_response(trained / "m.pt")
     assert isinstance(m, HarmonicResponseSurrogate) and m.tier == "harmonic"
     assert (m.samples, m.parametric) == (96, 8)
@@ -92,7 +92,7 @@ def test_train_harmonic_writes_the_tier_with_its_gate_record(trained):
 
 
 def test_predict_json_carries_the_gate_and_the_balance(trained, capsys):
-    from surrogates.response_io import load_response
+    from webgear.surrogates.response_io import load_response
     code, out, err = _run(capsys, ["predict", "--model", str(trained / "m.pt"), "--design", "located",
                                    "--set", "ring.thickness_m=0.004", "--json"])
     assert code == 0, err
@@ -111,8 +111,8 @@ def test_predict_json_carries_the_gate_and_the_balance(trained, capsys):
 
 
 def test_columns_given_or_computed_predict_alike_and_round_trip(trained, tmp_path):
-    from surrogates.response_harmonic import HB_COLUMNS, with_harmonic
-    from surrogates.response_io import load_response
+    from webgear.surrogates.response_harmonic import HB_COLUMNS, with_harmonic
+    from webgear.surrogates.response_io import load_response
     m = load_response(trained / "m.pt")
     df, _ = with_harmonic(trained / "ds", compute=False)
     given = m.predict_all(df)
@@ -126,7 +126,7 @@ def test_columns_given_or_computed_predict_alike_and_round_trip(trained, tmp_pat
 
 
 def test_untrusted_design_is_flagged_and_falls_back_to_the_full_model(trained, capsys, monkeypatch):
-    from surrogates import response_harmonic as rh
+    from webgear.surrogates import response_harmonic as rh
     real = rh.harmonic_columns
 
     def reaching(*a, **k):  # as if the ring's spline stop reached its clearance
@@ -150,9 +150,9 @@ def test_untrusted_design_is_flagged_and_falls_back_to_the_full_model(trained, c
 
 
 def test_columns_of_other_balance_settings_are_refused(trained):
-    from physics.errors import InputError
-    from surrogates.response_harmonic import with_harmonic
-    from surrogates.response_io import load_response
+    from webgear.physics.errors import InputError
+    from webgear.surrogates.response_harmonic import with_harmonic
+    from webgear.surrogates.response_io import load_response
     m = load_response(trained / "m.pt")
     df, _ = with_harmonic(trained / "ds", compute=False)
     assert df.attrs["harmonic_settings"] == {"samples": 96, "parametric": 8}
@@ -164,8 +164,8 @@ def test_columns_of_other_balance_settings_are_refused(trained):
 def test_harmonic_training_needs_its_columns_or_says_which_command(trained, tmp_path):
     import shutil
 
-    from physics.errors import InputError
-    from surrogates.response_harmonic import harmonic_file, with_harmonic
+    from webgear.physics.errors import InputError
+    from webgear.surrogates.response_harmonic import harmonic_file, with_harmonic
     ds = tmp_path / "ds"
     shutil.copytree(trained / "ds", ds)
     harmonic_file(ds).unlink()
@@ -174,8 +174,8 @@ def test_harmonic_training_needs_its_columns_or_says_which_command(trained, tmp_
 
 
 def test_bundled_harmonic_tier_is_named_by_its_tier():
-    from physics.errors import InputError
-    from surrogates.response_io import bundled_response
+    from webgear.physics.errors import InputError
+    from webgear.surrogates.response_io import bundled_response
     with pytest.raises(InputError, match="tier"):
         bundled_response(tier="medium")
 
@@ -183,8 +183,8 @@ def test_bundled_harmonic_tier_is_named_by_its_tier():
 def test_design_the_balance_refuses_gets_no_numbers_and_says_why(trained, capsys, monkeypatch):
     """A buildable design whose balance cannot be solved (a half open at rest): NaN predictions
     (null in JSON), not trusted, and the reason; never a number from a NaN input."""
-    from surrogates import response_harmonic as rh
-    from surrogates.response_io import load_response
+    from webgear.surrogates import response_harmonic as rh
+    from webgear.surrogates.response_io import load_response
     monkeypatch.setattr(rh, "harmonic_columns", lambda settings, rows, *a, **k: np.full((len(rows), len(rh.HB_COLUMNS)),
                                                                                        np.nan))
     p = load_response(trained / "m.pt").predict_all(shipped_design("located"))
@@ -199,9 +199,9 @@ def test_design_the_balance_refuses_gets_no_numbers_and_says_why(trained, capsys
 def test_trusted_and_flagged_rows_are_answered_by_their_own_ensembles(trained):
     """Trusted rows: the ensemble trained on trusted designs only, with its calibration; flagged
     rows: the one trained on every period-1 design, calibrated on the flagged validation rows."""
-    from surrogates import response_harmonic as rh
-    from surrogates.response_harmonic import HB_COLUMNS, with_harmonic
-    from surrogates.response_io import load_response
+    from webgear.surrogates import response_harmonic as rh
+    from webgear.surrogates.response_harmonic import HB_COLUMNS, with_harmonic
+    from webgear.surrogates.response_io import load_response
     m = load_response(trained / "m.pt")
     info = m.train_info_
     assert 4 <= info["n_regression_trusted"] <= info["n_regression"]
@@ -216,7 +216,7 @@ def test_trusted_and_flagged_rows_are_answered_by_their_own_ensembles(trained):
     t = np.flatnonzero(p.trusted)
 
     def features(frame):  # by hand: the balance's features, the static offsets
-        from surrogates.response_exact import exact_columns
+        from webgear.surrogates.response_exact import exact_columns
         m._hb_now = frame[list(HB_COLUMNS)].to_numpy(float)
         try:
             cols = m.values(frame)
@@ -239,7 +239,7 @@ def test_trusted_and_flagged_rows_are_answered_by_their_own_ensembles(trained):
     assert_allclose(q.std[t][:, keep], want_f[1][:, keep], rtol=1e-12)
     # (the tiny set's period-1 designs are all trusted, so both ensembles learned the same rows):
     # shifting the trusted ensemble's output layer moves the trusted answers only
-    from surrogates.response_net import NumpyEnsemble
+    from webgear.surrogates.response_net import NumpyEnsemble
     net = m.reg_trusted_
     m.reg_trusted_ = NumpyEnsemble(net.weights, net.biases[:-1] + [net.biases[-1] + 0.5])
     p2, q2 = m.predict_all(df), m.predict_all(flagged)
@@ -250,9 +250,9 @@ def test_trusted_and_flagged_rows_are_answered_by_their_own_ensembles(trained):
 
 def test_a_harmonic_model_file_without_the_trusted_regression_is_refused(trained, tmp_path):
     """Files of the earlier single-regression harmonic tier: refused, naming the command that remakes them."""
-    from physics.errors import InputError
-    from surrogates.checkpoint import write_blob
-    from surrogates.response_io import FORMAT, load_response, read_response_meta
+    from webgear.physics.errors import InputError
+    from webgear.surrogates.checkpoint import write_blob
+    from webgear.surrogates.response_io import FORMAT, load_response, read_response_meta
     meta, state = read_response_meta(trained / "m.pt")
     meta["harmonic"].pop("trusted")
     old = {k: v for k, v in state.items() if not k.startswith("reg_trusted.")}
@@ -262,9 +262,9 @@ def test_a_harmonic_model_file_without_the_trusted_regression_is_refused(trained
 
 
 def test_too_few_trusted_training_points_are_refused(trained):
-    from physics.errors import InputError
-    from surrogates.response_harmonic import HarmonicResponseSurrogate, with_harmonic
-    from surrogates.response_io import load_response
+    from webgear.physics.errors import InputError
+    from webgear.surrogates.response_harmonic import HarmonicResponseSurrogate, with_harmonic
+    from webgear.surrogates.response_io import load_response
     m = load_response(trained / "m.pt")
     df, man = with_harmonic(trained / "ds", compute=False)
     df["hb_reach_2"] = 2.0  # no design trusted

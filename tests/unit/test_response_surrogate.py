@@ -1,4 +1,4 @@
-"""The response surrogate (surrogates.response) on a synthetic dataset of the web_design space.
+"""The response surrogate (webgear.surrogates.response) on a synthetic dataset of the web_design space.
 
 The data are points of datasets/specs/web_design.toml with exact feasibility and smooth made-up
 responses (no physics solve: seconds, not minutes); what is tested is the machinery: encoding
@@ -13,13 +13,13 @@ import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
-from physics.datagen.response import ANALYTIC_OUTPUTS, analytic_of, design_of, resolve_settings
-from physics.design import shipped_design
-from physics.errors import InputError
-from physics.space import DesignSpace
-from surrogates.response import ResponseSurrogate
-from surrogates.response_exact import exact_columns
-from surrogates.response_io import PhysicsMismatchWarning, load_response, physics_mismatches, read_response_meta
+from webgear.physics.datagen.response import ANALYTIC_OUTPUTS, analytic_of, design_of, resolve_settings
+from webgear.physics.design import shipped_design
+from webgear.physics.errors import InputError
+from webgear.physics.space import DesignSpace
+from webgear.surrogates.response import ResponseSurrogate
+from webgear.surrogates.response_exact import exact_columns
+from webgear.surrogates.response_io import PhysicsMismatchWarning, load_response, physics_mismatches, read_response_meta
 
 ROOT = Path(__file__).resolve().parents[2]
 N = 400
@@ -167,7 +167,7 @@ def test_save_load_round_trip_is_bit_exact(setup, tmp_path):
 
 
 def test_physics_fingerprint_mismatch_is_refused_or_warned(setup, tmp_path, monkeypatch):
-    import physics.fingerprint as fp
+    import webgear.physics.fingerprint as fp
     _, _, model = setup
     path = model.save(tmp_path / "m.pt")
     monkeypatch.setattr(fp, "PHYSICS_MODEL_VERSION", fp.PHYSICS_MODEL_VERSION + 1)  # the physics changed

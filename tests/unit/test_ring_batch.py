@@ -1,4 +1,4 @@
-"""physics.ring_batch against the per-design path it vectorises.
+"""webgear.physics.ring_batch against the per-design path it vectorises.
 
 Reference: for every row, ``design_of(base, row)`` (the dataset's Design), ``analytic_of`` and
 ``ring_summary`` (the exact quantities) and ``design_of``'s DesignError / the mesh model's clamp
@@ -15,16 +15,16 @@ import pytest
 from numpy.testing import assert_allclose
 
 import webgear  # noqa: F401 -- registers the bearing surrogate the spec names
-from physics.datagen.response import ANALYTIC_OUTPUTS, analytic_of, design_of
-from physics.datagen.sampling import sample
-from physics.datagen.spec import load_spec
-from physics.design import shipped_design
-from physics.errors import InputError
-from physics.mesh.geometry import helical_geometry
-from physics.mesh.tooth import VirtualTooth
-from physics.ring_batch import EXACT_OUTPUTS, exact_batch, exact_quantities, feasibility
-from physics.ring_radial import radial_per_length
-from physics.summary import ring_summary
+from webgear.physics.datagen.response import ANALYTIC_OUTPUTS, analytic_of, design_of
+from webgear.physics.datagen.sampling import sample
+from webgear.physics.datagen.spec import load_spec
+from webgear.physics.design import shipped_design
+from webgear.physics.errors import InputError
+from webgear.physics.mesh.geometry import helical_geometry
+from webgear.physics.mesh.tooth import VirtualTooth
+from webgear.physics.ring_batch import EXACT_OUTPUTS, exact_batch, exact_quantities, feasibility
+from webgear.physics.ring_radial import radial_per_length
+from webgear.physics.summary import ring_summary
 
 RTOL = 1e-10
 

@@ -7,16 +7,16 @@ import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
-from physics.design import LOAD_PATHS, Design
-from physics.dynamics import dofs
-from physics.dynamics.components import LinearBearing
-from physics.dynamics.model import build_model
-from physics.dynamics.settings import ModelOptions
-from physics.errors import DesignError
-from physics.ring import ring_stiffness
-from physics.ring_radial import radial_max_shear_stress
-from physics.space import Categorical, Continuous, DesignSpace
-from physics.summary import design_summary
+from webgear.physics.design import LOAD_PATHS, Design
+from webgear.physics.dynamics import dofs
+from webgear.physics.dynamics.components import LinearBearing
+from webgear.physics.dynamics.model import build_model
+from webgear.physics.dynamics.settings import ModelOptions
+from webgear.physics.errors import DesignError
+from webgear.physics.ring import ring_stiffness
+from webgear.physics.ring_radial import radial_max_shear_stress
+from webgear.physics.space import Categorical, Continuous, DesignSpace
+from webgear.physics.summary import design_summary
 from webgear.cli.main import main
 
 FAST = ModelOptions(mesh="contact_line", bearing=LinearBearing(((3e8, 0.0), (0.0, 3e8)), ((2e4, 0.0), (0.0, 2e4))))

@@ -1,4 +1,4 @@
-"""physics.statics_batch against build_model's own statics (physics.dynamics.statics.solve_statics).
+"""webgear.physics.statics_batch against build_model's own statics (webgear.physics.dynamics.statics.solve_statics).
 
 Reference: for every row, ``build_model(design_of(base, row), options=ModelOptions(mesh_reuse=True,
 bearing='short')).static`` (the journals are held in statics, so the bearing never enters it).
@@ -15,15 +15,15 @@ import pytest
 from numpy.testing import assert_allclose
 
 import webgear  # noqa: F401 -- registers the bearing surrogate the spec names
-from physics.datagen.response import design_of
-from physics.datagen.sampling import sample
-from physics.datagen.spec import load_spec
-from physics.design import shipped_design
-from physics.dynamics.model import build_model
-from physics.dynamics.settings import ModelOptions
-from physics.errors import InputError
-from physics.statics_batch import static_batch
-from physics.statics_table import MeshStiffnessTable, direct_km, space_table
+from webgear.physics.datagen.response import design_of
+from webgear.physics.datagen.sampling import sample
+from webgear.physics.datagen.spec import load_spec
+from webgear.physics.design import shipped_design
+from webgear.physics.dynamics.model import build_model
+from webgear.physics.dynamics.settings import ModelOptions
+from webgear.physics.errors import InputError
+from webgear.physics.statics_batch import static_batch
+from webgear.physics.statics_table import MeshStiffnessTable, direct_km, space_table
 
 OPT = ModelOptions(mesh_reuse=True, bearing="short")
 

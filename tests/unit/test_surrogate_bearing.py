@@ -8,14 +8,14 @@ import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
-from physics.bearing.protocol import BearingModel
-from physics.datagen import DatasetSpec, InProcessExecutor, generate
-from physics.bearing.analytic import ShortBearing
-from physics.errors import InputError
-from physics.space import DesignSpace
-from surrogates.bearing import BearingSurrogate, SurrogateRangeWarning
-from surrogates.model import MLPSurrogate
-from surrogates.train import assess_bearing, train_bearing
+from webgear.physics.bearing.protocol import BearingModel
+from webgear.physics.datagen import DatasetSpec, InProcessExecutor, generate
+from webgear.physics.bearing.analytic import ShortBearing
+from webgear.physics.errors import InputError
+from webgear.physics.space import DesignSpace
+from webgear.surrogates.bearing import BearingSurrogate, SurrogateRangeWarning
+from webgear.surrogates.model import MLPSurrogate
+from webgear.surrogates.train import assess_bearing, train_bearing
 from webgear.cli.main import main
 
 VARS = {"ld": {"low": 0.25, "high": 2.0, "scale": "log"},
@@ -113,8 +113,8 @@ def test_out_of_range_is_an_error_or_an_announced_fallback(trained):
 
 
 def test_validation_split_is_calibrated_to_95_percent(trained, data):
-    from physics.datagen import load_dataset
-    from surrogates.metrics import coverage
+    from webgear.physics.datagen import load_dataset
+    from webgear.surrogates.metrics import coverage
     df, _ = load_dataset(data / "train")
     val = df.iloc[trained.model.val_rows_]
     m, s = trained.model.predict_mean_std(val)

@@ -9,8 +9,8 @@ import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
-from physics.errors import InputError
-from surrogates.bearing import bundled
+from webgear.physics.errors import InputError
+from webgear.surrogates.bearing import bundled
 
 
 @pytest.fixture(scope="module")
@@ -41,7 +41,7 @@ def test_dimensionless_uses_the_numpy_path_and_single_points_agree(surrogate):
 
 
 def test_torch_engine_surrogate_answers_alike():
-    from surrogates.bearing import bundled_torch
+    from webgear.surrogates.bearing import bundled_torch
     a, b = bundled_torch().dimensionless([0.6, 1.1], [0.2, 0.7]), bundled().dimensionless([0.6, 1.1], [0.2, 0.7])
     assert_allclose(a.K, b.K, rtol=1e-12)
     assert_allclose(a.attitude_rad, b.attitude_rad, rtol=1e-12)

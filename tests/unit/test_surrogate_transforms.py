@@ -4,10 +4,10 @@ import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
-from physics.errors import InputError
-from physics.space import DesignSpace
-from surrogates.model import MLPSurrogate
-from surrogates.transforms import InputScaler, OutputTransform, choose_transforms
+from webgear.physics.errors import InputError
+from webgear.physics.space import DesignSpace
+from webgear.surrogates.model import MLPSurrogate
+from webgear.surrogates.transforms import InputScaler, OutputTransform, choose_transforms
 
 
 def _data(n=200, seed=0):

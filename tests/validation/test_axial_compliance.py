@@ -1,6 +1,6 @@
 """The axial load-sharing path against the full model's static solve.
 
-Reference: the closed forms of ``physics.axial`` (the common mode of each member is held by
+Reference: the closed forms of ``webgear.physics.axial`` (the common mode of each member is held by
 its supports alone, so the pinion's mean axial position is F_net / (2 k_p) and the gear rims'
 is F_net / 2 (1/k_w + 1/k_r)). The full model assembles the same springs with the meshes,
 grooves, rings and bearings in its 26-DOF statics; agreement to 1e-9 relative shows the
@@ -13,11 +13,11 @@ import math
 import pytest
 from numpy.testing import assert_allclose
 
-from physics.axial import axial_compliance
-from physics.design import AxialSupport
-from physics.dynamics import dofs
-from physics.dynamics.model import build_model
-from physics.dynamics.settings import ModelOptions
+from webgear.physics.axial import axial_compliance
+from webgear.physics.design import AxialSupport
+from webgear.physics.dynamics import dofs
+from webgear.physics.dynamics.model import build_model
+from webgear.physics.dynamics.settings import ModelOptions
 
 
 def _located(design, k_pinion_N_per_m):

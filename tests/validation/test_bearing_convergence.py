@@ -9,8 +9,8 @@ grid locates only to within a cell, which makes the Reynolds coefficients first 
 import numpy as np
 import pytest
 
-from physics.bearing.grid import Grid
-from physics.bearing.journal import DEFAULT_GRID, ReynoldsBearing
+from webgear.physics.bearing.grid import Grid
+from webgear.physics.bearing.journal import DEFAULT_GRID, ReynoldsBearing
 
 LEVELS = [Grid(40, 6), Grid(80, 12), Grid(160, 24)]
 REFERENCE = Grid(480, 72)

@@ -3,8 +3,8 @@
 import numpy as np
 import pytest
 
-from physics.bearing.grid import Grid
-from physics.bearing.journal import ReynoldsBearing
+from webgear.physics.bearing.grid import Grid
+from webgear.physics.bearing.journal import ReynoldsBearing
 
 # the lattice points where the former 200 x 28 default was worst (0.45-0.76 %)
 WORST = [(0.25, 0.95), (0.7, 0.3), (0.7, 0.95), (1.5, 0.3), (1.5, 0.9), (2.0, 0.9), (1.0, 0.95), (0.25, 0.02)]

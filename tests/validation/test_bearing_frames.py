@@ -7,10 +7,10 @@ import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
-from physics.bearing.film import solve_film
-from physics.bearing.frames import load_direction, seed_eq17, to_global
-from physics.bearing.grid import auto_cluster, plain_mesh
-from physics.bearing.journal import DEFAULT_GRID, journal_coefficients
+from webgear.physics.bearing.film import solve_film
+from webgear.physics.bearing.frames import load_direction, seed_eq17, to_global
+from webgear.physics.bearing.grid import auto_cluster, plain_mesh
+from webgear.physics.bearing.journal import DEFAULT_GRID, journal_coefficients
 
 
 def _direct(jb, load_N, rpm, angle, rotation, grid=DEFAULT_GRID):

@@ -1,4 +1,4 @@
-"""Light and zero loads on a plain journal bearing (physics.bearing.light): the concentric
+"""Light and zero loads on a plain journal bearing (webgear.physics.bearing.light): the concentric
 limits against the closed forms, continuity of the finite-difference solver down to e = 0,
 and equilibria below the model's search range."""
 
@@ -8,12 +8,12 @@ import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
-from physics.bearing.analytic import ShortBearing, concentric_long, concentric_short, ocvirk
-from physics.bearing.grid import Grid
-from physics.bearing.journal import ReynoldsBearing, journal_coefficients
-from physics.bearing.light import E_FLOOR, concentric, film_scaled
-from physics.design import JournalBearing
-from physics.errors import InputError
+from webgear.physics.bearing.analytic import ShortBearing, concentric_long, concentric_short, ocvirk
+from webgear.physics.bearing.grid import Grid
+from webgear.physics.bearing.journal import ReynoldsBearing, journal_coefficients
+from webgear.physics.bearing.light import E_FLOOR, concentric, film_scaled
+from webgear.physics.design import JournalBearing
+from webgear.physics.errors import InputError
 
 JB = JournalBearing(diameter_m=0.04, length_m=0.02, radial_clearance_m=40e-6, viscosity_Pa_s=0.02)
 RPM = 3000.0

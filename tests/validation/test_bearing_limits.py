@@ -7,9 +7,9 @@ import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
-from physics.bearing.analytic import half_sommerfeld_long, ocvirk
-from physics.bearing.grid import Grid
-from physics.bearing.journal import ReynoldsBearing
+from webgear.physics.bearing.analytic import half_sommerfeld_long, ocvirk
+from webgear.physics.bearing.grid import Grid
+from webgear.physics.bearing.journal import ReynoldsBearing
 
 ECC = [0.1, 0.3, 0.5, 0.7]
 

@@ -14,8 +14,8 @@ import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
-from physics.bearing.grid import AxialGrooves
-from physics.bearing.journal import ReynoldsBearing
+from webgear.physics.bearing.grid import AxialGrooves
+from webgear.physics.bearing.journal import ReynoldsBearing
 
 # (S, e, phi deg, Kxx, Kxy, Kyx, Kyy, Bxx, Bxy, Byx, Byy)
 ROWS = {

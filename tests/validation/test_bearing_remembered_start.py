@@ -4,8 +4,8 @@ the answer must not depend on that beyond the search tolerance."""
 import numpy as np
 from numpy.testing import assert_allclose
 
-from physics.bearing.journal import ReynoldsBearing, journal_coefficients
-from physics.bearing.warm import WarmStarts
+from webgear.physics.bearing.journal import ReynoldsBearing, journal_coefficients
+from webgear.physics.bearing.warm import WarmStarts
 
 
 def test_sweep_with_remembered_starts_matches_fresh_solves(ref):

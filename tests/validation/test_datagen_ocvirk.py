@@ -10,8 +10,8 @@ import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
-from physics.bearing.protocol import BearingModel
-from physics.bearing.analytic import ShortBearing
+from webgear.physics.bearing.protocol import BearingModel
+from webgear.physics.bearing.analytic import ShortBearing
 
 MU, OMEGA, R, L, C = 1.0, 1.0, 1.0, 0.1, 1.0
 TH = np.linspace(0.0, 2.0 * np.pi, 200_001)[:-1]

@@ -4,12 +4,12 @@ import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
-from physics.dynamics.components import LinearBearing
-from physics.dynamics.integrate import solve
-from physics.dynamics.model import build_model
-from physics.dynamics.plan import model_system
-from physics.dynamics.reference import ReferenceRHS, solve_reference
-from physics.dynamics.settings import ModelOptions, SolverSettings
+from webgear.physics.dynamics.components import LinearBearing
+from webgear.physics.dynamics.integrate import solve
+from webgear.physics.dynamics.model import build_model
+from webgear.physics.dynamics.plan import model_system
+from webgear.physics.dynamics.reference import ReferenceRHS, solve_reference
+from webgear.physics.dynamics.settings import ModelOptions, SolverSettings
 
 STEADY = ModelOptions(fluctuations=False)
 

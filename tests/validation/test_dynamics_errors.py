@@ -7,12 +7,12 @@ import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
-from physics.dynamics import build_model
-from physics.dynamics.plan import linear_part
-from physics.dynamics.settings import ModelOptions, SolverSettings
-from physics.evaluate import evaluate
-from physics.groove import groove_stiffness
-from physics.mesh.geometry import helical_geometry
+from webgear.physics.dynamics import build_model
+from webgear.physics.dynamics.plan import linear_part
+from webgear.physics.dynamics.settings import ModelOptions, SolverSettings
+from webgear.physics.evaluate import evaluate
+from webgear.physics.groove import groove_stiffness
+from webgear.physics.mesh.geometry import helical_geometry
 
 FAST = SolverSettings(lyapunov=False)
 
@@ -182,8 +182,8 @@ def test_light_load_with_a_timing_error_unloads_one_half_at_rest(ref):
     input torque (reference: the torque balance F_2 r_bp cos(beta_b) = T_in, to 1e-9). The
     journal bearings are linear here, to keep the statics apart from the bearing model (with
     Reynolds bearings the unloaded half's journal sits concentric: test_bearing_light_models)."""
-    from physics.dynamics.components import LinearBearing
-    from physics.mesh.geometry import helical_geometry
+    from webgear.physics.dynamics.components import LinearBearing
+    from webgear.physics.mesh.geometry import helical_geometry
     d = ref.updated({"ring.material": "rigid", "operating.power_kW": 5.0,
                      "bearing.pinion_axial.stiffness_N_per_m": 2e8, "gear_pair.errors.timing_error_m": 5e-6})
     lin = LinearBearing(((3e8, 0.0), (0.0, 3e8)), ((2e4, 0.0), (0.0, 2e4)))

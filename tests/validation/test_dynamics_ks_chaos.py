@@ -16,9 +16,9 @@ import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
-from physics.dynamics.classify import CHAOS_THRESHOLD, classify, distinct_points, section_period
-from physics.dynamics.oscillator import KSParameters, response, responses
-from physics.dynamics.reference import ks_lyapunov_reference
+from webgear.physics.dynamics.classify import CHAOS_THRESHOLD, classify, distinct_points, section_period
+from webgear.physics.dynamics.oscillator import KSParameters, response, responses
+from webgear.physics.dynamics.reference import ks_lyapunov_reference
 
 CASE = KSParameters(zeta=0.05, Fm=0.1, F=(0.2, 0.0, 0.0), a=(0.2, 0.0, 0.0))
 OMEGA_CHAOS = 1.0

@@ -9,15 +9,15 @@ docs/dynamics.md. Regenerate the table with:
 import numpy as np
 import pytest
 
-from physics.dynamics.settings import SolverSettings
-from physics.dynamics.sweep import MATERIALS, material_comparison
+from webgear.physics.dynamics.settings import SolverSettings
+from webgear.physics.dynamics.sweep import MATERIALS, material_comparison
 
 FAST = SolverSettings(lyapunov=False, record_series=False)
 
 
 @pytest.fixture(scope="module")
 def tables():
-    from physics.design import reference_design
+    from webgear.physics.design import reference_design
     d = reference_design()
     return {"floating": material_comparison(d, settings=FAST),
             "located": material_comparison(d, settings=FAST, pinion_axial_N_per_m=1e9)}

@@ -3,11 +3,11 @@
 import numpy as np
 import pytest
 
-from physics.dynamics.integrate import solve
-from physics.dynamics.modal import linearise
-from physics.dynamics.model import build_model
-from physics.dynamics.plan import linear_part, model_system
-from physics.dynamics.settings import ModelOptions, SolverSettings
+from webgear.physics.dynamics.integrate import solve
+from webgear.physics.dynamics.modal import linearise
+from webgear.physics.dynamics.model import build_model
+from webgear.physics.dynamics.plan import linear_part, model_system
+from webgear.physics.dynamics.settings import ModelOptions, SolverSettings
 
 FREE = ModelOptions(stiffness_variation=False, transmission_error=False, fluctuations=False)
 WINDOW = SolverSettings(lyapunov=False, min_transient_periods=0, max_transient_periods=0, window_periods=40,

@@ -5,10 +5,10 @@ import math
 import pytest
 from numpy.testing import assert_allclose
 
-from physics.dynamics.model import build_model
-from physics.dynamics.settings import ModelOptions, SolverSettings
-from physics.evaluate import evaluate
-from physics.mesh.geometry import helical_geometry
+from webgear.physics.dynamics.model import build_model
+from webgear.physics.dynamics.settings import ModelOptions, SolverSettings
+from webgear.physics.evaluate import evaluate
+from webgear.physics.mesh.geometry import helical_geometry
 
 STATIC = ModelOptions(stiffness_variation=False, transmission_error=False, fluctuations=False)
 SHORT = SolverSettings(lyapunov=False, record_series=False, min_window_periods=20, poincare_samples=20)

@@ -4,10 +4,10 @@ import math
 
 from numpy.testing import assert_allclose
 
-from physics.design import ReliefGroove
-from physics.groove import groove_damping, groove_stiffness
-from physics.materials import builtin_materials
-from physics.ring import cowper_kappa
+from webgear.physics.design import ReliefGroove
+from webgear.physics.groove import groove_damping, groove_stiffness
+from webgear.physics.materials import builtin_materials
+from webgear.physics.ring import cowper_kappa
 
 STEEL = builtin_materials()["gear_steel"]
 

@@ -1,4 +1,4 @@
-"""physics.dynamics.harmonic (linear harmonic balance) against the time integration of the full model.
+"""webgear.physics.dynamics.harmonic (linear harmonic balance) against the time integration of the full model.
 
 Independent methods: the frequency-domain solve of the model linearised at its static solution,
 and ETDRK4 over the 850-mesh-period window. With the stiffness variation switched off and every
@@ -19,11 +19,11 @@ import numpy as np
 import pytest
 
 import webgear  # noqa: F401
-from physics.design import shipped_design
-from physics.dynamics.harmonic import harmonic_response
-from physics.dynamics.model import build_model
-from physics.dynamics.settings import ModelOptions
-from physics.evaluate import evaluate
+from webgear.physics.design import shipped_design
+from webgear.physics.dynamics.harmonic import harmonic_response
+from webgear.physics.dynamics.model import build_model
+from webgear.physics.dynamics.settings import ModelOptions
+from webgear.physics.evaluate import evaluate
 
 VARIANTS = ({}, {"ring.thickness_m": 0.004}, {"operating.speed_rpm": 6500.0})
 
@@ -128,7 +128,7 @@ def test_cli_simulate_harmonic(capsys):
 
 def test_open_mesh_is_refused():
     """A half separated at rest is outside the linearisation: a SolverError, not a number."""
-    from physics.errors import SolverError
+    from webgear.physics.errors import SolverError
     d = shipped_design("located").updated({"gear_pair.errors.timing_error_m": 10e-6, "operating.power_kW": 1.0})
     m = build_model(d, options=ModelOptions(mesh_reuse=True, bearing="short"))
     if np.all(np.atleast_1d(m.static["mesh_contact"]) == 1):
@@ -157,7 +157,7 @@ def _parametric_dense(H, K, M, C, G: np.ndarray, dk: np.ndarray, w_m: float, P: 
 def test_woodbury_hill_solve_equals_the_dense_one(name, monkeypatch):
     """Hill's system solved by the Woodbury identity (the 2P diagonal blocks and a 4P x 4P system)
     is the dense 52P x 52P solve: every output equal to 1e-12."""
-    from physics.dynamics import harmonic as hm
+    from webgear.physics.dynamics import harmonic as hm
     model = build_model(shipped_design(name), options=ModelOptions(mesh_reuse=True, bearing="short"))
     fast = hm.harmonic_response(model)
     monkeypatch.setattr(hm, "_parametric", _parametric_dense)

@@ -12,7 +12,7 @@ import numpy as np
 from numba import njit
 from numpy.testing import assert_allclose
 
-from physics.dynamics.kernel import benettin_renormalise, shadow_start
+from webgear.physics.dynamics.kernel import benettin_renormalise, shadow_start
 
 
 @njit(cache=True)

@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
-from physics.mesh.geometry import PlaneOfAction, helical_geometry, plane_of_action, rigid_fluctuation
+from webgear.physics.mesh.geometry import PlaneOfAction, helical_geometry, plane_of_action, rigid_fluctuation
 
 
 def test_reference_pair_geometry(ref):

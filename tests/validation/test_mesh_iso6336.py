@@ -6,10 +6,10 @@ import math
 import pytest
 from numpy.testing import assert_allclose
 
-from physics.design import GearPair
-from physics.errors import InputError
-from physics.mesh.geometry import helical_geometry
-from physics.mesh.iso6336 import iso6336_stiffness
+from webgear.physics.design import GearPair
+from webgear.physics.errors import InputError
+from webgear.physics.mesh.geometry import helical_geometry
+from webgear.physics.mesh.iso6336 import iso6336_stiffness
 
 
 def tr_example() -> GearPair:

@@ -12,11 +12,11 @@ import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
-from physics.mesh.geometry import helical_geometry, plane_of_action, rigid_fluctuation
-from physics.mesh.iso6336 import iso6336_stiffness
-from physics.mesh.ltca import MeshModel, MeshSettings
-from physics.mesh.stiffness import body_radii_m, nominal_normal_load_N
-from physics.mesh.tooth import hertz_compliance
+from webgear.physics.mesh.geometry import helical_geometry, plane_of_action, rigid_fluctuation
+from webgear.physics.mesh.iso6336 import iso6336_stiffness
+from webgear.physics.mesh.ltca import MeshModel, MeshSettings
+from webgear.physics.mesh.stiffness import body_radii_m, nominal_normal_load_N
+from webgear.physics.mesh.tooth import hertz_compliance
 
 MODS = {"gear_pair.modifications.tip_relief_m": 15e-6, "gear_pair.modifications.tip_relief_length_m": 2e-3,
         "gear_pair.modifications.crowning_m": 8e-6, "gear_pair.errors.lead_slope_m": 10e-6}
@@ -137,7 +137,7 @@ def test_convergence_with_slices_fine(ref):
 
 
 def _pair(z1, z2, beta, x1, x2, mn, b_over_mn):
-    from physics.design import GearPair
+    from webgear.physics.design import GearPair
     return GearPair(normal_module_m=mn, teeth_pinion=z1, teeth_gear=z2, normal_pressure_angle_deg=20.0,
                     helix_angle_deg=beta, face_width_m=b_over_mn * mn, addendum_coef=1.0, dedendum_coef=1.25,
                     profile_shift_pinion=x1, profile_shift_gear=x2, backlash_m=0.0, mesh_damping_ratio=0.05,
@@ -145,7 +145,7 @@ def _pair(z1, z2, beta, x1, x2, mn, b_over_mn):
 
 
 def _iso_ratio(pair, positions, seed=0):
-    from physics.materials import builtin_materials
+    from webgear.physics.materials import builtin_materials
     g = helical_geometry(pair)
     m = MeshModel(pair, builtin_materials()["gear_steel"], 0.6 * g.root_diameter_pinion_m / 2,
                   0.6 * g.root_diameter_gear_m / 2)
@@ -161,7 +161,7 @@ def test_iso6336_agreement_across_geometries(geo):
 
 
 def test_iso6336_agreement_random_geometries():
-    from physics.mesh.geometry import geometry_problems
+    from webgear.physics.mesh.geometry import geometry_problems
     rng = np.random.default_rng(1)
     ratios = []
     while len(ratios) < 25:

@@ -1,4 +1,4 @@
-"""physics.mesh.reuse against the direct LTCA (MeshModel.sweep): the same contact problem.
+"""webgear.physics.mesh.reuse against the direct LTCA (MeshModel.sweep): the same contact problem.
 
 The reuse path keeps the bore- and load-independent parts of the compliance matrices and adds
 the gear's fillet term per bore; reference: the direct sweep of a fresh MeshModel. The sums are
@@ -14,11 +14,11 @@ import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
-from physics.design import shipped_design
-from physics.errors import InputError
-from physics.mesh.ltca import MeshModel, MeshSettings
-from physics.mesh.reuse import contact_basis, reused_sweep
-from physics.mesh.stiffness import body_radii_m, mesh_excitation, nominal_normal_load_N
+from webgear.physics.design import shipped_design
+from webgear.physics.errors import InputError
+from webgear.physics.mesh.ltca import MeshModel, MeshSettings
+from webgear.physics.mesh.reuse import contact_basis, reused_sweep
+from webgear.physics.mesh.stiffness import body_radii_m, mesh_excitation, nominal_normal_load_N
 
 BASE = shipped_design("located")
 PAIR = dataclasses.replace(BASE.gear_pair, errors=BASE.gear_pair.errors.contact_part())
@@ -67,12 +67,12 @@ def test_mesh_excitation_series_agree():
 def test_dynamic_responses_of_spec_designs_agree():
     """Three random buildable designs of datasets/specs/web_design.toml, built both ways and
     solved with the same short settings (64 window periods: a comparison, not a result)."""
-    from physics.datagen import DatasetSpec, sample
-    from physics.datagen.response import design_of
-    from physics.tomlio import read_toml
-    from physics.dynamics.integrate import solve
-    from physics.dynamics.model import build_model
-    from physics.dynamics.settings import ModelOptions, SolverSettings
+    from webgear.physics.datagen import DatasetSpec, sample
+    from webgear.physics.datagen.response import design_of
+    from webgear.physics.tomlio import read_toml
+    from webgear.physics.dynamics.integrate import solve
+    from webgear.physics.dynamics.model import build_model
+    from webgear.physics.dynamics.settings import ModelOptions, SolverSettings
     data = read_toml("datasets/specs/web_design.toml")
     data["settings"]["bearing"] = "short"  # the space is what matters here, not the bearing
     spec = DatasetSpec.from_dict(data)

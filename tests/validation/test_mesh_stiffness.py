@@ -11,10 +11,10 @@ import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
-from physics.mesh.geometry import helical_geometry
-from physics.mesh.ltca import MeshModel, MeshSettings
-from physics.mesh.stiffness import body_radii_m, mesh_excitation, nominal_normal_load_N, stagger_phase
-from physics.summary import design_torques
+from webgear.physics.mesh.geometry import helical_geometry
+from webgear.physics.mesh.ltca import MeshModel, MeshSettings
+from webgear.physics.mesh.stiffness import body_radii_m, mesh_excitation, nominal_normal_load_N, stagger_phase
+from webgear.physics.summary import design_torques
 
 
 def test_record_contract(ref):

@@ -13,7 +13,7 @@ import pytest
 from numpy.testing import assert_allclose
 from scipy.integrate import quad
 
-from physics.mesh.tooth import VirtualTooth, hertz_compliance, sainsot_coefficients
+from webgear.physics.mesh.tooth import VirtualTooth, hertz_compliance, sainsot_coefficients
 
 E, NU = 206e9, 0.3
 Ep, G = E / (1 - NU ** 2), E / (2 * (1 + NU))

@@ -11,9 +11,9 @@ import pytest
 from numpy.testing import assert_allclose
 from scipy.integrate import quad, solve_ivp
 
-from physics.design import ElasticRing
-from physics.materials import builtin_materials
-from physics.ring import (
+from webgear.physics.design import ElasticRing
+from webgear.physics.materials import builtin_materials
+from webgear.physics.ring import (
     axial_stiffness_exact,
     axial_stiffness_seed_eq27,
     conical_ring_stiffness,

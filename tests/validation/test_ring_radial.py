@@ -12,9 +12,9 @@ import pytest
 from numpy.testing import assert_allclose
 from scipy.integrate import quad, solve_bvp
 
-from physics.materials import Material, builtin_materials
-from physics.ring import ring_stiffness
-from physics.ring_radial import (
+from webgear.physics.materials import Material, builtin_materials
+from webgear.physics.ring import ring_stiffness
+from webgear.physics.ring_radial import (
     compression_modulus,
     conical_layer_stiffness,
     radial_incompressible_long_bush,

@@ -11,10 +11,10 @@ surrogate's Sommerfeld error (0.65 % at the 99th percentile) -- and the RMS acce
 import numpy as np
 from numpy.testing import assert_allclose
 
-from physics.design import reference_design
-from physics.dynamics.settings import ModelOptions
-from physics.evaluate import evaluate
-from surrogates import bundled
+from webgear.physics.design import reference_design
+from webgear.physics.dynamics.settings import ModelOptions
+from webgear.physics.evaluate import evaluate
+from webgear.surrogates import bundled
 
 
 def test_reference_design_at_8000_rpm_reynolds_vs_surrogate():

@@ -13,12 +13,12 @@ import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
-from physics.bearing.journal import ReynoldsBearing, journal_coefficients
-from physics.bearing.protocol import BearingModel
-from physics.datagen import load_spec
-from physics.design import reference_design
-from physics.errors import InputError
-from surrogates.bearing import bundled
+from webgear.physics.bearing.journal import ReynoldsBearing, journal_coefficients
+from webgear.physics.bearing.protocol import BearingModel
+from webgear.physics.datagen import load_spec
+from webgear.physics.design import reference_design
+from webgear.physics.errors import InputError
+from webgear.surrogates.bearing import bundled
 from webgear.cli.main import main
 
 ROOT = __import__("pathlib").Path(__file__).resolve().parents[2]
@@ -35,7 +35,7 @@ def test_bundled_model_is_small_and_trained_on_the_shipped_spec(sur):
     assert sur.model.space == spec.space
     m = sur.model.manifest_
     assert m["spec_digest"] == spec.digest() and m["evaluator"]["name"] == "bearing.reynolds"
-    size = (ROOT / "surrogates" / "data" / "bearing_reynolds.pt").stat().st_size
+    size = (ROOT / "webgear" / "surrogates" / "data" / "bearing_reynolds.pt").stat().st_size
     assert size < 400_000  # "a few hundred kB at most"
     assert sur.model.members == 5
 

@@ -6,12 +6,12 @@ import argparse
 from pathlib import Path
 from typing import Any
 
-from physics.errors import InputError, Problem
+from webgear.physics.errors import InputError, Problem
 
 from .common import add_force_arg, check_outputs, emit_json, flags_named, print_table
 
 _DESCRIPTION = """\
-Fit the response surrogate (surrogates.response) on a dynamics.full dataset (webgear dataset
+Fit the response surrogate (webgear.surrogates.response) on a dynamics.full dataset (webgear dataset
 generate datasets/specs/web_design.toml): a deep ensemble of MLPs for DLC, LSC, imbalance,
 mean-load imbalance, RMS acceleration, contact-loss and spline-engagement fractions, trained on
 the points that solved ok with period-1 motion, and a classifier ensemble of the motion class
@@ -21,7 +21,7 @@ the space, the base design, the dataset manifest, the physics fingerprint and th
 record. Errors are reported on --test (a held-out dataset) or, without it, on a held-out
 fraction of --data (--holdout).
 
-With --harmonic it fits the harmonic tier instead (surrogates.response_harmonic): the linear
+With --harmonic it fits the harmonic tier instead (webgear.surrogates.response_harmonic): the linear
 harmonic balance of every design (webgear dataset harmonic; computed here first when the dataset
 does not carry it yet, about 30 ms a design) is given to the networks, which learn DLC, LSC and
 RMS acceleration as ratios to the balance's values and the imbalance over the balance's, and
@@ -45,7 +45,7 @@ def _widths(flag: str, text: str) -> tuple[int, ...]:
 
 def _params(args: argparse.Namespace) -> dict[str, Any]:
     """Hyper-parameters checked (named by their flags) before any data is read."""
-    from surrogates.train import check_hyperparameters
+    from webgear.surrogates.train import check_hyperparameters
     params = {"members": args.members, "epochs": args.epochs, "hidden": _widths("--hidden", args.hidden),
               "seed": args.seed, "patience": args.patience, "batch_size": args.batch_size, "lr": args.lr}
     with flags_named(_FLAGS):
@@ -66,7 +66,7 @@ def _params(args: argparse.Namespace) -> dict[str, Any]:
 
 
 def _summary(record: dict[str, Any]) -> None:
-    from surrogates.response_quality import TARGETS
+    from webgear.surrogates.response_quality import TARGETS
     targets = {"imbalance": TARGETS["imbalance_abs_p95"], "dlc_1": TARGETS["dlc_rel_p95"],
                "dlc_2": TARGETS["dlc_rel_p95"], "lsc_1": TARGETS["lsc_rel_p95"], "lsc_2": TARGETS["lsc_rel_p95"],
                "rms_acceleration_1_m_per_s2": TARGETS["rms_acceleration_rel_p95"],
@@ -90,18 +90,18 @@ def _summary(record: dict[str, Any]) -> None:
 
 
 def train_response_cmd(args: argparse.Namespace) -> int:
-    from physics.datagen.store import Store
+    from webgear.physics.datagen.store import Store
     params = _params(args)
     check_outputs(args.force, ("--out", args.out))
     for flag, path in (("--data", args.data), ("--test", args.test)):
         if path is not None:
             with flags_named({"dataset": flag}):
                 Store(Path(path).parent if str(path).endswith(".parquet") else path).manifest()
-    from surrogates.response_quality import assess_response, holdout_rows, response_frame, train_response
+    from webgear.surrogates.response_quality import assess_response, holdout_rows, response_frame, train_response
     with flags_named({"data": "--data", "dataset": "--data"}):
         df, manifest, _, _ = response_frame(args.data)
         if args.harmonic:
-            from surrogates.response_harmonic import with_harmonic
+            from webgear.surrogates.response_harmonic import with_harmonic
             df, manifest = with_harmonic(args.data, progress=not args.json)
             if args.test:
                 with flags_named({"data": "--test", "dataset": "--test"}):
@@ -139,7 +139,7 @@ def train_response_cmd(args: argparse.Namespace) -> int:
     with flags_named({"data": "--test", "dataset": "--test"}):
         record = assess_response(model, test)
         if args.harmonic:
-            from surrogates.response_harmonic import gate_record
+            from webgear.surrogates.response_harmonic import gate_record
             record["gate"] = gate_record(model, test)
     if not args.test:
         record["test_data"] = f"{len(hold)} points held out of {manifest.get('name')} (--holdout {args.holdout})"
@@ -163,7 +163,7 @@ def train_response_cmd(args: argparse.Namespace) -> int:
 
 
 def _gate_summary(g: dict[str, Any]) -> None:
-    from surrogates.response_quality import TARGETS
+    from webgear.surrogates.response_quality import TARGETS
     (ff, fl), (ef, el) = g["gate_confusion"]["counts"]
     print(f"harmonic tier: {g['n_trusted']} of {g['n_period_1']} ok period-1 test designs trusted (no spline stop "
           f"reaches its clearance); gate against the full model: stops free {ff} trusted / {fl} flagged, a stop "

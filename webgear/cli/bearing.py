@@ -9,12 +9,12 @@ from pathlib import Path
 
 import numpy as np
 
-from physics.bearing.grid import AxialGrooves
-from physics.bearing.journal import ReynoldsBearing, journal_coefficients
-from physics.bearing.sweep import COLUMNS, speed_sweep
-from physics.bearing.thrust import seed_stiffness, squeeze_film_damping, squeeze_film_force, supply_force
-from physics.errors import InputError, Problem
-from physics.fileio import atomic_output
+from webgear.physics.bearing.grid import AxialGrooves
+from webgear.physics.bearing.journal import ReynoldsBearing, journal_coefficients
+from webgear.physics.bearing.sweep import COLUMNS, speed_sweep
+from webgear.physics.bearing.thrust import seed_stiffness, squeeze_film_damping, squeeze_film_force, supply_force
+from webgear.physics.errors import InputError, Problem
+from webgear.physics.fileio import atomic_output
 
 from .common import (Refusals, add_design_arg, add_force_arg, check_outputs, design_from_args, emit_json, flags_named,
                      load_model, print_table)
@@ -127,7 +127,7 @@ def _sweep(args: argparse.Namespace) -> int:
     if args.csv:
         _write_csv(rows, Path(args.csv))
     if args.plot:
-        from reports.figures.bearing import speed_sweep_figure
+        from webgear.reports.figures.bearing import speed_sweep_figure
         speed_sweep_figure(rows, args.plot, f"journal bearing of design '{d.meta.name}' "
                            f"(D = {d.bearing.journal.diameter_m * 1e3:g} mm, L = {d.bearing.journal.length_m * 1e3:g} mm, "
                            f"c = {d.bearing.journal.radial_clearance_m * 1e6:g} um)")

@@ -1,4 +1,4 @@
-"""``webgear campaign run|status|worker``: design campaigns, the main job (optimize.campaign)."""
+"""``webgear campaign run|status|worker``: design campaigns, the main job (webgear.optimize.campaign)."""
 
 from __future__ import annotations
 
@@ -9,7 +9,7 @@ from .common import Refusals, emit_json, print_table
 
 _RUN = """\
 Run a design campaign: surrogate -> search -> verification -> refinement -> recommended design.
-The campaign file (optimize/campaigns/located.toml is the default and the documented example)
+The campaign file (webgear/optimize/campaigns/located.toml is the default and the documented example)
 names a base design, a design space, an objective (default: the worst imbalance over the
 timing-error tolerance band), exact and learned constraints and budgets. The search runs optuna
 on the response surrogate (the shipped one when the space and the base design match it, else
@@ -38,7 +38,7 @@ def _quiet_optuna() -> None:
 
 
 def _run(args: argparse.Namespace) -> int:
-    from optimize.campaign import run_campaign
+    from webgear.optimize.campaign import run_campaign
     _quiet_optuna()
     result = run_campaign(args.config, out=args.out, resume=args.resume, quick=args.quick,
                           from_scratch=args.from_scratch, progress=not args.json, storage=args.storage)
@@ -89,7 +89,7 @@ def _pair(v: Any) -> str:
 
 
 def _status(args: argparse.Namespace) -> int:
-    from optimize.campaign import campaign_status
+    from webgear.optimize.campaign import campaign_status
     st = campaign_status(args.run_dir)
     if args.json:
         emit_json(st)
@@ -104,7 +104,7 @@ def _status(args: argparse.Namespace) -> int:
 
 
 def _worker(args: argparse.Namespace) -> int:
-    from optimize.campaign import join_worker
+    from webgear.optimize.campaign import join_worker
     _quiet_optuna()
     r = Refusals()
     r.needs("--study", bool(args.study) or not args.storage, "--storage", "a storage URL needs the study name")
@@ -123,7 +123,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     s = p.add_subparsers(dest="action", metavar="ACTION", required=True)
     r = s.add_parser("run", help="run (or resume) a campaign", description=_RUN,
                      formatter_class=argparse.RawDescriptionHelpFormatter)
-    r.add_argument("config", help="campaign TOML file (e.g. optimize/campaigns/located.toml) or a shipped "
+    r.add_argument("config", help="campaign TOML file (e.g. webgear/optimize/campaigns/located.toml) or a shipped "
                    "campaign's name (located)")
     r.add_argument("--out", help="run folder (default runs/NAME, NAME from the campaign file)")
     r.add_argument("--resume", action="store_true", help="continue an interrupted run in --out")

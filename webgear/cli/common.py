@@ -17,8 +17,8 @@ from typing import Any, Iterable, Iterator
 
 import numpy as np
 
-from physics.design import Design, load_design, shipped_designs
-from physics.errors import InputError, Problem
+from webgear.physics.design import Design, load_design, shipped_designs
+from webgear.physics.errors import InputError, Problem
 
 _UNITS = (  # key suffix -> printed unit, longest first
     ("_Nms_per_rad", "N m s/rad"), ("_Nm_per_rad", "N m/rad"), ("_Ns_per_m", "N s/m"), ("_N_per_m", "N/m"),
@@ -93,7 +93,7 @@ def print_table(headers: list[str], rows: Iterable[Iterable[Any]]) -> None:
 
 def add_design_arg(p: argparse.ArgumentParser, positional: bool = False) -> None:
     """``--design FILE|NAME`` (and, for ``design show``/``check``, the same as a positional),
-    plus ``--set KEY=VALUE`` overrides. NAME is a design shipped in ``physics/data``."""
+    plus ``--set KEY=VALUE`` overrides. NAME is a design shipped in ``webgear/physics/data``."""
     names = ", ".join(shipped_designs())
     text = f"design TOML file, or the name of a shipped design ({names}; default reference)"
     if positional:
@@ -307,6 +307,6 @@ def _writable(folder: Path) -> bool:
 def load_model(flag: str, path: str) -> Any:
     """A bearing surrogate from a model file (or ``bundled``); a missing, corrupt or foreign
     file is one problem naming ``flag``."""
-    from surrogates.bearing import BearingSurrogate
+    from webgear.surrogates.bearing import BearingSurrogate
     with flags_named({"model": flag}):
         return BearingSurrogate.load(path)

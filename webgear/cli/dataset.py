@@ -11,11 +11,11 @@ from typing import Any
 
 import numpy as np
 
-from physics.errors import InputError, Problem
+from webgear.physics.errors import InputError, Problem
 
 from .common import Output, Refusals, add_force_arg, check_outputs, emit_json, flags_named, print_table
 
-# physics.datagen (scipy.stats, pyarrow) is imported inside the commands to keep every other
+# webgear.physics.datagen (scipy.stats, pyarrow) is imported inside the commands to keep every other
 # webgear command quick to start
 
 
@@ -38,7 +38,7 @@ def _option_problems(args: argparse.Namespace) -> None:
 
 
 def _executor(args: argparse.Namespace) -> Any:
-    from physics.datagen import DaskExecutor, InProcessExecutor, LocalPoolExecutor
+    from webgear.physics.datagen import DaskExecutor, InProcessExecutor, LocalPoolExecutor
     retries = 3 if args.retries is None else args.retries
     with flags_named({"workers": "--workers", "dask_local": "--dask-local", "scheduler": "--scheduler"}):
         if args.in_process:
@@ -61,7 +61,7 @@ def default_out(name: str) -> Path:
 
 
 def _generate(args: argparse.Namespace) -> int:
-    from physics.datagen import generate, load_spec
+    from webgear.physics.datagen import generate, load_spec
     _option_problems(args)
     with flags_named({"file": "spec"}):
         spec = load_spec(args.spec)  # every problem of the spec is reported before any work
@@ -80,8 +80,8 @@ def _generate(args: argparse.Namespace) -> int:
 
 
 def _check(args: argparse.Namespace) -> int:
-    from physics.datagen import load_spec
-    from physics.datagen.spec import memory_bytes
+    from webgear.physics.datagen import load_spec
+    from webgear.physics.datagen.spec import memory_bytes
     with flags_named({"file": "spec"}):
         spec = load_spec(args.spec)
     ev = spec.build_evaluator()
@@ -98,7 +98,7 @@ def _check(args: argparse.Namespace) -> int:
 
 def dataset_info(path: str | Path) -> dict[str, Any]:
     """Counts, column ranges, failures and the manifest of a dataset folder."""
-    from physics.datagen import load_dataset
+    from webgear.physics.datagen import load_dataset
     df, manifest = load_dataset(path, complete=False)
     ok = df[df["status"] == "ok"] if len(df) else df
     ranges: dict[str, Any] = {}
@@ -169,11 +169,11 @@ def _info(args: argparse.Namespace) -> int:
 def _harmonic(args: argparse.Namespace) -> int:
     import time
 
-    from surrogates.response_harmonic import harmonic_dataset, harmonic_file
+    from webgear.surrogates.response_harmonic import harmonic_dataset, harmonic_file
     if args.workers is not None and args.workers < 1:
         raise InputError(Problem("--workers", args.workers, "must be an integer >= 1"))
     with flags_named({"dataset": "path", "data": "path"}):
-        from surrogates.response_quality import response_frame
+        from webgear.surrogates.response_quality import response_frame
         df, _, _, _ = response_frame(args.path)
     target = harmonic_file(args.path)
     existed = target.exists()
@@ -228,7 +228,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     i.add_argument("--json", action="store_true", help="machine-readable output")
     i.set_defaults(func=_info)
     h = s.add_parser("harmonic", help="add the harmonic balance of every buildable point (for train response --harmonic)",
-                     description="Solve the linear harmonic balance (physics.dynamics.harmonic: the model linearised at "
+                     description="Solve the linear harmonic balance (webgear.physics.dynamics.harmonic: the model linearised at "
                                  "its static solution, Hill's method over 8 mesh harmonics, 96 samples a mesh cycle) "
                                  "of every buildable point of a dynamics.full dataset, with the dataset's own settings, "
                                  "and store its outputs beside the data (harmonic_s96_p8.parquet). The response "

@@ -6,7 +6,7 @@ import argparse
 
 from pathlib import Path
 
-from physics.summary import design_summary
+from webgear.physics.summary import design_summary
 
 from .common import add_design_arg, add_force_arg, check_outputs, design_from_args, emit_json, print_tree, updated_by
 

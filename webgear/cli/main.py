@@ -24,7 +24,7 @@ def build_parser():
     import pkgutil
 
     import webgear.cli as cli_pkg
-    from physics import __version__
+    from webgear.physics import __version__
 
     class Parser(argparse.ArgumentParser):
         """argparse with a one-line error (the usage is one --help away)."""
@@ -45,7 +45,7 @@ def build_parser():
 
 
 def _run(argv: list[str] | None) -> int:
-    from physics.errors import WebgearError
+    from webgear.physics.errors import WebgearError
     parser = build_parser()
     args = parser.parse_args(argv)
     if not getattr(args, "func", None):

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import argparse
 
-from physics.materials import RIGID, library, load_materials, search_catalogue
+from webgear.physics.materials import RIGID, library, load_materials, search_catalogue
 
 from .common import emit_json, flags_named, print_table
 

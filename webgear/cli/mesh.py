@@ -6,10 +6,10 @@ import argparse
 import math
 from typing import Any
 
-from physics.errors import InputError, Problem
-from physics.mesh.geometry import rigid_fluctuation
-from physics.mesh.ltca import SOLVERS, MeshSettings
-from physics.mesh.stiffness import mesh_excitation
+from webgear.physics.errors import InputError, Problem
+from webgear.physics.mesh.geometry import rigid_fluctuation
+from webgear.physics.mesh.ltca import SOLVERS, MeshSettings
+from webgear.physics.mesh.stiffness import mesh_excitation
 
 from .common import add_design_arg, add_force_arg, check_outputs, design_from_args, emit_json, flags_named, print_table
 
@@ -76,7 +76,7 @@ def _run(args: argparse.Namespace) -> int:
         mesh = mesh_excitation(d, n_harmonics=args.harmonics, positions=args.positions, load_N=args.load_N,
                                settings=settings)
     if args.plot:
-        from reports.figures.mesh import plot_mesh
+        from webgear.reports.figures.mesh import plot_mesh
         plot_mesh(mesh, args.plot, overwrite=args.force)
     report = mesh_report(mesh)
     if args.json:

@@ -7,7 +7,7 @@ from typing import Any
 
 import numpy as np
 
-from physics.errors import InputError
+from webgear.physics.errors import InputError
 
 from .common import add_design_arg, design_from_args, emit_json, flags_named, print_table
 
@@ -21,10 +21,10 @@ built. The JSON keys are those of 'webgear simulate --json' for the outputs it p
 A design outside the model's trained space (a variable or a ring-material property outside
 its range, or a base design that differs outside the space) is refused with exit code 2 and
 one line naming it; with --fallback full it is answered by the full model instead
-(physics.evaluate with default settings), and the output says so.
+(webgear.physics.evaluate with default settings), and the output says so.
 
 --model bundled is the fast tier (microseconds a design); --model bundled-harmonic the harmonic
-tier (surrogates.response_harmonic: the design's linear harmonic balance plus the networks, tens
+tier (webgear.surrogates.response_harmonic: the design's linear harmonic balance plus the networks, tens
 of milliseconds, within the accuracy targets where it is trusted). The harmonic tier adds
 "trusted" (false where a spline stop reaches its clearance in the motion, which the linear
 balance cannot follow), "stop_reach" and "harmonic_balance"; with --fallback full an untrusted
@@ -38,7 +38,7 @@ SINGLE = ("imbalance", "mean_load_imbalance", "thrust_film_min_ratio")
 
 
 def _load(path: str, on_mismatch: str) -> Any:
-    from surrogates.response_io import bundled_response, load_response
+    from webgear.surrogates.response_io import bundled_response, load_response
     with flags_named({"model": "--model"}):
         if path == "bundled":
             return bundled_response(on_mismatch)
@@ -62,7 +62,7 @@ def keyed(outputs: list[str], row: np.ndarray) -> dict[str, Any]:
 
 def prediction_dict(model: Any, design: Any) -> dict[str, Any]:
     """The surrogate's answer for one design (the JSON of ``webgear predict``)."""
-    from surrogates.response import CLASSES
+    from webgear.surrogates.response import CLASSES
     p = model.predict_all(design)
     feasible = bool(p.feasible[0])
     out = {"design": design.meta.name, "source": "surrogate", "tier": getattr(model, "tier", "fast"),
@@ -85,10 +85,10 @@ def prediction_dict(model: Any, design: Any) -> dict[str, Any]:
 
 
 def _fallback(design: Any, why: str) -> dict[str, Any]:
-    from physics.evaluate import evaluate
+    from webgear.physics.evaluate import evaluate
     r = evaluate(design)
     out = r.to_dict()
-    return {"design": design.meta.name, "source": f"full model (physics.evaluate, default settings): {why}",
+    return {"design": design.meta.name, "source": f"full model (webgear.physics.evaluate, default settings): {why}",
             "feasible": True, "infeasible_reason": None, **out}
 
 

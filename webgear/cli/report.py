@@ -1,5 +1,5 @@
 """``webgear report campaign|paper``: design reports as one self-contained HTML file and a PDF
-(``reports.render``; the PDF is headless Chromium's print of the HTML)."""
+(``webgear.reports.render``; the PDF is headless Chromium's print of the HTML)."""
 
 from __future__ import annotations
 
@@ -22,7 +22,7 @@ Write the report of the seed paper's studies re-run with webgear, beside what th
 
 
 def _write(doc: Any, out: Path, pdf: str | None, as_json: bool, t0: float) -> int:
-    from reports.render import render_html, render_pdf
+    from webgear.reports.render import render_html, render_pdf
     html = render_html(doc, out)
     result: dict[str, Any] = {"html": str(html), "html_bytes": html.stat().st_size, "pdf": None, "pages": None,
                               "sections": doc.section_titles()}
@@ -47,7 +47,7 @@ def _pages(pdf: Path) -> int | None:
 
 
 def _campaign(args: argparse.Namespace) -> int:
-    from reports.campaign import campaign_report
+    from webgear.reports.campaign import campaign_report
     t0 = time.perf_counter()
     run = Path(args.run_dir)
     out = Path(args.out) if args.out else run / "report.html"
@@ -58,10 +58,10 @@ def _campaign(args: argparse.Namespace) -> int:
 
 
 def _paper(args: argparse.Namespace) -> int:
-    from physics.errors import InputError, Problem
+    from webgear.physics.errors import InputError, Problem
     t0 = time.perf_counter()
     try:
-        from reports.paper import paper_report
+        from webgear.reports.paper import paper_report
     except ImportError as err:
         raise InputError(Problem("report paper", "", f"is not available in this installation ({err})"))
     out = Path(args.out or "paper_report.html")

@@ -4,10 +4,10 @@ from __future__ import annotations
 
 import argparse
 
-from physics.design import LOAD_PATHS
-from physics.errors import DesignError
-from physics.materials import RIGID
-from physics.summary import ring_summary
+from webgear.physics.design import LOAD_PATHS
+from webgear.physics.errors import DesignError
+from webgear.physics.materials import RIGID
+from webgear.physics.summary import ring_summary
 
 from .common import add_design_arg, design_from_args, emit_json, print_table
 

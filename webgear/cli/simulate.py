@@ -8,11 +8,11 @@ import io
 
 import numpy as np
 
-from physics.dynamics.settings import ModelOptions, SolverSettings
-from physics.dynamics.sweep import ALIASES, MATERIALS, SEED_TABLE3, sweep
-from physics.errors import InputError, Problem
-from physics.evaluate import evaluate
-from physics.fileio import write_atomic
+from webgear.physics.dynamics.settings import ModelOptions, SolverSettings
+from webgear.physics.dynamics.sweep import ALIASES, MATERIALS, SEED_TABLE3, sweep
+from webgear.physics.errors import InputError, Problem
+from webgear.physics.evaluate import evaluate
+from webgear.physics.fileio import write_atomic
 
 from .common import (Output, Refusals, add_design_arg, add_force_arg, check_outputs, design_from_args, emit_json,
                      flags_named, load_model, parse_value, print_table, suggest, updated_by)
@@ -97,8 +97,8 @@ def _design(args):
 
 def _harmonic(args: argparse.Namespace) -> int:
     """``simulate --harmonic``: the linear harmonic balance instead of the time integration."""
-    from physics.dynamics.harmonic import harmonic_response
-    from physics.dynamics.model import build_model
+    from webgear.physics.dynamics.harmonic import harmonic_response
+    from webgear.physics.dynamics.model import build_model
     d = _design(args)
     h = harmonic_response(build_model(d, options=_options(args)), parametric=args.parametric)
     out = {"design": d.meta.name, "method": "linear harmonic balance", "parametric_harmonics": args.parametric,
@@ -156,7 +156,7 @@ def _simulate(args: argparse.Namespace) -> int:
         batch = None
         r = evaluate(d, options=_options(args), settings=settings)
     if args.plot:
-        from reports.figures.dynamics import plot_simulation
+        from webgear.reports.figures.dynamics import plot_simulation
         plot_simulation(r, args.plot, title=f"{d.meta.name}: {d.ring.material}, {d.operating.power_kW:g} kW, "
                                             f"{d.operating.speed_rpm:g} rpm", overwrite=args.force)
     out = r.to_dict(series=args.series)
@@ -196,7 +196,7 @@ def sweepable(design) -> dict[str, type]:
     import dataclasses
     import typing
 
-    from physics.design import Design
+    from webgear.physics.design import Design
     out: dict[str, type] = {}
 
     def walk(cls, prefix):
@@ -292,7 +292,7 @@ def _sweep(args: argparse.Namespace) -> int:
         w.writerows(rows)
         write_atomic(args.csv, buf.getvalue(), overwrite=args.force)
     if args.plot:
-        from reports.figures.dynamics import plot_sweep
+        from webgear.reports.figures.dynamics import plot_sweep
         plot_sweep(sr, args.plot, overwrite=args.force)
     if args.json:
         emit_json({"design": d.meta.name, "param": args.param, "key": sr.key, "rows": rows,
@@ -342,7 +342,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--series", action="store_true", help="include the window's time series in --json (needs --json)")
     p.add_argument("--harmonic", action="store_true",
                    help="instead of integrating, solve the model linearised at its static solution in the frequency "
-                        "domain (physics.dynamics.harmonic: no tooth separation, spline stops kept in their static "
+                        "domain (webgear.physics.dynamics.harmonic: no tooth separation, spline stops kept in their static "
                         "state; within 1-2 %% of the integrated DLC where that holds; milliseconds)")
     p.add_argument("--parametric", type=int, default=8, metavar="N",
                    help="with --harmonic: mesh harmonics solved with the stiffness variation's parametric coupling "

@@ -7,8 +7,8 @@ import json
 from pathlib import Path
 from typing import Any
 
-from physics.errors import InputError, Problem
-from physics.fileio import write_atomic
+from webgear.physics.errors import InputError, Problem
+from webgear.physics.fileio import write_atomic
 
 from .common import add_force_arg, check_outputs, emit_json, flags_named, print_table
 
@@ -22,7 +22,7 @@ _FLAGS = {"members": "--members", "epochs": "--epochs", "hidden": "--hidden", "s
 
 def _params(args: argparse.Namespace) -> dict[str, Any]:
     """The hyper-parameters, checked (with the flags' names) before any data is read."""
-    from surrogates.train import check_hyperparameters
+    from webgear.surrogates.train import check_hyperparameters
     try:
         hidden = tuple(int(h) for h in args.hidden.split(","))
     except ValueError:
@@ -36,7 +36,7 @@ def _params(args: argparse.Namespace) -> dict[str, Any]:
 
 def _datasets(args: argparse.Namespace) -> None:
     """``--data`` and ``--test`` are dataset folders (checked before training starts)."""
-    from physics.datagen.store import Store
+    from webgear.physics.datagen.store import Store
     for flag, path in (("--data", args.data), ("--test", args.test)):
         if path is not None:
             with flags_named({"dataset": flag}):
@@ -44,7 +44,7 @@ def _datasets(args: argparse.Namespace) -> None:
 
 
 def _table(report: dict[str, Any]) -> None:
-    from surrogates.metrics import TARGETS
+    from webgear.surrogates.metrics import TARGETS
     rows = []
     for k, e in report["errors"].items():
         unit = "deg" if k == "attitude_deg" else ("rel." if k == "sommerfeld" else "of |matrix|")
@@ -57,7 +57,7 @@ def _table(report: dict[str, Any]) -> None:
 
 
 def _bearing(args: argparse.Namespace) -> int:
-    from surrogates.train import assess_bearing, bearing_frame, train_bearing
+    from webgear.surrogates.train import assess_bearing, bearing_frame, train_bearing
     if args.learning_curve and args.n_train is not None:
         raise InputError(Problem("--n-train", args.n_train, "contradicts --learning-curve: the curve's sizes are the "
                                  "training-set sizes; give one"))
@@ -108,7 +108,7 @@ def _bearing(args: argparse.Namespace) -> int:
 
 
 def _curve(args: argparse.Namespace, params: dict[str, Any]) -> int:
-    from surrogates.train import learning_curve
+    from webgear.surrogates.train import learning_curve
     if not args.test:
         raise InputError(Problem("--test", None, "is required with --learning-curve (a held-out dataset)"))
     try:

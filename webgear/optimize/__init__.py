@@ -1,0 +1,12 @@
+"""optimize: design campaigns on the response surrogate, verified on the full model.
+
+A campaign (``webgear/optimize/campaigns/*.toml``) states a base design, a design space, an objective,
+constraints and budgets; the search runs optuna on the surrogate and the best distinct
+candidates go to the full model with the Reynolds bearings. See docs/optimize.md.
+"""
+
+from webgear.physics.plugins import register_bearing_model
+
+# a campaign's datasets use the learned bearing (dynamics.full's `bearing = "surrogate"`), as
+# `import webgear` registers it; optimize may import surrogates, physics may not
+register_bearing_model("surrogate", "webgear.surrogates.bearing:bundled")

@@ -1,0 +1,569 @@
+"""``run_campaign``: the main job -- surrogate, search, verification, refinement, recommendation.
+
+Stages (each recorded in the run folder's manifest, resumed where it stopped; see
+``webgear.optimize.runfolder``):
+
+1. ``surrogate``: the shipped response surrogate when the campaign's space and base design are
+   the ones it was trained on (and not ``from_scratch``); else the campaign's own full-model
+   points (``webgear.optimize.data``: Sobol' candidates of the search at every band point) and a
+   surrogate trained on them.
+2. ``baseline``: the base design and the best catalogue material at the base geometry, verified
+   with the full model (Reynolds bearings) at every scenario; the learned bearing's own effect
+   on the responses, measured once at the base design.
+3. ``search-rK``: an optuna study on the surrogate (``webgear.optimize.search``), trials asked and told in
+   batches by ``webgear.optimize.storage.run_trials`` until the budget of complete trials.
+4. ``verify-rK``: the top-k distinct feasible candidates verified with the full model
+   (``webgear.optimize.verify``); the verified values are written back into the study (a study user
+   attribute per trial) and into a second study ``NAME-verified``, and added to the data.
+5. ``data-rK`` / ``train-rK`` (refinement): where verification disagreed with the prediction
+   beyond its uncertainty (plus the learned bearing's effect) or a verified candidate was
+   infeasible, new full-model points in a trust region around the incumbent, a surrogate trained
+   on all the campaign's points, and another search in that region -- until the verified best
+   improves by less than ``budget.tolerance`` or the rounds run out.
+6. ``finish``: the best verified feasible design as ``recommended.toml`` (with the base design's
+   nominal errors) and ``summary.json``.
+
+Determinism: the sampler is re-created before every batch with a seed derived from the campaign
+seed, the round and the number of complete trials, so a run interrupted at any point and resumed
+asks the same trials as an uninterrupted one (trials left RUNNING by the interrupted process are
+failed and asked again with the same parameters).
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from webgear.physics.datagen.store import write_json_atomic as write_json
+from webgear.physics.errors import InputError, Problem
+
+from .campaign_parts import (_Bar, _EpochBar, _best_trial, _better, _complete, _feasible, _quality_head,
+                             _search_of, _shown, _space_spec, _table_of)
+from .config import constrained
+from .runfolder import RunFolder
+
+SHIPPED = {"located": "webgear/optimize/campaigns/located.toml"}
+
+
+@dataclass
+class CampaignResult:
+    """What ``run_campaign`` returns: the run folder, the summary (summary.json), the status
+    ("complete", or "no feasible design" when nothing verified feasible) and stage timings."""
+
+    run_dir: Path
+    summary: dict[str, Any]
+    status: str
+    timings_s: dict[str, float] = field(default_factory=dict)
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"run_dir": str(self.run_dir), "status": self.status, "timings_s": self.timings_s,
+                "summary": self.summary}
+
+
+def resolve_config(config: Any) -> Path:
+    """A campaign file path, or a shipped campaign's name."""
+    from importlib import resources
+    text = str(config)
+    if text in SHIPPED and not Path(text).exists():
+        with resources.as_file(resources.files("webgear.optimize") / "campaigns" / f"{text}.toml") as p:
+            return Path(p)
+    p = Path(text)
+    if not p.is_file():
+        raise InputError(Problem("config", text, "is neither a campaign file nor a shipped campaign (" +
+                                 ", ".join(SHIPPED) + ")"))
+    return p
+
+
+def campaign_digest(spec: Any, quick: bool, from_scratch: bool) -> str:
+    d = spec.to_dict()
+    d.pop("source", None)
+    d.pop("storage", None)   # where the trials live is not what the campaign is
+    text = json.dumps({"spec": d, "quick": quick, "from_scratch": from_scratch}, sort_keys=True, default=str)
+    return hashlib.sha256(text.encode()).hexdigest()[:16]
+
+
+def load(config: Any, quick: bool = False) -> Any:
+    """The checked campaign of ``config`` (a path or a shipped name), shrunk by ``--quick``."""
+    from .config import load_campaign
+    return load_campaign(resolve_config(config), quick=quick)
+
+
+def _seed(*parts: Any) -> int:
+    """A 31-bit seed derived from the campaign seed and a stage's coordinates."""
+    h = hashlib.sha256(json.dumps(parts, default=str).encode()).digest()
+    return int.from_bytes(h[:4], "little") & 0x7FFFFFFF
+
+
+def run_campaign(config: Any, out: Any = None, *, resume: bool = False, quick: bool = False,
+                 from_scratch: bool = False, progress: bool = True, storage: str | None = None) -> CampaignResult:
+    """Run (or with ``resume`` continue) the campaign ``config`` into the run folder ``out``
+    (default ``runs/NAME``); see the module docstring. Every input is checked before any work.
+    ``storage``: a database URL without its password (``postgresql+psycopg://user@host/db``) in
+    place of the file's ``[storage]``; the password comes from the environment."""
+    spec = config if hasattr(config, "budget") else load(config, quick)
+    if hasattr(config, "budget") and quick:
+        from .config import quick as quick_spec
+        spec = quick_spec(spec)
+    if storage is not None:
+        from dataclasses import replace
+
+        from .specs import StorageSpec
+        from .storage import check_no_password
+        check_no_password(storage, "--storage")
+        spec = replace(spec, storage=StorageSpec(kind="rdb", url=storage))
+    runner = Runner(spec, Path(out) if out is not None else Path("runs") / spec.name, resume=resume, quick=quick,
+                    from_scratch=from_scratch, progress=progress)
+    return runner.run()
+
+
+class Runner:
+    """One campaign run (``run_campaign``); each method is a stage, resumable from the manifest."""
+
+    def __init__(self, spec: Any, out: Path, *, resume: bool, quick: bool, from_scratch: bool, progress: bool):
+        from webgear.physics.design import load_design
+        from .storage import check_url
+        self.spec, self.quick, self.from_scratch, self.progress = spec, quick, from_scratch, progress
+        self.base = load_design(spec.base_design)
+        self.space_spec = _space_spec(spec, self.base)
+        if spec.storage.kind == "rdb":
+            check_url(spec.storage.url)   # an unreachable server is refused before any work
+        self.folder = RunFolder(out, campaign_digest(spec, quick, from_scratch), resume=resume)
+        write_json(self.folder.file("campaign.json"), {"spec": spec.to_dict(), "quick": quick,
+                                                        "from_scratch": from_scratch})
+        self.stage: str | None = None
+        self.t0: float | None = None
+        self._storage: Any = None
+
+    def storage(self) -> Any:
+        """The campaign's optuna storage, opened once per run (``close`` releases it)."""
+        if self._storage is None:
+            from .storage import open_storage
+            self._storage = open_storage(self.spec.storage, self.folder.path)
+        return self._storage
+
+    def close(self) -> None:
+        """Release the storage (a database's connections; a journal file holds none)."""
+        if self._storage is not None:
+            from .storage import close_storage
+            close_storage(self._storage)
+            self._storage = None
+
+    # --- plumbing ---------------------------------------------------------------------------
+    def _begin(self, stage: str) -> bool:
+        """True when ``stage`` must run (it is not done yet)."""
+        if self.folder.done(stage):
+            return False
+        self.stage, self.t0 = stage, self.folder.start(stage)
+        return True
+
+    def _end(self, info: dict[str, Any]) -> None:
+        self.folder.finish(self.stage, self.t0, info)
+        self.stage = self.t0 = None
+
+    def executor(self) -> Any:
+        from webgear.physics.datagen import DaskExecutor, InProcessExecutor, LocalPoolExecutor
+        e = self.spec.executor
+        if e.kind == "serial":
+            return InProcessExecutor()
+        if e.kind == "dask":
+            return DaskExecutor(scheduler=e.address, local_workers=e.workers if e.address is None else None)
+        return LocalPoolExecutor(e.workers)
+
+    def run(self) -> CampaignResult:
+        try:
+            result = self._run()
+        except KeyboardInterrupt:
+            self.folder.interrupted(self.stage, self.t0, "interrupted (Ctrl-C): continue with --resume")
+            raise
+        except BaseException as err:
+            self.folder.interrupted(self.stage, self.t0, f"{type(err).__name__}: {err}")
+            raise
+        finally:
+            self.close()
+        self.folder.close(result.status)
+        return result
+
+    def _run(self) -> CampaignResult:
+        from .problem import SearchProblem
+        if self.spec.budget.rank_pool:
+            self.harmonic_tier()  # refused before any work when the shipped harmonic tier does not serve
+        surrogate = self.surrogate_stage()
+        spec_r = self.spec
+        problem = SearchProblem.from_spec(spec_r, surrogate.space, surrogate.base)
+        self.baseline_stage(problem, surrogate)
+        best = None
+        frames_note = []
+        for r in range(self.spec.budget.refine_rounds + 1):
+            study = self.search_stage(r, problem, surrogate)
+            table = self.verify_stage(r, problem, surrogate, study)
+            prev = best
+            best = _better(best, table)
+            improved = prev is None or (best is not None and prev["objective"] - best["objective"]
+                                        >= self.spec.budget.tolerance)
+            need = any(row["disagrees"] or not row["verified_feasible"] for row in table["candidates"])
+            if r == self.spec.budget.refine_rounds or not need or (r > 0 and not improved):
+                frames_note.append({"round": r, "stopped": "rounds used" if r == self.spec.budget.refine_rounds else
+                                    ("verification agrees" if not need else "no improvement")})
+                break
+            centre = best["params"] if best is not None else table["candidates"][0]["params"]
+            from .data import trust_region
+            spec_r = trust_region(self.spec, problem, centre, self.spec.budget.trust_radius)
+            surrogate = self.refine_stage(r + 1, spec_r, surrogate)
+            problem = SearchProblem.from_spec(spec_r, surrogate.space, surrogate.base)
+        return self.finish_stage(best, frames_note)
+
+    # --- stage 1: the surrogate ----------------------------------------------------------------
+    def shipped_match(self, tier: str = "fast") -> tuple[Any, str]:
+        """The shipped surrogate (``tier``: "fast", or "harmonic" for the ranking) if it serves this
+        campaign, else None, and why."""
+        from webgear.physics.datagen.response import design_digest
+        from webgear.surrogates.response_io import bundled_response
+        try:
+            s = bundled_response(tier=tier)
+        except InputError as err:
+            return None, f"no shipped surrogate ({err})"
+        if s.space != self.space_spec.space:
+            return None, "the campaign's design space differs from the shipped surrogate's"
+        if design_digest(s.base) != design_digest(self.base):
+            return None, "the campaign's base design differs from the shipped surrogate's"
+        return s, "the campaign's space and base design are the shipped surrogate's"
+
+    def surrogate_stage(self) -> Any:
+        from webgear.surrogates.response_io import load_response
+        if self.folder.done("surrogate"):
+            info = self.folder.info("surrogate")
+            if info["source"] == "shipped":
+                return self.shipped_match()[0]
+            return load_response(self.folder.file(info["file"]))
+        self._begin("surrogate")
+        shipped, why = (None, "--from-scratch") if self.from_scratch else self.shipped_match()
+        if shipped is not None:
+            self._end({"source": "shipped", "why": why, "quality": _quality_head(shipped)})
+            return shipped
+        from .problem import SearchProblem
+        from .data import sample_params
+        problem = SearchProblem.from_spec(self.spec, self.space_spec.space, self.base)
+        n_scen = len(problem.scenarios)
+        n_cand = max(1, -(-self.spec.budget.dataset_points // n_scen))
+        params = sample_params(problem, n_cand, _seed(self.spec.seed, "initial"))
+        frame = self.generate("initial", problem, params)
+        model = self.train([frame], 0)
+        active = []
+        for a in range(self.spec.budget.active_rounds):
+            picked = self.active_candidates(problem, model, a)
+            active.append(len(self.generate(f"active-{a + 1}", problem, picked)))
+            model = self.train(self.frames(), 0)
+        self._end({"source": "trained", "why": why, "file": "surrogate-r0.pt", "points": len(frame),
+                   "candidates": n_cand, "active_points": active, "quality": _quality_head(model)})
+        return model
+
+    def active_candidates(self, problem: Any, model: Any, a: int) -> list[dict[str, Any]]:
+        """Active learning inside the search region: of 16 x ``active_batch`` Sobol' candidates, the
+        buildable ones where the surrogate is least sure of the objective (largest predicted std),
+        kept ``min_distance`` apart (``webgear.surrogates.active.greedy_diverse``); each is evaluated at every
+        band point."""
+        import numpy as np
+        from webgear.surrogates.active import greedy_diverse
+        from .data import sample_params
+        b = self.spec.budget
+        k = max(1, -(-b.active_batch // len(problem.scenarios)))
+        cands = sample_params(problem, 16 * k, _seed(self.spec.seed, "active", a))
+        ev = problem.evaluate_surrogate(model, cands)
+        score = np.where(ev.buildable, ev.objectives_std[:, 0], -np.inf)
+        U = np.array([[problem.unit_params(c).get(n, 0.0) for n in problem.distributions()] for c in cands])
+        return [cands[i] for i in greedy_diverse(score, U, k, b.min_distance)]
+
+    def generate(self, name: str, problem: Any, params: list[dict[str, Any]]) -> Any:
+        """The full model (dynamics.full, learned bearings) at every scenario of ``params``."""
+        from .data import generate_points, points_of
+        spec = self.space_spec.with_points(points_of(problem, params), name=f"{self.spec.name}-{name}")
+        return generate_points(spec, self.folder.file(f"data/{name}"), self.executor(), progress=self.progress)
+
+    def frames(self) -> list[Any]:
+        """Every full-model point of the campaign so far (its datasets, and its verified rows)."""
+        import pandas as pd
+        from webgear.physics.datagen.store import load_dataset
+        out = []
+        root = self.folder.file("data")
+        for d in sorted(root.iterdir()) if root.exists() else []:
+            if (d / "manifest.json").exists():
+                df, _ = load_dataset(d)
+                out.append(df)
+        ver = self.folder.file("verified_points.parquet")
+        if ver.exists():
+            out.append(pd.read_parquet(ver))
+        return out
+
+    def train(self, frames: list[Any], r: int) -> Any:
+        from webgear.physics.datagen.store import load_dataset
+        from .data import train
+        _, manifest = load_dataset(self.folder.file("data/initial" if r == 0 else f"data/refine-{r}"))
+        bar = _EpochBar(self.progress, f"training surrogate r{r}")
+        try:
+            model = train(frames, manifest, _seed(self.spec.seed, "train", r), self.quick, on_epoch=bar)
+        finally:
+            bar.close()
+        model.save(self.folder.file(f"surrogate-r{r}.pt"), overwrite=True)
+        return model
+
+    # --- stage 3: the search ---------------------------------------------------------------------
+    def study_name(self, r: int) -> str:
+        return f"{self.spec.name}-r{r}"
+
+    def search_stage(self, r: int, problem: Any, surrogate: Any) -> Any:
+        import optuna
+        from .samplers import make_sampler
+        from .search import create_study, make_batch_evaluator
+        from .workers import run_trials
+        storage = self.storage()
+        name = self.study_name(r)
+        if self.folder.done(f"search-r{r}"):
+            return optuna.load_study(study_name=name, storage=storage)
+        self._begin(f"search-r{r}")
+        study = create_study(self.spec, storage, name, problem)
+        evaluate_batch = make_batch_evaluator(problem, surrogate)
+        b = self.spec.budget
+        multi = problem.spec.objective.multi
+        is_constrained = constrained(self.spec.constraints)
+        self.folder.manifest["current_search"] = {"round": r, "study": name, "storage": _shown(self.spec.storage,
+                                                                                              self.folder.path),
+                                                  "surrogate": self.folder.info("surrogate").get("file")
+                                                  if r == 0 else f"surrogate-r{r}.pt",
+                                                  "search": _search_of(problem.spec), "budget": b.trials}
+        self.folder.save()
+        bar = _Bar(self.progress, b.trials, f"search r{r}")
+        try:
+            while True:
+                done = _complete(study)
+                bar.to(done)
+                if done >= b.trials:
+                    break
+                # a sampler per batch, seeded by (seed, round, trials done): a resumed run asks the same trials
+                study.sampler = make_sampler(self.spec.sampler, multi, is_constrained, _seed(self.spec.seed, r, done))
+                run_trials(study, min(b.trials, done + b.batch_size), evaluate_batch, b.batch_size, progress=False)
+        finally:
+            bar.close()
+        self._end({"study": name, "trials": _complete(study), "best": _best_trial(study)})
+        return study
+
+
+    # --- stage 2: the baseline ---------------------------------------------------------------
+    def baseline_params(self, problem: Any) -> dict[str, Any]:
+        """The base design as a candidate of ``problem`` (its own values of the searched variables)."""
+        return {name: problem.value(name, {}) for name in problem.distributions()}
+
+    def best_material_params(self, problem: Any, surrogate: Any) -> dict[str, Any] | None:
+        """The catalogue material with the best predicted objective at the base geometry."""
+        import optuna.distributions as od
+        d = problem.distributions().get("ring.material")
+        if not isinstance(d, od.CategoricalDistribution):
+            return None
+        base = self.baseline_params(problem)
+        cands = [{**base, "ring.material": m} for m in d.choices]
+        ev = problem.evaluate_surrogate(surrogate, cands)
+        score = ev.objectives[:, 0].copy()
+        score[~_feasible(ev)] = float("inf")
+        i = int(score.argmin())
+        return cands[i] if score[i] < float("inf") else None
+
+    def baseline_stage(self, problem: Any, surrogate: Any) -> dict[str, Any]:
+        if not self._begin("baseline"):
+            return self.folder.info("baseline")
+        from .verify import bearing_effect
+        base = self.baseline_params(problem)
+        mat = self.best_material_params(problem, surrogate)
+        cands = [base] + ([mat] if mat is not None and mat != base else [])
+        table = self.verify_candidates("baseline", problem, surrogate, cands, -1)
+        effect = bearing_effect(problem, problem.design(base), executor_spec=self.spec.executor)
+        info = {"baseline": table["candidates"][0], "best_material": table["candidates"][1] if mat is not None
+                and mat != base else None, "bearing_effect": effect}
+        write_json(self.folder.file("baseline.json"), info)
+        self._end(info)
+        return info
+
+    # --- stage 4: verification -------------------------------------------------------------------
+    def verify_candidates(self, tag: str, problem: Any, surrogate: Any, cands: list[dict[str, Any]],
+                          r: int, study: Any = None) -> dict[str, Any]:
+        from .results import write_verification_csv
+        from .verify import verify
+        effect = self.folder.info("baseline").get("bearing_effect") if r >= 0 else None
+        res = verify(problem, cands, self.spec.executor, self.spec.verification, progress=self.progress,
+                     surrogate=surrogate, effect=effect)
+        path = self.folder.file(f"verification/{tag}.csv")
+        path.parent.mkdir(parents=True, exist_ok=True)
+        write_verification_csv(path, res, overwrite=True)
+        self.add_verified_points(tag, res, problem)
+        return _table_of(res, r, problem, surrogate, study)
+
+    def verify_stage(self, r: int, problem: Any, surrogate: Any, study: Any) -> dict[str, Any]:
+        path = self.folder.file(f"verification/r{r}.json")
+        if self.folder.done(f"verify-r{r}"):
+            return json.loads(path.read_text(encoding="utf-8"))
+        self._begin(f"verify-r{r}")
+        from .select import select_candidates
+        b = self.spec.budget
+        ranking = None
+        if b.rank_pool:
+            pool = select_candidates(study, problem, b.rank_pool, b.min_distance)
+            from .rank import rank_candidates
+            cands, ranking = rank_candidates(problem, surrogate, self.harmonic_tier(), pool, b.top_k, self.progress)
+        else:
+            cands = select_candidates(study, problem, b.top_k, b.min_distance)
+        table = self.verify_candidates(f"r{r}", problem, surrogate, cands, r, study)
+        if ranking is not None:
+            table["ranking"] = ranking
+        write_json(path, table)
+        self.write_back(study, table)
+        self._end({"candidates": len(cands), "disagree": sum(c["disagrees"] for c in table["candidates"]),
+                   "verified_feasible": sum(c["verified_feasible"] for c in table["candidates"])})
+        return table
+
+    def harmonic_tier(self) -> Any:
+        """The shipped harmonic tier of the response surrogate, when it serves this campaign;
+        an ``InputError`` naming ``budget.rank_pool`` otherwise."""
+        if getattr(self, "_harmonic", None) is None:
+            h, why = self.shipped_match("harmonic")
+            if h is None:
+                raise InputError(Problem("budget.rank_pool", self.spec.budget.rank_pool,
+                                         f"needs the shipped harmonic tier: {why} (set it to 0)"))
+            self._harmonic = h
+        return self._harmonic
+
+    def write_back(self, study: Any, table: dict[str, Any]) -> None:
+        """Verified values into the search study (a study user attribute per trial) and into the
+        campaign's second study ``NAME-verified`` (one trial per verified candidate)."""
+        import optuna
+        verified = dict(study.user_attrs.get("verified", {}))
+        for c in table["candidates"]:
+            if c.get("trial") is not None:
+                verified[str(c["trial"])] = {k: c[k] for k in ("objective_verified", "verified_feasible", "disagrees")}
+        study.set_user_attr("verified", verified)
+        vs = optuna.create_study(study_name=f"{self.spec.name}-verified", storage=self.storage(),
+                                 load_if_exists=True, direction="minimize")
+        seen = {(t.user_attrs.get("round"), t.user_attrs.get("trial")) for t in vs.get_trials(deepcopy=False)}
+        dists = study.trials[0].distributions if study.trials else {}
+        for c in table["candidates"]:
+            if (table["round"], c.get("trial")) in seen or c.get("objective_verified") is None:
+                continue
+            params = {k: v for k, v in c["params"].items() if k in dists}
+            vs.add_trial(optuna.trial.create_trial(
+                params=params, distributions={k: dists[k] for k in params}, value=c["objective_verified"],
+                user_attrs={"round": table["round"], "trial": c.get("trial"), "verified_feasible": c["verified_feasible"],
+                            "objective_predicted": c["objective_predicted"], "objective_std": c["objective_std"],
+                            "bearing": self.spec.verification.bearing}))
+
+    def add_verified_points(self, tag: str, res: Any, problem: Any) -> None:
+        """The verified (candidate, scenario) rows as dataset rows (the space's columns and the
+        full model's outputs, as ``dynamics.full`` stores them), marked with the bearing model
+        that made them, appended to RUN_DIR/verified_points.parquet: the campaign's data."""
+        import numpy as np
+        import pandas as pd
+        from webgear.physics.fileio import atomic_output
+        cols = problem.columns(res.candidates)
+        n, sc = res.run.status.shape
+        df = pd.DataFrame({k: np.asarray(v) for k, v in cols.items()})
+        for k, v in res.run.columns.items():
+            df[k] = np.asarray(v, dtype=float).reshape(n * sc)
+        for k in ("status", "motion", "error"):
+            df[k] = np.asarray(getattr(res.run, k), dtype=object).reshape(n * sc)
+        df["motion"] = df["motion"].where(df["motion"].notna(), "")
+        df["error"] = df["error"].where(df["error"].notna(), "")
+        df = df.assign(bearing=res.run.bearing, source=f"verification {tag}")
+        path = self.folder.file("verified_points.parquet")
+        if path.exists():
+            old = pd.read_parquet(path)
+            df = pd.concat([old[old["source"] != f"verification {tag}"], df], ignore_index=True)
+        with atomic_output(path, overwrite=True) as tmp:
+            df.to_parquet(tmp)
+
+    # --- stage 5: refinement ------------------------------------------------------------------
+    def refine_stage(self, r: int, spec_r: Any, surrogate: Any) -> Any:
+        from webgear.surrogates.response_io import load_response
+        from .data import sample_params
+        from .problem import SearchProblem
+        if self.folder.done(f"train-r{r}"):
+            return load_response(self.folder.file(f"surrogate-r{r}.pt"))
+        if self._begin(f"data-r{r}"):
+            problem = SearchProblem.from_spec(spec_r, self.space_spec.space, self.base)
+            n = max(1, -(-self.spec.budget.refine_points // len(problem.scenarios)))
+            frame = self.generate(f"refine-{r}", problem, sample_params(problem, n, _seed(self.spec.seed, "refine", r)))
+            self._end({"points": len(frame), "search": _search_of(spec_r)})
+        self._begin(f"train-r{r}")
+        model = self.train(self.frames(), r)
+        self._end({"file": f"surrogate-r{r}.pt", "quality": _quality_head(model)})
+        return model
+
+    def write_verification_csv(self) -> None:
+        """RUN_DIR/verification.csv: every verified (candidate, scenario) row of the campaign, the
+        baseline's and each round's (``verification/*.csv``), with the stage that made it."""
+        import pandas as pd
+        from webgear.physics.fileio import atomic_output
+        parts = []
+        for tag in ["baseline"] + [f"r{r}" for r in range(self.spec.budget.refine_rounds + 1)]:
+            f = self.folder.file(f"verification/{tag}.csv")
+            if f.exists():
+                parts.append(pd.read_csv(f).assign(stage=tag))
+        if parts:
+            with atomic_output(self.folder.file("verification.csv"), overwrite=True) as tmp:
+                pd.concat(parts, ignore_index=True).to_csv(tmp, index=False)
+
+    # --- stage 6: the recommendation -----------------------------------------------------------
+    def finish_stage(self, best: dict[str, Any] | None, rounds: list[dict[str, Any]]) -> CampaignResult:
+        from .results import DesignReport, simulate_dict, summary, write_recommended, write_summary
+        from .problem import SearchProblem
+        if not self._begin("finish"):
+            data = json.loads(self.folder.file("summary.json").read_text(encoding="utf-8"))
+            status = self.folder.info("finish")["status"]
+            return CampaignResult(self.folder.path, data, status, self.folder.timings())
+        base_info = self.folder.info("baseline")
+        problem = SearchProblem.from_spec(self.spec, self.space_spec.space, self.base)
+        reports = {}
+        for who, row in (("baseline", base_info["baseline"]), ("best_material", base_info.get("best_material")),
+                         ("recommended", best["row"] if best else None)):
+            if row is None:
+                continue
+            design = problem.design(row["params"])
+            path = None
+            if who == "recommended":
+                path = self.folder.file("recommended.toml")
+                write_recommended(path, design, made_by=f"webgear campaign {self.spec.name} (round {best['round']})",
+                                  base=self.base)
+            reports[who] = DesignReport(name=who, predicted=row.get("predicted_nominal", {}),
+                                        predicted_std=row.get("predicted_nominal_std"), verified=simulate_dict(design),
+                                        objective={"predicted": row["objective_predicted"],
+                                                   "predicted_std": row["objective_std"],
+                                                   "verified": row["objective_verified"]},
+                                        constraints=row.get("constraints_verified", []), exact=row.get("exact"),
+                                        path=str(path) if path else None,
+                                        extra={"label": row["params"].get("ring.material", ""), "params": row["params"]})
+        from webgear.physics.dynamics.settings import SolverSettings
+        data = summary(reports["baseline"], reports.get("recommended", reports["baseline"]), SolverSettings(),
+                       extra={"campaign": self.spec.name, "seed": self.spec.seed, "objective_name": self.spec.objective.output
+                              + f" ({self.spec.objective.kind})", "rounds": rounds,
+                              "timings_s": self.folder.timings()})
+        if "recommended" not in reports:
+            data["recommended"] = None
+        if "best_material" in reports:
+            data["best_material"] = reports["best_material"].to_dict()
+        write_summary(self.folder.file("summary.json"), data, overwrite=True)
+        self.write_verification_csv()
+        status = "complete" if best is not None else "no feasible design"
+        self._end({"status": status, "recommended": "recommended.toml" if best else None})
+        data["timings_s"] = self.folder.timings()
+        return CampaignResult(self.folder.path, data, status, self.folder.timings())
+
+
+
+def campaign_status(run_dir: Any) -> dict[str, Any]:
+    """See ``webgear.optimize.campaign_status.campaign_status``."""
+    from .campaign_status import campaign_status as _status
+    return _status(run_dir)
+
+
+def join_worker(run_dir: Any, **kw: Any) -> dict[str, Any]:
+    """See ``webgear.optimize.campaign_status.join_worker``."""
+    from .campaign_status import join_worker as _join
+    return _join(run_dir, **kw)

@@ -1,0 +1,165 @@
+"""The campaign runner's small parts: its space as a dataset spec, study counts, the
+verification table it keeps per candidate, and its progress bars (``webgear.optimize.campaign``)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+from .results import _num as _f
+from .results import _plain
+
+
+def _space_spec(spec: Any, base: Any) -> Any:
+    """The campaign's space as a ``dynamics.full`` dataset spec: the named spec file's settings
+    (learned bearings, the solver settings of its data) with the campaign's base design."""
+    from webgear.physics.datagen.spec import DatasetSpec
+    from webgear.physics.design import shipped_designs
+    from webgear.physics.datagen.response import design_digest
+    settings: dict[str, Any] = {"bearing": "surrogate", "solver": {"lyapunov": False, "record_series": False}}
+    src = _spec_file(spec.space)
+    if src is not None:
+        from webgear.physics.tomlio import read_toml
+        settings = dict(read_toml(src).get("settings", settings))
+    name = spec.base_design if spec.base_design in shipped_designs() else str(Path(spec.base_design).resolve())
+    settings["base_design"] = name
+    settings["base_design_digest"] = design_digest(base)
+    table = {"dataset": {"name": spec.name, "evaluator": "dynamics.full", "n_points": 1, "seed": spec.seed},
+             "settings": settings, "variables": spec.space_table}
+    return DatasetSpec.from_dict(table, f"campaign {spec.name} space")
+
+
+def _spec_file(space: str) -> Path | None:
+    if space == "inline":
+        return None
+    p = Path(space)
+    if p.is_file():
+        return p
+    from .config_space import SPECS_DIR
+    root = SPECS_DIR / f"{space}.toml"
+    return root if root.is_file() else None
+
+
+def _quality_head(model: Any) -> dict[str, Any]:
+    q = getattr(model, "quality_", None) or {}
+    return {"headline": q.get("headline"), "test_data": q.get("test_data")}
+
+
+def _complete(study: Any) -> int:
+    import optuna
+    return len(study.get_trials(deepcopy=False, states=(optuna.trial.TrialState.COMPLETE,)))
+
+
+def _best_trial(study: Any) -> dict[str, Any] | None:
+    import optuna
+    trials = [t for t in study.get_trials(deepcopy=False, states=(optuna.trial.TrialState.COMPLETE,))
+              if t.user_attrs.get("feasible", True) and all(c <= 0 for c in t.user_attrs.get("constraints", []))]
+    if not trials or len(study.directions) > 1:
+        return None
+    t = min(trials, key=lambda t: t.value)
+    return {"number": t.number, "value": t.value, "params": t.params}
+
+
+def _shown(storage: Any, run_dir: Path) -> str:
+    """The storage as a URL a user can give optuna-dashboard, without any password."""
+    from .storage import journal_path, redact
+    if storage.kind == "journal":
+        return str(journal_path(storage, run_dir))
+    return redact(storage.url)
+
+
+def _search_of(spec: Any) -> dict[str, Any]:
+    s = spec.search
+    return {"bounds": {k: list(v) for k, v in s.bounds.items()}, "fixed": dict(s.fixed), "materials": list(s.materials)}
+
+
+def _better(best: dict[str, Any] | None, table: dict[str, Any]) -> dict[str, Any] | None:
+    """The better of the incumbent and this round's best verified feasible candidate."""
+    rows = [r for r in table["candidates"] if r["verified_feasible"] and r.get("objective_verified") is not None]
+    if not rows:
+        return best
+    top = min(rows, key=lambda r: r["objective_verified"])
+    cand = {"objective": top["objective_verified"], "params": top["params"], "round": table["round"], "row": top}
+    return cand if best is None or cand["objective"] < best["objective"] else best
+
+
+class _Bar:
+    """A tqdm bar (stderr) that can jump to a count; nothing when progress is off."""
+
+    def __init__(self, on: bool, total: int, desc: str):
+        self.bar = None
+        if on:
+            from tqdm import tqdm
+            self.bar = tqdm(total=total, desc=desc, unit="trial")
+
+    def to(self, n: int) -> None:
+        if self.bar is not None:
+            self.bar.update(n - self.bar.n)
+
+    def close(self) -> None:
+        if self.bar is not None:
+            self.bar.close()
+
+
+class _EpochBar:
+    def __init__(self, on: bool, desc: str):
+        self.bar = None
+        if on:
+            from tqdm import tqdm
+            self.bar = tqdm(desc=desc, unit="epoch")
+
+    def __call__(self, tag: str, epoch: int, val: float) -> None:
+        if self.bar is not None:
+            self.bar.set_description(f"training {tag}")
+            self.bar.update(1)
+
+    def close(self) -> None:
+        if self.bar is not None:
+            self.bar.close()
+
+
+def _table_of(res: Any, r: int, problem: Any, surrogate: Any, study: Any = None) -> dict[str, Any]:
+    """A verification as the campaign keeps it: one dict per candidate (its params and trial
+    number, the objective predicted +/- std and verified, feasibility, disagreement, every
+    constraint verified, the surrogate's outputs at the design's nominal point)."""
+    import numpy as np
+    cands = res.candidates
+    pred = surrogate.predict_all(problem.candidate_columns(cands))
+    numbers = _trial_numbers(study, cands) if study is not None else [None] * len(cands)
+    out = []
+    for i, params in enumerate(cands):
+        cons = [{"name": name, "value": _f(cv.value[i]), "limit": _f(cv.limit), "sense": cv.sense,
+                 "satisfied": bool(cv.satisfied[i]), "exact": bool(cv.exact)}
+                for name, cv in res.verified.constraints.items()]
+        out.append({
+            # the round's held values too (a trust region holds the material and the load path), so that
+            # the params say the whole design whichever round's problem reads them
+            "candidate": i, "trial": numbers[i], "params": _plain({**problem.fixed, **params}),
+            "objective_predicted": _f(res.predicted.objectives[i, 0]) if res.predicted is not None else None,
+            "objective_std": _f(res.predicted.objectives_std[i, 0]) if res.predicted is not None else None,
+            "objective_verified": _f(res.verified.objectives[i, 0]),
+            "objectives_verified": [_f(x) for x in res.verified.objectives[i]],
+            "verified_feasible": bool(res.verified_feasible[i]), "disagrees": bool(res.disagrees[i]),
+            "status": [str(x) for x in res.run.status[i]], "motion": [str(x) for x in res.run.motion[i]],
+            "constraints_verified": cons,
+            "predicted_nominal": {k: _f(pred.mean[i, j]) for j, k in enumerate(pred.outputs)},
+            "predicted_nominal_std": {k: _f(pred.std[i, j]) for j, k in enumerate(pred.outputs)},
+            "exact": {k: _f(np.asarray(v)[i]) for k, v in pred.exact.items()},
+            "quantities": [q for q in res.table if q["candidate"] == i]})
+    return {"round": r, "bearing": res.run.bearing, "settings": res.run.settings, "seconds": res.seconds,
+            "effect": res.effect, "candidates": out}
+
+
+def _trial_numbers(study: Any, cands: list[dict[str, Any]]) -> list[int | None]:
+    import optuna
+    found: list[int | None] = []
+    trials = study.get_trials(deepcopy=False, states=(optuna.trial.TrialState.COMPLETE,))
+    for p in cands:
+        t = next((t for t in trials if t.params == p), None)
+        found.append(None if t is None else t.number)
+    return found
+
+
+def _feasible(ev: Any) -> Any:
+    import numpy as np
+    return np.asarray(ev.feasible, dtype=bool) & np.all(np.asarray(ev.violations) <= 0, axis=1)

@@ -1,0 +1,194 @@
+"""The parts of a campaign file that say how it runs: ``[budget]`` (and ``[budget.quick]``),
+``[sampler]``, ``[storage]``, ``[executor]`` and ``[verification]``."""
+
+from __future__ import annotations
+
+import importlib.util
+import inspect
+import os
+from dataclasses import fields, replace
+from typing import Any, Callable, Mapping
+from urllib.parse import urlsplit
+
+from webgear.physics.errors import InputError
+
+from .config_read import Reader, near
+from .specs import EXECUTOR_KINDS, SAMPLERS, STORAGE_KINDS, Budget, ExecutorSpec, SamplerSpec, StorageSpec, \
+    VerificationSpec
+
+# fields that count things (rounds may be 0: no active learning, no refinement)
+_COUNTS = {"dataset_points": 1, "active_rounds": 0, "active_batch": 1, "trials": 1, "batch_size": 1, "top_k": 1,
+           "refine_rounds": 0, "refine_points": 1, "rank_pool": 0}
+QUICK = {"dataset_points": 48, "active_rounds": 0, "trials": 256, "batch_size": 64, "top_k": 2,
+         "refine_rounds": 0, "refine_points": 16}
+"""What ``--quick`` changes when a file has no ``[budget.quick]``: a campaign from the shipped
+surrogate in seconds, from scratch in under 2 minutes on 2 cores (48 full-model points, 2
+candidates verified, no refinement)."""
+_OPTUNA_CLASSES = {"tpe": "TPESampler", "gp": "GPSampler", "nsga2": "NSGAIISampler", "cmaes": "CmaEsSampler",
+                   "random": "RandomSampler"}
+SINGLE_OBJECTIVE_ONLY = ("cmaes",)
+"""optuna 5.1: CmaEsSampler raises on a multi-objective study; TPE (MOTPE), NSGA-II, GPSampler
+(log EHVI) and random sampling take several objectives."""
+NO_CONSTRAINTS = ("cmaes",)
+"""optuna 5.1's CmaEsSampler has no constraints_func (TPE, GP and NSGA-II have)."""
+_SET_BY_CAMPAIGN = {"seed": "the campaign's seed ([campaign] seed)",
+                    "constraints_func": "the campaign's [constraints]"}
+
+
+def read_budget(t: Mapping[str, Any], R: Reader, path: str = "budget", base: Budget | None = None) -> Budget:
+    """``[budget]``: every field of ``specs.Budget``; absent ones keep ``base``'s value."""
+    base = base or Budget()
+    names = [f.name for f in fields(Budget)]
+    R.keys({k: v for k, v in t.items() if not (path == "budget" and k == "quick")}, path, names)
+    vals: dict[str, Any] = {}
+    for k in names:
+        if k not in t:
+            continue
+        v = t[k]
+        if k in _COUNTS:
+            x = R.integer(v, f"{path}.{k}", _COUNTS[k])
+        elif k == "trust_radius":
+            x = R.number(v, f"{path}.{k}", "-", gt=0.0, le=1.0, hint="a half-width in unit-cube coordinates")
+        else:
+            x = R.number(v, f"{path}.{k}", "-", ge=0.0)
+        if x is not None:
+            vals[k] = x
+    out = replace(base, **vals)
+    if out.top_k > out.trials:
+        R.add(f"{path}.top_k", out.top_k, f"must be <= trials = {out.trials} (candidates come from the trials)")
+    if out.rank_pool and not out.top_k < out.rank_pool <= out.trials:
+        R.add(f"{path}.rank_pool", out.rank_pool, f"must be 0 (off) or in ({out.top_k}, {out.trials}]: more than "
+              f"top_k = {out.top_k} candidates to rank, at most trials = {out.trials}")
+    return out
+
+
+def quick_budget(t: Mapping[str, Any], budget: Budget, R: Reader) -> Budget:
+    """The ``--quick`` budget: ``[budget.quick]`` over ``[budget]``, or ``QUICK`` when the file has none."""
+    q = t.get("quick")
+    if q is None:
+        out = replace(budget, **QUICK)
+        if out.rank_pool and not out.top_k < out.rank_pool <= out.trials:
+            R.add("budget.rank_pool", out.rank_pool, f"must also fit the --quick budget (top_k {out.top_k}, trials "
+                  f"{out.trials}): set [budget.quick] rank_pool")
+        return out
+    if not isinstance(q, Mapping):
+        R.add("budget.quick", q, "must be a table ([budget.quick]) of budget fields")
+        return budget
+    return read_budget(q, R, "budget.quick", budget)
+
+
+def read_sampler(t: Mapping[str, Any], R: Reader, *, multi: bool, constrained: bool) -> SamplerSpec:
+    R.keys(t, "sampler", ("name", "options"))
+    name = R.choice(t.get("name", "tpe"), "sampler.name", SAMPLERS) or "tpe"
+    options = R.table(t, "options", "sampler.options")
+    if name in NO_CONSTRAINTS and constrained:
+        R.add("sampler.name", name, "takes no constraints in optuna (CmaEsSampler has no constraints_func) and this "
+              "campaign has some", hint="use 'tpe' (or 'gp'), or switch every limit of [constraints] off")
+    if name in SINGLE_OBJECTIVE_ONLY and multi:
+        R.add("sampler.name", name, "is single-objective only in optuna and objective.secondary makes this search "
+              "multi-objective", hint="use 'nsga2' or 'tpe'")
+    if name == "cmaes" and importlib.util.find_spec("cmaes") is None:
+        R.add("sampler.name", name, "needs the 'cmaes' package, which is not installed", hint="pip install cmaes")
+    if options:
+        import optuna
+        params = [p for p in inspect.signature(getattr(optuna.samplers, _OPTUNA_CLASSES[name])).parameters]
+        for k, v in options.items():
+            if k in _SET_BY_CAMPAIGN:
+                R.add(f"sampler.options.{k}", v, f"is set by webgear from {_SET_BY_CAMPAIGN[k]}")
+            elif k not in params:
+                R.add(f"sampler.options.{k}", v, f"is not an option of optuna's {_OPTUNA_CLASSES[name]}",
+                      hint=near(k, [p for p in params if p not in _SET_BY_CAMPAIGN]))
+    return SamplerSpec(name, options)
+
+
+def redact(url: str) -> str:
+    """``url`` without its password (shown in errors instead of the URL itself)."""
+    try:
+        parts = urlsplit(url)
+        if parts.password is None:
+            return url
+        host = parts.hostname or ""
+        netloc = f"{parts.username}:***@{host}" + (f":{parts.port}" if parts.port else "")
+        return parts._replace(netloc=netloc).geturl()
+    except ValueError:
+        return "<unparsable URL>"
+
+
+def _default_check_url(url: str) -> None:
+    """webgear.optimize.storage.check_url, imported only when a campaign names a database."""
+    from .storage import check_url
+    check_url(url)
+
+
+_SCHEMES = ("postgresql", "mysql", "sqlite")
+
+
+def read_storage(t: Mapping[str, Any], R: Reader, check_url: Callable[[str], None] | None,
+                 environ: Mapping[str, str] | None) -> StorageSpec:
+    R.keys(t, "storage", ("kind", "url", "path"))
+    environ = os.environ if environ is None else environ
+    url = t.get("url")
+    kind = R.choice(t.get("kind", "rdb" if url is not None else "journal"), "storage.kind", STORAGE_KINDS)
+    path = R.string(t["path"], "storage.path") if "path" in t else None
+    if kind == "journal" and url is not None:
+        R.add("storage.url", redact(str(url)), "is for kind = 'rdb' (a database), not a journal file")
+        return StorageSpec("journal", None, path)
+    if kind != "rdb":
+        return StorageSpec(kind or "journal", None, path)
+    if path is not None:
+        R.add("storage.path", path, "is for kind = 'journal'; a database is given by storage.url")
+    target = url
+    if url is None:
+        target = environ.get("WEBGEAR_STORAGE_URL")
+        if not target:
+            R.add("storage.url", "<missing>", "kind = 'rdb' needs a url (or the WEBGEAR_STORAGE_URL variable)")
+            return StorageSpec("rdb", None, None)
+    elif not isinstance(url, str) or not url:
+        R.add("storage.url", url, "must be a database URL such as 'postgresql+psycopg://user@host:5432/db'")
+        return StorageSpec("rdb", None, None)
+    shown = redact(target)
+    try:
+        parts = urlsplit(target)
+        password, scheme = parts.password, parts.scheme.split("+")[0]
+    except ValueError:
+        R.add("storage.url", shown, "is not a URL")
+        return StorageSpec("rdb", None, None)
+    if url is not None and password is not None:
+        R.add("storage.url", shown, "must not hold a password in the campaign file",
+              hint="give it in the environment: PGPASSWORD, ~/.pgpass or WEBGEAR_STORAGE_URL")
+        return StorageSpec("rdb", shown, None)
+    if scheme not in _SCHEMES:
+        R.add("storage.url", shown, "must be a database URL: " + ", ".join(f"{s}[+driver]://" for s in _SCHEMES))
+        return StorageSpec("rdb", shown, None)
+    try:
+        (check_url or _default_check_url)(target)
+    except InputError as err:
+        R.extend(err.problems)
+    except ImportError as err:
+        R.add("storage.url", shown, f"cannot be checked: {err}")
+    return StorageSpec("rdb", url, None)
+
+
+def read_executor(t: Mapping[str, Any], R: Reader) -> ExecutorSpec:
+    R.keys(t, "executor", ("kind", "workers", "address"))
+    kind = R.choice(t.get("kind", "process"), "executor.kind", EXECUTOR_KINDS) or "process"
+    workers = R.integer(t["workers"], "executor.workers") if "workers" in t else None
+    address = None
+    if "address" in t:
+        address = R.string(t["address"], "executor.address")
+        if kind != "dask":
+            R.add("executor.address", t["address"], "is a Dask scheduler's address: only with kind = 'dask'")
+    if kind == "serial" and workers not in (None, 1):
+        R.add("executor.workers", workers, "must be 1 (or left out) with kind = 'serial'")
+    return ExecutorSpec(kind, workers, address)
+
+
+BEARINGS = ("surrogate", "reynolds", "short")
+"""webgear.physics.datagen.response.BEARINGS (a test keeps them equal; importing it here costs a second of scipy)."""
+
+
+def read_verification(t: Mapping[str, Any], R: Reader) -> VerificationSpec:
+    R.keys(t, "verification", ("bearing", "z"))
+    bearing = R.choice(t.get("bearing", "reynolds"), "verification.bearing", BEARINGS) or "reynolds"
+    z = R.number(t.get("z", 2.0), "verification.z", "-", gt=0.0)
+    return VerificationSpec(bearing, 2.0 if z is None else z)

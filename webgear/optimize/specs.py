@@ -1,0 +1,167 @@
+"""The plain records a campaign is made of: what ``webgear.optimize.config`` reads from a campaign file
+and what the search (``webgear.optimize.problem``), the verification and the campaign runner consume.
+
+Every record is a frozen dataclass in SI units (unit in the field name where it has one);
+``to_dict`` gives plain JSON types for manifests and summaries. Validation with user-facing
+messages lives in ``webgear.optimize.config``; these records only hold checked values.
+"""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass, field
+from typing import Any
+
+import numpy as np
+
+OBJECTIVE_KINDS = ("robust", "nominal", "mean", "envelope")
+"""robust: the worst value over the uncertain-input bands at the design point (the default);
+nominal: the value at the base design's own uncertain inputs; mean: the mean over the bands;
+envelope: the worst over the operating envelope (speed x power) and the bands."""
+
+SAMPLERS = ("tpe", "gp", "nsga2", "cmaes", "random")
+STORAGE_KINDS = ("journal", "rdb")
+EXECUTOR_KINDS = ("serial", "process", "dask")
+
+
+@dataclass(frozen=True)
+class Band:
+    """An uncertain input varied over ``[low, high]`` (SI, in ``variable``'s unit) at ``points``
+    evenly spaced values, both ends included (``points`` >= 2; the ends are where a monotone
+    response is worst)."""
+
+    variable: str
+    low: float
+    high: float
+    points: int = 3
+
+    def values(self) -> np.ndarray:
+        return np.linspace(self.low, self.high, self.points)
+
+
+@dataclass(frozen=True)
+class ObjectiveSpec:
+    """What a trial minimises. ``output`` is a learned output of the response surrogate
+    (``imbalance``, ``dlc_max``, ``rms_acceleration_max``, ...) reduced over the scenarios by
+    ``kind``; ``secondary`` (optional) makes the search multi-objective (a Pareto front):
+    another output (``dlc_max``, ``rms_acceleration_max``) or an exact quantity
+    (``web_mass_kg``), reduced the same way."""
+
+    kind: str = "robust"
+    output: str = "imbalance"
+    bands: tuple[Band, ...] = ()
+    envelope: tuple[Band, ...] = ()
+    secondary: str | None = None
+
+    @property
+    def multi(self) -> bool:
+        return self.secondary is not None
+
+
+@dataclass(frozen=True)
+class ExactLimits:
+    """Constraints computed exactly from the design (never learned). ``None`` switches one off."""
+
+    shear_safety_factor: float | None = 1.5      # ring max shear stress <= allowable / factor
+    max_windup_deg: float | None = 0.5           # |static ring wind-up| at design torque, deg
+    ring_fits: bool = True                       # the ring fits inside the rim (geometric feasibility)
+    spline_free: bool = True                     # the spline stop does not engage at design torque
+
+
+@dataclass(frozen=True)
+class LearnedLimit:
+    """A constraint on a learned output, taken pessimistically: mean + k std <= limit (``sense``
+    "<=") or mean - k std >= limit (">="), worst over the scenarios."""
+
+    name: str            # e.g. "dlc_max", "contact_loss_max", "thrust_film_min_ratio", "period1_probability"
+    limit: float
+    sense: str = "<="
+
+
+@dataclass(frozen=True)
+class ConstraintsSpec:
+    exact: ExactLimits = field(default_factory=ExactLimits)
+    learned: tuple[LearnedLimit, ...] = ()
+    k_std: float = 2.0
+
+
+@dataclass(frozen=True)
+class SearchSpec:
+    """The searched variables: a subset of the design space's non-uncertain variables (empty:
+    all of them), optional narrower bounds (SI), variables held fixed, and the material choice
+    (names from the search catalogue: the library's physical materials plus the campaign's own;
+    empty: the whole catalogue)."""
+
+    variables: tuple[str, ...] = ()
+    bounds: dict[str, tuple[float, float]] = field(default_factory=dict)
+    fixed: dict[str, Any] = field(default_factory=dict)
+    materials: tuple[str, ...] = ()
+    include_unphysical: bool = False
+
+
+@dataclass(frozen=True)
+class Budget:
+    dataset_points: int = 512        # from-scratch dataset size (full-model points)
+    active_rounds: int = 0
+    active_batch: int = 64
+    trials: int = 1000               # surrogate trials per search round
+    batch_size: int = 64             # trials asked and evaluated together
+    top_k: int = 5                   # candidates verified per round
+    rank_pool: int = 0               # 0: off; N > top_k: the N best distinct candidates re-ranked on the
+                                     # shipped harmonic tier of the response surrogate, its top_k verified
+    min_distance: float = 0.05       # distinct candidates: this far apart in the unit cube (Euclidean)
+    refine_rounds: int = 2
+    refine_points: int = 64          # new full-model points per refinement round, in the trust region
+    trust_radius: float = 0.15       # half-width of the trust region, unit-cube coordinates
+    tolerance: float = 5e-4          # stop when the verified best improves by less (objective units)
+
+
+@dataclass(frozen=True)
+class SamplerSpec:
+    name: str = "tpe"
+    options: dict[str, Any] = field(default_factory=dict)
+
+
+@dataclass(frozen=True)
+class StorageSpec:
+    """``journal``: optuna's JournalStorage in ``RUN_DIR/optuna.journal`` (``path`` overrides);
+    ``rdb``: ``url`` without its password (the password comes from the environment)."""
+
+    kind: str = "journal"
+    url: str | None = None
+    path: str | None = None
+
+
+@dataclass(frozen=True)
+class ExecutorSpec:
+    kind: str = "process"
+    workers: int | None = None
+    address: str | None = None       # a Dask scheduler
+
+
+@dataclass(frozen=True)
+class VerificationSpec:
+    bearing: str = "reynolds"        # the full model's bearings for verification
+    z: float = 2.0                   # disagreement: |verified - predicted| > z std + bearing effect
+
+
+@dataclass(frozen=True)
+class CampaignSpec:
+    name: str
+    base_design: str                 # a shipped design name or a path (resolved against the file)
+    space: str                       # a spec name in datasets/specs/ or a path; or "inline"
+    space_table: dict[str, Any]      # the DesignSpace table ([variables.*]) actually used
+    objective: ObjectiveSpec
+    constraints: ConstraintsSpec
+    search: SearchSpec
+    budget: Budget
+    sampler: SamplerSpec
+    storage: StorageSpec
+    executor: ExecutorSpec
+    verification: VerificationSpec
+    seed: int = 0
+    description: str = ""
+    materials: dict[str, Any] = field(default_factory=dict)   # the campaign's own [materials.NAME] tables
+    source: str | None = None        # the campaign file's path
+
+    def to_dict(self) -> dict[str, Any]:
+        return asdict(self)

@@ -1,0 +1,364 @@
+"""Assembly of the 26-DOF model of the elastic-web herringbone pair (seed Eq. 2-11, 34-35).
+
+``build_model(design, operating, options)`` returns a ``Model``: the diagonal mass matrix,
+the linear stiffness K0 and damping C0 (bearings, relief grooves, rings, shafts, axial
+supports), the constant forces f0, the two mesh lines (direction, mean stiffness, damping,
+backlash, stiffness and transmission error as functions of the mesh phase), the spline stops,
+the thrust films, the torques, the static state and the bearings' operating points. DOF order
+and signs: ``webgear.physics.dynamics.dofs``.
+
+Element by element (i = 1, 2):
+
+* mesh i: F_i = k_i(t) f(delta_i - e_i(t)) + c_m d(delta_i)/dt, f the dead zone of half the
+  backlash, generalised force -F_i d(delta_i)/dq. e_i is the unloaded separation: the tooth
+  contact's unloaded TE plus the design's errors (``Errors``): e_2 -= timing_error_m, and on
+  both meshes the runouts a_p sin(w_in t + p_p) + a_g sin(w_out t + p_g). The statics and the
+  integrator use the same e_i (its mean in statics: the runouts have none). c_m = 2 zeta_m sqrt(k_m m_eq) with
+  m_eq = 1 / ((r_bp cos beta_b)^2 / I_p + (r_bg cos beta_b)^2 / I_rim): the torsional
+  equivalent mass of the pinion half and its rim along the normal line of action (the seed's
+  M_p1g1 / cos^2 beta_b).
+* journal bearings on p1, p2, eg1, eg2 (x, y): full 2x2 K and C at each bearing's static load
+  and running speed (pinion: input speed, counter-clockwise; webs: gear speed, clockwise). The
+  translations of a journal are measured from its static position in the bearing, so each
+  bearing also carries its static reaction as a constant force (in f0): the static state is an
+  exact equilibrium of the dynamic equations and the bearing loads follow from the statics
+  without iteration (``statics``).
+* pinion axial: two squeeze-film thrust plates, one at the outer face of each pinion half
+  (p1 at -Z, p2 at +Z), film h = h0 + z_p1 and h0 - z_p2, force W(h, dh/dt) (nonlinear, in the
+  integrator); or ``bearing.pinion_axial``: a linear spring-damper on z_p1 and on z_p2.
+  Webs: ``bearing.web_axial`` on z_eg1 and z_eg2 (each), c = 2 zeta sqrt(k m_web).
+* relief grooves p1-p2 and eg1-eg2: torsion, lateral (x and y) and axial springs and dampers
+  from ``webgear.physics.groove``.
+* rings g_i-eg_i: torsion, bending (x and y) and axial from ``webgear.physics.ring``/``ring_summary``;
+  in torsion a spline stop adds k_s (|w| - w_c) sign(w) beyond the wind-up w = theta_g - theta_eg
+  reaches w_c = spline_engage_load_ratio * T_ring / k_ring (T_ring = half the output torque).
+  ``ring.material = "rigid"`` joins rim and web into one body (no ring element, no spline).
+* input shaft theta_in - theta_p1 and output shaft theta_eg2 - theta_out: torsion springs with
+  c = 2 zeta sqrt(k I_red), I_red the reduced inertia of the two disks joined.
+* torques: T_in = T_m1 (1 + bd1 sin(w_in t)) on theta_in (Eq. 34) and
+  T_out = T_m1 (z2 / z1) (1 + bd2 sin(m b w_out t)) on theta_out. Eq. 35 prints z1/z2; the
+  mean torques of a reducer balance (no net torque on the free rotation) only with z2/z1,
+  which is what is used (``test_dynamics_model`` checks the balance).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, replace
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from ..bearing.warm import WarmStarts
+from ..bodies import Body, gear_rim, pinion_half, reduced, web_node
+from ..errors import InputError, Problem
+from ..groove import groove_damping, groove_stiffness
+from ..mesh.geometry import helical_geometry
+from ..ring import ring_damping, ring_stiffness
+from ..summary import design_torques
+from . import dofs
+from .analytic_mesh import MeshHalf
+from .components import BearingState, ThrustFilm, journal_state, mesh_halves, thrust_film
+from .settings import ModelOptions
+
+if TYPE_CHECKING:
+    from ..design import Design, Operating
+
+DEFAULT_SPLINE_STIFFNESS_NM_PER_RAD = 2.0e6
+"""Used when ``ring.spline_stiffness_Nm_per_rad`` is not given; see ``ElasticRing``."""
+
+
+@dataclass(frozen=True)
+class MeshLine:
+    """One helical half's mesh: direction d(delta)/dq (26,), mean stiffness N/m, damping N s/m,
+    half backlash m, and its stiffness / transmission error as functions of the mesh phase."""
+
+    h: np.ndarray
+    km_N_per_m: float
+    c_Ns_per_m: float
+    half_backlash_m: float
+    m_eq_kg: float
+    half: MeshHalf
+    stiffness_variation: bool
+    transmission_error: bool
+    error_m: float = 0.0   # constant separation of this half from the design's errors (timing), m
+
+    def stiffness(self, phi: np.ndarray) -> np.ndarray:
+        phi = np.asarray(phi, float)
+        return self.half.stiffness(phi) if self.stiffness_variation else np.full_like(phi, self.km_N_per_m)
+
+    def te(self, phi: np.ndarray) -> np.ndarray:
+        """Separation e(phi) of the unloaded flanks, m: the tooth contact's unloaded TE (unless the
+        setting switches it off) plus the constant error of this half; the runouts are added by the
+        kernel (they are not periodic in the mesh cycle)."""
+        phi = np.asarray(phi, float)
+        return (self.half.te(phi) if self.transmission_error else np.zeros_like(phi)) + self.error_m
+
+    @property
+    def te_mean_m(self) -> float:
+        return (self.half.te_mean_m if self.transmission_error else 0.0) + self.error_m
+
+
+@dataclass(frozen=True)
+class SplineStop:
+    """Spline stop of a ring: DOFs (theta_g, theta_eg), stiffness N m/rad, clearance rad."""
+
+    i: int
+    j: int
+    k_Nm_per_rad: float
+    clearance_rad: float
+
+
+@dataclass(frozen=True)
+class Model:
+    """The assembled model of one design at one operating point (see module docstring): a
+    frozen record, made only by ``build_model``. SI units (angular speeds in rad/s); the arrays
+    M (diagonal masses and inertias, kg or kg m^2), K0, C0 and f0 are in the units of the DOFs
+    of ``dofs`` (N/m, N m/rad, ...), and are not to be changed in place."""
+
+    design: Design
+    operating: Operating
+    options: ModelOptions
+    M: np.ndarray
+    K0: np.ndarray
+    C0: np.ndarray
+    f0: np.ndarray
+    meshes: tuple[MeshLine, MeshLine]
+    splines: tuple[SplineStop, ...]
+    ring_k_Nm_per_rad: float
+    ring_c_Nms_per_rad: float
+    thrust: ThrustFilm | None
+    alias: np.ndarray
+    phi: np.ndarray
+    torque_in_Nm: float
+    torque_out_Nm: float
+    input_fluctuation: float
+    output_fluctuation: float
+    omega_in_rad_per_s: float
+    omega_out_rad_per_s: float
+    omega_out_fluct_rad_per_s: float
+    omega_mesh_rad_per_s: float
+    F_static_N: float
+    base_radii_m: tuple[float, float]
+    runout: tuple[tuple[float, float, float], ...]   # (amplitude m, w rad/s, phase rad) on both meshes
+    q_static: np.ndarray
+    static: dict[str, Any]
+    bearings: dict[str, BearingState]
+
+    @property
+    def mesh_period_s(self) -> float:
+        return 2 * math.pi / self.omega_mesh_rad_per_s
+
+    @property
+    def rigid_ring(self) -> bool:
+        return self.design.ring_material is None
+
+    def common_period_mesh_cycles(self, max_cycles: int = 1000) -> int | None:
+        """Period of the combined forcing in mesh cycles (1 without torque fluctuation), or None
+        when the fluctuation frequencies are not commensurate with the mesh frequency (or the
+        period exceeds ``max_cycles``, the solver's ``max_common_period``)."""
+        from .excitation import common_period
+        return common_period(self, max_cycles)
+
+
+def _add_spring(K: np.ndarray, i: int, j: int, k: float) -> None:
+    K[i, i] += k
+    K[j, j] += k
+    K[i, j] -= k
+    K[j, i] -= k
+
+
+def _masses(design) -> tuple[Body, Body, Body]:
+    return pinion_half(design), gear_rim(design), web_node(design)
+
+
+def _check_operating(op) -> None:
+    from ..design import Operating
+    if not isinstance(op, Operating):
+        raise InputError(Problem("operating", type(op).__name__, "must be a webgear.physics.design.Operating"))
+
+
+def build_model(design: Design, operating: Operating | None = None, options: ModelOptions | None = None,
+                warm: WarmStarts | None = None) -> Model:
+    """Assemble the model of ``design`` at ``operating`` (default: the design's own operating point)
+    with the model choices ``options`` (default ``ModelOptions()``; solver settings go to ``solve``).
+    ``warm``: a ``webgear.physics.bearing.warm.WarmStarts`` the caller owns (e.g. one per sweep) for the
+    Reynolds bearings; None: a fresh one for this build alone, so the model depends on its inputs
+    alone."""
+    from .statics import solve_statics
+    options = options or ModelOptions()
+    op = design.operating if operating is None else operating
+    _check_operating(op)
+    if op is not design.operating:
+        design = design.updated({f"operating.{k}": v for k, v in op.to_dict().items()})
+    g = helical_geometry(design.gear_pair)
+    gp = design.gear_pair
+    pin, rim, web = _masses(design)
+    sh = design.shafts
+    rigid = design.ring_material is None
+    D = dofs.dof
+    n = dofs.NDOF
+
+    M = np.zeros(n)
+    M[dofs.IN], M[dofs.OUT] = sh.input_inertia_kgm2, sh.output_inertia_kgm2
+    for node, body in (("p1", pin), ("p2", pin), ("g1", rim), ("g2", rim), ("eg1", web), ("eg2", web)):
+        for a in ("x", "y", "z"):
+            M[D(node, a)] = body.mass_kg
+        M[D(node, "theta")] = body.inertia_kgm2
+
+    K = np.zeros((n, n))
+    C = np.zeros((n, n))
+    # relief grooves (gear material)
+    mat = design.gear_material
+    for name, a, b, body in (("pinion", "p1", "p2", pin), ("gear", "eg1", "eg2", web)):
+        k = groove_stiffness(getattr(design.groove, name), mat)
+        c = groove_damping(k, mat.damping_ratio, reduced(body.mass_kg, body.mass_kg),
+                           reduced(body.inertia_kgm2, body.inertia_kgm2))
+        for ax, kk, cc in (("x", k.lateral_N_per_m, c.lateral_Ns_per_m), ("y", k.lateral_N_per_m, c.lateral_Ns_per_m),
+                           ("z", k.axial_N_per_m, c.axial_Ns_per_m),
+                           ("theta", k.torsional_Nm_per_rad, c.torsional_Nms_per_rad)):
+            _add_spring(K, D(a, ax), D(b, ax), kk)
+            _add_spring(C, D(a, ax), D(b, ax), cc)
+    # rings
+    ring_k = ring_c = 0.0
+    splines: list[SplineStop] = []
+    if not rigid:
+        rmat = design.ring_material
+        rk = ring_stiffness(design.ring, rmat)
+        rc = ring_damping(rk, rmat.damping_ratio, reduced(rim.mass_kg, web.mass_kg),
+                          reduced(rim.inertia_kgm2, web.inertia_kgm2))
+        ring_k, ring_c = rk.torsional_Nm_per_rad, rc.torsional_Nms_per_rad
+        t_ring = design_torques(design)["ring_torque_Nm"]
+        k_spline = getattr(design.ring, "spline_stiffness_Nm_per_rad", None) or DEFAULT_SPLINE_STIFFNESS_NM_PER_RAD
+        for gi, ei in (("g1", "eg1"), ("g2", "eg2")):
+            for ax, kk, cc in (("x", rk.bending_N_per_m, rc.bending_Ns_per_m), ("y", rk.bending_N_per_m, rc.bending_Ns_per_m),
+                               ("z", rk.axial_N_per_m, rc.axial_Ns_per_m), ("theta", ring_k, ring_c)):
+                _add_spring(K, D(gi, ax), D(ei, ax), kk)
+                _add_spring(C, D(gi, ax), D(ei, ax), cc)
+            if options.spline:
+                clearance = design.ring.spline_engage_load_ratio * t_ring / ring_k
+                splines.append(SplineStop(D(gi, "theta"), D(ei, "theta"), k_spline, clearance))
+    # shafts
+    for i, j, k, I_red in ((dofs.IN, D("p1", "theta"), sh.input_stiffness_Nm_per_rad,
+                            reduced(sh.input_inertia_kgm2, pin.inertia_kgm2)),
+                           (D("eg2", "theta"), dofs.OUT, sh.output_stiffness_Nm_per_rad,
+                            reduced(web.inertia_kgm2, sh.output_inertia_kgm2))):
+        _add_spring(K, i, j, k)
+        _add_spring(C, i, j, 2 * sh.damping_ratio * math.sqrt(k * I_red))
+    # axial supports
+    wa = design.bearing.web_axial
+    for node in ("eg1", "eg2"):
+        K[D(node, "z"), D(node, "z")] += wa.stiffness_N_per_m
+        C[D(node, "z"), D(node, "z")] += 2 * wa.damping_ratio * math.sqrt(wa.stiffness_N_per_m * web.mass_kg)
+    pa = design.bearing.pinion_axial
+    thrust = None
+    if pa is not None:
+        for node in ("p1", "p2"):
+            K[D(node, "z"), D(node, "z")] += pa.stiffness_N_per_m
+            C[D(node, "z"), D(node, "z")] += 2 * pa.damping_ratio * math.sqrt(pa.stiffness_N_per_m * pin.mass_kg)
+    else:
+        thrust = thrust_film(design)
+
+    meshes = _mesh_lines(design, options, g, pin, rim)
+    rbp, rbg = g.base_radius_pinion_m, g.base_radius_gear_m
+
+    alias = np.arange(n)
+    if rigid:  # rim and web move as one body: every DOF of g_i is the DOF of eg_i
+        for gi, ei in (("g1", "eg1"), ("g2", "eg2")):
+            for ax in dofs.AXES:
+                alias[D(gi, ax)] = D(ei, ax)
+    phi = np.zeros(n)
+    for node in dofs.PINION_SIDE:
+        phi[D(node, "theta")] = 1.0
+    for node in ("g1", "g2", "eg1", "eg2", "out"):
+        phi[D(node, "theta")] = -rbp / rbg
+
+    w_in = op.speed_rad_per_s
+    ratio = gp.gear_ratio
+    t_in = op.input_torque_Nm
+    fl = options.fluctuations
+    f0 = np.zeros(n)
+    if thrust is not None:
+        f0[D("p1", "z")] += thrust.supply_force_N
+        f0[D("p2", "z")] -= thrust.supply_force_N
+    # statics and bearings need the assembled linear part: a draft record first, the final one
+    # (with the static state and the bearings' K, C and static reactions) once, at the end
+    draft = Model(
+        design=design, operating=op, options=options, M=M, K0=K, C0=C, f0=f0,
+        meshes=meshes, splines=tuple(splines), ring_k_Nm_per_rad=ring_k, ring_c_Nms_per_rad=ring_c,
+        thrust=thrust, alias=alias, phi=phi, torque_in_Nm=t_in, torque_out_Nm=t_in * ratio,
+        input_fluctuation=op.input_fluctuation if fl else 0.0, output_fluctuation=op.output_fluctuation if fl else 0.0,
+        omega_in_rad_per_s=w_in, omega_out_rad_per_s=w_in / ratio, omega_out_fluct_rad_per_s=op.blade_harmonic * op.blades * w_in / ratio,
+        omega_mesh_rad_per_s=w_in * gp.teeth_pinion,
+        F_static_N=0.5 * t_in / (rbp * math.cos(g.base_helix_angle_rad)),
+        base_radii_m=(rbp, rbg), runout=runout_terms(gp.errors, w_in, w_in / ratio),
+        q_static=np.zeros(n), static={}, bearings={})
+    q, static = solve_statics(draft)
+    # without the caller's WarmStarts the four journals share a fresh one: each starts from the
+    # equilibria of those solved before it in this build (a third faster for the reference),
+    # and the model still depends on its inputs alone
+    warm = WarmStarts() if warm is None else warm
+    K_b, C_b, f_b, bearings = _bearings(replace(draft, q_static=q, static=static), warm)
+    return replace(draft, K0=K + K_b, C0=C + C_b, f0=f0 + f_b, q_static=q, static=static, bearings=bearings)
+
+
+def _mesh_lines(design, options, g, pin: Body, rim: Body) -> tuple[MeshLine, MeshLine]:
+    D = dofs.dof
+    psi = g.working_pressure_angle_rad
+    bb = g.base_helix_angle_rad
+    rbp, rbg = g.base_radius_pinion_m, g.base_radius_gear_m
+    halves = mesh_halves(design, options)
+    gp = design.gear_pair
+    out = []
+    for i, (hand, half) in enumerate(zip((1.0, -1.0), halves), start=1):
+        cb, sb = math.cos(bb), hand * math.sin(bb)
+        h = np.zeros(dofs.NDOF)
+        p, r = f"p{i}", f"g{i}"
+        h[D(p, "x")], h[D(p, "y")], h[D(p, "z")], h[D(p, "theta")] = cb * math.sin(psi), cb * math.cos(psi), -sb, cb * rbp
+        h[D(r, "x")], h[D(r, "y")], h[D(r, "z")], h[D(r, "theta")] = -cb * math.sin(psi), -cb * math.cos(psi), sb, cb * rbg
+        m_eq = 1.0 / ((rbp * cb) ** 2 / pin.inertia_kgm2 + (rbg * cb) ** 2 / rim.inertia_kgm2)
+        km = half.km_N_per_m
+        out.append(MeshLine(h, km, 2 * gp.mesh_damping_ratio * math.sqrt(km * m_eq), 0.5 * gp.backlash_m, m_eq,
+                            half, options.stiffness_variation, options.transmission_error,
+                            error_m=-gp.errors.timing_error_m if i == 2 else 0.0))
+    return out[0], out[1]
+
+
+def runout_terms(errors, w_pinion: float, w_gear: float) -> tuple[tuple[float, float, float], ...]:
+    """The runouts as separations a sin(w t + p) of both meshes: (a m, w rad/s, p rad) for each
+    member with a runout (pinion at w_pinion, gear at w_gear, rad/s)."""
+    out = []
+    if errors.runout_pinion_m > 0:
+        out.append((errors.runout_pinion_m, w_pinion, errors.runout_pinion_phase_rad))
+    if errors.runout_gear_m > 0:
+        out.append((errors.runout_gear_m, w_gear, errors.runout_gear_phase_rad))
+    return tuple(out)
+
+
+def _bearings(model: Model, warm: WarmStarts | None = None
+              ) -> tuple[np.ndarray, np.ndarray, np.ndarray, dict[str, BearingState]]:
+    """Bearing coefficients at the static loads found by ``solve_statics``, as the stiffness,
+    damping and constant force (their static reactions) they add, and each journal's state."""
+    D = dofs.dof
+    n = dofs.NDOF
+    K, C, f = np.zeros((n, n)), np.zeros((n, n)), np.zeros(n)
+    bearings: dict[str, BearingState] = {}
+    speeds = {"p1": (model.omega_in_rad_per_s, 1), "p2": (model.omega_in_rad_per_s, 1),
+              "eg1": (model.omega_out_rad_per_s, -1), "eg2": (model.omega_out_rad_per_s, -1)}
+    done: dict = {}
+    for node in dofs.JOURNALS:
+        R = model.static["journal_reactions_N"][node]  # bearing force on the journal
+        W = -R
+        w, rot = speeds[node]
+        key = (round(float(np.hypot(*W)), 9), round(float(math.atan2(W[1], W[0])), 12), w, rot)
+        if key not in done:  # the halves of a floating pinion load their bearings alike
+            done[key] = journal_state(model.design, model.options, float(np.hypot(*W)),
+                                      float(math.atan2(W[1], W[0])), w, rot, warm)
+        st = done[key]
+        ix, iy = D(node, "x"), D(node, "y")
+        K[np.ix_([ix, iy], [ix, iy])] += st.K
+        C[np.ix_([ix, iy], [ix, iy])] += st.C
+        f[ix] += R[0]
+        f[iy] += R[1]
+        bearings[node] = st
+    return K, C, f, bearings

@@ -1,0 +1,284 @@
+"""The campaign report: ``campaign_report(run_dir) -> Document`` from a campaign run folder
+(``webgear campaign run``), rendered by ``webgear.reports.render``; ``webgear report campaign RUN_DIR``.
+
+Sections: the problem, the data, the surrogate, the search, verification, the
+recommended design, provenance. Everything is read from the run folder (``webgear.reports.campaign_data``)
+except what the report computes itself, each said in its section: the Sobol' indices of the
+objective on the surrogate (``webgear.reports.campaign_search``), and the recommended and baseline designs'
+full-model histories, spectra and speed sweep (``webgear.reports.campaign_design``). Numbers carry units
+in the table headers (SI, degrees and rpm where people read them).
+"""
+
+from __future__ import annotations
+
+import time
+from collections import Counter
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from . import campaign_figs as F
+from .campaign_data import RunRecords, load_run
+from .campaign_tables import provenance_section, recommended_section, verification_section
+from .document import Document, Figure, Section, Table
+
+
+def campaign_report(run_dir: str | Path, *, sobol: bool = True, full_model: bool = True) -> Document:
+    """The report of the campaign run in ``run_dir`` (see the module docstring).
+
+    Parameters
+    ----------
+    run_dir : str or Path
+        A campaign run folder (manifest.json, campaign.json, baseline.json, ...).
+    sobol : bool
+        Compute the Sobol' indices on the surrogate (a few seconds).
+    full_model : bool
+        Run the full model for the recommended design's histories and speed sweep (20-40 s).
+    """
+    t0 = time.perf_counter()
+    R = load_run(run_dir)
+    spec = R.spec
+    doc = Document(title=f"Design campaign '{spec.name}'",
+                   subtitle=f"{spec.description} -- run folder {R.path.name}, status: {R.status}")
+    doc.sections = [problem_section(R), data_section(R), surrogate_section(R), search_section(R, sobol),
+                    verification_section(R), recommended_section(R, full_model), provenance_section(R)]
+    doc.provenance = _provenance(R, time.perf_counter() - t0)
+    return doc
+
+
+def _provenance(R: RunRecords, build_s: float) -> dict[str, Any]:
+    m = R.manifest
+    out: dict[str, Any] = {f"{k} version" if k != "git" else "git revision": v for k, v in m.get("versions", {}).items()}
+    out.update({f"machine {k}": v for k, v in m.get("machine", {}).items()})
+    out.update({"campaign": R.spec.name, "campaign digest": m.get("campaign_digest"), "created": m.get("created"),
+                "seed": R.spec.seed, "quick budgets": bool(R.saved.get("quick")),
+                "from scratch": bool(R.saved.get("from_scratch")), "surrogate": R.surrogate_source,
+                "report sections built in (s)": round(build_s, 1)})
+    return out
+
+
+# --- 1. the problem -------------------------------------------------------------------------
+
+def _bound_rows(R: RunRecords) -> list[list[Any]]:
+    units = {k: v.get("unit", "-") for k, v in (R.spec.space_table or {}).items()}
+    rows = []
+    for name, d in R.problem.distributions().items():
+        if hasattr(d, "choices"):
+            rows.append([name, "categorical", ", ".join(map(str, d.choices)), None, None, "-"])
+        else:
+            rows.append([name, "log" if getattr(d, "log", False) else "linear", "", float(d.low), float(d.high),
+                         units.get(name, "-")])
+    return rows
+
+
+_LIMIT_UNITS = {"shear_safety_factor": "-", "max_windup_deg": "deg", "ring_fits": "-", "spline_free": "-"}
+
+
+def problem_section(R: RunRecords) -> Section:
+    spec, b = R.spec, R.spec.budget
+    o = spec.objective
+    bands = "; ".join(f"{x.variable} over [{x.low:g}, {x.high:g}] at {x.points} points" for x in o.bands) or "none"
+    cons = [[k, "exact", ">=" if k == "shear_safety_factor" else ("<=" if k.startswith("max") else "holds"),
+             v if not isinstance(v, bool) else ("required" if v else "not required"), _LIMIT_UNITS.get(k, "-")]
+            for k, v in vars(spec.constraints.exact).items()]
+    cons += [[c.name, f"learned (prediction {'-' if c.sense == '<=' else '+'} {spec.constraints.k_std:g} std)", c.sense,
+              c.limit, "-"] for c in spec.constraints.learned]
+    budget = [[k, v] for k, v in vars(b).items()]
+    return Section("problem", "The problem", [
+        f"Campaign '{spec.name}': {spec.description}. Base design '{spec.base_design}', design space "
+        f"'{spec.space}'. Objective: {o.kind} {o.output} (minimised); bands: {bands}"
+        + (f"; secondary objective {o.secondary}" if o.secondary else "") + ". "
+        f"Sampler {spec.sampler.name}, seed {spec.seed}; candidates verified with the full model and "
+        f"{spec.verification.bearing} bearings (disagreement beyond {spec.verification.z:g} std). "
+        + ("The run used the --quick budgets (a smoke run, not a design decision). " if R.saved.get("quick") else ""),
+        Table(["variable", "scale", "levels", "low", "high", "unit"], _bound_rows(R),
+              "Design space of the last search (its bounds; a refinement round narrows them to a trust region)."),
+        Table(["constraint", "kind", "sense", "limit", "unit"], cons,
+              "Constraints: exact ones are computed from the design (ring formulas), learned ones from the surrogate "
+              "with its uncertainty margin."),
+        Table(["budget", "value"], budget, "Budgets as run (counts; tolerance in the objective's unit)."),
+    ])
+
+
+# --- 2. the data ----------------------------------------------------------------------------
+
+def _unit(R: RunRecords, params_list: list[dict[str, Any]]) -> np.ndarray:
+    """Points in the unit cube of the search box; a categorical variable by its level index."""
+    dists = R.problem.distributions()
+    out = np.full((len(params_list), len(dists)), np.nan)
+    for i, p in enumerate(params_list):
+        u = R.problem.unit_params(p)
+        for j, (n, d) in enumerate(dists.items()):
+            if hasattr(d, "choices"):
+                v = p.get(n)
+                out[i, j] = d.choices.index(v) / max(len(d.choices) - 1, 1) if v in d.choices else np.nan
+            else:
+                out[i, j] = u.get(n, np.nan)
+    return out
+
+
+def _frame_params(R: RunRecords, df: Any) -> list[dict[str, Any]]:
+    names = [n for n in R.problem.distributions() if n in df.columns]
+    return [dict(zip(names, row)) for row in df[names].itertuples(index=False, name=None)]
+
+
+def _reason_kind(reason: str) -> str:
+    """'dlc_max = 1.7 (must be <= 1.6); ...' -> 'dlc_max; ...' (the broken rules, without values)."""
+    parts = [p.strip().split(" = ")[0].split(":")[0] for p in str(reason).split(";") if p.strip()]
+    return "; ".join(dict.fromkeys(parts)) or "feasible"
+
+
+def data_section(R: RunRecords) -> Section:
+    blocks: list[Any] = []
+    q = getattr(R.surrogate, "quality_", None) or {}
+    info = getattr(R.surrogate, "train_info_", None) or {}
+    if R.surrogate_source == "shipped":
+        blocks.append("The campaign searched on the shipped response surrogate, so it made no full-model data set of "
+                      "its own: the shipped model's training data is not in the run folder. Its counts, from the "
+                      "model's own training and quality records, are in the table below.")
+        rows = [["training points", info.get("n_points")], ["regression points (ok, period-1)", info.get("n_regression")],
+                ["classifier points", info.get("n_classifier")], ["infeasible (exact part)", info.get("n_infeasible")]]
+        rows += [[f"class '{k}'", v] for k, v in (info.get("class_counts") or {}).items()]
+        rows += [["held-out test points", q.get("n_test")], ["held-out ok period-1", (q.get("period_1") or {}).get("n")]]
+        blocks.append(Table(["shipped surrogate's data", "count (points)"], rows,
+                            f"Training and test data of the shipped surrogate (data set "
+                            f"'{(R.surrogate.manifest_ or {}).get('name', '?')}', test '{q.get('test_data', '?')}')."))
+    for name, df in R.datasets:
+        counts = Counter(df["status"].astype(str))
+        blocks.append(Table(["data set", "status", "points"], [[name, k, v] for k, v in sorted(counts.items())],
+                            f"Full-model points of the campaign's data set {name} by status."))
+    if R.verified_points is not None and len(R.verified_points):
+        vp = R.verified_points
+        rows = [[src, st, mo or "-", int(n)] for (src, st, mo), n in
+                vp.groupby(["source", "status", "motion"], dropna=False).size().items()]
+        blocks.append(Table(["source", "status", "motion", "points"], rows,
+                            "The campaign's verified (candidate, scenario) points, full model with "
+                            f"{R.spec.verification.bearing} bearings, by status and motion."))
+        errs = vp[vp["error"].astype(str) != ""]
+        if len(errs):
+            blocks.append(Table(["source", "error", "points"], [[s, e, int(n)] for (s, e), n in
+                                                                errs.groupby(["source", "error"]).size().items()],
+                                "Failed full-model points and their reasons."))
+    blocks += _trial_reasons(R)
+    sets = {}
+    for name, st in R.studies.items():
+        if name.endswith("-verified") or isinstance(st, str):
+            continue
+        sets[f"trials {name}"] = _unit(R, [t.params for t in st.get_trials(deepcopy=False) if t.params])
+    for name, df in R.datasets:
+        sets[f"data {name}"] = _unit(R, _frame_params(R, df))
+    if R.verified_points is not None:
+        sets["verified points"] = _unit(R, _frame_params(R, R.verified_points))
+    if sets:
+        blocks.append(Figure(F.coverage(sets, list(R.problem.distributions())),
+                             "Coverage of the search box: every searched variable's range (0 = low bound, 1 = high "
+                             "bound; a categorical variable by its level index) with the position of each trial, data "
+                             "point and verified point."))
+    return Section("data", "The data", blocks)
+
+
+def _trial_reasons(R: RunRecords) -> list[Any]:
+    rows = []
+    for name, st in R.studies.items():
+        if name.endswith("-verified") or isinstance(st, str):
+            continue
+        trials = st.get_trials(deepcopy=False)
+        states = Counter(t.state.name.lower() for t in trials)
+        kinds = Counter(_reason_kind(t.user_attrs.get("reason", "")) for t in trials
+                        if t.state.name == "COMPLETE")
+        rows += [[name, f"state {k}", v] for k, v in sorted(states.items())]
+        rows += [[name, k, v] for k, v in kinds.most_common()]
+    if not rows:
+        return []
+    return [Table(["study", "outcome (predicted; broken rules)", "trials"], rows,
+                  "Search trials by state, and the complete ones by the rules their prediction broke "
+                  "('feasible': none; several rules: all of them).")]
+
+
+# --- 3. the surrogate -----------------------------------------------------------------------
+
+def surrogate_section(R: RunRecords) -> Section:
+    q = getattr(R.surrogate, "quality_", None) or {}
+    blocks: list[Any] = []
+    if R.surrogate_source == "shipped":
+        blocks.append("The campaign used the shipped response surrogate (its space and base design are the "
+                      "campaign's). The parity, residual, calibration, learning-curve and confusion figures are from "
+                      "the quality record shipped inside that model, measured on its own held-out data set; the "
+                      "campaign's verified points follow as a parity plot of their own.")
+    else:
+        blocks.append(f"The campaign trained its own surrogate ({R.surrogate_source}) on its full-model points. "
+                      + ("Its quality record follows." if q.get("parity") else
+                         "It carries no held-out quality record: the campaign's verified points, below, are its test."))
+    head = q.get("headline") or {}
+    if head:
+        from webgear.surrogates.response_quality import TARGETS
+        blocks.append(Table(["headline error (95th percentile)", "value (-)", "target (-)", "meets"],
+                            [[k, v, TARGETS.get(k), (q.get("meets") or {}).get(k)] for k, v in head.items()],
+                            "Held-out headline errors: absolute for the imbalance, relative for DLC, LSC and RMS "
+                            "acceleration, on the ok period-1 points."))
+    if q.get("parity"):
+        blocks.append(Figure(F.parity(q["parity"]), "Parity of each output on held-out points (surrogate mean "
+                                                    "against the full model; line: y = x)."))
+        blocks.append(Figure(F.residuals(q["parity"]), "Standardised residuals on held-out points against the "
+                                                       "standard normal a calibrated surrogate follows."))
+    if q.get("calibration") or q.get("learning_curve"):
+        cov = (q.get("calibration") or {}).get("within_2std") or {}
+        blocks.append(Figure(F.calibration_and_learning(q), "Calibration (coverage against the nominal level) and "
+                                                            "learning curve."))
+        if cov:
+            blocks.append(Table(["output", "within 2 std (fraction, -)"], [[k, v] for k, v in cov.items()],
+                                "Fraction of held-out points within 2 predicted std (nominal 0.954)."))
+    if q.get("classifier"):
+        c = q["classifier"]
+        blocks.append(Figure(F.confusion(c), f"Classifier confusion matrix on held-out points (balanced accuracy "
+                                             f"{_fmt(c.get('balanced_accuracy'))})."))
+    rows = _verified_rows(R)
+    if rows:
+        outs = [o for o in R.surrogate.outputs_ if any(r.get(f"verified.{o}") is not None for r in rows)]
+        blocks.append(Figure(F.verified_parity(rows, outs),
+                             "The campaign's own verified points: surrogate prediction (+- 2 std) against the full model "
+                             f"with {R.spec.verification.bearing} bearings, per output, per verification."))
+    return Section("surrogate", "The surrogate", blocks)
+
+
+def _fmt(v: Any) -> str:
+    return "n/a" if v is None else f"{v:.3g}"
+
+
+def _verified_rows(R: RunRecords) -> list[dict[str, Any]]:
+    import csv
+    rows = []
+    for f in sorted((R.path / "verification").glob("*.csv")):
+        with f.open(newline="", encoding="utf-8") as fh:
+            for r in csv.DictReader(fh):
+                rows.append({**{k: (v if v != "" else None) for k, v in r.items()}, "source": f.stem})
+    return rows
+
+
+# --- 4. the search --------------------------------------------------------------------------
+
+def search_section(R: RunRecords, sobol: bool) -> Section:
+    from .campaign_search import sobol_figure, sobol_indices, study_figures
+    label = f"{R.spec.objective.output} ({R.spec.objective.kind})"
+    blocks: list[Any] = []
+    if "error" in R.studies:
+        blocks.append(f"The optuna storage could not be read: {R.studies['error']}.")
+    for name, st in R.studies.items():
+        if name == "error" or name.endswith("-verified"):
+            continue
+        n = len(st.get_trials(deepcopy=False))
+        blocks.append(f"Study {name}: {n} trials on the surrogate.")
+        for caption, fig in study_figures(st, label):
+            blocks.append(Figure(fig, caption) if fig is not None else caption)
+    if sobol:
+        s = sobol_indices(R.problem, R.surrogate, seed=R.spec.seed)
+        blocks.append(Figure(sobol_figure(s, label),
+                             f"Sobol' indices of the predicted {label} over the search box (SALib, Saltelli sample of "
+                             f"{s['n_candidates']} candidates x {s['n_scenarios']} scenarios on the surrogate; bars: "
+                             "95 % bootstrap half-widths)."))
+        blocks.append(f"Sensitivity sample: {s['buildable_fraction']:.1%} of the candidates buildable, "
+                      f"{s['feasible_fraction']:.1%} feasible as predicted; the {s['non_finite']} unbuildable ones "
+                      "count as the worst buildable prediction (the search rejects them), so the indices include "
+                      "what decides buildability. S_T - S_1 is the share a variable has through interactions.")
+    return Section("search", "The search", blocks)
