@@ -43,8 +43,9 @@ from typing import TYPE_CHECKING, Any
 from webgear.physics import __version__
 from webgear.physics.plugins import register_bearing_model
 
-# a spec's `bearing = "surrogate"` (webgear.physics.datagen dynamics.full) resolves to this; the target is a
-# string, so physics itself never imports surrogates
+# the one registration of the bundled bearing surrogate: a spec's, campaign's or verification's
+# `bearing = "surrogate"` resolves to it. This module runs before any module of the package (a worker
+# process's too), so every part sees it; the target is a string, so physics never imports surrogates
 register_bearing_model("surrogate", "webgear.surrogates.bearing:bundled")
 
 if TYPE_CHECKING:

@@ -83,3 +83,17 @@ def test_a_target_named_in_the_old_layout_keeps_its_fingerprint_and_loads():
     other = {**old, "bearing_loader": "mypackage.bearings:mine"}
     assert physics_fingerprint(old) == physics_fingerprint(new) != physics_fingerprint(other)
     assert load_target("surrogates.bearing:bundled") is load_target("webgear.surrogates.bearing:bundled")
+
+
+def test_the_bundled_bearing_surrogate_is_registered_in_one_place():
+    """``webgear/__init__.py`` registers it, and runs before any module of the package: so a
+    module of physics alone sees it, and no other module registers it again."""
+    calls = []
+    for f in PKG.rglob("*.py"):
+        for node in ast.walk(ast.parse(f.read_text(encoding="utf-8"))):
+            if isinstance(node, ast.Call) and getattr(node.func, "id", None) == "register_bearing_model":
+                calls.append(str(f.relative_to(ROOT)))
+    assert calls == ["webgear/__init__.py"]
+    from webgear.optimize.verify_full import BEARINGS
+    from webgear.physics.plugins import bearing_target
+    assert BEARINGS["surrogate"] == bearing_target("surrogate") == "webgear.surrogates.bearing:bundled"

@@ -82,3 +82,27 @@ def test_a_non_periodic_attractor_is_a_successful_solve():
     assert _status(ST_NOT_STEADY, "not settled", 3000, None, 0.1)[0] == Status.NOT_STEADY
     assert _status(ST_FILM, "period-1", 100, None, 0.1)[0] == Status.DIVERGED
     assert _status(ST_DIVERGED, "period-1", 100, None, 0.1)[0] == Status.DIVERGED
+
+
+def test_the_integration_plan_comes_from_the_settings_alone(ref):
+    """``System`` declares no plan defaults of its own (they once differed from SolverSettings':
+    64 against 200 Poincare samples, no Lyapunov and no series against both): every plan field of
+    the packed system is the settings' value."""
+    import dataclasses
+    from webgear.physics.dynamics.plan import PERIOD_N_MAX, model_system
+    from webgear.physics.dynamics.system import System
+    plan = ("L0", "p_max", "min_transient", "max_transient", "n_window", "n_poincare", "lyapunov",
+            "lyapunov_periods", "record", "tol")
+    fields = {f.name: f for f in dataclasses.fields(System)}
+    assert all(fields[k].default is dataclasses.MISSING for k in plan)
+    m = build_model(ref, options=CHEAP)
+    for st in (SolverSettings(), SolverSettings(lyapunov=False, record_series=False, poincare_samples=7,
+                                                window_periods=9, min_transient_periods=3, max_transient_periods=40,
+                                                lyapunov_periods=11, steady_tol=1e-3)):
+        s = model_system(m, st)
+        assert (s.lyapunov, s.record, s.lyapunov_periods) == (st.lyapunov, st.record_series, st.lyapunov_periods)
+        assert (s.min_transient, s.max_transient, s.tol) == (st.min_transient_periods, st.max_transient_periods,
+                                                             st.steady_tol)
+        assert s.p_max == PERIOD_N_MAX and s.n_poincare == min(st.poincare_samples, s.n_window)
+        if st.window_periods is not None:
+            assert s.n_window == st.window_periods

@@ -5,8 +5,5 @@ constraints and budgets; the search runs optuna on the surrogate and the best di
 candidates go to the full model with the Reynolds bearings. See docs/optimize.md.
 """
 
-from webgear.physics.plugins import register_bearing_model
-
-# a campaign's datasets use the learned bearing (dynamics.full's `bearing = "surrogate"`), as
-# `import webgear` registers it; optimize may import surrogates, physics may not
-register_bearing_model("surrogate", "webgear.surrogates.bearing:bundled")
+# a campaign's datasets use the learned bearing (dynamics.full's `bearing = "surrogate"`): the
+# package's front door, webgear/__init__.py, registers it, and runs before any module of this one

@@ -50,14 +50,11 @@ import numpy as np
 
 from webgear.physics.errors import InputError, Problem
 
-from webgear.physics.plugins import register_bearing_model
-
 from .response import ResponsePrediction, ResponseSurrogate
 from .response_net import ResponseTransform
 
-# a dataset's `bearing = "surrogate"` resolves to the bundled bearing surrogate (as `import
-# webgear` and `import optimize` register it; a worker process may have imported neither)
-register_bearing_model("surrogate", "webgear.surrogates.bearing:bundled")
+# a dataset's `bearing = "surrogate"` resolves to the bundled bearing surrogate: webgear/__init__.py
+# registers it, and a worker process that imports this module runs that first
 
 HB_COLUMNS = tuple(f"hb_{k}_{i}" for i in (1, 2) for k in ("dlc", "lsc", "rms", "mean", "peak", "extra", "h1", "h2",
                                                          "h3", "reach")) + ("hb_imbalance",)

@@ -52,7 +52,7 @@ def ks_system(p: KSParameters, omega: float, y0=None, steps: int = 64, transient
         y0=np.array([p.Fm + 1.0, 0.0]) if y0 is None else np.asarray(y0, float), L0=1, p_max=8,
         min_transient=min_transient, max_transient=transient, n_window=window, n_poincare=window,
         d_ref=1.0, v_ref=omega, tol=1e-7, t0=t0, lyapunov=lyapunov_periods > 0,
-        lyapunov_periods=max(lyapunov_periods, 1), lyap_dir=np.asarray(ydir, float) / math.hypot(*ydir),
+        lyapunov_periods=max(lyapunov_periods, 1), record=False, lyap_dir=np.asarray(ydir, float) / math.hypot(*ydir),
         d0_lyap=1e-8, w_ref=1.0)
 
 

@@ -40,6 +40,10 @@ if TYPE_CHECKING:
 MAX_PHASE_PER_STEP = 0.5
 """rad of the mesh mode's period per step (accuracy of the explicit part)."""
 
+PERIOD_N_MAX = 4
+"""The steady test looks for motion of period p L0 for p = 1 .. PERIOD_N_MAX (the kernel's p_max;
+the Poincare section keeps up to max(window, PERIOD_N_MAX L0) samples, ``SolverSettings.poincare_samples``)."""
+
 MIN_FILM_MARGIN = 0.1
 """A step must stay stable while a thrust film thins by this fraction of its static thickness (a run
 that thins it more stops, status film, and ``solve`` repeats it with 4 times the steps)."""
@@ -208,7 +212,7 @@ def model_system(model: Model, settings: SolverSettings | None = None, y0: np.nd
         n=n, L=lp["L"], minv=1.0 / m_slot, f0=f0s, n_steps=N, h=h, period_s=Tm, phi=phi, inv_mr=1.0 / lp["m_r"],
         meshes=meshes, ktab=ktab, etab=etab, deadzone=model.options.backlash, splines=splines,
         rings=rings, thrust=thrust, harmonic=harm, runout=list(model.runout), ext_mean=[], journals=journals, C_diss=lp["C"], K_skew=Kskew,
-        y0=y0, lyap_dir=dvec / norm, L0=L0 or 1, min_transient=st.min_transient_periods,
+        y0=y0, lyap_dir=dvec / norm, L0=L0 or 1, p_max=PERIOD_N_MAX, min_transient=st.min_transient_periods,
         max_transient=st.max_transient_periods, n_window=win, n_poincare=min(st.poincare_samples, win),
         lyapunov=st.lyapunov, lyapunov_periods=st.lyapunov_periods, record=st.record_series, d_ref=d_ref, v_ref=w_m * d_ref, tol=st.steady_tol,
         f_ref=2 * F_s, w_ref=w_m, d0_lyap=1e-7 * scale, film_min=film, mats=mats,

@@ -18,7 +18,7 @@ from . import kernel as K
 from .etd import etd_matrices
 
 
-@dataclass
+@dataclass(kw_only=True)
 class System:
     n: int
     L: np.ndarray
@@ -44,18 +44,20 @@ class System:
     K_skew: np.ndarray | None = None
     y0: np.ndarray | None = None
     lyap_dir: np.ndarray | None = None
-    L0: int = 1
-    p_max: int = 4
-    min_transient: int = 50
-    max_transient: int = 3000
-    n_window: int = 64
-    n_poincare: int = 64
-    lyapunov: bool = False
-    lyapunov_periods: int = 100
-    record: bool = False
+    # the integration plan: no defaults here, the caller's settings give every one
+    # (plan.model_system from SolverSettings, oscillator.ks_system from its arguments)
+    L0: int
+    p_max: int
+    min_transient: int
+    max_transient: int
+    n_window: int
+    n_poincare: int
+    lyapunov: bool
+    lyapunov_periods: int
+    record: bool
+    tol: float
     d_ref: float = 1.0
     v_ref: float = 1.0
-    tol: float = 2e-4
     f_ref: float = 1.0
     w_ref: float = 1.0
     d0_lyap: float = 1e-9
