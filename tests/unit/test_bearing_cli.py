@@ -18,11 +18,10 @@ def _json(capsys, argv):
 def test_solve_and_coefficients_agree_with_a_hand_sommerfeld_number(capsys):
     """``bearing solve`` on the reference bearing (D 40 mm, L 20 mm, c 40 um, mu 0.02 Pa s, no
     grooves) at W = 2000 N, 8000 rpm. By hand: S = mu N L D (R/c)^2 / W
-    = 0.02 * (8000/60) * 0.020 * 0.040 * (0.020/40e-6)^2 / 2000 = 0.266667. ``bearing
+    = 0.02 * (400/3) * 0.020 * 0.040 * 500^2 / 2000 = 4/15 (0.266667) exactly. ``bearing
     coefficients`` at the eccentricity ``solve`` found must give back that S (the two commands
     meet only through the physics), and the SI stiffness is K c / W scaled by W / c."""
-    s_hand = 0.02 * (8000 / 60) * 0.020 * 0.040 * (0.020 / 40e-6) ** 2 / 2000
-    assert_allclose(s_hand, 0.266667, rtol=2e-6)
+    s_hand = 4 / 15
     sol = _json(capsys, ["bearing", "solve", "--load-N", "2000", "--speed-rpm", "8000", "--json"])
     # the search runs on static solves (no sub-cell boundary refinement); the final solve has it:
     # S of the result meets the target to ~2e-7

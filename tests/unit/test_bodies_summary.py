@@ -36,20 +36,30 @@ def test_web_node_includes_ring_and_half_groove(ref):
 
 
 def test_design_torques_balance(ref):
+    """By hand for the reference design (100 kW at 8000 rpm, 25/34 teeth, two helical halves):
+    T_in = 100e3 / (8000 * 2 pi / 60) = 119.3662 N m; T_out = T_in * 34 / 25 = 162.3380 N m; each
+    half's ring carries T_out / 2 = 81.1690 N m."""
     t = design_torques(ref)
-    assert_allclose(t["input_torque_Nm"], 100e3 / (8000 * 2 * math.pi / 60), rtol=1e-14)
-    assert_allclose(t["output_torque_Nm"], t["input_torque_Nm"] * 34 / 25, rtol=1e-14)  # z_g / z_p balances
-    assert_allclose(t["ring_torque_Nm"], t["output_torque_Nm"] / 2, rtol=1e-14)
+    assert_allclose(t["input_torque_Nm"], 119.3662, rtol=1e-6)
+    assert_allclose(t["output_torque_Nm"], 162.3380, rtol=1e-6)
+    assert_allclose(t["ring_torque_Nm"], 81.1690, rtol=1e-6)
 
 
 def test_windup_stress_and_spline(ref):
+    """By hand for the reference silicone ring (axial path: a tube of length 15 mm, thickness 5 mm,
+    bore 48 mm at its small end, 3 deg cone) under 81.1690 N m. The shear stress T r_o / J is
+    largest at the small end, r_i = 24 mm, r_o = 29 mm: J = pi / 2 (r_o^4 - r_i^4) = 5.89844e-7 m^4,
+    tau = 81.1690 * 0.029 / 5.89844e-7 = 3.99073 MPa, so against the 1 MPa allowable the margin is
+    1 / 3.99073 - 1 = -0.749420 (overstressed). With the torsional stiffness 83.8179 N m/rad (the
+    ring's own model, validated in test_ring*), the wind-up is 81.1690 / 83.8179 rad = 55.4851 deg,
+    and the spline gap closes at 1.4 times it (the design's spline_engage_load_ratio): 77.6791 deg."""
     s = design_summary(ref)["ring"]
-    k = ring_stiffness(ref.ring, ref.ring_material).torsional_Nm_per_rad
-    windup = s["torque_Nm"] / k
-    assert_allclose(s["static_windup_deg"], math.degrees(windup), rtol=1e-14)
-    assert_allclose(s["spline_clearance_deg"], 1.4 * math.degrees(windup), rtol=1e-14)
-    assert_allclose(s["shear_stress_margin"], 1e6 / s["max_shear_stress_Pa"] - 1, rtol=1e-14)
-    assert s["shear_stress_margin"] < 0  # the reference silicone ring is overstressed at design torque
+    assert ref.ring.spline_engage_load_ratio == 1.4 and ref.ring_material.allowable_shear_stress_Pa == 1e6
+    assert_allclose(s["max_shear_stress_Pa"], 3.99073e6, rtol=1e-5)
+    assert_allclose(s["shear_stress_margin"], -0.749420, rtol=1e-5)
+    assert_allclose(s["torsional_stiffness_Nm_per_rad"], 83.8179, rtol=1e-5)
+    assert_allclose(s["static_windup_deg"], 55.4851, rtol=1e-5)
+    assert_allclose(s["spline_clearance_deg"], 77.6791, rtol=1e-5)
 
 
 def test_rigid_ring_summary(ref):

@@ -1,12 +1,10 @@
 """A real Dask LocalCluster loses a worker mid-run; the dataset still has every point once."""
 
-import os
-import signal
-
 import numpy as np
 import pandas as pd
 import pytest
 
+from dask_helpers import generate_killing_a_worker
 from webgear.physics.datagen import DaskExecutor, DatasetSpec, InProcessExecutor, generate, load_dataset
 
 distributed = pytest.importorskip("distributed")
@@ -21,23 +19,8 @@ SPEC = {"dataset": {"name": "dask", "evaluator": "bearing.reynolds", "n_points":
 
 
 def test_killing_a_worker_mid_run_loses_nothing_and_duplicates_nothing(tmp_path):
-    from distributed import Client, LocalCluster
     spec = DatasetSpec.from_dict(SPEC)
-    killed = {}
-    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster, \
-            Client(cluster) as client:
-        pids = client.run(os.getpid)
-
-        def kill_one(res):
-            if killed:
-                return
-            busy = {w: len(t) for w, t in client.processing().items() if t}
-            if busy:  # a worker with a task in hand: kill it without warning
-                victim = max(busy, key=busy.get)
-                killed.update(worker=victim, tasks=busy[victim])
-                os.kill(pids[victim], signal.SIGKILL)
-
-        res = generate(spec, tmp_path / "d", DaskExecutor(client=client), progress=False, on_chunk=kill_one)
+    res, killed = generate_killing_a_worker(spec, tmp_path / "d")
     assert killed and killed["tasks"] >= 1
     df, m = load_dataset(tmp_path / "d")
     assert len(df) == 320 and df["point"].is_unique and list(df["point"]) == list(range(320))

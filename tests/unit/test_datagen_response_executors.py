@@ -6,8 +6,6 @@ bearing, at most 40 transient periods, a 16-period window): these check the mach
 point once, the same values bit for bit whichever executor ran them -- not the physics values.
 """
 
-import os
-import signal
 
 import numpy as np
 import pandas as pd
@@ -69,24 +67,8 @@ def test_interrupted_pool_run_resumes_to_the_same_dataset(tmp_path, reference):
 @pytest.mark.slow  # a LocalCluster of two workers: ~20 s on an idle 2-core machine
 def test_dask_worker_killed_mid_chunk_loses_and_duplicates_nothing(tmp_path, reference):
     pytest.importorskip("distributed")
-    from distributed import Client, LocalCluster
-
-    from webgear.physics.datagen import DaskExecutor
-    killed = {}
-    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster, \
-            Client(cluster) as client:
-        pids = client.run(os.getpid)
-
-        def kill_one(res):
-            if killed:
-                return
-            busy = {w: len(t) for w, t in client.processing().items() if t}
-            if busy:  # a worker with a chunk in hand: kill it without warning
-                victim = max(busy, key=busy.get)
-                killed.update(worker=victim, tasks=busy[victim])
-                os.kill(pids[victim], signal.SIGKILL)
-
-        res = generate(_spec(), tmp_path / "d", DaskExecutor(client=client), progress=False, on_chunk=kill_one)
+    from dask_helpers import generate_killing_a_worker
+    res, killed = generate_killing_a_worker(_spec(), tmp_path / "d")
     assert killed and killed["tasks"] >= 1
     df, m = load_dataset(tmp_path / "d")
     assert df["point"].is_unique and list(df["point"]) == list(range(8))

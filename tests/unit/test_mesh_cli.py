@@ -83,7 +83,16 @@ def test_json_values_against_hand_numbers_and_the_library(capsys, ref):
 def test_table_and_plot(capsys, tmp_path):
     png = tmp_path / "mesh.png"
     code, out, _ = _run(capsys, "mesh", "--plot", str(png), "--positions", "32", "--set", "gear_pair.stagger_deg=3.6")
-    assert code == 0 and "ISO 6336-1" in out and png.stat().st_size > 10_000
+    assert code == 0 and "ISO 6336-1" in out
+    # the PNG decodes at the figure's size (8 x 6 in at 130 dpi), and both halves' curves (tab:blue,
+    # tab:red) are drawn in both panels: stiffness above, TE below
+    from matplotlib.image import imread
+    img = (imread(png)[..., :3] * 255).round().astype(int)
+    assert img.shape[:2] == (780, 1040)
+    for rgb in ((31, 119, 180), (214, 39, 40)):
+        hit = np.all(np.abs(img - rgb) <= 2, axis=-1)
+        rows = np.flatnonzero(hit.any(axis=1))
+        assert hit.sum() > 500 and rows.min() < 390 < rows.max(), rgb
     code, _, err = _run(capsys, "mesh", "--plot", str(png), "--positions", "32")
     assert code == 2 and "exists" in err and len(err.strip().splitlines()) == 1
 

@@ -23,12 +23,14 @@ def test_reference_design_at_8000_rpm_reynolds_vs_surrogate():
     ref = evaluate(d, options=ModelOptions(bearing="reynolds")).to_dict()
     sur = evaluate(d, options=ModelOptions(bearing=bundled())).to_dict()
     assert ref["status"] == sur["status"] == "ok"
-    # measured: DLC 3e-7, LSC 7e-9 relative; issue tolerance 0.5 %
-    assert_allclose(sur["dlc"], ref["dlc"], rtol=5e-3)
-    assert_allclose(sur["lsc"], ref["lsc"], rtol=5e-3)
+    # measured: DLC 3.0e-7, LSC 6.7e-9 relative (the accuracy target is 0.5 %). The tolerances sit
+    # about 30x above the measured values, far above round-off (1e-12), so a surrogate that drifts
+    # toward the target fails here first; a retrained bearing surrogate re-measures them
+    assert_allclose(sur["dlc"], ref["dlc"], rtol=1e-5)
+    assert_allclose(sur["lsc"], ref["lsc"], rtol=2e-7)
     # measured: 0.06 % (pinion journals), 0.02 % (webs); tolerance 1 %, twice the S error at
     # the 99th percentile divided by |dln S / dln e| > 1
     assert_allclose(sur["eccentricity_static"], ref["eccentricity_static"], rtol=1e-2)
-    # measured 4e-6 relative; tolerance 0.5 %
-    assert_allclose(sur["rms_acceleration_m_per_s2"], ref["rms_acceleration_m_per_s2"], rtol=5e-3)
+    # measured 4.0e-6 relative; tolerance 30x that (the target is 0.5 %)
+    assert_allclose(sur["rms_acceleration_m_per_s2"], ref["rms_acceleration_m_per_s2"], rtol=1.2e-4)
     assert np.all(np.isfinite(sur["dlc"]))
