@@ -22,6 +22,7 @@ from .errors import DesignError, Problem
 from .materials import RIGID, Material, library, material_from_table
 from .schema import between, int_at_least, nonempty, nonneg, positive, spec
 from .fileio import write_atomic
+from .fit import fit_problems
 from .tomlio import dumps, read_toml
 
 
@@ -345,8 +346,11 @@ class Design(_Section):
     materials: dict[str, Material] = spec(doc="user materials, [materials.NAME]", default_factory=dict)
 
     def __post_init__(self) -> None:
-        from .fit import fit_problems
-        schema.fail(fit_problems(self))
+        types = {"meta": Meta, "operating": Operating, "gear_pair": GearPair, "groove": Grooves,
+                 "ring": ElasticRing, "web": Web, "bearing": Bearings, "shafts": Shafts}
+        wrong = [Problem(k, type(getattr(self, k)).__name__, f"must be a {t.__name__}")
+                 for k, t in types.items() if not isinstance(getattr(self, k), t)]
+        schema.fail(wrong or fit_problems(self))
 
     # -- materials --------------------------------------------------------------------------
     @property

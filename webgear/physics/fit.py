@@ -11,19 +11,15 @@ from typing import TYPE_CHECKING
 from .errors import DesignError, Problem
 from .materials import RIGID
 from .mesh.geometry import geometry_problems, helical_geometry
+from .ring_radial import radial_fit_problems
 
 if TYPE_CHECKING:
     from .design import Design
 
 
 def fit_problems(d: "Design") -> list[Problem]:
-    from . import design as D
-    types = {"meta": D.Meta, "operating": D.Operating, "gear_pair": D.GearPair, "groove": D.Grooves,
-             "ring": D.ElasticRing, "web": D.Web, "bearing": D.Bearings, "shafts": D.Shafts}
-    wrong = [Problem(k, type(getattr(d, k)).__name__, f"must be a {t.__name__}")
-             for k, t in types.items() if not isinstance(getattr(d, k), t)]
-    if wrong:
-        return wrong
+    """The cross-field problems of ``d``, whose sections are of the right types (``Design`` checks
+    that first, where the types are defined: this module reads a design, it never builds one)."""
     try:
         lib = d.library
     except DesignError as err:
@@ -47,7 +43,6 @@ def fit_problems(d: "Design") -> list[Problem]:
                            f"the gear root circle {g.root_diameter_gear_m * 1e3:.3f} mm: the ring must fit "
                            "inside the rim", "m"))
     if r.load_path == "radial":
-        from .ring_radial import radial_fit_problems
         out += radial_fit_problems(d)
     if r.min_aperture_m <= d.groove.gear.bore_m:
         out.append(Problem("ring.min_aperture_m", r.min_aperture_m,

@@ -45,14 +45,13 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from functools import lru_cache
 from typing import TYPE_CHECKING
 
 import numpy as np
 
 from .errors import InputError, Problem
 from .materials import Material
-from .ring_kernels import axial_sums, cowper_inverse, section
+from .ring_kernels import axial_sums, cowper_inverse, gauss_nodes, section
 from .ring_radial import RadialRingStiffness, radial_max_shear_stress, radial_ring_stiffness
 
 if TYPE_CHECKING:
@@ -80,18 +79,6 @@ def _sections(rho: np.ndarray, h: np.ndarray | float) -> tuple[np.ndarray, np.nd
 def cowper_kappa(r_in: np.ndarray | float, r_out: np.ndarray | float, nu: np.ndarray | float) -> np.ndarray:
     """Cowper's (1966) shear coefficient of a hollow circular section, -."""
     return 1.0 / cowper_inverse(np.asarray(r_in, float), np.asarray(r_out, float), nu)
-
-
-@lru_cache(maxsize=8)
-def _legendre(n: int) -> tuple[np.ndarray, np.ndarray]:
-    return np.polynomial.legendre.leggauss(n)
-
-
-def gauss_nodes(n: int) -> tuple[np.ndarray, np.ndarray]:
-    """Gauss-Legendre nodes q on [0, 1] (z = L q from the big end) and weights w summing to 2:
-    int_0^L f dz = L / 2 sum w f(L q)."""
-    x, w = _legendre(n)
-    return 0.5 * (x + 1.0), w
 
 
 def conical_compliances(length_m: np.ndarray, rho_big_m: np.ndarray, thickness_m: np.ndarray,

@@ -19,9 +19,22 @@ r_i..r_o (``webgear.physics.ring_radial``): ``torsion_unit`` 4 pi / (1/r_i^2 - 1
 from __future__ import annotations
 
 import math
+from functools import lru_cache
 
 import numpy as np
 from numba import njit
+
+
+@lru_cache(maxsize=8)
+def _legendre(n: int) -> tuple[np.ndarray, np.ndarray]:
+    return np.polynomial.legendre.leggauss(n)
+
+
+def gauss_nodes(n: int) -> tuple[np.ndarray, np.ndarray]:
+    """Gauss-Legendre nodes q on [0, 1] (z = L q from the big end) and weights w summing to 2:
+    int_0^L f dz = L / 2 sum w f(L q)."""
+    x, w = _legendre(n)
+    return 0.5 * (x + 1.0), w
 
 
 def section(rho, h):

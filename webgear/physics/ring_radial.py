@@ -51,7 +51,7 @@ from numpy.typing import ArrayLike
 
 from .errors import Problem
 from .materials import Material
-from .ring_kernels import axial_shear_unit, layer_sums, radial_unit, rocking_unit, torsion_unit
+from .ring_kernels import axial_shear_unit, gauss_nodes, layer_sums, radial_unit, rocking_unit, torsion_unit
 
 
 @dataclass(frozen=True)
@@ -165,7 +165,6 @@ def layer_stiffness_arrays(length_m: np.ndarray, rho_big_m: np.ndarray, thicknes
     k_axial (N/m), k_torsion (N m/rad), k_radial (N/m), k_tilting (N m/rad), elastic centre (m),
     and the torsion integral per unit G, int k_t'(z) dz / G (m^3; ``radial_shear_stress`` needs it).
     """
-    from .ring import gauss_nodes
     q, w = gauss_nodes(n_points)
     f = lambda v: np.ascontiguousarray(v, dtype=float)  # noqa: E731
     L = f(length_m)
