@@ -9,7 +9,8 @@ import pytest
 from numpy.testing import assert_allclose
 
 from webgear.physics.datagen import InProcessExecutor, generate, load_dataset
-from webgear.physics.datagen.response import design_of, make_full
+from webgear.physics.datagen.response import design_of
+from webgear.physics.datagen.response_run import make_full
 from webgear.physics.datagen.spec import DatasetSpec
 from webgear.physics.design import shipped_design
 from webgear.physics.errors import DesignError, InputError

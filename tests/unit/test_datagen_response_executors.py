@@ -79,7 +79,8 @@ def test_dask_worker_killed_mid_chunk_loses_and_duplicates_nothing(tmp_path, ref
 
 def test_learned_bearing_is_the_default_and_reynolds_works():
     import webgear  # noqa: F401 -- registers the bundled bearing surrogate
-    from webgear.physics.datagen.response import make_full, resolve_settings
+    from webgear.physics.datagen.response import resolve_settings
+    from webgear.physics.datagen.response_run import make_full
     from webgear.surrogates.bearing import BearingSurrogate
     resolved, _, opts, _ = resolve_settings({})
     assert resolved["bearing"] == "surrogate" and resolved["bearing_loader"]

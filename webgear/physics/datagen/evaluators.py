@@ -27,59 +27,19 @@ data crosses process boundaries.
 
 from __future__ import annotations
 
-import difflib
-from dataclasses import dataclass, field
 from typing import Any, Callable, Mapping
 
 import numpy as np
 
 from ..errors import InputError, Problem
 from ..space import Categorical, Continuous, DesignSpace
+from .evaluator import Evaluator, checked_settings
 
 BEARING_OUTPUTS = {"sommerfeld": "-", "attitude_rad": "rad",
                    "Kxx": "-", "Kxy": "-", "Kyx": "-", "Kyy": "-",
                    "Cxx": "-", "Cxy": "-", "Cyx": "-", "Cyy": "-"}
 BEARING_GROUPS = {"K": ["Kxx", "Kxy", "Kyx", "Kyy"], "C": ["Cxx", "Cxy", "Cyx", "Cyy"]}
 CAVITATION = ("reynolds", "gumbel")
-
-
-@dataclass(frozen=True)
-class Evaluator:
-    """A batched physics function with declared inputs, outputs and settings."""
-
-    name: str
-    inputs: DesignSpace            # the domain the physics accepts
-    outputs: dict[str, str]        # name -> unit
-    settings: dict[str, Any]       # physics settings, defaults filled in
-    function: Callable[[dict[str, np.ndarray]], dict[str, np.ndarray]]
-    groups: dict[str, list[str]] = field(default_factory=dict)
-    doc: str = ""
-    # inputs a spec must declare (None: every input of the domain; () : any subset)
-    required: tuple[str, ...] | None = None
-    # further checks of a spec's space (e.g. inputs that go together)
-    check_space: Callable[[DesignSpace], list[Problem]] | None = None
-    # string outputs (name -> what they hold), returned beside the numbers
-    labels: dict[str, str] = field(default_factory=dict)
-    # outputs that may be null on a point whose status is "ok" (the quantity does not exist there)
-    nullable: frozenset[str] = frozenset()
-    # settings a worker rebuilds this evaluator from (None: the spec's settings)
-    task_settings: dict[str, Any] | None = None
-
-    def __call__(self, values: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
-        return self.function(values)
-
-
-def _settings(name: str, given: Mapping[str, Any], defaults: Mapping[str, Any]) -> dict[str, Any]:
-    problems = []
-    for k in given:
-        if k not in defaults:
-            close = difflib.get_close_matches(k, list(defaults), n=1, cutoff=0.5)
-            problems.append(Problem(f"evaluator.settings.{k}", given[k], f"is not a setting of '{name}'",
-                                    hint=f"did you mean '{close[0]}'?" if close else
-                                    "settings: " + (", ".join(defaults) or "none")))
-    if problems:
-        raise InputError(problems, "dataset spec")
-    return {**defaults, **given}
 
 
 def _bearing_domain() -> DesignSpace:
@@ -107,7 +67,7 @@ def _per_cavitation(values: dict[str, np.ndarray], solve: Callable) -> dict[str,
 
 
 def _make_ocvirk(settings: Mapping[str, Any]) -> Evaluator:
-    s = _settings("bearing.ocvirk", settings, {})
+    s = checked_settings("bearing.ocvirk", settings, {})
     from ..bearing.analytic import ShortBearing
     model = ShortBearing()
 
@@ -157,7 +117,7 @@ def reynolds_from_settings(settings: Mapping[str, Any]) -> tuple[Any, dict[str, 
 
 
 def _make_reynolds(settings: Mapping[str, Any]) -> Evaluator:
-    s = _settings("bearing.reynolds", settings, {"grid": None, "grooves": None})
+    s = checked_settings("bearing.reynolds", settings, {"grid": None, "grooves": None})
     model, resolved = reynolds_from_settings(s)
     return Evaluator("bearing.reynolds", _bearing_domain(), dict(BEARING_OUTPUTS), resolved,
                      lambda v: _per_cavitation(v, model.dimensionless), BEARING_GROUPS,
@@ -172,7 +132,7 @@ REGISTRY: dict[str, Callable[[Mapping[str, Any]], Evaluator]] = {
 
 
 def _make_full(settings: Mapping[str, Any]) -> Evaluator:
-    from .response import make_full
+    from .response_run import make_full   # imported on first use: the full model's modules load only then
     return make_full(settings)
 
 _CACHE: dict[str, Evaluator] = {}

@@ -37,15 +37,14 @@ from __future__ import annotations
 
 import hashlib
 import math
-import multiprocessing
-import sys
 from pathlib import Path
 from typing import Any, Mapping
 
 import numpy as np
 
-from ..errors import InputError, Problem, WebgearError
+from ..errors import InputError, Problem
 from ..space import Categorical, Continuous, DesignSpace
+from .evaluator import checked_settings
 
 MATERIAL = "virtual"
 """Name of the user material a point's material properties become."""
@@ -55,7 +54,7 @@ _MAT_KEYS = ("material.youngs_modulus_Pa", "material.poisson_ratio", "material.d
 
 # the domain the evaluator accepts: what the design validation and the models allow (a spec
 # narrows it; the reasons for its bounds are the spec's)
-_DOMAIN = [
+DOMAIN = [
     Continuous("ring.length_m", 1e-4, 0.2, unit="m"), Continuous("ring.min_aperture_m", 1e-3, 0.2, unit="m"),
     Continuous("ring.thickness_m", 1e-4, 0.05, unit="m"), Continuous("ring.cone_angle_deg", 0.0, 29.9, unit="deg"),
     Categorical("ring.load_path", ("axial", "radial")),
@@ -133,8 +132,7 @@ def base_design_of(which: str) -> Any:
 def resolve_settings(settings: Mapping[str, Any]) -> tuple[dict[str, Any], Any, Any, Any]:
     """Checked, resolved settings and (base design, ModelOptions, SolverSettings)."""
     from ..dynamics.settings import ModelOptions, SolverSettings
-    from .evaluators import _settings
-    s = _settings("dynamics.full", settings, _SETTING_DEFAULTS)
+    s = checked_settings("dynamics.full", settings, _SETTING_DEFAULTS)
     problems: list[Problem] = []
     try:
         base = base_design_of(s["base_design"]) if isinstance(s["base_design"], str) else None
@@ -231,39 +229,3 @@ def response_columns(r: Any) -> dict[str, np.ndarray]:
            "motion_period_forcing_periods": period, "lyapunov_per_s": r.lyapunov_per_s,
            "transient_periods": r.transient_periods, "window_periods": r.window_periods}
     return {k: np.asarray(v, dtype=float).reshape(-1) for k, v in out.items()}
-
-
-def _single_threaded() -> None:
-    """In a worker process of a pool the pool is the parallelism: one numba thread each (two
-    workers with two kernel threads each would fight over 2 cores), and one torch thread when a
-    learned bearing brought torch in (its fast path is NumPy, but any torch call stays serial)."""
-    if multiprocessing.parent_process() is not None:
-        import numba
-        numba.set_num_threads(1)
-        torch = sys.modules.get("torch")
-        if torch is not None and torch.get_num_threads() != 1:
-            torch.set_num_threads(1)
-
-
-def make_full(settings: Mapping[str, Any]) -> Any:
-    """The ``dynamics.full`` evaluator for ``settings`` (see the module docstring)."""
-    from .evaluators import Evaluator
-    resolved, base, opts, sol = resolve_settings(settings)
-    if resolved["bearing"] == "surrogate":
-        from ..plugins import load_target
-        target = resolved["bearing_loader"]
-        opts_of = lambda: opts.updated(bearing=load_target(target))  # noqa: E731 -- loaded on first use
-    else:
-        opts_of = lambda: opts.updated(bearing=resolved["bearing"])  # noqa: E731
-    outputs = {**RESPONSE_OUTPUTS, **ANALYTIC_OUTPUTS}
-
-    def run(values: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
-        from .response_run import evaluate_points
-        options = opts_of()   # first: loading a learned bearing imports torch
-        _single_threaded()
-        return evaluate_points(base, values, options, sol, outputs)
-
-    return Evaluator("dynamics.full", DesignSpace(_DOMAIN), outputs, resolved, run, GROUPS,
-                     f"full dynamic model (webgear.physics.evaluate) of '{resolved['base_design']}' with the "
-                     f"{resolved['bearing']} bearing", required=(), check_space=material_problems,
-                     labels=dict(LABELS), nullable=NULLABLE, task_settings=resolved)

@@ -10,12 +10,17 @@ and the ``motion`` label, one entry per point (see ``webgear.physics.datagen.wor
 from __future__ import annotations
 
 import math
+import multiprocessing
+import sys
 from typing import Any, Mapping
 
 import numpy as np
 
 from ..errors import InputError, WebgearError
-from .response import RESPONSE_OUTPUTS, analytic_of, design_of, response_columns
+from ..space import DesignSpace
+from .evaluator import Evaluator
+from .response import (ANALYTIC_OUTPUTS, DOMAIN, GROUPS, LABELS, NULLABLE, RESPONSE_OUTPUTS, analytic_of,
+                       design_of, material_problems, resolve_settings, response_columns)
 
 
 def _text(err: BaseException) -> str:
@@ -75,3 +80,38 @@ def _solve_into(models: list, where: list[int], settings: Any, solve: Any, cols:
             error[i] = msg or None
             if status[i] == "ok" and not math.isfinite(res["dlc_1"][j]):
                 status[i], error[i] = "failed", "non-finite output of an ok solve: dlc_1"
+
+
+def _single_threaded() -> None:
+    """In a worker process of a pool the pool is the parallelism: one numba thread each (two
+    workers with two kernel threads each would fight over 2 cores), and one torch thread when a
+    learned bearing brought torch in (its fast path is NumPy, but any torch call stays serial)."""
+    if multiprocessing.parent_process() is not None:
+        import numba
+        numba.set_num_threads(1)
+        torch = sys.modules.get("torch")
+        if torch is not None and torch.get_num_threads() != 1:
+            torch.set_num_threads(1)
+
+
+def make_full(settings: Mapping[str, Any]) -> Any:
+    """The ``dynamics.full`` evaluator for ``settings`` (see ``webgear.physics.datagen.response``'s
+    module docstring)."""
+    resolved, base, opts, sol = resolve_settings(settings)
+    if resolved["bearing"] == "surrogate":
+        from ..plugins import load_target
+        target = resolved["bearing_loader"]
+        opts_of = lambda: opts.updated(bearing=load_target(target))  # noqa: E731 -- loaded on first use
+    else:
+        opts_of = lambda: opts.updated(bearing=resolved["bearing"])  # noqa: E731
+    outputs = {**RESPONSE_OUTPUTS, **ANALYTIC_OUTPUTS}
+
+    def run(values: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
+        options = opts_of()   # first: loading a learned bearing imports torch
+        _single_threaded()
+        return evaluate_points(base, values, options, sol, outputs)
+
+    return Evaluator("dynamics.full", DesignSpace(DOMAIN), outputs, resolved, run, GROUPS,
+                     f"full dynamic model (webgear.physics.evaluate) of '{resolved['base_design']}' with the "
+                     f"{resolved['bearing']} bearing", required=(), check_space=material_problems,
+                     labels=dict(LABELS), nullable=NULLABLE, task_settings=resolved)
