@@ -10,7 +10,6 @@ sweep (``run_missing=True``) or named with the command that makes it.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Callable
 
@@ -18,36 +17,9 @@ import numpy as np
 
 from . import paper_claims as pc
 from .document import Document, Figure, Section, Table
-from .paper_data import DEMO_SWEEPS, make_csv, read_csv
 from .paper_figures import Cols, bearing_figure, materials_figure
-
-
-@dataclass
-class Inputs:
-    """Where the CSVs come from, and what was missing or computed on the way."""
-
-    demo_dir: Path
-    run_missing: bool = False
-    missing: list[str] = field(default_factory=list)
-    computed: list[str] = field(default_factory=list)
-
-    def get(self, name: str) -> Cols | None:
-        """Columns of demo/NAME.csv; computed first when missing and ``run_missing``; None if absent."""
-        path = self.demo_dir / f"{name}.csv"
-        if not path.is_file() and self.run_missing:
-            make_csv(DEMO_SWEEPS[name], self.demo_dir)
-            self.computed.append(name)
-        if not path.is_file():
-            self.missing.append(name)
-            return None
-        return read_csv(path)
-
-
-def missing_paragraph(names: list[str]) -> str:
-    cmds = "; ".join(DEMO_SWEEPS[n].command for n in names)
-    what = ", ".join(f"demo/{n}.csv" for n in names)
-    return (f"Not shown: {what} {'is' if len(names) == 1 else 'are'} missing. `make demo` writes "
-            f"{'it' if len(names) == 1 else 'them'}, or run: {cmds} (or build this report with run_missing=True).")
+from .paper_inputs import Inputs, missing_paragraph
+from .paper_sections import fluctuation_blocks, groove_blocks, speed_power_blocks, web_mass_blocks
 
 
 def claims_table(study: pc.Study) -> Table:
@@ -187,7 +159,6 @@ def paper_report(demo_dir: str | Path = "demo", run_missing: bool = False) -> Do
         Compute a missing CSV with the same sweep (written into ``demo_dir``; the long speed sweep
         takes minutes) instead of naming the command that makes it.
     """
-    from .paper_sections import fluctuation_blocks, groove_blocks, speed_power_blocks, web_mass_blocks
     inp = Inputs(Path(demo_dir), run_missing)
     builders = {pc.BEARING.id: _bearing_blocks, pc.MATERIALS.id: _materials_blocks,
                 pc.SPEED_POWER.id: speed_power_blocks, pc.FLUCTUATION.id: fluctuation_blocks,

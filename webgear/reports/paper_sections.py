@@ -9,7 +9,7 @@ import numpy as np
 
 from . import paper_claims as pc
 from .document import Figure, Table
-from .paper import Inputs, missing_paragraph
+from .paper_inputs import Inputs, missing_paragraph
 from .paper_figures import Cols, dlc_lsc_figure, response_figure
 
 
