@@ -16,7 +16,7 @@ import numpy as np
 
 from webgear.physics.errors import InputError, Problem
 from webgear.physics.materials import Material, material_from_table, search_catalogue
-from webgear.physics.space import DesignSpace
+from webgear.physics.space import Continuous, DesignSpace
 
 MATERIAL_VAR = "ring.material"
 MATERIAL_PREFIX = "material."
@@ -34,9 +34,21 @@ def material_columns(mat: Material) -> dict[str, float]:
             "material.allowable_shear_strain": float(mat.allowable_shear_stress_Pa / mat.shear_modulus_Pa)}
 
 
+def material_outside(mat: Any, space: DesignSpace) -> list[str]:
+    """Each property of ``mat`` outside the space's trained range, as 'property = v, outside [lo, hi]'."""
+    out = []
+    for col, v in material_columns(mat).items():
+        if col not in space.names:
+            continue
+        var = space[col]
+        if isinstance(var, Continuous) and not var.low <= v <= var.high:
+            out.append(f"{col.split('.', 1)[1]} = {v:.4g} {var.unit}, outside the trained [{var.low:.4g}, "
+                       f"{var.high:.4g}]".replace(" -,", ","))
+    return out
+
+
 def outside_reason(mat: Material, space: DesignSpace) -> str:
     """Why ``mat`` lies outside the space's trained material ranges ("" when inside)."""
-    from .config_space import material_outside
     return "; ".join(material_outside(mat, space))
 
 

@@ -15,7 +15,7 @@ from typing import Any, Mapping
 from webgear.physics.errors import InputError
 from webgear.physics.space import Categorical, Continuous, DesignSpace
 
-from .catalogue import material_columns
+from .catalogue import material_outside
 from .config_read import Reader, near
 from .specs import SearchSpec
 
@@ -131,19 +131,6 @@ def read_materials(table: Mapping[str, Any], R: Reader) -> dict[str, Any]:
             out[name] = material_from_table(name, t)
         except InputError as err:
             R.extend(err.problems)
-    return out
-
-
-def material_outside(mat: Any, space: DesignSpace) -> list[str]:
-    """Each property of ``mat`` outside the space's trained range, as 'property = v, outside [lo, hi]'."""
-    out = []
-    for col, v in material_columns(mat).items():
-        if col not in space.names:
-            continue
-        var = space[col]
-        if isinstance(var, Continuous) and not var.low <= v <= var.high:
-            out.append(f"{col.split('.', 1)[1]} = {v:.4g} {var.unit}, outside the trained [{var.low:.4g}, "
-                       f"{var.high:.4g}]".replace(" -,", ","))
     return out
 
 
