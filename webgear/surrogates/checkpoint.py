@@ -20,9 +20,6 @@ import torch
 from webgear.physics import __version__
 from webgear.physics.fileio import atomic_output
 from webgear.physics.errors import InputError, Problem
-from webgear.physics.space import DesignSpace
-
-from .transforms import OutputTransform
 
 FORMAT = "webgear-surrogate/1"
 
@@ -66,19 +63,3 @@ def read_blob(path: str | os.PathLike[str], fmt: str, missing: str, kind: str
 
 def read_meta(path: str | os.PathLike[str]) -> tuple[dict[str, Any], dict[str, torch.Tensor]]:
     return read_blob(path, FORMAT, "must be an existing model file", "checkpoint")
-
-
-def load_checkpoint(path: str | os.PathLike[str], space: DesignSpace | None = None) -> Any:
-    from .model import MLPSurrogate
-    meta, state = read_meta(path)
-    trained = DesignSpace.from_dict(meta["space"])
-    if space is not None and trained != space:
-        raise InputError(Problem("model", str(path), f"was trained on the design space {trained.to_dict()}, "
-                                 f"not on the expected {space.to_dict()}; retrain it on this space"))
-    params = dict(meta["params"])
-    params["hidden"] = tuple(params["hidden"])
-    model = MLPSurrogate(trained, meta["outputs"], meta["groups"] or None, **params)
-    transform = OutputTransform.from_dict(meta["transform"])
-    model._restore(meta["outputs"], transform, np.asarray(meta["std_scale"], float), meta["manifest"],
-                   meta["train"], state, len(transform.latent_names()))
-    return model

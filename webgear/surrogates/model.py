@@ -26,6 +26,7 @@ import torch
 from webgear.physics.errors import InputError, Problem
 from webgear.physics.space import DesignSpace
 
+from .checkpoint import read_meta, save_checkpoint
 from .ensemble import EnsembleMLP, train_ensemble
 from .transforms import InputScaler, OutputTransform, choose_transforms
 
@@ -178,15 +179,24 @@ class MLPSurrogate:
 
     # --- persistence --------------------------------------------------------------------
     def save(self, path: Any, overwrite: bool = False) -> Any:
-        from .checkpoint import save_checkpoint
         self._check_fitted()
         return save_checkpoint(self, path, overwrite=overwrite)
 
     @classmethod
     def load(cls, path: Any, space: DesignSpace | None = None) -> "MLPSurrogate":
         """Load a checkpoint; with ``space`` given, refuse a model trained on another space."""
-        from .checkpoint import load_checkpoint
-        return load_checkpoint(path, space)
+        meta, state = read_meta(path)
+        trained = DesignSpace.from_dict(meta["space"])
+        if space is not None and trained != space:
+            raise InputError(Problem("model", str(path), f"was trained on the design space {trained.to_dict()}, "
+                                     f"not on the expected {space.to_dict()}; retrain it on this space"))
+        params = dict(meta["params"])
+        params["hidden"] = tuple(params["hidden"])
+        model = cls(trained, meta["outputs"], meta["groups"] or None, **params)
+        transform = OutputTransform.from_dict(meta["transform"])
+        model._restore(meta["outputs"], transform, np.asarray(meta["std_scale"], float), meta["manifest"],
+                       meta["train"], state, len(transform.latent_names()))
+        return model
 
     def _restore(self, outputs: list[str], transform: OutputTransform, std_scale: np.ndarray,
                  manifest: dict, train_info: dict, state: dict[str, torch.Tensor], n_out: int) -> None:
