@@ -106,27 +106,40 @@ def solve_reference(model: Model, periods: int, y0: np.ndarray | None = None, me
 
 
 def ks_lyapunov_reference(p, omega: float, periods: int, transient: int = 200, rtol: float = 1e-10,
-                          y0=(1.1, 0.0)) -> dict:
-    """Largest Lyapunov exponent of the Kahraman-Singh oscillator (``oscillator``) by an
-    independent method: ``solve_ivp`` (DOP853) with the contact switches x = +-1 located as
-    events (every segment is smooth; the dead zone is continuous, so the tangent map needs no
-    saltation jump at a switch) and the variational equations integrated with the state; the
-    tangent vector is renormalised once per forcing period.
+                          y0=(1.1, 0.0), vectors: int = 1) -> dict:
+    """Lyapunov exponents of the Kahraman-Singh oscillator (``oscillator``) by an independent
+    method: ``solve_ivp`` (DOP853) with the contact switches x = +-1 located as events (every
+    segment is smooth; the dead zone is continuous, so the tangent map needs no saltation jump at a
+    switch) and the variational equations integrated with the state; the tangent vectors are
+    renormalised once per forcing period (Gram-Schmidt, i.e. a QR step, for two).
 
-    Returns the exponent per unit of tau, the per-period log growth (for its scatter), the
-    number of switches, the section (x, x' at the end of every period after the transient), the
-    peak-to-peak x of the last period (steps of at most T/200 there) and the state at the end."""
+    ``vectors`` = 1: the largest exponent (Benettin). ``vectors`` = 2: both exponents, and the
+    tangent map A_k of every forcing period after the transient (the 2 x 2 matrix that carries a
+    tangent vector over period k), from which ``floquet_exponents`` gives the Floquet exponents of a
+    periodic orbit. The flow's divergence is -2 zeta everywhere, separation included, so
+    lambda_1 + lambda_2 = -2 zeta exactly (Liouville): the check of the pair.
+
+    Returns the exponent per unit of tau (``lyapunov``; with two vectors also ``lyapunov_2`` and
+    ``maps``), the per-period log growth (for its scatter), the number of switches, the section
+    (x, x' at the end of every period after the transient), the peak-to-peak x of the last period
+    (steps of at most T/200 there) and the state at the end."""
+    if vectors not in (1, 2):
+        raise ValueError(f"vectors = {vectors!r}: must be 1 or 2")
     z, Fm = p.zeta, p.Fm
     harm = [(Fj * ((j + 1) * omega) ** 2, (j + 1) * omega) for j, Fj in enumerate(p.F) if Fj]
     stiff = [(aj, (j + 1) * omega) for j, aj in enumerate(p.a) if aj]
 
     def rhs(t, y, zone):
-        x, v, dx, dv = y
+        x, v = y[0], y[1]
         k = 1.0 - sum(a * math.cos(w * t) for a, w in stiff)
         g = (x - 1.0 if zone > 0 else x + 1.0) if zone != 0 else 0.0
         dg = 1.0 if zone != 0 else 0.0
         f = Fm + sum(A * math.cos(w * t) for A, w in harm)
-        return [v, -2 * z * v - k * g + f, dv, -2 * z * dv - k * dg * dx]
+        out = [v, -2 * z * v - k * g + f]
+        for c in range(vectors):
+            dx, dv = y[2 + 2 * c], y[3 + 2 * c]
+            out += [dv, -2 * z * dv - k * dg * dx]
+        return out
 
     def zone_of(x, v, side_hint=0):
         if x > 1.0 or (x == 1.0 and side_hint > 0):
@@ -136,13 +149,14 @@ def ks_lyapunov_reference(p, omega: float, periods: int, transient: int = 200, r
         return 0
 
     T = 2 * math.pi / omega
-    y = np.array([y0[0], y0[1], 1.0, 0.0])
+    y = np.array([y0[0], y0[1], 1.0, 0.0] + ([0.0, 1.0] if vectors == 2 else []))
     zone = zone_of(y[0], y[1])
-    logs, switches, section = [], 0, []
+    logs, logs2, maps, switches, section = [], [], [], 0, []
     xs = []
     for k in range(transient + periods):
         t, t_end = k * T, (k + 1) * T
         last = k == transient + periods - 1
+        start = y[2:].reshape(vectors, 2).T.copy()   # the tangent vectors (columns) at the period's start
         while t < t_end:
             edges = [lambda t, y, *_: y[0] - 1.0, lambda t, y, *_: y[0] + 1.0]
             for e in edges:
@@ -168,11 +182,40 @@ def ks_lyapunov_reference(p, omega: float, periods: int, transient: int = 200, r
                                  atol=rtol * 1e-2, args=(zone,))
                 y = sol2.y[:, -1].copy()
                 t = sol2.t[-1]
-        nrm = math.hypot(y[2], y[3])
+        if vectors == 1:
+            nrm = math.hypot(y[2], y[3])
+            if k >= transient:
+                logs.append(math.log(nrm))
+                section.append(y[:2].copy())
+            y[2:] /= nrm
+            continue
+        V = y[2:].reshape(2, 2).T.copy()    # columns: the transported tangent vectors
+        Q, R = np.linalg.qr(V)
+        sign = np.sign(np.diag(R))
+        Q, R = Q * sign, (R.T * sign).T     # R with a positive diagonal
         if k >= transient:
-            logs.append(math.log(nrm))
+            logs.append(math.log(R[0, 0]))
+            logs2.append(math.log(R[1, 1]))
+            maps.append(V @ np.linalg.inv(start))
             section.append(y[:2].copy())
-        y[2:] /= nrm
+        y[2:] = Q.T.reshape(-1)
     logs = np.array(logs)
-    return {"lyapunov": float(logs.sum() / (periods * T)), "log_growth": logs, "switches": switches,
-            "section": np.array(section), "p2p": float(np.ptp(xs)), "y_end": y[:2].copy()}
+    out = {"lyapunov": float(logs.sum() / (periods * T)), "log_growth": logs, "switches": switches,
+           "section": np.array(section), "p2p": float(np.ptp(xs)), "y_end": y[:2].copy()}
+    if vectors == 2:
+        out.update(lyapunov_2=float(np.sum(logs2) / (periods * T)), maps=np.array(maps))
+    return out
+
+
+def floquet_exponents(maps: np.ndarray, n: int, period: float) -> np.ndarray:
+    """Floquet exponents (per unit time, descending real parts) of a periodic orbit of ``n``
+    forcing periods of length ``period``: log|mu| / (n period) of the eigenvalues mu of the
+    monodromy matrix, the product of the last ``n`` per-period tangent maps of
+    ``ks_lyapunov_reference(..., vectors=2)["maps"]`` (latest on the left)."""
+    if not 1 <= n <= len(maps):
+        raise ValueError(f"n = {n}: must be 1 .. {len(maps)} (the maps recorded)")
+    M = np.eye(maps.shape[1])
+    for A in maps[len(maps) - n:]:
+        M = A @ M
+    mu = np.linalg.eigvals(M)
+    return np.sort(np.log(np.abs(mu)) / (n * period))[::-1]
