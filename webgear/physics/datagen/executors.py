@@ -7,7 +7,12 @@ can leave it for a resumed run instead of recording a physics failure.
 
 - ``InProcessExecutor``: sequential, in this process (debugging, tiny runs).
 - ``LocalPoolExecutor``: ``concurrent.futures`` over N local processes (the default). Workers
-  ignore Ctrl-C so an interrupt reaches only the parent, which cancels what has not started.
+  ignore Ctrl-C (they are started with SIGINT blocked and ignore it), so an interrupt reaches
+  only the parent. While the pool is open the parent's Ctrl-C is deferred: it is noted, never
+  raised inside the pool's own locks and threads (where it could leave the pool's shutdown
+  waiting forever), and acted on at the next wait for results; the pool is then stopped
+  (queued work cancelled, workers terminated and joined) and the interrupt raised, so the
+  caller keeps every result it had and exits at once.
 - ``DaskExecutor``: a ``dask.distributed`` cluster, given by scheduler address
   (``tcp://host:port``), by a number of local workers (a ``LocalCluster`` is started and closed
   here), or by an existing ``Client``. Dask is the engine when one machine is not enough; when
@@ -21,6 +26,8 @@ import concurrent.futures as cf
 import multiprocessing as mp
 import os
 import signal
+import threading
+from contextlib import contextmanager
 from dataclasses import dataclass
 from typing import Any, Callable, Iterable, Iterator
 
@@ -56,6 +63,65 @@ def _ignore_sigint() -> None:
     signal.signal(signal.SIGINT, signal.SIG_IGN)
 
 
+_WAIT_S = 0.1  # how often a wait for results looks at a deferred Ctrl-C
+_STOP_S = 10.0  # how long a terminated worker gets to exit before it is killed
+
+
+class _DeferredInterrupt:
+    """Ctrl-C noted instead of raised, from ``install`` to ``restore``; ``check`` raises it (with
+    the handler that was there before, so the caller sees the exception it would have seen).
+
+    Only in the main thread (the only one Python runs signal handlers in), and only where the
+    handler raises (a Python handler such as ``default_int_handler``): an ignored or default
+    SIGINT is left as it is."""
+
+    def __init__(self) -> None:
+        self.requested = False
+        self._previous: object = None
+        self._frame: object = None
+
+    def install(self) -> None:
+        if threading.current_thread() is not threading.main_thread():
+            return
+        previous = signal.getsignal(signal.SIGINT)
+        if callable(previous):
+            self._previous = previous
+            signal.signal(signal.SIGINT, self._note)
+
+    def _note(self, signum: int, frame: object) -> None:
+        self.requested, self._frame = True, frame
+
+    def restore(self) -> None:
+        if self._previous is not None:
+            signal.signal(signal.SIGINT, self._previous)  # type: ignore[arg-type]
+            self._previous = None
+
+    def check(self) -> None:
+        if self.requested:
+            self.raise_now()
+
+    def raise_now(self) -> None:
+        handler = self._previous if callable(self._previous) else signal.default_int_handler
+        handler(signal.SIGINT, self._frame)  # raises (KeyboardInterrupt or the caller's subclass of it)
+        raise KeyboardInterrupt  # a handler that returned: still an interrupt
+
+
+@contextmanager
+def _sigint_blocked():
+    """SIGINT blocked in this thread: processes started inside inherit the mask (across fork and
+    exec), so a worker (and the forkserver) never sees the Ctrl-C meant for the parent, not even
+    before its initializer ignores it. A signal that arrives meanwhile waits, and is handled
+    (deferred) when the block ends."""
+    if not hasattr(signal, "pthread_sigmask"):
+        yield
+        return
+    old = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT})
+    try:
+        yield
+    finally:
+        signal.pthread_sigmask(signal.SIG_SETMASK, old)
+
+
 class LocalPoolExecutor:
     """``workers`` local processes (default: the CPU count)."""
 
@@ -67,21 +133,51 @@ class LocalPoolExecutor:
             raise InputError(Problem("workers", workers, "must be an integer >= 1"))
         self.workers = n
         self._pool: cf.ProcessPoolExecutor | None = None
+        self._interrupt = _DeferredInterrupt()
 
     def __enter__(self) -> "LocalPoolExecutor":
         method = "forkserver" if "forkserver" in mp.get_all_start_methods() else "spawn"
-        # fork is avoided: the parent may hold threads (torch, dask) that fork would copy mid-lock
-        self._pool = cf.ProcessPoolExecutor(self.workers, mp_context=mp.get_context(method),
-                                            initializer=_ignore_sigint)
+        self._interrupt = _DeferredInterrupt()
+        self._interrupt.install()
+        try:
+            # fork is avoided: the parent may hold threads (torch, dask) that fork would copy mid-lock
+            with _sigint_blocked():
+                self._pool = cf.ProcessPoolExecutor(self.workers, mp_context=mp.get_context(method),
+                                                    initializer=_ignore_sigint)
+        except BaseException:
+            self._interrupt.restore()
+            raise
         return self
 
     def __exit__(self, exc_type: Any, *exc: Any) -> None:
-        if self._pool is not None:
-            self._pool.shutdown(wait=exc_type is None, cancel_futures=True)
-            self._pool = None
+        interrupted = self._interrupt.requested or (exc_type is not None and issubclass(exc_type, KeyboardInterrupt))
+        try:
+            if self._pool is not None:
+                if exc_type is None and not interrupted:
+                    self._pool.shutdown(wait=True)
+                else:
+                    _stop(self._pool)
+                self._pool = None
+        finally:
+            self._interrupt.restore()
+        if interrupted and exc_type is None:
+            self._interrupt.raise_now()
 
     def describe(self) -> dict[str, Any]:
         return {"kind": self.name, "workers": self.workers}
+
+    def _submit(self, fn: Callable, task: Any) -> cf.Future:
+        assert self._pool is not None
+        with _sigint_blocked():  # a submit may start a worker process
+            return self._pool.submit(fn, task)
+
+    def _wait(self, pending: dict[cf.Future, Any]) -> set[cf.Future]:
+        while True:
+            self._interrupt.check()
+            done, _ = cf.wait(pending, timeout=_WAIT_S, return_when=cf.FIRST_COMPLETED)
+            if done:
+                self._interrupt.check()
+                return done
 
     def map_unordered(self, fn: Callable, tasks: Iterable) -> Iterator[tuple[Any, Any]]:
         if self._pool is None:  # a programming error, not a user's: say how to use it
@@ -92,21 +188,22 @@ class LocalPoolExecutor:
         window = 4 * self.workers  # bounded in-flight work keeps memory flat on big runs
         try:
             for t in queue:
-                pending[self._pool.submit(fn, t)] = t
+                self._interrupt.check()
+                pending[self._submit(fn, t)] = t
                 if len(pending) >= window:
                     break
             while pending:
-                done, _ = cf.wait(pending, return_when=cf.FIRST_COMPLETED)
-                for fut in done:
+                for fut in self._wait(pending):
                     t = pending.pop(fut)
                     try:
                         yield t, fut.result()
                     except cf.process.BrokenProcessPool as err:
                         yield t, TaskLost(f"BrokenProcessPool: {err}")
+                    self._interrupt.check()
                     nxt = next(queue, None)
                     if nxt is not None:
                         try:
-                            pending[self._pool.submit(fn, nxt)] = nxt
+                            pending[self._submit(fn, nxt)] = nxt
                         except cf.process.BrokenProcessPool as err:
                             yield nxt, TaskLost(f"BrokenProcessPool: {err}")
                             for rest in queue:
@@ -114,6 +211,26 @@ class LocalPoolExecutor:
         finally:
             for fut in pending:
                 fut.cancel()
+
+
+def _stop(pool: cf.ProcessPoolExecutor) -> None:
+    """Stop a pool now: cancel what has not started, terminate the workers (a running task is
+    abandoned; its chunk is computed again on --resume), and wait until the workers and the
+    pool's manager thread are gone, so that nothing is left behind and interpreter exit does
+    not wait on them."""
+    processes = list((getattr(pool, "_processes", None) or {}).values())
+    manager = getattr(pool, "_executor_manager_thread", None)  # shutdown forgets both
+    pool.shutdown(wait=False, cancel_futures=True)
+    for p in processes:
+        if p.is_alive():
+            p.terminate()
+    for p in processes:
+        p.join(_STOP_S)
+        if p.is_alive():
+            p.kill()
+            p.join(_STOP_S)
+    if manager is not None:
+        manager.join(_STOP_S)
 
 
 class DaskExecutor:
