@@ -103,9 +103,9 @@ def test_materials_tables_seed_and_webgear_numbers(doc):
     sec = _section(doc, pc.MATERIALS)
     t1 = _table(sec, "ring material", "seed imbalance")
     mats = _col(t1, "ring material")
-    seed = dict(zip(mats, _col(t1, "seed imbalance (%)")))
-    for m, v in pc.TABLE3_IMBALANCE_PERCENT.items():
-        assert_allclose(seed[m], v, rtol=0)
+    seed = dict(zip(mats, _col(t1, "seed imbalance (fraction)")))
+    for m, v in pc.TABLE3_IMBALANCE_PERCENT.items():  # the seed states %, the report shows fractions
+        assert_allclose(seed[m], v / 100, rtol=1e-15)
     i = mats.index("rigid")
     assert_allclose([t1.rows[i][1], t1.rows[i][2]], SEED_TABLE3["rigid"]["dlc"], rtol=0)
     t2 = _table(sec, "ring material", "floating DLC 1")
@@ -116,8 +116,8 @@ def test_materials_tables_seed_and_webgear_numbers(doc):
         for k in (1, 2):
             got = dict(zip(_col(t2, "ring material"), _col(t2, f"{label} DLC {k} (-)")))
             assert_allclose([got[m] for m in row], [c[f"dlc_{k}"][j] for j in row.values()], rtol=1e-15)
-        got = dict(zip(mats, _col(t1, f"webgear {label} imbalance (%)")))
-        assert_allclose([got[m] for m in row], [100 * c["imbalance"][j] for j in row.values()], rtol=1e-15)
+        got = dict(zip(mats, _col(t1, f"webgear {label} imbalance (fraction)")))
+        assert_allclose([got[m] for m in row], [c["imbalance"][j] for j in row.values()], rtol=0)
 
 
 @pytest.mark.parametrize("study, first, names, param, scale", [

@@ -90,7 +90,7 @@ def test_predict_falls_back_to_the_full_model_when_asked(trained, capsys):
                                    "--set", "ring.length_m=0.012", "--fallback", "full", "--json"])
     assert code == 0, err
     got = json.loads(out)
-    assert got["source"].startswith("full model") and "ring.length_m" in got["source"]
+    assert got["source"] == "full model" and "ring.length_m" in got["source_reason"]
     r = evaluate(shipped_design("located").updated({"ring.length_m": 0.012}))
     assert_allclose(got["imbalance"], float(r.imbalance[0]), rtol=1e-12)
     assert_allclose(got["dlc"], r.dlc[0], rtol=1e-12)

@@ -145,7 +145,7 @@ def test_untrusted_design_is_flagged_and_falls_back_to_the_full_model(trained, c
                                    "--fallback", "full", "--json"])
     assert code == 0, err
     got = json.loads(out)
-    assert got["source"].startswith("full model") and "spline stop reach" in got["source"]
+    assert got["source"] == "full model" and "spline stop reach" in got["source_reason"]
     assert got["surrogate"]["trusted"] is False and len(got["dlc"]) == 2
 
 

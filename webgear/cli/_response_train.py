@@ -8,7 +8,7 @@ from typing import Any
 
 from webgear.physics.errors import InputError, Problem
 
-from .common import add_force_arg, check_outputs, emit_json, flags_named, print_table
+from .common import add_force_arg, check_outputs, emit_json, flags_named, print_table, wrote
 
 _DESCRIPTION = """\
 Fit the response surrogate (webgear.surrogates.response) on a dynamics.full dataset (webgear dataset
@@ -145,6 +145,7 @@ def train_response_cmd(args: argparse.Namespace) -> int:
         record["test_data"] = f"{len(hold)} points held out of {manifest.get('name')} (--holdout {args.holdout})"
     model.quality_ = record
     out = model.save(args.out, overwrite=args.force)
+    wrote(out, "model")
     info = model.train_info_
     if args.json:
         emit_json({"model": str(out), "size_bytes": out.stat().st_size, "train": info, "outputs": model.outputs_,

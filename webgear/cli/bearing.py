@@ -17,7 +17,7 @@ from webgear.physics.errors import InputError, Problem
 from webgear.physics.fileio import atomic_output
 
 from .common import (Refusals, add_design_arg, add_force_arg, check_outputs, design_from_args, emit_json, flags_named,
-                     load_model, print_table)
+                     load_model, print_table, wrote)
 
 _FRAMES = ("Frames: load frame x along the static load, y 90 deg ahead in the direction of rotation; "
            "global frame x horizontal, y vertical (up). Force on the journal F = -K q - C dq/dt.")
@@ -126,20 +126,19 @@ def _sweep(args: argparse.Namespace) -> int:
                        math.radians(args.load_angle_deg), args.rotation)
     if args.csv:
         _write_csv(rows, Path(args.csv))
+        wrote(args.csv, "table")
     if args.plot:
         from webgear.reports.figures.bearing import speed_sweep_figure
         speed_sweep_figure(rows, args.plot, f"journal bearing of design '{d.meta.name}' "
                            f"(D = {d.bearing.journal.diameter_m * 1e3:g} mm, L = {d.bearing.journal.length_m * 1e3:g} mm, "
                            f"c = {d.bearing.journal.radial_clearance_m * 1e6:g} um)")
+        wrote(args.plot, "figure")
     if args.json:
         emit_json({"design": d.meta.name, "rows": rows})
         return 0
     print_table(["sweep", "rpm", "e", "Kxx N/m", "Kyy N/m", "Cxx N s/m", "Cyy N s/m"],
                 [[r["sweep"], r["speed_rpm"], r["eccentricity"], r["Kxx_N_per_m"], r["Kyy_N_per_m"],
                   r["Cxx_Ns_per_m"], r["Cyy_Ns_per_m"]] for r in rows])
-    for what, p in (("csv", args.csv), ("figure", args.plot)):
-        if p:
-            print(f"wrote {what} {p}")
     return 0
 
 

@@ -5,7 +5,9 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
-from .common import Refusals, emit_json, print_table
+from pathlib import Path
+
+from .common import IMBALANCE, Refusals, emit_json, print_table, without_series, wrote
 
 _RUN = """\
 Run a design campaign: surrogate -> search -> verification -> refinement -> recommended design.
@@ -42,16 +44,26 @@ def _run(args: argparse.Namespace) -> int:
     _quiet_optuna()
     result = run_campaign(args.config, out=args.out, resume=args.resume, quick=args.quick,
                           from_scratch=args.from_scratch, progress=not args.json, storage=args.storage)
-    if args.json:
-        emit_json(result.to_dict())
+    run_dir = Path(result.run_dir)
+    wrote(run_dir, "run folder")
+    for name, what in _RUN_FILES:
+        if (run_dir / name).is_file():
+            wrote(run_dir / name, what)
+    if args.json:  # the summary; the whole-array results stay in the run folder's files
+        emit_json(without_series(result.to_dict()))
     else:
         print_summary(result.summary, result.run_dir)
     return 0 if result.status == "complete" else 1
 
 
+_RUN_FILES = (("recommended.toml", "recommended design"), ("summary.json", "summary"),
+              ("verification.csv", "verification table"))
+
+
 def print_summary(summary: dict[str, Any], run_dir: Any) -> None:
     """The one-screen summary: baseline against recommended, predicted and verified."""
     obj = summary.get("objective_name", "objective")
+    obj += " (fraction)" if "imbalance" in obj else ""
     rows = []
     for who in ("baseline", "best_material", "recommended"):
         s = summary.get(who)
@@ -61,7 +73,7 @@ def print_summary(summary: dict[str, Any], run_dir: Any) -> None:
         v = s.get("verified", {}) or {}
         rows.append([who, s.get("label", ""), _pm(o.get("predicted"), o.get("predicted_std")), o.get("verified"),
                      v.get("imbalance"), _pair(v.get("dlc")), _pair(v.get("lsc")), v.get("motion")])
-    print_table(["design", "ring", f"{obj} predicted", f"{obj} verified", "imbalance (nominal)", "DLC", "LSC",
+    print_table(["design", "ring", f"{obj} predicted", f"{obj} verified", f"{IMBALANCE}, nominal", "DLC", "LSC",
                  "motion"], rows)
     rec = summary.get("recommended")
     if rec:
@@ -133,7 +145,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     r.add_argument("--storage", metavar="URL", help="run the search on this database (RDBStorage with heartbeats), "
                    "e.g. postgresql+psycopg://user@host:5432/db, instead of the file's [storage]; the password "
                    "comes from PGPASSWORD, ~/.pgpass or WEBGEAR_STORAGE_URL, never from the command line")
-    r.add_argument("--json", action="store_true", help="machine-readable summary (no progress bars)")
+    r.add_argument("--json", action="store_true", help="machine-readable summary of a few kB (no progress bars; the "
+                   "full-model series stay in the run folder's files)")
     r.set_defaults(func=_run)
     t = s.add_parser("status", help="stages done, best verified design, storage URL", description=_STATUS,
                      formatter_class=argparse.RawDescriptionHelpFormatter)

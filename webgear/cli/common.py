@@ -54,6 +54,43 @@ def to_jsonable(obj: Any) -> Any:
     return obj
 
 
+IMBALANCE = "imbalance (fraction)"
+"""The header of an imbalance column. Every output gives the imbalance |DLC_1 - DLC_2| / mean DLC
+as a fraction (0.0093, not 0.93 %): the unit the datasets, the campaign files (objective values,
+limits) and every JSON key ``imbalance`` use, so a number read on the screen can be written into
+a campaign file as it is."""
+
+
+def imbalance_text(value: Any) -> str:
+    """An imbalance in running text: the fraction and its unit, e.g. "0.00934 (fraction)"."""
+    return "-" if value is None else f"{value:.4g} (fraction)"
+
+
+def lyapunov_text(value: Any) -> str:
+    """The Lyapunov exponent in running text: 4 significant digits with its unit, or "not computed"
+    (``--no-lyapunov``; null in the JSON)."""
+    if value is None or (isinstance(value, float) and not math.isfinite(value)):
+        return "not computed"
+    return f"{value:.4g} 1/s"
+
+
+def wrote(path: Any, what: str) -> None:
+    """Say that a command wrote an output: one line per file (or folder) on stderr, the same in
+    every command and with --json too (stdout stays the command's answer)."""
+    print(f"webgear: wrote {path} ({what})", file=sys.stderr)
+
+
+def without_series(obj: Any) -> Any:
+    """``obj`` without the whole-array keys of a full-model result (``LARGE_KEYS``: time series,
+    spectrum, Poincare samples), at any depth: what a summary on stdout leaves to the files."""
+    from webgear.physics.dynamics.response import LARGE_KEYS
+    if isinstance(obj, dict):
+        return {k: without_series(v) for k, v in obj.items() if k not in LARGE_KEYS}
+    if isinstance(obj, (list, tuple)):
+        return [without_series(v) for v in obj]
+    return obj
+
+
 def emit_json(obj: Any) -> None:
     json.dump(to_jsonable(obj), sys.stdout, indent=2)
     sys.stdout.write("\n")

@@ -13,7 +13,7 @@ import numpy as np
 
 from webgear.physics.errors import InputError, Problem
 
-from .common import Output, Refusals, add_force_arg, check_outputs, emit_json, flags_named, print_table
+from .common import Output, Refusals, add_force_arg, check_outputs, emit_json, flags_named, print_table, wrote
 
 # webgear.physics.datagen (scipy.stats, pyarrow) is imported inside the commands to keep every other
 # webgear command quick to start
@@ -69,6 +69,7 @@ def _generate(args: argparse.Namespace) -> int:
     check_outputs(args.force, Output("--out", out, folder=True, reuse=args.resume))
     executor = _executor(args)
     res = generate(spec, out, executor, resume=args.resume, overwrite=args.force, progress=not args.json)
+    wrote(res.path, "dataset folder")
     summary = {"path": str(res.path), "points": res.n_points, "computed_chunks": res.computed_chunks,
                "skipped_chunks": res.skipped_chunks, "failed_points": res.failed_points, "elapsed_s": res.elapsed_s}
     if args.json:
@@ -179,6 +180,8 @@ def _harmonic(args: argparse.Namespace) -> int:
     existed = target.exists()
     t = time.perf_counter()
     out = harmonic_dataset(args.path, workers=args.workers, progress=not args.json)
+    if not existed:
+        wrote(out, "harmonic-balance columns")
     import pandas as pd
     hb = pd.read_parquet(out)
     n_ok = int(hb["hb_dlc_1"].notna().sum())

@@ -8,7 +8,8 @@ from pathlib import Path
 
 from webgear.physics.summary import design_summary
 
-from .common import add_design_arg, add_force_arg, check_outputs, design_from_args, emit_json, print_tree, updated_by
+from .common import (add_design_arg, add_force_arg, check_outputs, design_from_args, emit_json, print_tree, updated_by,
+                     wrote)
 
 
 def _show(args: argparse.Namespace) -> int:
@@ -50,10 +51,11 @@ def _init(args: argparse.Namespace) -> int:
     name = args.name if args.name is not None else Path(args.out).stem
     d = updated_by("--name", d, {"meta.name": name})
     d.to_toml(args.out, overwrite=args.force)
+    wrote(args.out, "design")
     if args.json:
         emit_json({"path": str(args.out), "name": d.meta.name, "from": source})
     else:
-        print(f"wrote {args.out}: design '{d.meta.name}', a copy of '{source}' to edit")
+        print(f"{args.out}: design '{d.meta.name}', a copy of '{source}' to edit")
     return 0
 
 

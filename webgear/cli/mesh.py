@@ -11,7 +11,8 @@ from webgear.physics.mesh.geometry import rigid_fluctuation
 from webgear.physics.mesh.ltca import SOLVERS, MeshSettings
 from webgear.physics.mesh.stiffness import mesh_excitation
 
-from .common import add_design_arg, add_force_arg, check_outputs, design_from_args, emit_json, flags_named, print_table
+from .common import (add_design_arg, add_force_arg, check_outputs, design_from_args, emit_json, flags_named, print_table,
+                     wrote)
 
 _DESCRIPTION = """\
 Loaded tooth contact analysis of each helical half over one mesh period at the design's
@@ -78,6 +79,7 @@ def _run(args: argparse.Namespace) -> int:
     if args.plot:
         from webgear.reports.figures.mesh import plot_mesh
         plot_mesh(mesh, args.plot, overwrite=args.force)
+        wrote(args.plot, "figure")
     report = mesh_report(mesh)
     if args.json:
         emit_json({"design": d.meta.name, **report})
@@ -91,8 +93,6 @@ def _run(args: argparse.Namespace) -> int:
           f"{report['iso6336_mesh_stiffness_normal_N_per_m']:.4g} N/m (normal); "
           f"LTCA/ISO = {report['ltca_to_iso6336_ratio']:.3f}")
     print(f"rigid-tooth limit peak-to-peak/mean = {report['rigid_limit_peak_to_peak_ratio']:.4f}")
-    if args.plot:
-        print(f"wrote {args.plot}")
     return 0
 
 

@@ -17,7 +17,10 @@ instead of integrating the full model: DLC, LSC, RMS acceleration, contact-loss 
 engagement fractions of each half, imbalance and mean-load imbalance, each with its calibrated
 standard deviation (std), the probabilities of the motion classes (period-1, other motion,
 failed), the ring's exact stiffness, wind-up and stress margin, and whether the design can be
-built. The JSON keys are those of 'webgear simulate --json' for the outputs it predicts.
+built. The JSON keys are those of 'webgear simulate --json' for the outputs it predicts, and
+the same whichever source answers: "source" names it ("surrogate" or "full model"), and a
+key a source has no value for is null (the full model has no std; its whole simulate --json
+summary is under "full_model"). The imbalances are fractions.
 A design outside the model's trained space (a variable or a ring-material property outside
 its range, or a base design that differs outside the space) is refused with exit code 2 and
 one line naming it; with --fallback full it is answered by the full model instead
@@ -60,17 +63,30 @@ def keyed(outputs: list[str], row: np.ndarray) -> dict[str, Any]:
     return out
 
 
+ANSWER_KEYS = ("design", "source", "source_reason", "tier", "feasible", "infeasible_reason", *PAIRS, *SINGLE, "std",
+               "motion", "motion_probabilities", "exact", "not_predicted", "trusted", "untrusted_reason",
+               "stop_reach", "harmonic_balance", "full_model", "surrogate")
+"""The keys of every ``webgear predict --json`` answer, whichever source answered (null where a
+source has no value: the full model has no std, the fast tier no trust gate)."""
+
+
+def _answer(**given: Any) -> dict[str, Any]:
+    unknown = set(given) - set(ANSWER_KEYS)
+    assert not unknown, unknown  # a programming error: every source fills the same keys
+    return {k: given.get(k) for k in ANSWER_KEYS}
+
+
 def prediction_dict(model: Any, design: Any) -> dict[str, Any]:
     """The surrogate's answer for one design (the JSON of ``webgear predict``)."""
     from webgear.surrogates.response import CLASSES
     p = model.predict_all(design)
     feasible = bool(p.feasible[0])
-    out = {"design": design.meta.name, "source": "surrogate", "tier": getattr(model, "tier", "fast"),
-           "feasible": feasible, "infeasible_reason": None if feasible else str(p.reason[0]),
-           **keyed(p.outputs, p.mean[0]), "std": keyed(p.outputs, p.std[0]),
-           "motion_probabilities": {c: float(p.proba[0, i]) for i, c in enumerate(CLASSES)},
-           "exact": {k: float(v[0]) for k, v in p.exact.items()},
-           "not_predicted": list(model.dropped_)}
+    proba = {c: float(p.proba[0, i]) for i, c in enumerate(CLASSES)}
+    out = dict(design=design.meta.name, source="surrogate", tier=getattr(model, "tier", "fast"),
+               feasible=feasible, infeasible_reason=None if feasible else str(p.reason[0]),
+               **keyed(p.outputs, p.mean[0]), std=keyed(p.outputs, p.std[0]),
+               motion=max(proba, key=proba.get) if feasible else None, motion_probabilities=proba,
+               exact={k: float(v[0]) for k, v in p.exact.items()}, not_predicted=list(model.dropped_))
     if p.trusted is not None:
         out["trusted"] = bool(p.trusted[0])
         out["stop_reach"] = [float(p.harmonic["hb_reach_1"][0]), float(p.harmonic["hb_reach_2"][0])]
@@ -81,15 +97,26 @@ def prediction_dict(model: Any, design: Any) -> dict[str, Any]:
                 f"a spline stop reaches its clearance in the motion (reach {max(out['stop_reach']):.3f} > 1), which "
                 "the linear harmonic balance cannot follow" if solved else
                 "the harmonic balance could not be solved for this design (a half separated at rest): no prediction")
-    return out
+    return _answer(**out)
 
 
-def _fallback(design: Any, why: str) -> dict[str, Any]:
+def _fallback(design: Any, why: str, surrogate: dict[str, Any] | None = None) -> dict[str, Any]:
+    """The full model's answer under the surrogate's keys: its values where the surrogate has a
+    prediction, no std (null), the motion it found (probability 1 for its class), and the whole
+    ``simulate --json`` summary under ``full_model``."""
     from webgear.physics.evaluate import evaluate
-    r = evaluate(design)
-    out = r.to_dict()
-    return {"design": design.meta.name, "source": f"full model (webgear.physics.evaluate, default settings): {why}",
-            "feasible": True, "infeasible_reason": None, **out}
+    from webgear.surrogates.response import CLASSES
+    r = evaluate(design).item_dict(0)
+    mean = r["mean_mesh_force_N"]
+    mli = (abs(mean[0] - mean[1]) / (0.5 * (mean[0] + mean[1]))
+           if mean and None not in mean and mean[0] + mean[1] > 0 else None)
+    cls = "failed" if r["status"] != "ok" else ("period-1" if r["motion"] == "period-1" else "other motion")
+    values = {**{k: r.get(k) for k in PAIRS}, "imbalance": r["imbalance"], "mean_load_imbalance": mli,
+              "thrust_film_min_ratio": r["thrust_film_min_ratio"]}
+    return _answer(design=design.meta.name, source="full model", source_reason=why, feasible=True, **values,
+                   std={k: ([None, None] if k in PAIRS else None) for k in values}, motion=r["motion"],
+                   motion_probabilities={c: float(c == cls) for c in CLASSES}, not_predicted=[],
+                   full_model=r, surrogate=surrogate)
 
 
 def _predict(args: argparse.Namespace) -> int:
@@ -103,35 +130,37 @@ def _predict(args: argparse.Namespace) -> int:
         out = _fallback(d, f"the surrogate refused the design: {str(err).splitlines()[0]}")
     else:
         if args.fallback == "full" and out.get("trusted") is False and out["feasible"]:
-            out = {**_fallback(d, f"the harmonic tier does not trust its prediction: {out['untrusted_reason']}"),
-                   "surrogate": out}
+            out = _fallback(d, f"the harmonic tier does not trust its prediction: {out['untrusted_reason']}", out)
     if args.json:
         emit_json(out)
         return 0 if out["feasible"] else 1
-    print(f"design '{d.meta.name}': {out['source']}" + ("" if out["feasible"] else
-                                                       f"; cannot be built: {out['infeasible_reason']}"))
+    source = out["source"] + (f" ({out['source_reason']})" if out["source_reason"] else "")
+    print(f"design '{d.meta.name}': {source}" + ("" if out["feasible"] else
+                                                f"; cannot be built: {out['infeasible_reason']}"))
     rows = []
     for key in PAIRS:
-        if key in out and isinstance(out[key], list):
-            s = out.get("std", {}).get(key, [None, None])
+        if isinstance(out[key], list):
+            s = (out["std"] or {}).get(key) or [None, None]
             rows.append([key, *out[key], *s])
     print_table(["quantity", "half 1", "half 2", "std 1", "std 2"], rows)
     for key in SINGLE:
         if out.get(key) is not None:
-            print(f"  {key} {out[key]:.5g}" + (f" +- {out['std'][key]:.2g} (1 std)" if "std" in out else ""))
-    if "trusted" in out:
+            std = (out["std"] or {}).get(key)
+            unit = " (fraction)" if key.endswith("imbalance") else ""
+            print(f"  {key} {out[key]:.5g}{unit}" + (f" +- {std:.2g} (1 std)" if std is not None else ""))
+    if out["trusted"] is not None:
         reach = ", ".join(f"{r:.3f}" for r in out["stop_reach"])
         print(f"  harmonic tier: {'trusted' if out['trusted'] else 'NOT trusted'} (spline stops' peak wind-up over "
               f"clearance {reach})" + ("" if out["trusted"] or not out["feasible"] else
                                        f": {out['untrusted_reason']}; use --fallback full or webgear simulate"))
-    if "motion_probabilities" in out:
+    if out["source"] == "surrogate":
         print("  motion: " + ", ".join(f"{c} {p:.3f}" for c, p in out["motion_probabilities"].items()))
         ex = out["exact"]
         print(f"  ring (exact): torsional stiffness {ex['ring_torsional_stiffness_Nm_per_rad']:.4g} N m/rad, "
               f"static wind-up {np.degrees(ex['ring_static_windup_rad']):.4g} deg, shear stress margin "
               f"{ex['ring_shear_stress_margin']:.4g}")
     else:
-        print(f"  motion: {out.get('motion')}, status {out.get('status')}")
+        print(f"  motion: {out['motion']}, status {out['full_model']['status']}")
     return 0 if out["feasible"] else 1
 
 

@@ -8,7 +8,7 @@ import time
 from pathlib import Path
 from typing import Any
 
-from .common import Output, add_force_arg, check_outputs, emit_json
+from .common import Output, add_force_arg, check_outputs, emit_json, wrote
 
 _CAMPAIGN = """\
 Write the report of a campaign run folder (webgear campaign run): the problem, the data, the
@@ -24,10 +24,12 @@ Write the report of the seed paper's studies re-run with webgear, beside what th
 def _write(doc: Any, out: Path, pdf: str | None, as_json: bool, t0: float) -> int:
     from webgear.reports.render import render_html, render_pdf
     html = render_html(doc, out)
+    wrote(html, "report")
     result: dict[str, Any] = {"html": str(html), "html_bytes": html.stat().st_size, "pdf": None, "pages": None,
                               "sections": doc.section_titles()}
     if pdf:
         p = render_pdf(html, pdf)
+        wrote(p, "PDF")
         result["pdf"], result["pages"] = str(p), _pages(p)
     result["seconds"] = round(time.perf_counter() - t0, 1)
     if as_json:

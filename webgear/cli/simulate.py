@@ -14,8 +14,9 @@ from webgear.physics.errors import InputError, Problem
 from webgear.physics.evaluate import evaluate
 from webgear.physics.fileio import write_atomic
 
-from .common import (Output, Refusals, add_design_arg, add_force_arg, check_outputs, design_from_args, emit_json,
-                     flags_named, load_model, parse_value, print_table, suggest, updated_by)
+from .common import (IMBALANCE, Output, Refusals, add_design_arg, add_force_arg, check_outputs, design_from_args,
+                     emit_json, flags_named, imbalance_text, load_model, lyapunov_text, parse_value, print_table,
+                     suggest, updated_by, wrote)
 
 _SIM = """\
 Integrate the 26-DOF nonlinear model of the elastic-web herringbone pair (seed Eq. 1-12, 34-35:
@@ -123,7 +124,7 @@ def _harmonic(args: argparse.Namespace) -> int:
     print_table(["quantity", "half 1", "half 2"], rows)
     window = (f"over the forcing's period of {h.window_cycles} mesh cycles" if h.window_cycles else
               "runout and torque amplitudes added to the mesh cycle's peak")
-    print(f"  imbalance {out['imbalance']:.4%} ({window})")
+    print(f"  imbalance {imbalance_text(out['imbalance'])} ({window})")
     if any(r > 1 for r in out["stop_reach"]):
         print("  a spline stop open at rest reaches its clearance: it engages in the motion, which this linear "
               "balance does not model; run the time integration (webgear simulate)")
@@ -159,6 +160,7 @@ def _simulate(args: argparse.Namespace) -> int:
         from webgear.reports.figures.dynamics import plot_simulation
         plot_simulation(r, args.plot, title=f"{d.meta.name}: {d.ring.material}, {d.operating.power_kW:g} kW, "
                                             f"{d.operating.speed_rpm:g} rpm", overwrite=args.force)
+        wrote(args.plot, "figure")
     out = r.to_dict(series=args.series)
     starts = [batch.item_dict(i, series=args.series) for i in range(len(batch))] if batch is not None else None
     if args.json:
@@ -178,13 +180,13 @@ def _simulate(args: argparse.Namespace) -> int:
                                  ("static pinion axial position m", out["static_pinion_axial_m"]))]
     print_table(["quantity", "half 1", "half 2"], rows)
     p = out["power_W"]
-    print(f"  imbalance {out['imbalance']:.4%}; Lyapunov {out['lyapunov_per_s']} 1/s; transient "
+    print(f"  imbalance {imbalance_text(out['imbalance'])}; Lyapunov {lyapunov_text(out['lyapunov_per_s'])}; transient "
           f"{out['transient_periods']} + window {out['window_periods']} mesh periods at {out['steps_per_mesh']} steps")
     print(f"  power: in {p['input']:.6g} W, out {p['output']:.6g} W, dissipated {p['dissipated']:.4g} W, "
           f"mesh excitation {p['mesh_excitation']:.4g} W, balance residual {p['residual']:.2e}")
     if starts:
         print(f"{len(starts)} starts (0: the default, others perturbed along the mesh lines; the table is start 0):")
-        print_table(["start", "motion", "DLC 1", "DLC 2", "imbalance", "status"],
+        print_table(["start", "motion", "DLC 1", "DLC 2", IMBALANCE, "status"],
                     [[i, st["motion"], st["dlc"][0], st["dlc"][1], st["imbalance"], st["status"]]
                      for i, st in enumerate(starts)])
     return 0 if r.status[0] == "ok" else 1
@@ -273,6 +275,7 @@ def _sweep(args: argparse.Namespace) -> int:
     _common_problems(args, r)
     r.needs("--shared-mesh", args.shared_mesh and args.mesh != "ltca", "--mesh ltca",
             "only the tooth contact analysis depends on the load")
+    r.needs("--series", args.series and not args.json, "--json", "the samples are part of the JSON output")
     r.done()
     check_outputs(args.force, ("--csv", args.csv), ("--plot", args.plot),
                   Output("--checkpoint", args.checkpoint, folder=True, reuse=True))
@@ -291,19 +294,24 @@ def _sweep(args: argparse.Namespace) -> int:
         w.writeheader()
         w.writerows(rows)
         write_atomic(args.csv, buf.getvalue(), overwrite=args.force)
+        wrote(args.csv, "table")
     if args.plot:
         from webgear.reports.figures.dynamics import plot_sweep
         plot_sweep(sr, args.plot, overwrite=args.force)
+        wrote(args.plot, "figure")
+    if args.checkpoint:
+        wrote(args.checkpoint, "checkpoint folder")
     if args.json:
         emit_json({"design": d.meta.name, "param": args.param, "key": sr.key, "rows": rows,
-                   "poincare_delta_1_m": [sr.response.poincare[i, :, 0] for i in range(len(sr.values))],
+                   **({"poincare_delta_1_m": [sr.response.poincare[i, :, 0] for i in range(len(sr.values))]}
+                      if args.series else {}),
                    "failed": [{"value": v, "message": m} for v, m in sr.failed],
                    "seed_table3": SEED_TABLE3 if categorical else None})
         return 0
     cols = ["dlc_1", "dlc_2", "lsc_1", "lsc_2", "imbalance", "rms_acceleration_1_m_per_s2", "motion", "status"]
     print(f"sweep of {sr.key} for design '{d.meta.name}' ({len(rows)} runs)")
-    print_table([args.param, "ic"] + cols, [[r[args.param], r["initial_condition"]] + [r[c] for c in cols]
-                                             for r in rows])
+    print_table([args.param, "ic"] + [IMBALANCE if c == "imbalance" else c for c in cols],
+                [[r[args.param], r["initial_condition"]] + [r[c] for c in cols] for r in rows])
     for v, msg in sr.failed:
         print(f"  {args.param} = {v}: not run: {msg}")
     return 0
@@ -339,7 +347,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--power-kW", type=float, help="input power, kW (default: the design's)")
     p.add_argument("--material", help="ring material (library key or 'rigid'; default: the design's)")
     p.add_argument("--plot", help="write mesh-force and DLC histories and the spectrum to this PNG")
-    p.add_argument("--series", action="store_true", help="include the window's time series in --json (needs --json)")
+    p.add_argument("--series", action="store_true",
+                   help="add the large arrays to --json: the window's time series, the mesh-force spectrum and the "
+                        "Poincare samples (about 1 MB; without it --json is a summary of a few kB; needs --json)")
     p.add_argument("--harmonic", action="store_true",
                    help="instead of integrating, solve the model linearised at its static solution in the frequency "
                         "domain (webgear.physics.dynamics.harmonic: no tooth separation, spline stops kept in their static "
@@ -365,4 +375,7 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="one tooth contact analysis at the design's load for every point (faster; --mesh ltca)")
     s.add_argument("--csv", help="write one row per run to this CSV")
     s.add_argument("--plot", help="write the sweep's figure to this PNG")
+    s.add_argument("--series", action="store_true",
+                   help="add each run's Poincare samples to --json (large; without it --json is the rows; "
+                        "needs --json)")
     s.set_defaults(func=_sweep)

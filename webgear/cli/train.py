@@ -10,7 +10,7 @@ from typing import Any
 from webgear.physics.errors import InputError, Problem
 from webgear.physics.fileio import write_atomic
 
-from .common import add_force_arg, check_outputs, emit_json, flags_named, print_table
+from .common import add_force_arg, check_outputs, emit_json, flags_named, print_table, wrote
 
 # surrogates (and torch) are imported inside the commands: every webgear command imports this
 # module to build its parser, and torch takes seconds to import
@@ -86,6 +86,7 @@ def _bearing(args: argparse.Namespace) -> int:
         if bar is not None:
             bar.close()
     sur.model.save(out, overwrite=args.force)
+    wrote(out, "model")
     if args.test:
         report = assess_bearing(sur, args.test)
     else:  # no held-out set given: the validation split is the best we have, and we say so
@@ -124,6 +125,7 @@ def _curve(args: argparse.Namespace, params: dict[str, Any]) -> int:
                               (lambda n: print(f"  trained on {n} points", flush=True)), **params)
     if args.out:
         write_atomic(args.out, json.dumps(rows, indent=2, default=str) + "\n", overwrite=args.force)
+        wrote(args.out, "learning curve")
     if args.json:
         emit_json(rows)
         return 0

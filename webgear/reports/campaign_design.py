@@ -128,7 +128,7 @@ def sweep_figure(speeds: np.ndarray, sweeps: dict[str, Any], n0: float) -> Figur
         if failed:
             a2.plot(failed, np.zeros(len(failed)), "rx", label="model not built")
     axes[0, 0].set_ylabel("DLC (-)", fontsize=7)
-    axes[1, 0].set_ylabel("imbalance (-)", fontsize=7)
+    axes[1, 0].set_ylabel("imbalance (fraction)", fontsize=7)
     lo, hi = axes[0, 0].get_ylim()
     axes[0, 0].set_ylim(lo, hi + 0.25 * (hi - lo))  # room for the labels
     return fig

@@ -14,8 +14,8 @@ from typing import Any, Mapping, Sequence
 import numpy as np
 from matplotlib.figure import Figure
 
-UNITS = {"dlc": "-", "lsc": "-", "imbalance": "-", "mean_load_imbalance": "-", "rms_acceleration": "m/s^2",
-         "contact_loss_fraction": "-", "spline_engagement_fraction": "-", "thrust_film_min_ratio": "-"}
+UNITS = {"dlc": "-", "lsc": "-", "imbalance": "fraction", "mean_load_imbalance": "fraction",
+         "rms_acceleration": "m/s^2", "contact_loss_fraction": "-", "spline_engagement_fraction": "-", "thrust_film_min_ratio": "-"}
 
 
 def unit_of(output: str) -> str:

@@ -19,7 +19,7 @@ from typing import Any, Sequence
 
 @dataclass
 class Table:
-    """A table: ``headers`` (each with its unit, e.g. "imbalance (-)", "speed (rpm)"), ``rows``
+    """A table: ``headers`` (each with its unit, e.g. "imbalance (fraction)", "speed (rpm)"), ``rows``
     (one list per row; numbers are formatted to ``digits`` significant digits), ``caption``."""
 
     headers: Sequence[str]

@@ -122,7 +122,8 @@ def _seed_dlc(material: str) -> tuple:
     m = pc.MATERIALS
     if material == "rigid":
         return m.value("rigid_dlc_1"), m.value("rigid_dlc_2"), "–"
-    imb = pc.TABLE3_IMBALANCE_PERCENT.get(material, "–")
+    imb = pc.TABLE3_IMBALANCE_PERCENT.get(material)
+    imb = "–" if imb is None else imb / 100  # stated in %, shown as a fraction like webgear's
     return "–", (m.value("beryllium_copper_dlc_p2g2") if material == "beryllium_copper" else "–"), imb
 
 
@@ -139,9 +140,9 @@ def _materials_blocks(inp: Inputs) -> list:
     def val(c: Cols, m: str, key: str, scale: float = 1.0):
         return c[key][c["ring_material"].index(m)] * scale if m in c["ring_material"] else "–"
 
-    t1 = Table(["ring material", "seed DLC 1 (-)", "seed DLC 2 (-)", "seed imbalance (%)"]
-               + [f"webgear {n} imbalance (%)" for n, _ in have],
-               [[m, *_seed_dlc(m)] + [val(c, m, "imbalance", 100.0) for _, c in have] for m in mats],
+    t1 = Table(["ring material", "seed DLC 1 (-)", "seed DLC 2 (-)", "seed imbalance (fraction)"]
+               + [f"webgear {n} imbalance (fraction)" for n, _ in have],
+               [[m, *_seed_dlc(m)] + [val(c, m, "imbalance") for _, c in have] for m in mats],
                caption="Fig. 10 / Table 3 side by side: imbalance = |DLC_1 - DLC_2| / mean DLC (the seed's "
                        "'difference between the branches'); 100 kW, 8000 rpm.", digits=7)
     t2 = Table(["ring material"] + [f"{n} DLC {k} (-)" for n, _ in have for k in (1, 2)],
@@ -158,13 +159,13 @@ def _materials_why(by: dict[str, Cols]) -> str:
     s = ("The seed's rigid-web DLCs of 0.059 cannot be a ratio F_max / F_static (which is at least 1 when the "
          "mean force is the static one), so that row is not comparable. A floating pinion (the reference as "
          "shipped) shares the static load exactly between the opposite helices, so every material shares well; "
-         "the seed's 21 % imbalances need a pinion that is located axially.")
+         "the seed's imbalances of 0.22 need a pinion that is located axially.")
     if c is not None and all(m in c["ring_material"] for m in pc.TABLE3_IMBALANCE_PERCENT):
-        imb = {m: 100 * c["imbalance"][c["ring_material"].index(m)] for m in pc.TABLE3_IMBALANCE_PERCENT}
+        imb = {m: c["imbalance"][c["ring_material"].index(m)] for m in pc.TABLE3_IMBALANCE_PERCENT}
         order = (imb["silicone_rubber"] < imb["ni40cr20co20mo"] < min(imb["beryllium_copper"], imb["spring_steel"]))
-        s += (f" With the pinion located webgear finds beryllium copper {imb['beryllium_copper']:.1f} %, "
-              f"Ni40Cr20Co20Mo (as printed, E 1.95 GPa) {imb['ni40cr20co20mo']:.1f} %, spring steel "
-              f"{imb['spring_steel']:.1f} %, silicone {imb['silicone_rubber']:.2f} %: "
+        s += (f" With the pinion located webgear finds imbalances of beryllium copper {imb['beryllium_copper']:.3f}, "
+              f"Ni40Cr20Co20Mo (as printed, E 1.95 GPa) {imb['ni40cr20co20mo']:.3f}, spring steel "
+              f"{imb['spring_steel']:.3f}, silicone {imb['silicone_rubber']:.4f}: "
               + ("the seed's order (silicone < Ni alloy < the two stiff metals)" if order else
                  "not the seed's order (silicone < Ni alloy < the two stiff metals)")
               + ", smaller in size; the rest is the lost gear geometry of the seed's Table 2, and webgear's heavier "

@@ -51,7 +51,8 @@ def bearing_figure(cols: Cols) -> Figure:
 
 def materials_figure(configs: Sequence[tuple[str, Cols]], seed_imbalance_percent: dict[str, float]) -> Figure:
     """Seed Fig. 10 / Table 3: DLC of both halves per ring material for each configuration, and
-    the imbalance |DLC_1 - DLC_2| / mean beside the seed's."""
+    the imbalance |DLC_1 - DLC_2| / mean beside the seed's (stated in %, drawn as a fraction like
+    every imbalance webgear shows)."""
     fig = Figure(figsize=(6.5, 6.4), constrained_layout=True)
     a1, a2 = fig.subplots(2, 1)
     mats = list(dict.fromkeys(m for _, c in configs for m in c["ring_material"]))
@@ -65,10 +66,10 @@ def materials_figure(configs: Sequence[tuple[str, Cols]], seed_imbalance_percent
             a1.bar(x + (j - len(configs) / 2) * w + (k - 0.5) * w / 2, y, w / 2, color=_HALF[k],
                    hatch=hatches[j % 3], edgecolor="k", lw=0.4,
                    label=f"{name}: p{k + 1}g{k + 1}")
-        imb = [100 * c["imbalance"][row[m]] if m in row else np.nan for m in mats]
+        imb = [c["imbalance"][row[m]] if m in row else np.nan for m in mats]
         a2.bar(x + (j - len(configs) / 2) * w, imb, w, hatch=hatches[j % 3], edgecolor="k", lw=0.4,
                color=("0.85", "0.6", "0.35")[j % 3], label=f"webgear, {name}")
-    seed = [seed_imbalance_percent.get(m, np.nan) for m in mats]
+    seed = [seed_imbalance_percent.get(m, np.nan) / 100 for m in mats]
     a2.bar(x + (len(configs) / 2) * w, seed, w, color="tab:orange", edgecolor="k", lw=0.4, label="seed (Fig. 10)")
     labels = [m.replace("_physical", "\n(physical)").replace("_", " ") for m in mats]
     for ax in (a1, a2):
@@ -77,7 +78,7 @@ def materials_figure(configs: Sequence[tuple[str, Cols]], seed_imbalance_percent
     a1.set_ylabel("DLC = F_max / F_static (-)")
     a1.set_ylim(0.9, None)
     a1.legend(fontsize=6, ncol=2)
-    a2.set_ylabel("imbalance |DLC_1 - DLC_2| / mean (%)")
+    a2.set_ylabel("imbalance |DLC_1 - DLC_2| / mean (fraction)")
     a2.set_xlabel("ring material")
     a2.legend(fontsize=6)
     return fig

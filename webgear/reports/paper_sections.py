@@ -101,11 +101,11 @@ def _speed_why(speed, power) -> str:
 
 
 def _dlc_rows(label: str, c: Cols, param: str, scale: float) -> list:
-    return [[label, x * scale, c["dlc_1"][i], c["dlc_2"][i], c["lsc_1"][i], c["lsc_2"][i], 100 * c["imbalance"][i],
+    return [[label, x * scale, c["dlc_1"][i], c["dlc_2"][i], c["lsc_1"][i], c["lsc_2"][i], c["imbalance"][i],
              c["motion"][i]] for i, x in enumerate(c[param])]
 
 
-_DLC_HEAD = ["sweep", "value", "DLC 1 (-)", "DLC 2 (-)", "LSC 1 (-)", "LSC 2 (-)", "imbalance (%)", "motion"]
+_DLC_HEAD = ["sweep", "value", "DLC 1 (-)", "DLC 2 (-)", "LSC 1 (-)", "LSC 2 (-)", "imbalance (fraction)", "motion"]
 
 
 def _span(c: Cols, key: str) -> float:
@@ -159,8 +159,9 @@ def groove_blocks(inp: Inputs) -> list:
     by = dict(have)
     side = []
     for n, c in have:
-        imb = 100 * np.asarray(c["imbalance"], float)
-        side.append([f"{n}: imbalance at first / last value (%)", _GROOVE_SEED[n], f"{imb[0]:.3g} / {imb[-1]:.3g}"])
+        imb = np.asarray(c["imbalance"], float)
+        side.append([f"{n}: imbalance at first / last value (fraction)", _GROOVE_SEED[n],
+                     f"{imb[0]:.3g} / {imb[-1]:.3g}"])
     out += [Figure(dlc_lsc_figure(panels), "webgear's Fig. 17-19: DLC and LSC of both halves against the relief "
                    "groove dimensions (reference design, silicone ring, pinion located axially)."),
             Table([*_DLC_HEAD[:1], "value (mm)", *_DLC_HEAD[2:]], rows,

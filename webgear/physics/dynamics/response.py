@@ -58,6 +58,8 @@ from typing import Any
 import numpy as np
 
 _PER_ITEM_LISTS = ("status", "message", "motion", "labels")
+LARGE_KEYS = ("poincare_delta_m", "spectrum", "series")
+"""The keys of ``Response.item_dict`` that hold whole arrays, only with ``series=True``."""
 
 
 class Status(StrEnum):
@@ -163,7 +165,12 @@ class Response:
         return np.array([s == Status.OK for s in self.status])
 
     def item_dict(self, i: int = 0, series: bool = False) -> dict[str, Any]:
-        """Item i as plain JSON types (NaN -> None)."""
+        """Item i as plain JSON types (NaN -> None): a summary of a few kB.
+
+        ``series``: add the large arrays (``LARGE_KEYS``): the window's time series (when
+        recorded), the mesh-force spectrum and the Poincare samples ``poincare_delta_m``, which
+        make the dict about 1 MB. Left out by default (``webgear simulate --json``, the
+        verified designs of a campaign's ``summary.json``); ``simulate --series`` adds them."""
         def val(a):
             a = np.asarray(a)
             if a.ndim == 0:
@@ -194,7 +201,6 @@ class Response:
             "steps_per_mesh": int(self.steps_per_mesh[i]), "speed_rpm": val(self.speed_rad_per_s[i] * 60.0 / (2.0 * np.pi)),
             "power_kW": val(self.operating_power_W[i] * 1e-3),
             "power_W": {k: val(v[i]) for k, v in self.power_W.items()},
-            "poincare_delta_m": val(self.poincare[i, :, [0, 2]].T),
         }
         if self.motion_period_mesh_cycles is not None:
             d["motion_period_mesh_cycles"] = int(self.motion_period_mesh_cycles[i])
@@ -202,10 +208,13 @@ class Response:
             d["section_peaks_Hz"] = val(self.section_peaks_Hz[i])
         if self.labels:
             d["label"] = self.labels[i]
+        if not series:
+            return d
+        d["poincare_delta_m"] = val(self.poincare[i, :, [0, 2]].T)
         if self.spectrum is not None:
             fq, amp = self.item_spectrum(i)
             d["spectrum"] = {"frequency_Hz": val(fq), "amplitude_N": val(amp)}
-        if series and self.series is not None:
+        if self.series is not None:
             t, ser = self.item_series(i)
             d["series"] = {"t_s": val(t), **{k: val(v) for k, v in ser.items()}}
         return d

@@ -81,7 +81,7 @@ def plot_materials(sr, path: str | Path, overwrite: bool = False) -> Path:
     fig = Figure(figsize=(9.0, 2.2 * n), constrained_layout=True)
     axes = np.atleast_1d(fig.subplots(n, 1, sharex=True))
     for i, (ax, v) in enumerate(zip(axes, sr.values)):
-        _dlc_axes(ax, r, i, label=f"{v}: imbalance {r.imbalance[i]:.2%}, {r.motion[i]}")
+        _dlc_axes(ax, r, i, label=f"{v}: imbalance {r.imbalance[i]:.4f} (fraction), {r.motion[i]}")
     axes[-1].set_xlabel("time [ms]")
     return _save(fig, path, overwrite)
 
