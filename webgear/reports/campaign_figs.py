@@ -15,7 +15,8 @@ import numpy as np
 from matplotlib.figure import Figure
 
 UNITS = {"dlc": "-", "lsc": "-", "imbalance": "fraction", "mean_load_imbalance": "fraction",
-         "rms_acceleration": "m/s^2", "contact_loss_fraction": "-", "spline_engagement_fraction": "-", "thrust_film_min_ratio": "-"}
+         "rms_acceleration": "m/s^2", "contact_loss_fraction": "-", "spline_engagement_fraction": "-",
+         "thrust_film_min_ratio": "-"}
 
 
 def unit_of(output: str) -> str:

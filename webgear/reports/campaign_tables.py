@@ -122,7 +122,8 @@ def recommended_section(R: RunRecords, full_model: bool) -> Section:
                         "Derived ring quantities at the design torque (webgear.physics.summary.ring_summary)."))
     rows = []
     for key, unit in (("imbalance", "fraction"), ("dlc", "-"), ("lsc", "-"),
-                      ("rms_acceleration_m_per_s2", "m/s^2"), ("contact_loss_fraction", "-"), ("static_ring_windup_deg", "deg"), ("motion", "-")):
+                      ("rms_acceleration_m_per_s2", "m/s^2"), ("contact_loss_fraction", "-"),
+                      ("static_ring_windup_deg", "deg"), ("motion", "-")):
         vals = [(s.get(w) or {}).get("verified", {}).get(key) for w in ("baseline", "recommended")]
         vals = [", ".join(f"{x:.4g}" for x in v) if isinstance(v, list) else v for v in vals]
         rows.append([key, unit, *vals])
