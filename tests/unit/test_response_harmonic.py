@@ -270,3 +270,16 @@ def test_too_few_trusted_training_points_are_refused(trained):
     df["hb_reach_2"] = 2.0  # no design trusted
     with pytest.raises(InputError, match="trusted ok period-1 points"):
         HarmonicResponseSurrogate(m.space, m.base, members=2, epochs=5, hidden=(8,)).fit(df, df, manifest=man)
+
+
+@pytest.mark.slow  # the workers start and import the model: about 25 s on a loaded 2-core machine
+def test_a_worker_pool_gives_the_in_process_columns_in_order():
+    """Two workers (the datasets' local pool, which Ctrl-C stops cleanly) over two chunks (64
+    designs and 3) return the in-process columns, bit for bit and in the rows' order."""
+    from webgear.surrogates import response_harmonic as rh
+    rows = [{"ring.thickness_m": t, "gear_pair.errors.timing_error_m": 0.0}
+            for t in np.linspace(0.003, 0.006, rh.CHUNK + 3)]
+    one = rh.harmonic_columns(SPEC["settings"], rows, workers=1)
+    two = rh.harmonic_columns(SPEC["settings"], rows, workers=2)
+    assert one.shape == (len(rows), len(rh.HB_COLUMNS)) and np.isfinite(one).all()
+    np.testing.assert_array_equal(two, one)

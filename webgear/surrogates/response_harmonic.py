@@ -42,7 +42,6 @@ chunk so that an interrupted run resumes, and ``with_harmonic`` joins them to it
 from __future__ import annotations
 
 import os
-from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 from typing import Any, Mapping
 
@@ -114,11 +113,24 @@ def _chunk(args: tuple[list[dict[str, Any]], dict[str, Any], int, int]) -> np.nd
     return out
 
 
+_ONE_THREAD = False
+
+
 def _one_thread() -> None:
     # the small stacked solves are far faster on one BLAS thread per worker than with
     # every worker's BLAS spreading over every core
+    global _ONE_THREAD
+    if _ONE_THREAD:
+        return
     from threadpoolctl import threadpool_limits
     threadpool_limits(1)
+    _ONE_THREAD = True
+
+
+def _chunk_at(task: tuple[int, Any]) -> np.ndarray:
+    """``_chunk`` of an indexed chunk, in a worker on one BLAS thread."""
+    _one_thread()
+    return _chunk(task[1])
 
 
 def _chunks_of(settings: Mapping[str, Any], rows: list[Mapping[str, Any]], samples: int, parametric: int):
@@ -136,11 +148,23 @@ def _solved(chunks: list, workers: int | None, bar: Any = None):
             if bar is not None:
                 bar.update(len(c[0]))
         return
-    with ProcessPoolExecutor(min(workers, len(chunks)), initializer=_one_thread) as pool:
-        for c, part in zip(chunks, pool.map(_chunk, chunks)):
-            yield part
+    # the datasets' local pool: Ctrl-C stops it cleanly (no worker traceback, nothing left running)
+    # and the parts already written stay for the rerun
+    from webgear.physics.datagen.executors import LocalPoolExecutor, TaskLost
+    from webgear.physics.errors import SolverError
+    ready: dict[int, np.ndarray] = {}
+    nxt = 0
+    with LocalPoolExecutor(min(workers, len(chunks))) as pool:
+        for (i, c), part in pool.map_unordered(_chunk_at, enumerate(chunks)):
+            if isinstance(part, TaskLost):
+                raise SolverError(f"a worker of the harmonic balance was lost ({part.error}); the parts already "
+                                  "written are kept: run the command again to finish")
+            ready[i] = part
             if bar is not None:
                 bar.update(len(c[0]))
+            while nxt in ready:  # in order, as the caller joins them
+                yield ready.pop(nxt)
+                nxt += 1
 
 
 def _bar(total: int, progress: bool):
