@@ -110,6 +110,35 @@ def test_info_does_not_call_a_dead_run_running(capsys, tmp_path):
     assert json.loads(capsys.readouterr().out)["status"] == "running"
 
 
+def test_ctrl_c_in_a_pool_lets_the_callers_work_finish_and_stops_the_workers():
+    """In the local pool, Ctrl-C is deferred while the caller stores a result (the chunk being
+    written is finished, not torn), then raised as the exception the handler before it raises,
+    with that handler back in place and no worker left alive."""
+    import multiprocessing as mp
+
+    from webgear.physics.datagen.executors import LocalPoolExecutor
+
+    class Mine(KeyboardInterrupt):
+        pass
+
+    def handler(signum, frame):
+        raise Mine()
+    before = signal.signal(signal.SIGINT, handler)
+    stored = []
+    try:
+        with pytest.raises(Mine):
+            with LocalPoolExecutor(2) as ex:
+                for task, _ in ex.map_unordered(time.sleep, [0.2] * 8):
+                    os.kill(os.getpid(), signal.SIGINT)  # while the caller works on a result
+                    time.sleep(0.1)
+                    stored.append(task)
+        assert signal.getsignal(signal.SIGINT) is handler
+    finally:
+        signal.signal(signal.SIGINT, before)
+    assert stored == [0.2]  # the result in hand was stored, then the interrupt stopped the run
+    assert mp.active_children() == []
+
+
 def _session(sid: int) -> list[str]:
     """The processes of session ``sid`` (the command, its workers, the forkserver, the resource
     tracker: every process the command started, whoever their parent is now), as "pid name"."""

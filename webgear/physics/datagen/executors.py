@@ -77,7 +77,8 @@ class _DeferredInterrupt:
 
     def __init__(self) -> None:
         self.requested = False
-        self._previous: object = None
+        self._previous: object = None  # the handler to put back (None: nothing installed)
+        self._raiser: object = signal.default_int_handler  # the handler whose exception check raises
         self._frame: object = None
 
     def install(self) -> None:
@@ -85,7 +86,7 @@ class _DeferredInterrupt:
             return
         previous = signal.getsignal(signal.SIGINT)
         if callable(previous):
-            self._previous = previous
+            self._previous = self._raiser = previous
             signal.signal(signal.SIGINT, self._note)
 
     def _note(self, signum: int, frame: object) -> None:
@@ -101,8 +102,7 @@ class _DeferredInterrupt:
             self.raise_now()
 
     def raise_now(self) -> None:
-        handler = self._previous if callable(self._previous) else signal.default_int_handler
-        handler(signal.SIGINT, self._frame)  # raises (KeyboardInterrupt or the caller's subclass of it)
+        self._raiser(signal.SIGINT, self._frame)  # type: ignore[operator]  # raises (KeyboardInterrupt or the caller's subclass of it)
         raise KeyboardInterrupt  # a handler that returned: still an interrupt
 
 
