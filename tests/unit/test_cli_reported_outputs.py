@@ -13,6 +13,7 @@
 
 import json
 import re
+import shutil
 from pathlib import Path
 from types import SimpleNamespace
 
@@ -21,7 +22,7 @@ import pytest
 from webgear.cli.main import main
 from webgear.physics.dynamics.response import LARGE_KEYS
 
-from response_helpers import run_cli
+from response_helpers import TINY_TRAIN, run_cli, tiny_spec
 
 ROOT = Path(__file__).resolve().parents[2]
 OCVIRK = ROOT / "datasets" / "specs" / "bearing_ocvirk_demo.toml"
@@ -141,10 +142,25 @@ WRITERS = {  # argv with {tmp} for the test's folder; the outputs it must name
     "dataset generate": (["dataset", "generate", str(OCVIRK), "--in-process", "--out", "{tmp}/ds"], ["ds"]),
     "train bearing": (["train", "bearing", "--data", "{data}", "--members", "1", "--epochs", "2", "--hidden", "4",
                        "--out", "{tmp}/b.pt"], ["b.pt"]),
+    "train bearing --learning-curve": (["train", "bearing", "--data", "{data}", "--test", "{data}", "--members", "1",
+                                        "--epochs", "2", "--hidden", "4", "--learning-curve", "64,128",
+                                        "--out", "{tmp}/c.json"], ["c.json"]),
+    "dataset harmonic": (["dataset", "harmonic", "{tmp}/dyn", "--workers", "1"], ["dyn/harmonic_s96_p8.parquet"]),
+    "train response": (["train", "response", "--data", "{tmp}/dyn", *TINY_TRAIN, "--out", "{tmp}/r.pt"], ["r.pt"]),
     "campaign run": (["campaign", "run", "located", "--out", "{tmp}/run"],
                      ["run", "run/recommended.toml", "run/summary.json", "run/verification.csv"]),
     "report campaign": (["report", "campaign", "{run}", "--out", "{tmp}/r.html"], ["r.html"]),
 }
+
+
+@pytest.fixture(scope="module")
+def dynamics_data(tmp_path_factory):
+    """Ten points of the tiny dynamics.full spec of the response tests (seconds)."""
+    from webgear.physics.datagen import InProcessExecutor, generate
+    from webgear.physics.datagen.spec import DatasetSpec
+    out = tmp_path_factory.mktemp("dynamics") / "ds"
+    generate(DatasetSpec.from_dict(tiny_spec("tiny_outputs", seed=7)), out, InProcessExecutor(), progress=False)
+    return out
 
 
 @pytest.fixture(scope="module")
@@ -156,10 +172,12 @@ def ocvirk_data(tmp_path_factory):
 
 @pytest.mark.parametrize("json_mode", [False, True], ids=["text", "--json"])
 @pytest.mark.parametrize("name", WRITERS)
-def test_every_written_file_is_named(name, json_mode, capsys, monkeypatch, tmp_path, ocvirk_data):
+def test_every_written_file_is_named(name, json_mode, capsys, monkeypatch, tmp_path, ocvirk_data, dynamics_data):
     argv, expect = WRITERS[name]
     out_dir = tmp_path / "out"
     out_dir.mkdir()
+    if "{tmp}/dyn" in argv:  # a copy of the dataset: dataset harmonic writes into it
+        shutil.copytree(dynamics_data, out_dir / "dyn")
     run = tmp_path / "run"
     if name == "campaign run":
         _fake_campaign(monkeypatch, out_dir / "run")
@@ -173,7 +191,8 @@ def test_every_written_file_is_named(name, json_mode, capsys, monkeypatch, tmp_p
     named = [m.group(1) for m in re.finditer(r"^webgear: wrote (\S+) \([^)]+\)$", err, re.M)]
     assert named == [str(out_dir / e) for e in expect], err
     assert all(Path(p).exists() for p in named)
-    assert sorted(p.name for p in out_dir.iterdir()) == sorted({e.split("/")[0] for e in expect})
+    assert sorted(p.name for p in out_dir.iterdir() if p.name != "dyn") == sorted(
+        {e.split("/")[0] for e in expect} - {"dyn"})
     if json_mode:
         json.loads(out)  # stdout stays the JSON answer alone
 
