@@ -150,6 +150,7 @@ WRITERS = {  # argv with {tmp} for the test's folder; the outputs it must name
     "campaign run": (["campaign", "run", "located", "--out", "{tmp}/run"],
                      ["run", "run/recommended.toml", "run/summary.json", "run/verification.csv"]),
     "report campaign": (["report", "campaign", "{run}", "--out", "{tmp}/r.html"], ["r.html"]),
+    "report paper": (["report", "paper", "--out", "{tmp}/p.html"], ["p.html"]),
 }
 
 
