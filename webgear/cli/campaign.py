@@ -3,9 +3,8 @@
 from __future__ import annotations
 
 import argparse
-from typing import Any
-
 from pathlib import Path
+from typing import Any
 
 from .common import IMBALANCE, Refusals, emit_json, print_table, without_series, wrote
 
