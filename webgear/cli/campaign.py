@@ -144,7 +144,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     r.add_argument("--storage", metavar="URL", help="run the search on this database (RDBStorage with heartbeats), "
                    "e.g. postgresql+psycopg://user@host:5432/db, instead of the file's [storage]; the password "
                    "comes from PGPASSWORD, ~/.pgpass or WEBGEAR_STORAGE_URL, never from the command line")
-    r.add_argument("--json", action="store_true", help="machine-readable summary of a few kB (no progress bars; the "
+    r.add_argument("--json", action="store_true", help="machine-readable summary, about 20 kB (no progress bars; the "
                    "full-model series stay in the run folder's files)")
     r.set_defaults(func=_run)
     t = s.add_parser("status", help="stages done, best verified design, storage URL", description=_STATUS,
