@@ -2,9 +2,12 @@
 
 import tomllib
 
+import pytest
+
 from numpy.testing import assert_allclose
 
 from webgear.physics.design import Design, load_design, reference_design
+from webgear.physics.errors import DesignError
 
 
 def test_reference_values(ref):
@@ -45,7 +48,8 @@ def test_round_trip_with_options(ref):
 
 def test_load_design_reference_keyword():
     assert load_design("reference") == reference_design()
-    assert load_design(None) == reference_design()
+    with pytest.raises(DesignError, match="design = None: must be a shipped design's name"):
+        load_design(None)
 
 
 def test_int_written_for_float_field_reads_back_as_float(ref):

@@ -50,6 +50,7 @@ def _params(args: argparse.Namespace) -> dict[str, Any]:
               "seed": args.seed, "patience": args.patience, "batch_size": args.batch_size, "lr": args.lr}
     with flags_named(_FLAGS):
         check_hyperparameters(params)
+    with flags_named({"hidden": "--cls-hidden"}):
         check_hyperparameters({"hidden": _widths("--cls-hidden", args.cls_hidden)})
     params["cls_hidden"] = _widths("--cls-hidden", args.cls_hidden)
     if not 0 < args.holdout < 1:
@@ -106,6 +107,9 @@ def train_response_cmd(args: argparse.Namespace) -> int:
             if args.test:
                 with flags_named({"data": "--test", "dataset": "--test"}):
                     test_frame = with_harmonic(args.test, progress=not args.json)
+    if args.test and not args.harmonic:  # the held-out set is read before any training
+        with flags_named({"data": "--test", "dataset": "--test"}):
+            response_frame(args.test)
     hold = None if args.test else holdout_rows(len(df), args.holdout, args.seed)
     bar = None
     # the ensembles in the order they train (the harmonic tier has one more regression, on its

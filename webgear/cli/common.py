@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import argparse
 import difflib
+import re
 import json
 import math
 import os
@@ -164,6 +165,29 @@ def flags_named(names: dict[str, str]) -> Iterator[None]:
 
 
 # --- options ------------------------------------------------------------------------------
+
+_NUMBER = r"-?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?"
+_NEGATIVE_NUMBERS = re.compile(rf"^-(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?(,{_NUMBER})*$")
+"""A negative number (``-5``, ``-1e-5``, ``-.5``) or a comma list starting with one (``-5,1000``)."""
+
+
+class Parser(argparse.ArgumentParser):
+    """The parser of every webgear command and subcommand (``add_subparsers`` makes its
+    subparsers of the parser's own class):
+
+    * no abbreviations: ``--speed 5`` is an unknown option, never ``--speed-rpm 5``;
+    * a value after an option may be a negative number, with an exponent or a comma list
+      (``--film-m -1e-5``, ``--values -5,1000``), not only ``-5`` and ``-0.5``;
+    * a one-line error (the usage is one ``--help`` away)."""
+
+    def __init__(self, *args: Any, **kwargs: Any) -> None:
+        kwargs["allow_abbrev"] = False
+        super().__init__(*args, **kwargs)
+        self._negative_number_matcher = _NEGATIVE_NUMBERS
+
+    def error(self, message: str):  # noqa: D401 (argparse API)
+        self.exit(2, f"{self.prog}: error: {message} (see '{self.prog} --help')\n")
+
 
 class _Deprecated(argparse.Action):
     """A hidden old spelling of a flag: works, and says once which flag to use."""

@@ -24,13 +24,8 @@ def build_parser():
     import pkgutil
 
     import webgear.cli as cli_pkg
+    from webgear.cli.common import Parser
     from webgear.physics import __version__
-
-    class Parser(argparse.ArgumentParser):
-        """argparse with a one-line error (the usage is one --help away)."""
-
-        def error(self, message: str):
-            self.exit(2, f"{self.prog}: error: {message} (see '{self.prog} --help')\n")
 
     parser = Parser(prog="webgear", description=_DESCRIPTION, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--version", action="version", version=f"webgear {__version__}")

@@ -35,12 +35,15 @@ def _params(args: argparse.Namespace) -> dict[str, Any]:
 
 
 def _datasets(args: argparse.Namespace) -> None:
-    """``--data`` and ``--test`` are dataset folders (checked before training starts)."""
+    """``--data`` and ``--test`` are bearing datasets (each read and checked, named by its flag,
+    before training starts)."""
     from webgear.physics.datagen.store import Store
+    from webgear.surrogates.train import bearing_frame
     for flag, path in (("--data", args.data), ("--test", args.test)):
         if path is not None:
-            with flags_named({"dataset": flag}):
+            with flags_named({"dataset": flag, "data": flag}):
                 Store(Path(path).parent if str(path).endswith(".parquet") else path).manifest()
+                bearing_frame(path)
 
 
 def _table(report: dict[str, Any]) -> None:

@@ -20,9 +20,14 @@ from typing import Any
 from . import schema
 from .errors import DesignError, Problem
 from .materials import RIGID, Material, library, material_from_table
-from .schema import between, int_at_least, nonempty, nonneg, positive, spec
+from .schema import between, int_within, nonempty, nonneg, spec, within
 from .fileio import write_atomic
 from .tomlio import dumps, read_toml
+
+
+_HEAVY = "above any gearbox part: the largest marine and mill gear wheels weigh tens of tonnes"
+_LARGE = "5 m, above the largest gear wheels and bearings built"
+_STIFF = "above a solid steel block of gear size; a stiffer joint only shortens the integrator's step"
 
 
 class _Section:
@@ -45,12 +50,12 @@ class Meta(_Section):
 class Operating(_Section):
     """Operating point: input power and speed, and the external torque fluctuations (seed Eq. 34-35)."""
 
-    power_kW: float = spec("kW", positive, "input power")
-    speed_rpm: float = spec("rpm", positive, "input (pinion) speed")
+    power_kW: float = spec("kW", within(0, 1e5, "up to 100 MW, above the largest marine and turbine gear units; the unit-load limit of docs/dynamics.md binds first for most teeth", lo_open=True), "input power")
+    speed_rpm: float = spec("rpm", within(0, 1e6, "the pitch-line speed limit of docs/dynamics.md, 200 m/s, binds far below this for any real pinion", lo_open=True), "input (pinion) speed")
     input_fluctuation: float = spec("-", between(0, 1, hi_open=True), "bd1, seed Eq. 34")
     output_fluctuation: float = spec("-", between(0, 1, hi_open=True), "bd2, seed Eq. 35")
-    blades: int = spec("-", int_at_least(1), "b, propeller blades")
-    blade_harmonic: int = spec("-", int_at_least(1), "m, harmonic of the blade-pass frequency")
+    blades: int = spec("-", int_within(1, 100, "propellers and rotors have 2-7 blades, fans up to about 50"), "b, propeller blades")
+    blade_harmonic: int = spec("-", int_within(1, 100, "a harmonic above 100 of the blade pass is far above the model's modes"), "m, harmonic of the blade-pass frequency")
 
     @property
     def power_W(self) -> float:
@@ -146,25 +151,25 @@ class Errors(_Section):
 class GearPair(_Section):
     """One helical half of the herringbone pair; the two halves have opposite hands."""
 
-    normal_module_m: float = spec("m", positive, "normal module m_n")
-    teeth_pinion: int = spec("-", int_at_least(6), "z_1")
-    teeth_gear: int = spec("-", int_at_least(6), "z_2")
+    normal_module_m: float = spec("m", within(5e-5, 0.05, "0.05 to 50 mm: fine-pitch instrument gears to the largest mill and marine gears (ISO 54 ends at 50 mm)"), "normal module m_n")
+    teeth_pinion: int = spec("-", int_within(6, 1000, "below 6 teeth the involute undercuts past use; above 1000, more than any girth gear"), "z_1")
+    teeth_gear: int = spec("-", int_within(6, 1000, "below 6 teeth the involute undercuts past use; above 1000, more than any girth gear"), "z_2")
     normal_pressure_angle_deg: float = spec("deg", between(10, 35), "alpha_n")
     helix_angle_deg: float = spec("deg", between(0, 45, lo_open=True), "beta (half 1; half 2 is -beta)")
-    face_width_m: float = spec("m", positive, "face width b of one half")
+    face_width_m: float = spec("m", within(0, 2.0, "up to 2 m, wider than any marine or mill gear face", lo_open=True), "face width b of one half")
     addendum_coef: float = spec("-", between(0.5, 1.5), "h_a* (in m_n)")
     dedendum_coef: float = spec("-", between(0.8, 2.0), "h_f* (in m_n)")
     profile_shift_pinion: float = spec("-", between(-1, 1), "x_1")
     profile_shift_gear: float = spec("-", between(-1, 1), "x_2")
-    backlash_m: float = spec("m", nonneg, "total normal backlash")
+    backlash_m: float = spec("m", within(0, 0.01, "up to 10 mm, the backlash of the coarsest open gearing"), "total normal backlash")
     mesh_damping_ratio: float = spec("-", between(0, 1, hi_open=True), "mesh damping ratio")
     stagger_deg: float = spec("deg", between(-360, 360, True, True), "rotation of half 2's teeth vs half 1")
     material: str = spec("-", nonempty, "gear body material (library key)")
-    pinion_mass_kg: float | None = spec("kg", positive, "override: mass of one pinion half node", default=None)
-    pinion_inertia_kgm2: float | None = spec("kg m^2", positive, "override: polar inertia of one pinion half",
+    pinion_mass_kg: float | None = spec("kg", within(0, 1e5, _HEAVY, lo_open=True), "override: mass of one pinion half node", default=None)
+    pinion_inertia_kgm2: float | None = spec("kg m^2", within(0, 1e5, _HEAVY, lo_open=True), "override: polar inertia of one pinion half",
                                              default=None)
-    rim_mass_kg: float | None = spec("kg", positive, "override: mass of one gear rim", default=None)
-    rim_inertia_kgm2: float | None = spec("kg m^2", positive, "override: polar inertia of one gear rim",
+    rim_mass_kg: float | None = spec("kg", within(0, 1e5, _HEAVY, lo_open=True), "override: mass of one gear rim", default=None)
+    rim_inertia_kgm2: float | None = spec("kg m^2", within(0, 1e5, _HEAVY, lo_open=True), "override: polar inertia of one gear rim",
                                           default=None)
     modifications: Modifications = spec(doc="flank modifications", default_factory=Modifications)
     errors: Errors = spec(doc="manufacturing and assembly errors", default_factory=Errors)
@@ -203,9 +208,9 @@ class GearPair(_Section):
 class ReliefGroove(_Section):
     """The shaft section joining the two halves (pinion) or the two web halves (gear)."""
 
-    diameter_m: float = spec("m", positive, "outer diameter of the groove section")
-    length_m: float = spec("m", positive, "axial length of the groove section")
-    bore_m: float = spec("m", nonneg, "bore (0 for a solid section)")
+    diameter_m: float = spec("m", within(0, 5.0, _LARGE, lo_open=True), "outer diameter of the groove section")
+    length_m: float = spec("m", within(0, 5.0, _LARGE, lo_open=True), "axial length of the groove section")
+    bore_m: float = spec("m", within(0, 5.0, _LARGE), "bore (0 for a solid section)")
 
     def __post_init__(self) -> None:
         schema.validate(self)
@@ -228,13 +233,13 @@ class ElasticRing(_Section):
     """The conical elastic ring between rim and web, one per half (seed Fig. 9)."""
 
     material: str = spec("-", nonempty, f"library key, or '{RIGID}' to join rim and web rigidly")
-    length_m: float = spec("m", positive, "L, axial length")
-    min_aperture_m: float = spec("m", positive, "d0, smallest bore of the ring (small end)")
-    thickness_m: float = spec("m", positive, "h, radial wall thickness")
+    length_m: float = spec("m", within(0, 5.0, _LARGE, lo_open=True), "L, axial length")
+    min_aperture_m: float = spec("m", within(0, 5.0, _LARGE, lo_open=True), "d0, smallest bore of the ring (small end)")
+    thickness_m: float = spec("m", within(0, 5.0, _LARGE, lo_open=True), "h, radial wall thickness")
     cone_angle_deg: float = spec("deg", between(0, 30, hi_open=True), "alpha, bore wall inclination to the axis")
     spline_engage_load_ratio: float = spec("-", between(1, 10), "spline gap closes at this multiple of design torque")
     spline_stiffness_Nm_per_rad: float | None = spec(
-        "N m/rad", positive, "torsional stiffness of the engaged rim-web spline (default 2e6: n c' b r^2 with "
+        "N m/rad", within(0, 1e12, _STIFF, lo_open=True), "torsional stiffness of the engaged rim-web spline (default 2e6: n c' b r^2 with "
         "~12 teeth in contact, c' = 14 N/(mm um), b = 15 mm, r = 30 mm)", default=None)
     load_path: str = spec("-", lambda v: None if v in LOAD_PATHS else "must be 'axial' or 'radial'",
                           "'axial': a tube loaded end to end (seed Eq. 26-32); 'radial': a bonded layer "
@@ -261,8 +266,8 @@ class ElasticRing(_Section):
 
 @dataclass(frozen=True)
 class Web(_Section):
-    mass_kg: float = spec("kg", positive, "web + isolation plate, per half")
-    inertia_kgm2: float = spec("kg m^2", positive, "polar inertia of web + plate, per half")
+    mass_kg: float = spec("kg", within(0, 1e5, _HEAVY, lo_open=True), "web + isolation plate, per half")
+    inertia_kgm2: float = spec("kg m^2", within(0, 1e5, _HEAVY, lo_open=True), "polar inertia of web + plate, per half")
     mass_factor: float = spec("-", between(1e-3, 1e3), "scales web mass and inertia (seed Fig. 20)")
 
 
@@ -270,13 +275,13 @@ class Web(_Section):
 class JournalBearing(_Section):
     """Plain cylindrical sliding bearing (pinion halves and webs; seed Eq. 15-17)."""
 
-    diameter_m: float = spec("m", positive, "journal diameter D")
-    length_m: float = spec("m", positive, "bearing length L")
-    radial_clearance_m: float = spec("m", positive, "radial clearance c")
-    viscosity_Pa_s: float = spec("Pa s", positive, "dynamic viscosity mu")
+    diameter_m: float = spec("m", within(0, 5.0, _LARGE, lo_open=True), "journal diameter D")
+    length_m: float = spec("m", within(0, 5.0, _LARGE, lo_open=True), "bearing length L")
+    radial_clearance_m: float = spec("m", within(1e-6, 0.05, "from 1 um, about the roughness of a ground journal (a thinner clearance holds no film), to 50 mm"), "radial clearance c")
+    viscosity_Pa_s: float = spec("Pa s", within(1e-4, 10.0, "from hot water (3.5e-4 Pa s) to a cold heavy gear oil (about 5 Pa s)"), "dynamic viscosity mu")
     cavitation: str = spec("-", lambda v: None if v in ("reynolds", "gumbel") else "must be 'reynolds' or 'gumbel'",
                            "cavitation model", default="reynolds")
-    grooves: int = spec("-", int_at_least(0), "number of equally spaced axial supply grooves", default=0)
+    grooves: int = spec("-", int_within(0, 12, "journal bearings have 1 to 4 axial supply grooves; 12 leave lands of under 30 deg"), "number of equally spaced axial supply grooves", default=0)
     groove_width_deg: float = spec("deg", between(0, 90, lo_open=True), "angular width of each groove", default=20.0)
     groove_angle_deg: float = spec("deg", between(-360, 360), "centre of the first groove from the load line, "
                                    "in the direction of rotation", default=90.0)
@@ -295,10 +300,10 @@ class JournalBearing(_Section):
 class ThrustPlate(_Section):
     """Annular squeeze-film thrust plate (seed Eq. 18-24, Fig. 7); one at each pinion end."""
 
-    inner_radius_m: float = spec("m", positive, "R1")
-    outer_radius_m: float = spec("m", positive, "R2")
-    film_m: float = spec("m", positive, "nominal film thickness h0")
-    supply_pressure_Pa: float = spec("Pa", nonneg, "supply pressure at R1")
+    inner_radius_m: float = spec("m", within(0, 5.0, _LARGE, lo_open=True), "R1")
+    outer_radius_m: float = spec("m", within(0, 5.0, _LARGE, lo_open=True), "R2")
+    film_m: float = spec("m", within(1e-7, 1e-3, "0.1 um, the roughness of lapped faces, to 1 mm, where a squeeze film carries next to nothing"), "nominal film thickness h0")
+    supply_pressure_Pa: float = spec("Pa", within(0, 1e8, "up to 1000 bar, above any lubricant supply"), "supply pressure at R1")
 
     def __post_init__(self) -> None:
         schema.validate(self)
@@ -309,7 +314,7 @@ class ThrustPlate(_Section):
 
 @dataclass(frozen=True)
 class AxialSupport(_Section):
-    stiffness_N_per_m: float = spec("N/m", positive, "axial locating stiffness")
+    stiffness_N_per_m: float = spec("N/m", within(0, 1e13, _STIFF, lo_open=True), "axial locating stiffness")
     damping_ratio: float = spec("-", between(0, 1, hi_open=True), "damping ratio of the support", default=0.02)
 
 
@@ -323,10 +328,10 @@ class Bearings(_Section):
 
 @dataclass(frozen=True)
 class Shafts(_Section):
-    input_inertia_kgm2: float = spec("kg m^2", positive, "input disk")
-    output_inertia_kgm2: float = spec("kg m^2", positive, "output disk")
-    input_stiffness_Nm_per_rad: float = spec("N m/rad", positive, "input shaft torsion")
-    output_stiffness_Nm_per_rad: float = spec("N m/rad", positive, "output shaft torsion")
+    input_inertia_kgm2: float = spec("kg m^2", within(0, 1e6, _HEAVY, lo_open=True), "input disk")
+    output_inertia_kgm2: float = spec("kg m^2", within(0, 1e6, _HEAVY, lo_open=True), "output disk")
+    input_stiffness_Nm_per_rad: float = spec("N m/rad", within(0, 1e12, _STIFF, lo_open=True), "input shaft torsion")
+    output_stiffness_Nm_per_rad: float = spec("N m/rad", within(0, 1e12, _STIFF, lo_open=True), "output shaft torsion")
     damping_ratio: float = spec("-", between(0, 1, hi_open=True), "input/output shaft damping ratio")
 
 
@@ -407,8 +412,9 @@ class Design(_Section):
         validated like a file. A key inside an optional section the design does not have
         (``bearing.pinion_axial.stiffness_N_per_m``) adds that section, its other keys taking
         their defaults."""
+        from .arguments import changes as _changes
         data = self.to_dict()
-        for dotted, value in changes.items():
+        for dotted, value in _changes(changes).items():
             node, cls = data, Design
             *parents, leaf = dotted.split(".")
             for p in parents:
@@ -487,12 +493,15 @@ def reference_design() -> Design:
     return shipped_design("reference")
 
 
-def load_design(which: str | Path | None) -> Design:
-    """A shipped design by name (``"reference"``, or ``None`` for it; see ``shipped_designs``),
-    else a path to a TOML file. A name wins over a file of the same name in the working folder
-    (write ``./reference`` for that file)."""
-    if which is None:
-        return reference_design()
+def load_design(which: str | Path) -> Design:
+    """A shipped design by name (``"reference"``; see ``shipped_designs``), else a path to a
+    TOML file (a string or ``os.PathLike``). A name wins over a file of the same name in the
+    working folder (write ``./reference`` for that file)."""
+    import os
+    if not isinstance(which, (str, os.PathLike)):
+        from .arguments import _shown
+        raise DesignError(Problem("design", _shown(which), "must be a shipped design's name ("
+                                  + ", ".join(shipped_designs()) + ") or a path to a design TOML file"))
     text = str(which)
     if isinstance(which, str) and text in shipped_designs():
         return shipped_design(text)

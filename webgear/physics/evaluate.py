@@ -24,10 +24,12 @@ from .dynamics.integrate import solve
 from .dynamics.model import build_model
 from .dynamics.response import Response
 from .dynamics.settings import ModelOptions, SolverSettings
+from . import arguments
+from .design import Operating
 from .errors import InputError, Problem
 
 if TYPE_CHECKING:
-    from .design import Design, Operating
+    from .design import Design
 
 
 def _pairs(design: Any, operating: Any) -> list[tuple[Any, Any]]:
@@ -76,7 +78,11 @@ def evaluate(design: Design | Sequence[Design], operating: Operating | Sequence[
     Response
         One item for one design at one operating point; one item per pair, in order, for lists.
     """
-    options = options or ModelOptions()
+    arguments.designs(design)
+    arguments.sequence_of(operating, Operating, "operating")
+    options = arguments.instance(options, ModelOptions, "options") or ModelOptions()
+    arguments.instance(settings, SolverSettings, "settings")
+    arguments.instance(warm, WarmStarts, "warm")
     pairs = _pairs(design, operating)
     models = [build_model(d, op, options, warm) for d, op in pairs]
     return solve(models, settings, **solve_kw)

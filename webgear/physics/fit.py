@@ -9,6 +9,7 @@ from __future__ import annotations
 from typing import TYPE_CHECKING
 
 from .errors import DesignError, Problem
+from .limits import operating_problems
 from .materials import RIGID
 from .mesh.geometry import geometry_problems, helical_geometry
 
@@ -40,6 +41,7 @@ def fit_problems(d: "Design") -> list[Problem]:
     if out:
         return out
     g = helical_geometry(d.gear_pair)
+    out += operating_problems(d, g)
     r = d.ring
     if r.outer_diameter_m >= g.root_diameter_gear_m:
         out.append(Problem("ring.thickness_m", r.thickness_m,

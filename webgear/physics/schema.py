@@ -52,6 +52,27 @@ def between(lo: float, hi: float, lo_open: bool = False, hi_open: bool = False) 
     return _c
 
 
+def within(lo: float, hi: float, why: str, lo_open: bool = False) -> Check:
+    """A number in [lo, hi] ((lo, hi] with ``lo_open``): the range the models support, with the
+    physical reason ``why`` in the message; ``check.range`` keeps (lo, hi, why) for the docs."""
+    def _c(v: float) -> str | None:
+        if (v > lo if lo_open else v >= lo) and v <= hi:
+            return None
+        if lo == 0 and v <= hi:  # the sign alone is wrong
+            return "must be > 0" if lo_open else "must be >= 0"
+        return f"must be in {'(' if lo_open else '['}{lo:g}, {hi:g}] ({why})"
+    _c.range = (lo, hi, why)  # type: ignore[attr-defined]
+    return _c
+
+
+def int_within(lo: int, hi: int, why: str) -> Check:
+    """An integer in [lo, hi], with the reason for the upper bound."""
+    def _c(v: int) -> str | None:
+        return None if lo <= v <= hi else f"must be an integer in [{lo}, {hi}] ({why})"
+    _c.range = (lo, hi, why)  # type: ignore[attr-defined]
+    return _c
+
+
 def int_at_least(n: int) -> Check:
     return lambda v: None if v >= n else f"must be an integer >= {n}"
 
@@ -209,5 +230,13 @@ def to_dict(obj: Any) -> dict[str, Any]:
 
 
 def field_docs(cls: type) -> list[tuple[str, str, str]]:
-    """(name, unit, doc) of every field, for help texts and the README."""
-    return [(f.name, f.metadata.get("unit", "-"), f.metadata.get("doc", "")) for f in dataclasses.fields(cls)]
+    """(name, unit, doc) of every field, for help texts and the README; a field with a supported
+    range (``within``) has it, and its reason, at the end of its doc."""
+    out = []
+    for f in dataclasses.fields(cls):
+        doc = f.metadata.get("doc", "")
+        rng = getattr(f.metadata.get("check"), "range", None)
+        if rng is not None:
+            doc += f"; range [{rng[0]:g}, {rng[1]:g}]: {rng[2]}"
+        out.append((f.name, f.metadata.get("unit", "-"), doc))
+    return out

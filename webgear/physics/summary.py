@@ -94,6 +94,8 @@ def groove_summary(d: Design, which: str) -> dict[str, Any]:
 
 def design_summary(d: Design) -> dict[str, Any]:
     """All derived quantities of ``d`` as a nested dict (SI, unit suffix on every key)."""
+    from .arguments import design
+    design(d)
     g = helical_geometry(d.gear_pair)
     tq = design_torques(d)
     op = d.operating

@@ -145,10 +145,17 @@ def harmonic_response(model, samples: int = 96, parametric: int = 8) -> Harmonic
     sampled at ``samples`` phases (harmonics up to samples / 2 - 1 solved); ``parametric``: the
     mesh harmonics (1 .. parametric) solved together with the stiffness variation's parametric
     coupling (Hill's method, ``_parametric``); 0: every harmonic alone at the mean stiffness."""
-    if samples < 8 or samples % 2:
-        raise ValueError(f"samples = {samples}: must be an even number >= 8")
-    if not 0 <= parametric < samples // 4:
-        raise ValueError(f"parametric = {parametric}: must be in [0, {samples // 4 - 1}] for {samples} samples")
+    from ..arguments import instance
+    from ..errors import InputError, Problem
+    from .model import Model
+    if model is None:
+        raise InputError(Problem("model", None, "must be a Model (webgear.build_model(design))"))
+    instance(model, Model, "model")
+    if isinstance(samples, bool) or not isinstance(samples, int) or samples < 8 or samples % 2:
+        raise InputError(Problem("samples", samples, "must be an even integer >= 8"))
+    if isinstance(parametric, bool) or not isinstance(parametric, int) or not 0 <= parametric < samples // 4:
+        raise InputError(Problem("parametric", parametric, f"must be an integer in [0, {samples // 4 - 1}] "
+                                 f"for {samples} samples"))
     contact = np.atleast_1d(model.static.get("mesh_contact", [1, 1]))
     if np.any(contact != 1):
         from ..errors import SolverError

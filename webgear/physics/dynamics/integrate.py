@@ -65,11 +65,17 @@ def solve(models: Model | Sequence[Model], settings: SolverSettings | None = Non
         digest of the chunk's packed inputs); a rerun with the same inputs reads them back
         instead of integrating again, so an interrupted long batch resumes where it stopped.
     """
+    from .. import arguments
+    from ..design import Operating
+    arguments.sequence_of(models, Model, "models")
+    if models is None:
+        raise InputError(Problem("models", None, "must be a Model or a list of them (webgear.build_model)"))
     single = isinstance(models, Model)
     ms = [models] if single else list(models)
     if not ms:
         raise InputError(Problem("models", "[]", "must contain at least one Model"))
-    settings = settings or SolverSettings()
+    settings = arguments.instance(settings, SolverSettings, "settings") or SolverSettings()
+    arguments.sequence_of(operating, Operating, "operating")
     if operating is not None:
         ops = _as_list(operating, len(ms), "operating")
         ms = [build_model(m.design, op if op is not None else m.operating, m.options)

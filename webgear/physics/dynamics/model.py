@@ -185,8 +185,13 @@ def build_model(design: Design, operating: Operating | None = None, options: Mod
     ``warm``: a ``webgear.physics.bearing.warm.WarmStarts`` the caller owns (e.g. one per sweep) for the
     Reynolds bearings; None: a fresh one for this build alone, so the model depends on its inputs
     alone."""
+    from .. import arguments
+    from ..design import Operating
     from .statics import solve_statics
-    options = options or ModelOptions()
+    arguments.design(design)
+    arguments.instance(operating, Operating, "operating")
+    options = arguments.instance(options, ModelOptions, "options") or ModelOptions()
+    arguments.instance(warm, WarmStarts, "warm")
     op = design.operating if operating is None else operating
     _check_operating(op)
     if op is not design.operating:
@@ -302,6 +307,24 @@ def build_model(design: Design, operating: Operating | None = None, options: Mod
     return replace(draft, K0=K + K_b, C0=C + C_b, f0=f0 + f_b, q_static=q, static=static, bearings=bearings)
 
 
+def _journal(model: Model, node: str, W: np.ndarray, w: float, rot: int, warm: WarmStarts) -> BearingState:
+    """One journal's state; a static load its film cannot carry (the eccentricity ratio would
+    pass 0.99) is a problem of the operating point, named by the key the user sets."""
+    load = float(np.hypot(*W))
+    try:
+        return journal_state(model.design, model.options, load, float(math.atan2(W[1], W[0])), w, rot, warm)
+    except InputError as err:
+        if not any(p.field == "load_N" for p in err.problems):
+            raise
+        op = model.operating
+        raise InputError(Problem(
+            "operating.speed_rpm", op.speed_rpm,
+            f"is too slow for the journal bearings at {op.power_kW:g} kW: the static load of {load:.4g} N on "
+            f"bearing {node} is more than its film carries at this speed (eccentricity ratio 0.99); raise the speed, "
+            "lower operating.power_kW, or give a larger or more viscous bearing (bearing.journal)", "rpm",
+            hint=err.problems[0].allowed)) from None
+
+
 def _mesh_lines(design, options, g, pin: Body, rim: Body) -> tuple[MeshLine, MeshLine]:
     D = dofs.dof
     psi = g.working_pressure_angle_rad
@@ -352,8 +375,7 @@ def _bearings(model: Model, warm: WarmStarts | None = None
         w, rot = speeds[node]
         key = (round(float(np.hypot(*W)), 9), round(float(math.atan2(W[1], W[0])), 12), w, rot)
         if key not in done:  # the halves of a floating pinion load their bearings alike
-            done[key] = journal_state(model.design, model.options, float(np.hypot(*W)),
-                                      float(math.atan2(W[1], W[0])), w, rot, warm)
+            done[key] = _journal(model, node, W, w, rot, warm)
         st = done[key]
         ix, iy = D(node, "x"), D(node, "y")
         K[np.ix_([ix, iy], [ix, iy])] += st.K

@@ -20,6 +20,7 @@ from typing import TYPE_CHECKING, Any, Sequence
 
 import numpy as np
 
+from .. import arguments
 from ..bearing.warm import WarmStarts
 from ..errors import InputError, Problem, WebgearError
 from ..materials import RIGID, SEED_RING_MATERIALS
@@ -148,6 +149,13 @@ def sweep(design: Design, param: str, values: Sequence[Any], *, options: ModelOp
     with the same arguments resumes where it stopped (see ``solve``). The sweep owns one
     ``WarmStarts`` for its bearings (each point starts from the equilibria of those before it),
     so the same arguments give bit for bit the same result."""
+    arguments.design(design)
+    if not isinstance(param, str):
+        raise InputError(Problem("param", arguments._shown(param), "must be a parameter name (a string), e.g. "
+                                 "'speed_rpm' or a dotted design key"))
+    values = arguments.values(values)
+    arguments.instance(options, ModelOptions, "options")
+    arguments.instance(settings, SolverSettings, "settings")
     if not values:
         raise InputError(Problem("values", "[]", "must contain at least one value"))
     if not (isinstance(initial_conditions, int) and 1 <= initial_conditions <= 16):
@@ -191,6 +199,8 @@ def material_comparison(design: Design, materials: Sequence[str] = MATERIALS, *,
     """Seed Fig. 10 / Table 3: every ring material at the design's operating point. With
     ``pinion_axial_N_per_m`` the pinion is located axially with that stiffness (on each half)
     instead of floating on its thrust films."""
+    arguments.design(design)
+    materials = arguments.values(materials, "materials")
     d = design
     if pinion_axial_N_per_m is not None:
         d = design.updated({"bearing.pinion_axial": {"stiffness_N_per_m": float(pinion_axial_N_per_m)}})

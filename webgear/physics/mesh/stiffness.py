@@ -39,6 +39,7 @@ from functools import lru_cache
 import numpy as np
 
 from ..design import Design, GearPair
+from ..limits import MAX_UNIT_LOAD_N_PER_MM2
 from ..errors import InputError, Problem
 from ..materials import Material
 from . import fourier
@@ -197,6 +198,22 @@ def _halves(pair, material: Material, radii: tuple[float, float], load_N: float,
     return _record(1, sw1, n_harmonics, 0.0, iso), _record(2, sw2, n_harmonics, phase, iso)
 
 
+MAX_POSITIONS = 8192
+_POSITIONS_WHY = ("each position is one contact problem of each half, about 3 ms on one core: 8192 take about 25 s "
+                  "and 20 MB; 64 already resolve the 50 harmonics of the seed")
+MAX_HARMONICS = 1000
+_HARMONICS_WHY = ("the series of a mesh stiffness converges long before (the seed uses 50), and every harmonic is two "
+                  "terms the integrator evaluates at each of its steps")
+
+
+def max_normal_load_N(pair: GearPair) -> float:
+    """The normal mesh force per half at the unit-load limit of ``webgear.physics.limits``:
+    F_n = U b m_n / (cos alpha_n cos beta)."""
+    from ..limits import MAX_UNIT_LOAD_N_PER_MM2
+    return (MAX_UNIT_LOAD_N_PER_MM2 * 1e6 * pair.face_width_m * pair.normal_module_m
+            / (math.cos(pair.normal_pressure_angle_rad) * math.cos(pair.helix_angle_rad)))
+
+
 def mesh_stiffness(pair: GearPair, material: Material, load_N: float, body_radii: tuple[float, float],
                    n_harmonics: int = 50, positions: int = 64, settings: MeshSettings = MeshSettings(),
                    reuse: bool = False) -> tuple[MeshStiffness, MeshStiffness]:
@@ -208,10 +225,17 @@ def mesh_stiffness(pair: GearPair, material: Material, load_N: float, body_radii
     """
     if not (isinstance(load_N, (int, float)) and math.isfinite(load_N) and load_N > 0):
         raise InputError(Problem("load_N", load_N, "must be a finite normal load per half > 0", "N"))
-    if isinstance(positions, bool) or int(positions) != positions or positions < 8:
-        raise InputError(Problem("positions", positions, "must be an integer >= 8 (mesh positions per period)"))
-    if isinstance(n_harmonics, bool) or int(n_harmonics) != n_harmonics or n_harmonics < 1:
-        raise InputError(Problem("n_harmonics", n_harmonics, "must be an integer >= 1"))
+    max_load = max_normal_load_N(pair)
+    if load_N > max_load:
+        raise InputError(Problem("load_N", load_N, f"must be <= {max_load:.6g} for these teeth: a unit load F_t / (b m_n) "
+                                 f"above {MAX_UNIT_LOAD_N_PER_MM2:g} N/mm^2 is a root stress above any gear steel's "
+                                 "strength (docs/dynamics.md, 'Operating range')", "N"))
+    if isinstance(positions, bool) or int(positions) != positions or not 8 <= positions <= MAX_POSITIONS:
+        raise InputError(Problem("positions", positions, f"must be an integer in [8, {MAX_POSITIONS}] (mesh positions "
+                                 f"per period; {_POSITIONS_WHY})"))
+    if isinstance(n_harmonics, bool) or int(n_harmonics) != n_harmonics or not 1 <= n_harmonics <= MAX_HARMONICS:
+        raise InputError(Problem("n_harmonics", n_harmonics, f"must be an integer in [1, {MAX_HARMONICS}] "
+                                 f"({_HARMONICS_WHY})"))
     # the timing error and the runouts do not change the contact pattern (a rigid offset of a
     # half's flank): they are left out of the cache key, so they do not repeat the LTCA
     pair = dataclasses.replace(pair, errors=pair.errors.contact_part())
