@@ -13,10 +13,10 @@ STEADY = ModelOptions(fluctuations=False)
 
 
 def test_failed_point_is_reported_and_others_run(ref):
-    # at 2000 kW the static axial load pushes the floating pinion onto a thrust plate
-    sr = sweep(ref, "power_kW", [100.0, 2000.0], options=STEADY, settings=FAST, shared_mesh=True)
+    # at 1800 kW (a unit load of 974 N/mm^2, near the 1000 the models allow) the static axial load pushes the floating pinion onto a thrust plate
+    sr = sweep(ref, "power_kW", [100.0, 1800.0], options=STEADY, settings=FAST, shared_mesh=True)
     assert sr.values == [100.0] and sr.response.status == ["ok"]
-    assert [v for v, _ in sr.failed] == [2000.0] and "thrust plate" in sr.failed[0][1]
+    assert [v for v, _ in sr.failed] == [1800.0] and "thrust plate" in sr.failed[0][1]
     rows = sr.rows()
     assert [r["status"] for r in rows] == ["ok", "failed"]
     assert rows[1]["dlc_1"] is None and math.isfinite(rows[0]["dlc_1"])
@@ -24,4 +24,4 @@ def test_failed_point_is_reported_and_others_run(ref):
 
 def test_all_failed_is_an_error(ref):
     with pytest.raises(InputError, match="no value could be run"):
-        sweep(ref, "power_kW", [2000.0, 3000.0], options=STEADY, settings=FAST, shared_mesh=True)
+        sweep(ref, "power_kW", [1800.0, 1840.0], options=STEADY, settings=FAST, shared_mesh=True)

@@ -20,7 +20,7 @@ from typing import Any
 from . import schema
 from .errors import DesignError, Problem
 from .materials import RIGID, Material, library, material_from_table
-from .schema import between, int_within, nonempty, nonneg, spec, within
+from .schema import between, int_within, nonempty, nonneg, positive, spec, within
 from .fileio import write_atomic
 from .tomlio import dumps, read_toml
 
@@ -50,8 +50,8 @@ class Meta(_Section):
 class Operating(_Section):
     """Operating point: input power and speed, and the external torque fluctuations (seed Eq. 34-35)."""
 
-    power_kW: float = spec("kW", within(0, 1e5, "up to 100 MW, above the largest marine and turbine gear units; the unit-load limit of docs/dynamics.md binds first for most teeth", lo_open=True), "input power")
-    speed_rpm: float = spec("rpm", within(0, 1e6, "the pitch-line speed limit of docs/dynamics.md, 200 m/s, binds far below this for any real pinion", lo_open=True), "input (pinion) speed")
+    power_kW: float = spec("kW", positive, "input power; the range follows from the teeth: a unit load F_t / (b m_n) in [1e-3, 1000] N/mm^2 (webgear/physics/limits.py)")
+    speed_rpm: float = spec("rpm", positive, "input (pinion) speed; the range follows from the pinion: a pitch-line speed in [0.1, 200] m/s (webgear/physics/limits.py)")
     input_fluctuation: float = spec("-", between(0, 1, hi_open=True), "bd1, seed Eq. 34")
     output_fluctuation: float = spec("-", between(0, 1, hi_open=True), "bd2, seed Eq. 35")
     blades: int = spec("-", int_within(1, 100, "propellers and rotors have 2-7 blades, fans up to about 50"), "b, propeller blades")
