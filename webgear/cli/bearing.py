@@ -12,7 +12,8 @@ import numpy as np
 from webgear.physics.bearing.grid import AxialGrooves
 from webgear.physics.bearing.journal import ReynoldsBearing, journal_coefficients
 from webgear.physics.bearing.sweep import COLUMNS, speed_sweep
-from webgear.physics.bearing.thrust import seed_stiffness, squeeze_film_damping, squeeze_film_force, supply_force
+from webgear.physics.bearing.thrust import (AMBIENT_PA, MAX_MEAN_FILM_PRESSURE_PA, hdot_range, seed_stiffness,
+                                            squeeze_film_damping, squeeze_film_force, supply_force)
 from webgear.physics.errors import InputError, Problem
 from webgear.physics.fileio import atomic_output
 
@@ -145,12 +146,18 @@ def _sweep(args: argparse.Namespace) -> int:
 
 def _thrust(args: argparse.Namespace) -> int:
     rf = Refusals()
-    rf.number("--film-m", args.film_m, 0, lo_open=True, unit="m")
+    rf.number("--film-m", args.film_m, 1e-7, 1e-3, unit="m")  # bearing.thrust.film_m's range
     rf.number("--hdot-m-per-s", args.hdot_m_per_s, unit="m/s")
     rf.done()
     d = design_from_args(args)
     plate, mu = d.bearing.thrust, d.bearing.journal.viscosity_Pa_s
     h = args.film_m if args.film_m is not None else plate.film_m
+    lo, hi = hdot_range(plate, mu, h)
+    if not lo <= args.hdot_m_per_s <= hi:
+        raise InputError(Problem("--hdot-m-per-s", args.hdot_m_per_s, f"must be in [{lo:.4g}, {hi:.4g}] at h = {h:g} m: "
+                                 f"the squeeze-film model holds for a mean film pressure from -{AMBIENT_PA:g} Pa (a "
+                                 f"separating film cavitates) to {MAX_MEAN_FILM_PRESSURE_PA:g} Pa (above it the oil's "
+                                 "viscosity grows with pressure)", "m/s"))
     b = squeeze_film_damping(plate, mu, h)
     out = {"film_m": h, "hdot_m_per_s": args.hdot_m_per_s, "viscosity_Pa_s": mu,
            "damping_Ns_per_m": b, "pair_damping_Ns_per_m": 2.0 * b,

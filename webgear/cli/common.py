@@ -227,9 +227,11 @@ class Refusals:
         if not ok:
             self.add(flag, value, f"must be a finite number{' ' + rule if rule else ''}", unit)
 
-    def integer(self, flag: str, value: Any, lo: int, hi: int | None = None) -> None:
+    def integer(self, flag: str, value: Any, lo: int, hi: int | None = None, why: str = "") -> None:
+        """An integer in [lo, hi]; ``why``: the reason for ``hi`` (what that many costs)."""
         if value is not None and not (lo <= value and (hi is None or value <= hi)):
-            self.add(flag, value, f"must be an integer >= {lo}" + (f" and <= {hi}" if hi is not None else ""))
+            self.add(flag, value, f"must be an integer >= {lo}" + (f" and <= {hi}" if hi is not None else "")
+                     + (f" ({why})" if why else ""))
 
     def needs(self, flag: str, given: bool, other: str, why: str = "", value: Any = "given") -> None:
         """``flag`` (given) means something only together with ``other``."""

@@ -62,11 +62,18 @@ def _settings(args) -> SolverSettings:
         return SolverSettings(**kw)
 
 
+MAX_STEPS = 8192
+STEPS_WHY = ("the reference takes about 2.5 s at its 34 steps per mesh period on one core, and the time grows with the "
+             "steps: 8192 are about 10 min a point")
+MAX_POINTS = 4096
+POINTS_WHY = "a full-model point costs about 2.5 s on one core: 4096 points take about 3 h"
+
+
 def _common_problems(args, r: Refusals) -> None:
     """Options shared by simulate and sweep that contradict each other or are out of range."""
     r.conflict("--bearing-model", "--bearing", args.bearing_model is not None and args.bearing is not None,
                "--bearing-model PATH already chooses a surrogate bearing")
-    r.integer("--steps", args.steps, 8, 100000)
+    r.integer("--steps", args.steps, 8, MAX_STEPS, STEPS_WHY)
     r.integer("--ics", args.ics, 1, 16)
     r.needs("--seed", args.seed is not None and (args.ics or 1) == 1, "--ics > 1",
             "it seeds the perturbed starts")
@@ -248,7 +255,10 @@ def _values(args, kind: type) -> list:
     points = 21 if args.points is None else args.points
     r.number("--from", args.start)
     r.number("--to", args.stop)
-    r.integer("--points", points, 1, 100000)
+    r.integer("--points", points, 1, MAX_POINTS, POINTS_WHY)
+    if points == 1 and args.start != args.stop:
+        r.add("--points", points, f"must be >= 2 for --from {args.start:g} --to {args.stop:g} (one point would leave "
+              "--to unused); for one value give --values V, or --from V --to V")
     if args.log and not (args.start > 0 and args.stop > 0):
         r.add("--from/--to", (args.start, args.stop), "must be > 0 with --log")
     if points > 1 and args.start == args.stop:

@@ -19,6 +19,21 @@ from .specs import EXECUTOR_KINDS, SAMPLERS, STORAGE_KINDS, Budget, ExecutorSpec
 # fields that count things (rounds may be 0: no active learning, no refinement)
 _COUNTS = {"dataset_points": 1, "active_rounds": 0, "active_batch": 1, "trials": 1, "batch_size": 1, "top_k": 1,
            "refine_rounds": 0, "refine_points": 1, "rank_pool": 0}
+_FULL_POINT = "a full-model point costs about 2.5 s on one core"
+_MAXIMA = {
+    "dataset_points": (65_536, f"{_FULL_POINT}: 65,536 points take about 45 h on one core"),
+    "active_batch": (65_536, f"{_FULL_POINT}: 65,536 points take about 45 h on one core"),
+    "refine_points": (65_536, f"{_FULL_POINT}: 65,536 points take about 45 h on one core"),
+    "trials": (100_000, "the TPE sampler asks about 10-15 trials a second here (its own work, growing with the "
+                        "trials before it): 100,000 trials take 2-3 hours a round"),
+    "batch_size": (100_000, "at most trials"),
+    "top_k": (1_000, f"each candidate is verified on the full model at every band point ({_FULL_POINT})"),
+    "rank_pool": (100_000, "at most trials"),
+    "active_rounds": (100, "each round retrains the surrogate (minutes) and adds active_batch full-model points"),
+    "refine_rounds": (100, "each round adds refine_points full-model points and retrains the surrogate"),
+}
+"""Upper bounds of the budget's counts, from what a round costs on this kind of machine, so a
+campaign that could not finish is refused when the file is read, not after hours."""
 QUICK = {"dataset_points": 48, "active_rounds": 0, "trials": 256, "batch_size": 64, "top_k": 2,
          "refine_rounds": 0, "refine_points": 16}
 """What ``--quick`` changes when a file has no ``[budget.quick]``: a campaign from the shipped
@@ -47,6 +62,9 @@ def read_budget(t: Mapping[str, Any], R: Reader, path: str = "budget", base: Bud
         v = t[k]
         if k in _COUNTS:
             x = R.integer(v, f"{path}.{k}", _COUNTS[k])
+            if x is not None and k in _MAXIMA and x > _MAXIMA[k][0]:
+                R.add(f"{path}.{k}", x, f"must be <= {_MAXIMA[k][0]:,} ({_MAXIMA[k][1]})")
+                x = None
         elif k == "trust_radius":
             x = R.number(v, f"{path}.{k}", "-", gt=0.0, le=1.0, hint="a half-width in unit-cube coordinates")
         else:

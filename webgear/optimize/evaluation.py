@@ -204,14 +204,26 @@ def _learned(name: str, sense: str, vals: Mapping[str, np.ndarray], sd: Mapping[
 def web_mass_kg(base: Any, cols: Mapping[str, np.ndarray]) -> np.ndarray:
     """The web node's mass of each row (``webgear.physics.bodies.web_node``): web x mass factor + the
     ring (a conical annulus: its area is linear in z, so the volume is pi h L (h + 2 rho_mean)
-    exactly) + the gear-side groove shaft (half its length, as ``web_node``), kg."""
-    L, d0, h = cols["ring.length_m"], cols["ring.min_aperture_m"], cols["ring.thickness_m"]
-    tan_a = np.tan(np.radians(cols["ring.cone_angle_deg"]))
+    exactly) + the gear-side groove shaft (half its length, as ``web_node``), kg. A quantity the
+    space does not vary (no column) is the base design's."""
+    def col(key: str) -> Any:
+        if key in cols:
+            return cols[key]
+        if key == "material.density_kg_per_m3":
+            mat = base.ring_material
+            return 0.0 if mat is None else mat.rho
+        node = base
+        for part in key.split("."):
+            node = getattr(node, part)
+        return node
+
+    L, d0, h = col("ring.length_m"), col("ring.min_aperture_m"), col("ring.thickness_m")
+    tan_a = np.tan(np.radians(col("ring.cone_angle_deg")))
     rho_big = 0.5 * d0 + L * tan_a
-    ring = cols["material.density_kg_per_m3"] * math.pi * h * L * (h + 2.0 * rho_big - L * tan_a)
-    r_o, r_i = 0.5 * cols["groove.gear.diameter_m"], 0.5 * cols["groove.gear.bore_m"]
-    shaft = base.gear_material.rho * math.pi * (r_o ** 2 - r_i ** 2) * 0.5 * cols["groove.gear.length_m"]
-    return base.web.mass_kg * cols["web.mass_factor"] + ring + shaft
+    ring = col("material.density_kg_per_m3") * math.pi * h * L * (h + 2.0 * rho_big - L * tan_a)
+    r_o, r_i = 0.5 * col("groove.gear.diameter_m"), 0.5 * col("groove.gear.bore_m")
+    shaft = base.gear_material.rho * math.pi * (r_o ** 2 - r_i ** 2) * 0.5 * col("groove.gear.length_m")
+    return base.web.mass_kg * col("web.mass_factor") + ring + shaft
 
 
 def exact_of(problem: Any, params_list: list) -> tuple[dict[str, np.ndarray], np.ndarray, np.ndarray]:

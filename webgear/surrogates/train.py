@@ -37,6 +37,11 @@ def bearing_frame(data: Any) -> tuple[pd.DataFrame, dict[str, Any], DesignSpace]
 
 _LIMITS = {"members": (1, 64), "epochs": (1, 100_000), "patience": (1, 100_000), "batch_size": (1, 1_000_000),
            "seed": (0, 2**32 - 1)}
+_WHY = {"members": "the members train one after another: 64 take 64 times one, and 5 already give the spread",
+        "epochs": "early stopping ends training long before: the defaults stop within 600 epochs",
+        "patience": "at most the epochs", "batch_size": "a mini-batch of a million rows is several GB of activations",
+        "seed": "numpy's and torch's seeds are 32-bit"}
+"""Why each upper bound of ``_LIMITS`` is there (in the refusal)."""
 
 
 def hyperparameter_problems(params: dict[str, Any], n_train: int | None = None) -> list[Problem]:
@@ -49,7 +54,7 @@ def hyperparameter_problems(params: dict[str, Any], n_train: int | None = None) 
     for k, (lo, hi) in _LIMITS.items():
         v = params.get(k)
         if v is not None and (isinstance(v, bool) or not isinstance(v, (int, np.integer)) or not lo <= v <= hi):
-            out.append(Problem(k, v, f"must be an integer in [{lo}, {hi}]"))
+            out.append(Problem(k, v, f"must be an integer in [{lo}, {hi}] ({_WHY[k]})"))
     lr = params.get("lr")
     if lr is not None and (isinstance(lr, bool) or not isinstance(lr, (int, float)) or not np.isfinite(lr)
                            or not 0 < lr <= 1):

@@ -130,3 +130,20 @@ def thrust_pair_force(plate: ThrustPlate, viscosity_Pa_s: float, z_m: ArrayLike,
     minus = squeeze_film_force(plate, viscosity_Pa_s, _film(h0 + z, "z_m (h = film_m + z)"), zdot)
     out = np.asarray(minus) - np.asarray(plus)
     return float(out) if out.ndim == 0 else out
+
+
+AMBIENT_PA = 1.0e5
+"""Ambient pressure: a film's gauge pressure cannot fall below -AMBIENT_PA (it cavitates)."""
+MAX_MEAN_FILM_PRESSURE_PA = 1.0e8
+"""Above about 100 MPa an oil's viscosity rises many-fold with pressure (Barus), which the
+isoviscous squeeze-film model of seed Eq. 20-24 leaves out."""
+
+
+def hdot_range(plate: ThrustPlate, viscosity_Pa_s: float, h_m: float) -> tuple[float, float]:
+    """The film speeds dh/dt (m/s) the squeeze-film model holds for at film ``h_m``: a mean
+    film pressure W / (pi (R2^2 - R1^2)) from -AMBIENT_PA (a separating film cavitates there:
+    the formula's suction is not there to be had) to MAX_MEAN_FILM_PRESSURE_PA (closing)."""
+    area = math.pi * (plate.outer_radius_m ** 2 - plate.inner_radius_m ** 2)
+    b = float(squeeze_film_damping(plate, viscosity_Pa_s, h_m))
+    ws = supply_force(plate)
+    return (ws - MAX_MEAN_FILM_PRESSURE_PA * area) / b, (ws + AMBIENT_PA * area) / b
