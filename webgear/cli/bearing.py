@@ -110,7 +110,8 @@ def _write_csv(rows: list[dict], path: Path) -> None:
 
 def _sweep(args: argparse.Namespace) -> int:
     rf = Refusals()
-    rf.integer("--points", args.points, 2, 10000)
+    rf.integer("--points", args.points, 2, 10000, "a speed costs about 70 ms on one core (a Reynolds solution per "
+               "eccentricity and the equilibrium): 10000 take about 12 min")
     rf.number("--load-N", args.load_N, 0, lo_open=True, unit="N")
     rf.number("--speed-min-rpm", args.speed_min_rpm, 0, lo_open=True, unit="rpm")
     rf.number("--speed-max-rpm", args.speed_max_rpm, 0, lo_open=True, unit="rpm")

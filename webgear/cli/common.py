@@ -248,6 +248,11 @@ class Refusals:
             raise InputError(self.problems)
 
 
+def warn(line: str) -> None:
+    """One ``webgear: warning:`` line on stderr (the output itself is unchanged)."""
+    print(f"webgear: warning: {line}", file=sys.stderr, flush=True)
+
+
 def suggest(name: str, options: Iterable[str]) -> str:
     """'did you mean ...?' for a misspelt name, or the list of valid names."""
     opts = sorted(options)
@@ -335,4 +340,9 @@ def load_model(flag: str, path: str) -> Any:
     file is one problem naming ``flag``."""
     from webgear.surrogates.bearing import BearingSurrogate
     with flags_named({"model": flag}):
-        return BearingSurrogate.load(path)
+        sur = BearingSurrogate.load(path)
+    missed = (getattr(sur.model, "train_info_", None) or {}).get("missed_targets")
+    if missed:
+        warn(f"model {path} did not meet its accuracy targets in training: {', '.join(missed)} (webgear train "
+             "bearing's report)")
+    return sur

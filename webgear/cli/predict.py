@@ -9,7 +9,7 @@ import numpy as np
 
 from webgear.physics.errors import InputError
 
-from .common import add_design_arg, design_from_args, emit_json, flags_named, print_table
+from .common import add_design_arg, design_from_args, emit_json, flags_named, print_table, warn
 
 _DESCRIPTION = """\
 Predict a design's dynamic responses with a trained response surrogate (webgear train response)
@@ -38,13 +38,31 @@ SINGLE = ("imbalance", "mean_load_imbalance", "thrust_film_min_ratio")
 
 
 def _load(path: str, on_mismatch: str) -> Any:
-    from webgear.surrogates.response_io import bundled_response, load_response
-    with flags_named({"model": "--model"}):
-        if path == "bundled":
-            return bundled_response(on_mismatch)
-        if path == "bundled-harmonic":
-            return bundled_response(on_mismatch, tier="harmonic")
-        return load_response(path, on_mismatch)
+    """The model of ``--model``; a physics mismatch (with --allow-mismatch) and missed training
+    targets are one ``webgear: warning:`` line each."""
+    import warnings
+
+    from webgear.surrogates.response_io import bundled_response, load_response, missed_targets_line
+    with flags_named({"model": "--model"}), warnings.catch_warnings(record=True) as seen:
+        warnings.simplefilter("always")
+        try:
+            if path == "bundled":
+                model = bundled_response(on_mismatch)
+            elif path == "bundled-harmonic":
+                model = bundled_response(on_mismatch, tier="harmonic")
+            else:
+                model = load_response(path, on_mismatch)
+        except InputError as err:
+            if "was made by other physics" not in err.context:
+                raise
+            raise InputError(err.problems, f"model {path} was made by other physics (--allow-mismatch loads it "
+                                           "anyway, with a warning)") from None
+    for w in seen:
+        warn(str(w.message))
+    line = missed_targets_line(model, path)
+    if line:
+        warn(line)
+    return model
 
 
 def keyed(outputs: list[str], row: np.ndarray) -> dict[str, Any]:
@@ -145,7 +163,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--fallback", choices=["full"], help="answer a design the surrogate refuses (or the harmonic tier "
                    "does not trust) with the full model")
     p.add_argument("--allow-mismatch", action="store_true",
-                   help="load a model made by other physics (another physics fingerprint or base design) with a "
-                        "warning instead of refusing it")
+                   help="load a model made by other physics (its data's physics fingerprint, or its base design as "
+                        "shipped then, differs from the installed one) with a warning instead of refusing it; a "
+                        "design outside the model's space is refused either way (--fallback full answers it)")
     p.add_argument("--json", action="store_true", help="machine-readable output")
     p.set_defaults(func=_predict)

@@ -88,7 +88,6 @@ def _bearing(args: argparse.Namespace) -> int:
     finally:
         if bar is not None:
             bar.close()
-    sur.model.save(out, overwrite=args.force)
     if args.test:
         report = assess_bearing(sur, args.test)
     else:  # no held-out set given: the validation split is the best we have, and we say so
@@ -96,6 +95,10 @@ def _bearing(args: argparse.Namespace) -> int:
         df = df.iloc[: args.n_train] if args.n_train else df
         report = assess_bearing(sur, (df.iloc[sur.model.val_rows_].reset_index(drop=True), manifest))
         report["test_data"] = "validation split (pass --test for a held-out set)"
+    # the model keeps which targets it missed, so every later use of it can say so
+    missed = [k for k, e in report["errors"].items() if not e["meets_target"]]
+    sur.model.train_info_["missed_targets"] = missed or ([] if report["meets_targets"] else ["calibration"])
+    sur.model.save(out, overwrite=args.force)
     report["model"] = str(out)
     report["size_bytes"] = out.stat().st_size
     report["train"] = sur.model.train_info_

@@ -41,7 +41,7 @@ from webgear.physics.datagen.store import write_json_atomic as write_json
 from webgear.physics.errors import InputError, Problem
 
 from .campaign_parts import (_Bar, _EpochBar, _best_trial, _better, _complete, _feasible, _quality_head,
-                             _search_of, _shown, _space_spec, _table_of)
+                             _search_of, _shown, _space_spec, _table_of, warn_missed_targets)
 from .config import constrained
 from .runfolder import RunFolder
 
@@ -241,6 +241,7 @@ class Runner:
         self._begin("surrogate")
         shipped, why = (None, "--from-scratch") if self.from_scratch else self.shipped_match()
         if shipped is not None:
+            warn_missed_targets(shipped, "bundled (the shipped response surrogate)", self.progress)
             self._end({"source": "shipped", "why": why, "quality": _quality_head(shipped)})
             return shipped
         from .problem import SearchProblem
@@ -256,6 +257,7 @@ class Runner:
             picked = self.active_candidates(problem, model, a)
             active.append(len(self.generate(f"active-{a + 1}", problem, picked)))
             model = self.train(self.frames(), 0)
+        warn_missed_targets(model, "surrogate-r0.pt (trained for this campaign)", self.progress)
         self._end({"source": "trained", "why": why, "file": "surrogate-r0.pt", "points": len(frame),
                    "candidates": n_cand, "active_points": active, "quality": _quality_head(model)})
         return model

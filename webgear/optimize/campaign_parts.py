@@ -41,8 +41,19 @@ def _spec_file(space: str) -> Path | None:
 
 
 def _quality_head(model: Any) -> dict[str, Any]:
+    from webgear.surrogates.response_io import missed_targets
     q = getattr(model, "quality_", None) or {}
-    return {"headline": q.get("headline"), "test_data": q.get("test_data")}
+    return {"headline": q.get("headline"), "test_data": q.get("test_data"), "missed_targets": missed_targets(model)}
+
+
+def warn_missed_targets(model: Any, name: str, progress: bool) -> None:
+    """With ``progress``, one warning line on stderr naming the targets ``model`` missed."""
+    import sys
+
+    from webgear.surrogates.response_io import missed_targets_line
+    line = missed_targets_line(model, name)
+    if progress and line:
+        print(f"webgear: warning: {line}", file=sys.stderr, flush=True)
 
 
 def _complete(study: Any) -> int:

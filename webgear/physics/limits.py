@@ -8,12 +8,12 @@ given to ``evaluate``) refuses the same points with the same reason, before any 
   (turbo-compressor and turbine gear units, API 613 / AGMA 6011) run up to about 150-200 m/s;
   beyond it the rim's hoop stress and windage govern, which the model leaves out. An aerospace
   stage of 20,000 rpm with a 100 mm pinion runs at 105 m/s; the reference design at 8000 rpm at
-  23 m/s. The limit also keeps the mesh period long enough for the integrator's step budget
-  (``webgear.physics.dynamics.plan.choose_step``).
+  23 m/s.
 * Pitch-line speed at least ``MIN_PITCH_LINE_SPEED_M_PER_S`` = 0.1 m/s: the journal bearings
-  and thrust plates are hydrodynamic (seed Eq. 15-24); at a crawl the films no longer carry
-  the load (mixed and boundary lubrication), and the mesh period grows past the integrator's
-  budget of steps per mesh period (each step resolves the stiff mesh mode).
+  and thrust plates are hydrodynamic (seed Eq. 15-24), their film thickness grows with speed;
+  at a crawl the films are thinner than the surfaces' roughness and no longer carry the load
+  (mixed and boundary lubrication). The integrator's steps per mesh period also grow as 1/speed
+  (the reference needs 34 at 8000 rpm, 2707 at 100 rpm).
 * Nominal unit load U = F_t / (b m_n) of one half (F_t the tangential tooth force at the
   reference circle, b the half's face width) at most ``MAX_UNIT_LOAD_N_PER_MM2`` = 1000 N/mm^2:
   ISO 6336-3's nominal root stress is sigma_F0 = U Y_F Y_S Y_beta, about 3.5 U for these

@@ -172,3 +172,21 @@ def bundled_response(on_mismatch: str = "error", tier: str = "fast") -> Any:
                                  f"--data DIR --out webgear/surrogates/data/{name}' or pass --model PATH"))
     with resources.as_file(ref) as p:
         return load_response(p, on_mismatch=on_mismatch)
+
+
+def missed_targets(model: Any) -> list[str]:
+    """The accuracy targets the model's training record (``quality_["meets"]``, written by
+    ``webgear train response``) says it did not meet, in the record's order; [] when all were met
+    or the model carries no record."""
+    meets = (getattr(model, "quality_", None) or {}).get("meets") or {}
+    return [k for k, ok in meets.items() if not ok]
+
+
+def missed_targets_line(model: Any, name: str) -> str | None:
+    """One warning line naming the missed targets of ``model`` (``name``: how the user called
+    it), or None when it met them all."""
+    missed = missed_targets(model)
+    if not missed:
+        return None
+    return (f"model {name} did not meet its accuracy targets in training: {', '.join(missed)} (its quality record; "
+            "check a design it favours on the full model)")
