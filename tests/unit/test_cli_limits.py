@@ -135,3 +135,34 @@ def test_allow_mismatch_loads_with_one_warning_line(capsys, mismatched):
     assert any(line.startswith("webgear: warning: model") and "physics_fingerprint = '0000000000000000'" in line
                for line in lines)
     assert all(line.startswith("webgear: warning: ") for line in lines)  # no Python warning format
+
+
+@pytest.fixture(scope="module")
+def bearing_data(tmp_path_factory):
+    from webgear.physics.datagen import DatasetSpec, InProcessExecutor, generate
+    root = tmp_path_factory.mktemp("bearing")
+    spec = DatasetSpec.from_dict({"dataset": {"name": "ocvirk", "evaluator": "bearing.ocvirk", "n_points": 64,
+                                              "seed": 1, "chunk_size": 64},
+                                  "variables": {"ld": {"low": 0.25, "high": 2.0, "scale": "log"},
+                                                "eccentricity": {"low": 0.02, "high": 0.95, "scale": "logit"},
+                                                "cavitation": {"levels": ["reynolds", "gumbel"]}}})
+    generate(spec, root / "train", InProcessExecutor(), progress=False)
+    (root / "empty").mkdir()
+    (root / "file.txt").write_text("not a dataset\n", encoding="utf-8")
+    return root
+
+
+@pytest.mark.parametrize("wrong", ["missing", "empty", "file.txt"])
+def test_train_bearing_checks_the_test_set_before_training(bearing_data, tmp_path, capsys, monkeypatch, wrong):
+    import webgear.surrogates.train as train
+
+    def no_training(*a, **k):
+        raise AssertionError("training started before --test was checked")
+    monkeypatch.setattr(train, "train_bearing", no_training)
+    out = tmp_path / "m.pt"
+    argv = ["train", "bearing", "--data", str(bearing_data / "train"), "--test", str(bearing_data / wrong),
+            "--out", str(out), "--epochs", "2"]
+    assert main(argv) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith("webgear: error: --test = "), err
+    assert not out.exists()

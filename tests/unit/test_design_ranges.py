@@ -141,3 +141,20 @@ def test_unit_load_by_hand():
     g = helical_geometry(REF.gear_pair)
     assert limits.unit_load_N_per_mm2(REF, g) == pytest.approx(54.09, rel=1e-3)
     assert limits.pitch_line_speed_m_per_s(REF, g) == pytest.approx(23.11, rel=1e-3)
+
+
+def test_an_unstable_operating_point_is_named_with_its_mode():
+    """Inside the range, at 69,000 rpm and 1 kW the journals are so lightly loaded that the linear
+    part has a growing mode at half the running speed (oil whirl): the refusal says so."""
+    from webgear.physics.dynamics.plan import choose_step, linear_part
+    from webgear.physics.errors import SolverError
+    m = webgear.build_model(REF.updated({"operating.speed_rpm": 69000.0, "operating.power_kW": 1.0}))
+    with pytest.raises(SolverError, match=r"unstable at operating\.speed_rpm = 69000, operating\.power_kW = 1: .*"
+                                          r"growing mode at 574\.\d Hz .*0\.50 x the pinion's running speed"):
+        choose_step(m, linear_part(m), 16)
+
+
+def test_a_slow_speed_names_the_bearing_that_cannot_carry_it():
+    with pytest.raises(InputError, match=r"^operating\.speed_rpm = 750\.0 rpm: is too slow for the journal bearings "
+                                         r"at 100 kW: the static load of [\d.e+]+ N on bearing eg1"):
+        webgear.build_model(REF.updated({"operating.speed_rpm": 750.0}))

@@ -13,7 +13,8 @@ STEADY = ModelOptions(fluctuations=False)
 
 
 def test_failed_point_is_reported_and_others_run(ref):
-    # at 1800 kW (a unit load of 974 N/mm^2, near the 1000 the models allow) the static axial load pushes the floating pinion onto a thrust plate
+    # at 1800 kW (a unit load of 974 N/mm^2, near the 1000 the models allow) the static axial load
+    # pushes the floating pinion onto a thrust plate
     sr = sweep(ref, "power_kW", [100.0, 1800.0], options=STEADY, settings=FAST, shared_mesh=True)
     assert sr.values == [100.0] and sr.response.status == ["ok"]
     assert [v for v, _ in sr.failed] == [1800.0] and "thrust plate" in sr.failed[0][1]

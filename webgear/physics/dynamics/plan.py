@@ -134,7 +134,24 @@ def choose_step(model, lp: dict, steps_min: int) -> tuple[int, tuple, float]:
             if film <= 1.0 - MIN_FILM_MARGIN:
                 return N, mats, film
         N *= 2
-    raise SolverError(f"no stable step found up to {N // 2} steps per mesh period")
+    raise SolverError(_no_step_reason(model, lp, N // 2))
+
+
+def _no_step_reason(model, lp: dict, n_max: int) -> str:
+    """Why no step is stable: a growing mode of the linear part itself (no step can follow a
+    steady state that does not exist), named by the operating point, or the step budget."""
+    ev = np.linalg.eigvals(lp["L"])
+    worst = ev[int(np.argmax(ev.real))]
+    op = model.operating
+    if worst.real <= 1e-6 * float(np.max(np.abs(ev))):  # round-off of the rigid-body modes is no growth
+        return f"no stable step found up to {n_max} steps per mesh period"
+    f = abs(worst.imag) / (2 * math.pi)
+    f_run = op.speed_rpm / 60.0
+    whirl = (f" ({f / f_run:.2f} x the pinion's running speed of {f_run:.4g} Hz: the oil whirl of a lightly "
+             "loaded journal bearing)" if f > 0 and 0.3 <= f / f_run <= 0.7 else "")
+    return (f"the model is unstable at operating.speed_rpm = {op.speed_rpm:g}, operating.power_kW = {op.power_kW:g}: "
+            f"its linear part has a growing mode at {f:.4g} Hz (growth rate {worst.real:.3g} 1/s){whirl}, so there is "
+            "no steady response to integrate to; lower the speed or raise the load")
 
 
 @blas_single

@@ -137,7 +137,12 @@ def solve_statics(model, max_iter: int = 20) -> tuple[np.ndarray, dict[str, Any]
         h0 = model.thrust.h0_m
         films = [h0 + float(q[D("p1", "z")]), h0 - float(q[D("p2", "z")])]
         if min(films) <= 0:
-            raise SolverError(f"the static axial load pushes the pinion onto a thrust plate (films {films} m)")
+            op = model.operating
+            raise SolverError(
+                f"at operating.power_kW = {op.power_kW:g}, operating.speed_rpm = {op.speed_rpm:g} the static axial "
+                "force on the floating pinion closes the film of a thrust plate (films "
+                + ", ".join(f"{h * 1e6:.4g} um" for h in films) + f" of {h0 * 1e6:.4g} um): lower the power, or "
+                "locate the pinion axially (bearing.pinion_axial)")
         static["thrust_film_m"] = films
     # A timing error larger than a light load's mesh deflection leaves one half unloaded at rest
     # (the located pinion cannot shift to close it): a real static state, which the dynamics
