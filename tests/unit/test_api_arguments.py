@@ -117,3 +117,31 @@ def test_values_accept_lists_tuples_and_arrays(monkeypatch):
 def test_load_design_refuses_what_is_not_a_name_or_path(value):
     with pytest.raises(InputError, match="^design = .*must be a shipped design's name"):
         webgear.load_design(value)
+
+
+PATH_TAKERS = {
+    "load_campaign": (lambda v: webgear.load_campaign(v), "path"),
+    "campaign_status": (lambda v: webgear.campaign_status(v), "run_dir"),
+    "load_response": (lambda v: webgear.load_response(v), "path"),
+    "campaign": (lambda v: webgear.campaign(v, out="never-written"), "config"),
+    "Design.to_toml": (lambda v: D.to_toml(v), "path"),
+}
+
+
+@pytest.mark.parametrize("value", [None, 42, 3.5, ["a.toml"]], ids=repr)
+@pytest.mark.parametrize("name", sorted(PATH_TAKERS))
+def test_path_arguments(name, value, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    call, field = PATH_TAKERS[name]
+    if name == "Design.to_toml" and value is None:
+        assert D.to_toml(None).startswith("[meta]")  # None: the text only, no file
+        return
+    with pytest.raises(InputError, match=rf"^{field} = .*must be .*\(a string or pathlib\.Path\)"):
+        call(value)
+    assert not any(tmp_path.iterdir())
+
+
+@pytest.mark.parametrize("value", ["x", 3, {"mine": 3}], ids=repr)
+def test_search_catalogue_takes_materials(value):
+    with pytest.raises(InputError, match="^extra = .*must be a dict of Material|^extra = .*must map names"):
+        webgear.search_catalogue(value)

@@ -103,6 +103,9 @@ def run_campaign(config: Any, out: Any = None, *, resume: bool = False, quick: b
     (default ``runs/NAME``); see the module docstring. Every input is checked before any work.
     ``storage``: a database URL without its password (``postgresql+psycopg://user@host/db``) in
     place of the file's ``[storage]``; the password comes from the environment."""
+    if not hasattr(config, "budget"):
+        from webgear.physics.arguments import path as _path
+        _path(config, "config", "a campaign file's path, a shipped campaign's name or a CampaignSpec")
     spec = config if hasattr(config, "budget") else load(config, quick)
     if hasattr(config, "budget") and quick:
         from .config import quick as quick_spec

@@ -43,6 +43,8 @@ def _read_run(run_dir: Any) -> tuple[Path, dict[str, Any], dict[str, Any]]:
 def campaign_status(run_dir: Any) -> dict[str, Any]:
     """Stages done (status, wall time), the best verified design so far and the storage URL
     (without its password) of a run folder."""
+    from webgear.physics.arguments import path as _path
+    _path(run_dir, "run_dir", "a run folder's path")
     path, manifest, saved = _read_run(run_dir)
     spec = spec_from_saved(saved["spec"])
     runs = manifest.get("runs", [])

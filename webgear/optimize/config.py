@@ -65,8 +65,9 @@ def load_campaign(path: str | os.PathLike[str], *, quick: bool = False, outputs:
         None: ``webgear.optimize.storage.check_url``.
     environ : the environment (``WEBGEAR_STORAGE_URL``); None: ``os.environ``.
     """
+    from webgear.physics.arguments import path as _path
     from webgear.physics.tomlio import read_toml
-    p = Path(path)
+    p = Path(_path(path, "path", "a campaign file's path"))
     return campaign_from_dict(read_toml(p), source=str(p), base_dir=p.parent, quick=quick, outputs=outputs,
                               check_url=check_url, environ=environ)
 

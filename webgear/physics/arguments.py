@@ -5,7 +5,8 @@ from deep inside, and never a silent default for an argument that was given).
 ``design(value)`` accepts a ``Design``; ``designs(value)`` a Design or a list/tuple of them;
 ``instance(value, cls, name)`` an object of ``cls`` or None (the default); ``changes(value)``
 a mapping of dotted string keys; ``values(value)`` a list, tuple or 1-D array of values (a
-string is one value, not a sequence of characters).
+string is one value, not a sequence of characters); ``path(value, name)`` a string or
+``os.PathLike``.
 """
 
 from __future__ import annotations
@@ -52,8 +53,9 @@ def instance(value: Any, cls: type, name: str) -> Any:
     """``value`` if it is None (the caller's default) or a ``cls``; else an ``InputError``."""
     if value is None or isinstance(value, cls):
         return value
-    raise InputError(Problem(name, _shown(value), f"must be a {cls.__name__} (or None for the default)",
-                             hint=f"e.g. webgear.{cls.__name__}()"))
+    import webgear
+    hint = f"e.g. webgear.{cls.__name__}()" if cls.__name__ in webgear.__all__ else ""
+    raise InputError(Problem(name, _shown(value), f"must be a {cls.__name__} (or None for the default)", hint=hint))
 
 
 def sequence_of(value: Any, cls: type, name: str) -> Any:
@@ -92,3 +94,18 @@ def values(value: Any, name: str = "values") -> list[Any]:
         return [v.item() if isinstance(v, np.generic) else v for v in value]
     hint = " (write [1000.0] for one value)" if isinstance(value, (str, int, float)) else ""
     raise InputError(Problem(name, _shown(value), f"must be a list, tuple or 1-D array of values{hint}"))
+
+
+def path(value: Any, name: str, what: str = "a path") -> Any:
+    """``value`` if it is a path (a string or ``os.PathLike``); else an ``InputError``."""
+    import os
+    if isinstance(value, (str, os.PathLike)) and str(value) != "":
+        return value
+    raise InputError(Problem(name, _shown(value), f"must be {what} (a string or pathlib.Path)"))
+
+
+def mapping_or_none(value: Any, name: str, what: str) -> Any:
+    """None, or a mapping (``what`` says of what)."""
+    if value is None or isinstance(value, Mapping):
+        return value
+    raise InputError(Problem(name, _shown(value), f"must be a dict of {what} (or None)"))

@@ -404,6 +404,8 @@ class Design(_Section):
         """The TOML text of this design; written atomically to ``path`` when given."""
         text = dumps(self.to_dict())
         if path is not None:
+            from .arguments import path as _path
+            _path(path, "path", "a file path")
             write_atomic(path, text, overwrite=overwrite)
         return text
 

@@ -117,9 +117,10 @@ def load_response(path: str | os.PathLike[str], on_mismatch: str = "error") -> A
     from webgear.physics.design import Design
 
     from .response import ResponseSurrogate
+    from webgear.physics.arguments import path as _path
     if on_mismatch not in ("error", "warn"):
         raise InputError(Problem("on_mismatch", on_mismatch, "must be 'error' or 'warn'"))
-    meta, state = read_response_meta(path)
+    meta, state = read_response_meta(_path(path, "path", "a response model file's path"))
     problems = physics_mismatches(meta)
     if problems and on_mismatch == "error":
         raise InputError(problems, f"model {path} was made by other physics (on_mismatch='warn' loads it anyway)")
