@@ -45,15 +45,27 @@ def test_sizes_are_refused_before_any_work(capsys, tmp_path, monkeypatch, argv, 
     assert not any(tmp_path.iterdir()) or argv[0] != "train"
 
 
+def _mesh(**kw):
+    from webgear.physics.mesh.stiffness import mesh_excitation
+    return lambda d: mesh_excitation(d, **kw)
+
+
 @pytest.mark.parametrize("call,field", [
-    (lambda d: webgear.build_model(d, options=webgear.ModelOptions(mesh_positions=10**7)), "positions"),
-    (lambda d: webgear.build_model(d, options=webgear.ModelOptions(n_harmonics=10**5)), "n_harmonics"),
+    (lambda d: webgear.ModelOptions(mesh_positions=10**7), "options.mesh_positions"),
+    (lambda d: webgear.ModelOptions(n_harmonics=10**5), "options.n_harmonics"),
     (lambda d: webgear.build_model(d, options=webgear.ModelOptions(mesh_load_N=1e15)), "load_N"),
-], ids=["positions", "harmonics", "load"])
+    (_mesh(positions=10**7), "positions"), (_mesh(n_harmonics=10**5), "n_harmonics"), (_mesh(load_N=1e15), "load_N"),
+    (lambda d: webgear.SolverSettings(steps_per_mesh=10**6), "settings.steps_per_mesh"),
+    (lambda d: webgear.SolverSettings(max_transient_periods=10**9), "settings.max_transient_periods"),
+    (lambda d: webgear.SolverSettings(window_periods=10**9), "settings.window_periods"),
+    (lambda d: webgear.SolverSettings(lyapunov_periods=10**9), "settings.lyapunov_periods"),
+], ids=["options.positions", "options.harmonics", "options.load", "mesh.positions", "mesh.harmonics", "mesh.load",
+        "steps", "transient", "window", "lyapunov"])
 def test_sizes_from_python(call, field):
     with pytest.raises(InputError) as ex:
         call(webgear.load_design("reference"))
-    assert ex.value.problems[0].field == field and "must be" in ex.value.problems[0].allowed
+    p = ex.value.problems[0]
+    assert p.field == field and "must be" in p.allowed and "(" in p.allowed  # the limit and why
 
 
 @pytest.mark.parametrize("key", ["trials", "dataset_points", "top_k", "refine_points"])

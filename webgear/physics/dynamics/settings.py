@@ -25,12 +25,31 @@ def _updated(obj: _T, prefix: str, changes: dict[str, Any]) -> _T:
 
 
 def _int_problems(obj: Any, prefix: str, minima: dict[str, int]) -> list[Problem]:
+    """Integers >= their minimum and <= their ``MAXIMA`` bound (with its reason)."""
     out = []
     for k, lo in minima.items():
         v = getattr(obj, k)
-        if isinstance(v, bool) or not isinstance(v, int) or v < lo:
-            out.append(Problem(f"{prefix}.{k}", v, f"must be an integer >= {lo}"))
+        hi, why = MAXIMA.get(k, (None, ""))
+        if isinstance(v, bool) or not isinstance(v, int) or v < lo or (hi is not None and v > hi):
+            rule = f"must be an integer >= {lo}" + (f" and <= {hi} ({why})" if hi is not None else "")
+            out.append(Problem(f"{prefix}.{k}", v, rule))
     return out
+
+
+_PERIOD = "a mesh period of the reference takes about 1 ms at 48 steps on one core"
+MAXIMA: dict[str, tuple[int, str]] = {
+    "n_harmonics": (1000, "the series of a mesh stiffness converges long before (the seed uses 50), and every harmonic "
+                          "is two terms at each integrator step"),
+    "mesh_positions": (8192, "each is one contact problem of each half, about 3 ms: 8192 take about 25 s"),
+    "steps_per_mesh": (8192, "the time grows with the steps: 8192 are about 170 times the default's"),
+    "min_transient_periods": (1_000_000, f"{_PERIOD}: a million periods are about 20 min a design"),
+    "max_transient_periods": (1_000_000, f"{_PERIOD}: a million periods are about 20 min a design"),
+    "min_window_periods": (100_000, "the window's series are kept in memory: tens of kB a mesh period"),
+    "max_common_period": (1_000_000, f"{_PERIOD}: a million periods are about 20 min a design"),
+    "poincare_samples": (100_000, "one sample a mesh period of the window, kept in memory"),
+    "lyapunov_periods": (1_000_000, f"{_PERIOD}, twice for the shadow trajectory"),
+}
+"""Upper bounds of the integer options and settings, from what they cost (``_int_problems``)."""
 
 
 def _bool_problems(obj: Any, prefix: str, names: tuple[str, ...]) -> list[Problem]:
@@ -151,8 +170,9 @@ class SolverSettings:
             "max_common_period": 1, "poincare_samples": 1, "lyapunov_periods": 1})
         p += _bool_problems(self, "settings", ("lyapunov", "record_series"))
         w = self.window_periods
-        if w is not None and (isinstance(w, bool) or not isinstance(w, int) or w < 1):
-            p.append(Problem("settings.window_periods", w, "must be None or an integer >= 1"))
+        if w is not None and (isinstance(w, bool) or not isinstance(w, int) or not 1 <= w <= 100_000):
+            p.append(Problem("settings.window_periods", w, "must be None or an integer in [1, 100000] (the window's "
+                             "series are kept in memory: tens of kB a mesh period)"))
         if not 0 < self.steady_tol < 1:
             p.append(Problem("settings.steady_tol", self.steady_tol, "must be in (0, 1)"))
         if isinstance(self.max_transient_periods, int) and isinstance(self.min_transient_periods, int) \

@@ -39,6 +39,7 @@ from functools import lru_cache
 import numpy as np
 
 from ..design import Design, GearPair
+from ..dynamics.settings import MAXIMA
 from ..limits import MAX_UNIT_LOAD_N_PER_MM2
 from ..errors import InputError, Problem
 from ..materials import Material
@@ -198,12 +199,8 @@ def _halves(pair, material: Material, radii: tuple[float, float], load_N: float,
     return _record(1, sw1, n_harmonics, 0.0, iso), _record(2, sw2, n_harmonics, phase, iso)
 
 
-MAX_POSITIONS = 8192
-_POSITIONS_WHY = ("each position is one contact problem of each half, about 3 ms on one core: 8192 take about 25 s "
-                  "and 20 MB; 64 already resolve the 50 harmonics of the seed")
-MAX_HARMONICS = 1000
-_HARMONICS_WHY = ("the series of a mesh stiffness converges long before (the seed uses 50), and every harmonic is two "
-                  "terms the integrator evaluates at each of its steps")
+MAX_POSITIONS, _POSITIONS_WHY = MAXIMA["mesh_positions"]
+MAX_HARMONICS, _HARMONICS_WHY = MAXIMA["n_harmonics"]
 
 
 def max_normal_load_N(pair: GearPair) -> float:
