@@ -24,6 +24,8 @@ SIZES = [  # (argv, flag, the limit as the message writes it)
     (["bearing", "sweep", "--points", "100000"], "--points", "<= 10000"),
     (["sweep", "--param", "speed_rpm", "--from", "1000", "--to", "2000", "--points", "100000"], "--points", "<= 4096"),
     (["simulate", "--steps", "100000"], "--steps", "<= 8192"),
+    (["bearing", "solve", "--load-N", "2000", "--speed-rpm", "1e300"], "--speed-rpm", "<= 253412"),
+    (["bearing", "sweep", "--speed-max-rpm", "1e300"], "--speed-max-rpm", "<= 253412"),
     (["sweep", "--param", "speed_rpm", "--from", "1000", "--to", "2000", "--steps", "100000"], "--steps", "<= 8192"),
     (["train", "bearing", "--data", "nowhere", "--out", "m.pt", "--members", "1000"], "--members", "[1, 64]"),
     (["train", "bearing", "--data", "nowhere", "--out", "m.pt", "--epochs", "1000000000"], "--epochs", "[1, 100000]"),

@@ -158,3 +158,16 @@ def test_a_slow_speed_names_the_bearing_that_cannot_carry_it():
     with pytest.raises(InputError, match=r"^operating\.speed_rpm = 750\.0 rpm: is too slow for the journal bearings "
                                          r"at 100 kW: the static load of [\d.e+]+ N on bearing eg1"):
         webgear.build_model(REF.updated({"operating.speed_rpm": 750.0}))
+
+
+def test_journal_speed_limit_by_hand(ref):
+    """At the limit the film's Reynolds number rho omega R c / mu is Taylor's 41.3 sqrt(R / c):
+    R = 20 mm, c = 40 um, mu = 0.02 Pa s, rho = 870 kg/m^3 give 924 and U = 531 m/s."""
+    from webgear.physics.bearing.journal import journal_coefficients, max_laminar_speed_rpm
+    jb = ref.bearing.journal
+    n = max_laminar_speed_rpm(jb)
+    u = n * 2 * math.pi / 60 * 0.02
+    assert 870.0 * u * 40e-6 / 0.02 == pytest.approx(41.3 * math.sqrt(0.02 / 40e-6), rel=1e-12)
+    assert u == pytest.approx(531.0, rel=1e-3)
+    with pytest.raises(InputError, match=r"^speed_rpm = .*must be <= 253412 for this bearing"):
+        journal_coefficients(jb, 2000.0, 1.01 * n)

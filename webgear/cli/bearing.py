@@ -10,7 +10,7 @@ from pathlib import Path
 import numpy as np
 
 from webgear.physics.bearing.grid import AxialGrooves
-from webgear.physics.bearing.journal import ReynoldsBearing, journal_coefficients
+from webgear.physics.bearing.journal import ReynoldsBearing, check_journal_speed, journal_coefficients
 from webgear.physics.bearing.sweep import COLUMNS, speed_sweep
 from webgear.physics.bearing.thrust import (AMBIENT_PA, MAX_MEAN_FILM_PRESSURE_PA, hdot_range, seed_stiffness,
                                             squeeze_film_damping, squeeze_film_force, supply_force)
@@ -123,6 +123,8 @@ def _sweep(args: argparse.Namespace) -> int:
     rf.done()
     check_outputs(args.force, ("--csv", args.csv), ("--plot", args.plot))
     d = design_from_args(args)
+    with flags_named({"speed_rpm": "--speed-max-rpm"}):  # the fastest point, checked before the first
+        check_journal_speed(d.bearing.journal, args.speed_max_rpm)
     speeds = np.linspace(args.speed_min_rpm, args.speed_max_rpm, args.points)
     rows = speed_sweep(d.bearing.journal, speeds, tuple(args.eccentricities), args.load_N,
                        math.radians(args.load_angle_deg), args.rotation)

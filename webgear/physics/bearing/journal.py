@@ -399,7 +399,28 @@ def _model(bearing: JournalBearing, model: BearingModel | None, warm: WarmStarts
     return model
 
 
-def _check_operating(load_N: float | None, speed_rpm: float, load_angle_rad: float, rotation: int) -> None:
+OIL_DENSITY_KG_PER_M3 = 870.0
+"""A mineral oil's density (the design gives the viscosity only), for the film's Reynolds number."""
+TAYLOR_CONSTANT = 41.3
+"""Taylor vortices set in between rotating cylinders at a Reynolds number rho U c / mu of 41.3 sqrt(R / c)."""
+
+
+def max_laminar_speed_rpm(bearing: JournalBearing) -> float:
+    """The journal speed at which the film's Reynolds number rho U c / mu (U = omega R) reaches
+    Taylor's 41.3 sqrt(R / c): above it the film turns to Taylor vortices and turbulence, which
+    the laminar Reynolds equation of this model leaves out."""
+    r, c, mu = 0.5 * bearing.diameter_m, bearing.radial_clearance_m, bearing.viscosity_Pa_s
+    u = TAYLOR_CONSTANT * math.sqrt(r / c) * mu / (OIL_DENSITY_KG_PER_M3 * c)
+    return u / r * 60.0 / (2.0 * math.pi)
+
+
+def check_journal_speed(bearing: JournalBearing, speed_rpm: float) -> None:
+    """Refuse a speed (``speed_rpm`` problem) the laminar film model does not hold for."""
+    _check_operating(None, speed_rpm, 0.0, 1, bearing)
+
+
+def _check_operating(load_N: float | None, speed_rpm: float, load_angle_rad: float, rotation: int,
+                     bearing: JournalBearing | None = None) -> None:
     check_rotation(rotation)
     problems = []
     if load_N is not None and not (np.isfinite(load_N) and load_N >= 0):
@@ -408,6 +429,11 @@ def _check_operating(load_N: float | None, speed_rpm: float, load_angle_rad: flo
     if not (np.isfinite(speed_rpm) and speed_rpm > 0):
         problems.append(Problem("speed_rpm", speed_rpm, "must be finite and > 0 (a journal at rest carries no "
                                 "steady load)", "rpm"))
+    elif bearing is not None and speed_rpm > max_laminar_speed_rpm(bearing):
+        problems.append(Problem("speed_rpm", speed_rpm, f"must be <= {max_laminar_speed_rpm(bearing):.6g} for this "
+                                "bearing: faster, its film's Reynolds number passes Taylor's 41.3 sqrt(R/c) and the "
+                                "film turns turbulent, which the laminar Reynolds equation leaves out (an oil of "
+                                f"{OIL_DENSITY_KG_PER_M3:g} kg/m^3)", "rpm"))
     if not np.isfinite(load_angle_rad):
         problems.append(Problem("load_angle_rad", load_angle_rad, "must be finite", "rad"))
     if problems:
@@ -482,7 +508,7 @@ def journal_coefficients(bearing: JournalBearing, load_N: float, speed_rpm: floa
         None: a cold solve, whose result depends on the arguments alone. A ``model`` passed
         in carries its own (``ReynoldsBearing(..., warm=...)``).
     """
-    _check_operating(load_N, speed_rpm, load_angle_rad, rotation)
+    _check_operating(load_N, speed_rpm, load_angle_rad, rotation, bearing)
     model = _model(bearing, model, warm)
     r = 0.5 * bearing.diameter_m
     ld = bearing.length_m / bearing.diameter_m
@@ -527,7 +553,7 @@ def coefficients_at_eccentricity(bearing: JournalBearing, eccentricity: float, s
     Same conventions, units and ``warm`` as ``journal_coefficients``; ``load_N`` of the result
     is W = mu N L D (R/c)^2 / S(e).
     """
-    _check_operating(None, speed_rpm, load_angle_rad, rotation)
+    _check_operating(None, speed_rpm, load_angle_rad, rotation, bearing)
     model = _model(bearing, model, warm)
     dc = _scalar(model.dimensionless(bearing.length_m / bearing.diameter_m, eccentricity, bearing.cavitation))
     return _dimensional(bearing, dc, speed_rpm, load_angle_rad, rotation, model.name)

@@ -314,9 +314,14 @@ def _journal(model: Model, node: str, W: np.ndarray, w: float, rot: int, warm: W
     try:
         return journal_state(model.design, model.options, load, float(math.atan2(W[1], W[0])), w, rot, warm)
     except InputError as err:
+        op = model.operating
+        fast = [p for p in err.problems if p.field == "speed_rpm"]
+        if fast:
+            raise InputError(Problem(
+                "operating.speed_rpm", op.speed_rpm, f"is too fast for the journal bearings: bearing {node} at "
+                f"{w * 60 / (2 * math.pi):.6g} rpm {fast[0].allowed.split(': ', 1)[-1]}", "rpm")) from None
         if not any(p.field == "load_N" for p in err.problems):
             raise
-        op = model.operating
         raise InputError(Problem(
             "operating.speed_rpm", op.speed_rpm,
             f"is too slow for the journal bearings at {op.power_kW:g} kW: the static load of {load:.4g} N on "
