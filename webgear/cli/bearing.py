@@ -119,6 +119,9 @@ def _sweep(args: argparse.Namespace) -> int:
         rf.add("--speed-max-rpm", args.speed_max_rpm, f"must exceed --speed-min-rpm = {args.speed_min_rpm:g}", "rpm")
     for e in args.eccentricities:
         rf.number("--eccentricities", e, 0, 0.99, lo_open=True)
+    if len(args.eccentricities) > 32:
+        rf.add("--eccentricities", f"{len(args.eccentricities)} values", "must be at most 32 values (each is a sweep "
+               "of --points speeds, about 70 ms a speed)")
     rf.number("--load-angle-deg", args.load_angle_deg, -360, 360, unit="deg")
     rf.done()
     check_outputs(args.force, ("--csv", args.csv), ("--plot", args.plot))

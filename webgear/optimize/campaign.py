@@ -239,8 +239,11 @@ class Runner:
         if self.folder.done("surrogate"):
             info = self.folder.info("surrogate")
             if info["source"] == "shipped":
-                return self.shipped_match()[0]
-            return load_response(self.folder.file(info["file"]))
+                model, name = self.shipped_match()[0], "bundled (the shipped response surrogate)"
+            else:
+                model, name = load_response(self.folder.file(info["file"])), info["file"]
+            warn_missed_targets(model, name, self.progress)
+            return model
         self._begin("surrogate")
         shipped, why = (None, "--from-scratch") if self.from_scratch else self.shipped_match()
         if shipped is not None:
