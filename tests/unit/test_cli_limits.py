@@ -36,7 +36,7 @@ SIZES = [  # (argv, flag, the limit as the message writes it)
 
 @pytest.mark.parametrize("argv,flag,limit", SIZES, ids=[" ".join(a[:2]) + " " + f for a, f, _ in SIZES])
 def test_sizes_are_refused_before_any_work(capsys, tmp_path, monkeypatch, argv, flag, limit):
-    monkeypatch.chdir(tmp_path) if argv[0] == "train" else None
+    monkeypatch.chdir(tmp_path)  # nothing may be written, here or anywhere
     t = time.perf_counter()
     assert main(argv) == 2
     elapsed = time.perf_counter() - t
@@ -44,7 +44,7 @@ def test_sizes_are_refused_before_any_work(capsys, tmp_path, monkeypatch, argv, 
     assert len(err) == 1 and "Traceback" not in err[0], err
     assert f"{flag} = " in err[0] and limit in err[0] and "(" in err[0], err[0]  # the limit and why
     assert elapsed < 30  # before the work (1e7 positions would take hours and 24 GB)
-    assert not any(tmp_path.iterdir()) or argv[0] != "train"
+    assert not any(tmp_path.iterdir())
 
 
 def _mesh(**kw):

@@ -4,6 +4,7 @@ sweep value, an ``Operating`` given to ``evaluate``) refuses the same value nami
 
 import dataclasses
 import math
+import re
 import typing
 from types import SimpleNamespace
 
@@ -66,7 +67,6 @@ def test_absurd_values_are_refused_naming_the_key(entry, key, value, allowed, ca
     text = ENTRY[entry](key, value, capsys)
     assert f"{key} = " in text and "Traceback" not in text
     assert len([line for line in text.splitlines() if " = " in line]) == 1, text  # one problem, not a cascade
-    import re
     assert re.search(allowed, text), text
 
 
@@ -171,3 +171,12 @@ def test_journal_speed_limit_by_hand(ref):
     assert u == pytest.approx(531.0, rel=1e-3)
     with pytest.raises(InputError, match=r"^speed_rpm = .*must be <= 253412 for this bearing"):
         journal_coefficients(jb, 2000.0, 1.01 * n)
+
+
+def test_field_docs_carry_each_range_and_its_reason():
+    from webgear.physics.schema import field_docs
+    docs = {name: doc for name, _, doc in field_docs(D.GearPair)}
+    assert docs["normal_module_m"].startswith("normal module m_n; range [5e-05, 0.05]: 0.05 to 50 mm")
+    docs = {name: doc for name, _, doc in field_docs(D.Operating)}
+    assert "pitch-line speed in [0.1, 200] m/s" in docs["speed_rpm"]
+    assert "[1e-3, 1000] N/mm^2" in docs["power_kW"]
