@@ -17,6 +17,10 @@ from typing import Any
 from .errors import InputError, Problem
 
 
+_EXPORTED = ("ModelOptions", "SolverSettings")
+"""Classes the front door exports that take no required argument (named in a hint)."""
+
+
 def _shown(value: Any) -> Any:
     """The value as a problem shows it: itself for short plain values, else its type."""
     if value is None or isinstance(value, (bool, int, float, str)):
@@ -53,8 +57,7 @@ def instance(value: Any, cls: type, name: str) -> Any:
     """``value`` if it is None (the caller's default) or a ``cls``; else an ``InputError``."""
     if value is None or isinstance(value, cls):
         return value
-    import webgear
-    hint = f"e.g. webgear.{cls.__name__}()" if cls.__name__ in webgear.__all__ else ""
+    hint = f"e.g. webgear.{cls.__name__}()" if cls.__name__ in _EXPORTED else ""
     raise InputError(Problem(name, _shown(value), f"must be a {cls.__name__} (or None for the default)", hint=hint))
 
 
