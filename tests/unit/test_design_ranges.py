@@ -180,3 +180,21 @@ def test_field_docs_carry_each_range_and_its_reason():
     docs = {name: doc for name, _, doc in field_docs(D.Operating)}
     assert "pitch-line speed in [0.1, 200] m/s" in docs["speed_rpm"]
     assert "[1e-3, 1000] N/mm^2" in docs["power_kW"]
+
+
+@pytest.mark.parametrize("key,value,allowed", [
+    ("youngs_modulus_Pa", 1e300, "must be <= 1.2e12"), ("density_kg_per_m3", 1e300, "must be <= 25000"),
+    ("allowable_shear_stress_Pa", 1e300, "must be <= the shear modulus")])
+@pytest.mark.parametrize("entry", ["updated", "file"])
+def test_a_user_material_has_the_range_of_real_solids(key, value, allowed, entry):
+    table = {"youngs_modulus_Pa": 1e9, "poisson_ratio": 0.3, "density_kg_per_m3": 1200.0, "damping_ratio": 0.05,
+             "allowable_shear_stress_Pa": 1e7, key: value}
+    changes = {"materials": {"mine": table}, "ring.material": "mine"}
+    if entry == "updated":
+        call = lambda: REF.updated(changes)  # noqa: E731
+    else:
+        raw = {**REF.to_dict(), "materials": {"mine": table}}
+        raw["ring"] = {**raw["ring"], "material": "mine"}
+        call = lambda: D.Design.from_dict(raw)  # noqa: E731
+    with pytest.raises(InputError, match=rf"materials\.mine\.{key} = 1e\+300 .*{allowed}"):
+        call()

@@ -113,14 +113,19 @@ class Material:
             G = E / (2.0 * (1.0 + nu))
         else:
             E = 2.0 * G * (1.0 + nu)
+        rho, tau = self.density_kg_per_m3, self.allowable_shear_stress_Pa
         for k, v, ok, allowed in (
-            ("density_kg_per_m3", self.density_kg_per_m3, self.density_kg_per_m3 > 0, "must be > 0"),
-            ("youngs_modulus_Pa", E, E > 0, "must be > 0"),
+            ("density_kg_per_m3", rho, 0 < rho <= 25_000,
+             "must be > 0" if rho <= 0 else "must be <= 25000 (osmium, the densest element, is 22,590)"),
+            ("youngs_modulus_Pa", E, 0 < E <= 1.2e12,
+             "must be > 0" if E <= 0 else "must be <= 1.2e12 (diamond, the stiffest solid, is about 1.1e12)"),
             ("shear_modulus_Pa", G, G > 0, "must be > 0"),
             ("poisson_ratio", nu, -1.0 < nu < 0.5, "must be in (-1, 0.5) for a stable isotropic solid"),
             ("damping_ratio", self.damping_ratio, 0 <= self.damping_ratio < 1, "must be in [0, 1)"),
-            ("allowable_shear_stress_Pa", self.allowable_shear_stress_Pa,
-             self.allowable_shear_stress_Pa > 0, "must be > 0"),
+            ("allowable_shear_stress_Pa", tau, 0 < tau and (tau <= G or not self.physical),
+             "must be > 0" if tau <= 0 else f"must be <= the shear modulus {G:.4g} Pa: an allowable shear strain "
+             "above 1 (45 deg of shear) is far outside the linear-elastic ring model (or mark the material "
+             "physical = false)"),
         ):
             if not ok:
                 problems.append(Problem(k, v, allowed, _unit(k)))
