@@ -69,7 +69,7 @@ _DOMAIN = [
     Continuous("operating.power_kW", 1.0, 5000.0, unit="kW"),
     Continuous("material.youngs_modulus_Pa", 1e5, 1e12, unit="Pa"),
     Continuous("material.poisson_ratio", 0.0, 0.499),
-    Continuous("material.density_kg_per_m3", 100.0, 30000.0, unit="kg/m^3"),
+    Continuous("material.density_kg_per_m3", 100.0, 25000.0, unit="kg/m^3"),  # a material's own bound
     Continuous("material.damping_ratio", 0.0, 0.99),
     Continuous("material.allowable_shear_strain", 1e-5, 1.0, doc="allowable shear stress / G"),
 ]
