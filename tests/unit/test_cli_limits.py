@@ -180,3 +180,18 @@ def test_train_bearing_checks_the_test_set_before_training(bearing_data, tmp_pat
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and err[0].startswith("webgear: error: --test = "), err
     assert not out.exists()
+
+
+def test_a_bearing_model_that_missed_its_targets_warns_where_it_is_used(bearing_data, tmp_path, capsys):
+    """A two-epoch model misses the targets; train bearing keeps that in the file, and every use
+    of the file says so in one warning line."""
+    out = tmp_path / "weak.pt"
+    assert main(["train", "bearing", "--data", str(bearing_data / "train"), "--out", str(out), "--members", "1",
+                 "--epochs", "2", "--hidden", "4", "--json"]) == 0
+    report = json.loads(capsys.readouterr().out)
+    missed = [k for k, e in report["errors"].items() if not e["meets_target"]]
+    assert missed and report["train"]["missed_targets"] == missed
+    assert main(["bearing", "coefficients", "--ld", "0.5", "--eccentricity", "0.5", "--model", str(out)]) == 0
+    warning = [line for line in capsys.readouterr().err.splitlines() if line.startswith("webgear: warning:")]
+    assert len(warning) == 1 and f"model {out} did not meet its accuracy targets" in warning[0]
+    assert all(k in warning[0] for k in missed)

@@ -5,10 +5,10 @@ from __future__ import annotations
 
 import argparse
 import difflib
-import re
 import json
 import math
 import os
+import re
 import sys
 import tempfile
 from contextlib import contextmanager
