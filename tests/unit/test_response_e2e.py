@@ -65,7 +65,8 @@ def test_predict_json_matches_python_and_exact_part(trained, capsys):
 def test_predict_refuses_outside_the_space_in_one_line(trained, capsys):
     code, out, err = _run(capsys, ["predict", "--model", str(trained / "m.pt"), "--design", "located",
                                    "--set", "ring.thickness_m=0.007"])
-    assert code == 2 and len(err.strip().splitlines()) == 1
+    errors = [line for line in err.strip().splitlines() if not line.startswith("webgear: warning: ")]
+    assert code == 2 and len(errors) == 1  # (the tiny model's missed targets are a warning line before it)
     assert "ring.thickness_m = 0.007 m: must be in the trained range [0.003, 0.006]" in err
     code, out, err = _run(capsys, ["predict", "--model", str(trained / "m.pt"), "--design", "located",
                                    "--set", "ring.length_m=0.012"])
