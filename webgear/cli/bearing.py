@@ -10,9 +10,10 @@ from pathlib import Path
 import numpy as np
 
 from webgear.physics.bearing.grid import AxialGrooves
-from webgear.physics.bearing.journal import ReynoldsBearing, journal_coefficients
+from webgear.physics.bearing.journal import ReynoldsBearing, check_journal_speed, journal_coefficients
 from webgear.physics.bearing.sweep import COLUMNS, speed_sweep
-from webgear.physics.bearing.thrust import seed_stiffness, squeeze_film_damping, squeeze_film_force, supply_force
+from webgear.physics.bearing.thrust import (AMBIENT_PA, MAX_MEAN_FILM_PRESSURE_PA, hdot_range, seed_stiffness,
+                                            squeeze_film_damping, squeeze_film_force, supply_force)
 from webgear.physics.errors import InputError, Problem
 from webgear.physics.fileio import atomic_output
 
@@ -109,7 +110,8 @@ def _write_csv(rows: list[dict], path: Path) -> None:
 
 def _sweep(args: argparse.Namespace) -> int:
     rf = Refusals()
-    rf.integer("--points", args.points, 2, 10000)
+    rf.integer("--points", args.points, 2, 10000, "a speed costs about 70 ms on one core (a Reynolds solution per "
+               "eccentricity and the equilibrium): 10000 take about 12 min")
     rf.number("--load-N", args.load_N, 0, lo_open=True, unit="N")
     rf.number("--speed-min-rpm", args.speed_min_rpm, 0, lo_open=True, unit="rpm")
     rf.number("--speed-max-rpm", args.speed_max_rpm, 0, lo_open=True, unit="rpm")
@@ -117,10 +119,15 @@ def _sweep(args: argparse.Namespace) -> int:
         rf.add("--speed-max-rpm", args.speed_max_rpm, f"must exceed --speed-min-rpm = {args.speed_min_rpm:g}", "rpm")
     for e in args.eccentricities:
         rf.number("--eccentricities", e, 0, 0.99, lo_open=True)
+    if len(args.eccentricities) > 32:
+        rf.add("--eccentricities", f"{len(args.eccentricities)} values", "must be at most 32 values (each is a sweep "
+               "of --points speeds, about 70 ms a speed)")
     rf.number("--load-angle-deg", args.load_angle_deg, -360, 360, unit="deg")
     rf.done()
     check_outputs(args.force, ("--csv", args.csv), ("--plot", args.plot))
     d = design_from_args(args)
+    with flags_named({"speed_rpm": "--speed-max-rpm"}):  # the fastest point, checked before the first
+        check_journal_speed(d.bearing.journal, args.speed_max_rpm)
     speeds = np.linspace(args.speed_min_rpm, args.speed_max_rpm, args.points)
     rows = speed_sweep(d.bearing.journal, speeds, tuple(args.eccentricities), args.load_N,
                        math.radians(args.load_angle_deg), args.rotation)
@@ -144,12 +151,18 @@ def _sweep(args: argparse.Namespace) -> int:
 
 def _thrust(args: argparse.Namespace) -> int:
     rf = Refusals()
-    rf.number("--film-m", args.film_m, 0, lo_open=True, unit="m")
+    rf.number("--film-m", args.film_m, 1e-7, 1e-3, unit="m")  # bearing.thrust.film_m's range
     rf.number("--hdot-m-per-s", args.hdot_m_per_s, unit="m/s")
     rf.done()
     d = design_from_args(args)
     plate, mu = d.bearing.thrust, d.bearing.journal.viscosity_Pa_s
     h = args.film_m if args.film_m is not None else plate.film_m
+    lo, hi = hdot_range(plate, mu, h)
+    if not lo <= args.hdot_m_per_s <= hi:
+        raise InputError(Problem("--hdot-m-per-s", args.hdot_m_per_s, f"must be in [{lo:.4g}, {hi:.4g}] at h = {h:g} m: "
+                                 f"the squeeze-film model holds for a mean film pressure from -{AMBIENT_PA:g} Pa (a "
+                                 f"separating film cavitates) to {MAX_MEAN_FILM_PRESSURE_PA:g} Pa (above it the oil's "
+                                 "viscosity grows with pressure)", "m/s"))
     b = squeeze_film_damping(plate, mu, h)
     out = {"film_m": h, "hdot_m_per_s": args.hdot_m_per_s, "viscosity_Pa_s": mu,
            "damping_Ns_per_m": b, "pair_damping_Ns_per_m": 2.0 * b,

@@ -8,6 +8,7 @@ import difflib
 import json
 import math
 import os
+import re
 import sys
 import tempfile
 from contextlib import contextmanager
@@ -202,6 +203,29 @@ def flags_named(names: dict[str, str]) -> Iterator[None]:
 
 # --- options ------------------------------------------------------------------------------
 
+_NUMBER = r"-?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?"
+_NEGATIVE_NUMBERS = re.compile(rf"^-(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?(,{_NUMBER})*$")
+"""A negative number (``-5``, ``-1e-5``, ``-.5``) or a comma list starting with one (``-5,1000``)."""
+
+
+class Parser(argparse.ArgumentParser):
+    """The parser of every webgear command and subcommand (``add_subparsers`` makes its
+    subparsers of the parser's own class):
+
+    * no abbreviations: ``--speed 5`` is an unknown option, never ``--speed-rpm 5``;
+    * a value after an option may be a negative number, with an exponent or a comma list
+      (``--film-m -1e-5``, ``--values -5,1000``), not only ``-5`` and ``-0.5``;
+    * a one-line error (the usage is one ``--help`` away)."""
+
+    def __init__(self, *args: Any, **kwargs: Any) -> None:
+        kwargs["allow_abbrev"] = False
+        super().__init__(*args, **kwargs)
+        self._negative_number_matcher = _NEGATIVE_NUMBERS
+
+    def error(self, message: str):  # noqa: D401 (argparse API)
+        self.exit(2, f"{self.prog}: error: {message} (see '{self.prog} --help')\n")
+
+
 class _Deprecated(argparse.Action):
     """A hidden old spelling of a flag: works, and says once which flag to use."""
 
@@ -240,9 +264,11 @@ class Refusals:
         if not ok:
             self.add(flag, value, f"must be a finite number{' ' + rule if rule else ''}", unit)
 
-    def integer(self, flag: str, value: Any, lo: int, hi: int | None = None) -> None:
+    def integer(self, flag: str, value: Any, lo: int, hi: int | None = None, why: str = "") -> None:
+        """An integer in [lo, hi]; ``why``: the reason for ``hi`` (what that many costs)."""
         if value is not None and not (lo <= value and (hi is None or value <= hi)):
-            self.add(flag, value, f"must be an integer >= {lo}" + (f" and <= {hi}" if hi is not None else ""))
+            self.add(flag, value, f"must be an integer >= {lo}" + (f" and <= {hi}" if hi is not None else "")
+                     + (f" ({why})" if why else ""))
 
     def needs(self, flag: str, given: bool, other: str, why: str = "", value: Any = "given") -> None:
         """``flag`` (given) means something only together with ``other``."""
@@ -257,6 +283,11 @@ class Refusals:
     def done(self) -> None:
         if self.problems:
             raise InputError(self.problems)
+
+
+def warn(line: str) -> None:
+    """One ``webgear: warning:`` line on stderr (the output itself is unchanged)."""
+    print(f"webgear: warning: {line}", file=sys.stderr, flush=True)
 
 
 def suggest(name: str, options: Iterable[str]) -> str:
@@ -346,4 +377,9 @@ def load_model(flag: str, path: str) -> Any:
     file is one problem naming ``flag``."""
     from webgear.surrogates.bearing import BearingSurrogate
     with flags_named({"model": flag}):
-        return BearingSurrogate.load(path)
+        sur = BearingSurrogate.load(path)
+    missed = (getattr(sur.model, "train_info_", None) or {}).get("missed_targets")
+    if missed:
+        warn(f"model {path} did not meet its accuracy targets in training: {', '.join(missed)} (webgear train "
+             "bearing's report)")
+    return sur

@@ -35,12 +35,15 @@ def _params(args: argparse.Namespace) -> dict[str, Any]:
 
 
 def _datasets(args: argparse.Namespace) -> None:
-    """``--data`` and ``--test`` are dataset folders (checked before training starts)."""
+    """``--data`` and ``--test`` are bearing datasets (each read and checked, named by its flag,
+    before training starts)."""
     from webgear.physics.datagen.store import Store
+    from webgear.surrogates.train import bearing_frame
     for flag, path in (("--data", args.data), ("--test", args.test)):
         if path is not None:
-            with flags_named({"dataset": flag}):
+            with flags_named({"dataset": flag, "data": flag}):
                 Store(Path(path).parent if str(path).endswith(".parquet") else path).manifest()
+                bearing_frame(path)
 
 
 def _table(report: dict[str, Any]) -> None:
@@ -85,8 +88,6 @@ def _bearing(args: argparse.Namespace) -> int:
     finally:
         if bar is not None:
             bar.close()
-    sur.model.save(out, overwrite=args.force)
-    wrote(out, "model")
     if args.test:
         report = assess_bearing(sur, args.test)
     else:  # no held-out set given: the validation split is the best we have, and we say so
@@ -94,6 +95,11 @@ def _bearing(args: argparse.Namespace) -> int:
         df = df.iloc[: args.n_train] if args.n_train else df
         report = assess_bearing(sur, (df.iloc[sur.model.val_rows_].reset_index(drop=True), manifest))
         report["test_data"] = "validation split (pass --test for a held-out set)"
+    # the model keeps which targets it missed, so every later use of it can say so
+    missed = [k for k, e in report["errors"].items() if not e["meets_target"]]
+    sur.model.train_info_["missed_targets"] = missed or ([] if report["meets_targets"] else ["calibration"])
+    sur.model.save(out, overwrite=args.force)
+    wrote(out, "model")
     report["model"] = str(out)
     report["size_bytes"] = out.stat().st_size
     report["train"] = sur.model.train_info_

@@ -41,7 +41,7 @@ from webgear.physics.datagen.store import write_json_atomic as write_json
 from webgear.physics.errors import InputError, Problem
 
 from .campaign_parts import (_Bar, _EpochBar, _best_trial, _better, _complete, _feasible, _quality_head,
-                             _search_of, _shown, _space_spec, _table_of)
+                             _search_of, _shown, _space_spec, _table_of, warn_missed_targets)
 from .config import constrained
 from .runfolder import RunFolder
 
@@ -103,6 +103,9 @@ def run_campaign(config: Any, out: Any = None, *, resume: bool = False, quick: b
     (default ``runs/NAME``); see the module docstring. Every input is checked before any work.
     ``storage``: a database URL without its password (``postgresql+psycopg://user@host/db``) in
     place of the file's ``[storage]``; the password comes from the environment."""
+    if not hasattr(config, "budget"):
+        from webgear.physics.arguments import path as _path
+        _path(config, "config", "a campaign file's path, a shipped campaign's name or a CampaignSpec")
     spec = config if hasattr(config, "budget") else load(config, quick)
     if hasattr(config, "budget") and quick:
         from .config import quick as quick_spec
@@ -236,11 +239,15 @@ class Runner:
         if self.folder.done("surrogate"):
             info = self.folder.info("surrogate")
             if info["source"] == "shipped":
-                return self.shipped_match()[0]
-            return load_response(self.folder.file(info["file"]))
+                model, name = self.shipped_match()[0], "bundled (the shipped response surrogate)"
+            else:
+                model, name = load_response(self.folder.file(info["file"])), info["file"]
+            warn_missed_targets(model, name, self.progress)
+            return model
         self._begin("surrogate")
         shipped, why = (None, "--from-scratch") if self.from_scratch else self.shipped_match()
         if shipped is not None:
+            warn_missed_targets(shipped, "bundled (the shipped response surrogate)", self.progress)
             self._end({"source": "shipped", "why": why, "quality": _quality_head(shipped)})
             return shipped
         from .problem import SearchProblem
@@ -256,6 +263,7 @@ class Runner:
             picked = self.active_candidates(problem, model, a)
             active.append(len(self.generate(f"active-{a + 1}", problem, picked)))
             model = self.train(self.frames(), 0)
+        warn_missed_targets(model, "surrogate-r0.pt (trained for this campaign)", self.progress)
         self._end({"source": "trained", "why": why, "file": "surrogate-r0.pt", "points": len(frame),
                    "candidates": n_cand, "active_points": active, "quality": _quality_head(model)})
         return model

@@ -117,9 +117,10 @@ def load_response(path: str | os.PathLike[str], on_mismatch: str = "error") -> A
     from webgear.physics.design import Design
 
     from .response import ResponseSurrogate
+    from webgear.physics.arguments import path as _path
     if on_mismatch not in ("error", "warn"):
         raise InputError(Problem("on_mismatch", on_mismatch, "must be 'error' or 'warn'"))
-    meta, state = read_response_meta(path)
+    meta, state = read_response_meta(_path(path, "path", "a response model file's path"))
     problems = physics_mismatches(meta)
     if problems and on_mismatch == "error":
         raise InputError(problems, f"model {path} was made by other physics (on_mismatch='warn' loads it anyway)")
@@ -172,3 +173,21 @@ def bundled_response(on_mismatch: str = "error", tier: str = "fast") -> Any:
                                  f"--data DIR --out webgear/surrogates/data/{name}' or pass --model PATH"))
     with resources.as_file(ref) as p:
         return load_response(p, on_mismatch=on_mismatch)
+
+
+def missed_targets(model: Any) -> list[str]:
+    """The accuracy targets the model's training record (``quality_["meets"]``, written by
+    ``webgear train response``) says it did not meet, in the record's order; [] when all were met
+    or the model carries no record."""
+    meets = (getattr(model, "quality_", None) or {}).get("meets") or {}
+    return [k for k, ok in meets.items() if not ok]
+
+
+def missed_targets_line(model: Any, name: str) -> str | None:
+    """One warning line naming the missed targets of ``model`` (``name``: how the user called
+    it), or None when it met them all."""
+    missed = missed_targets(model)
+    if not missed:
+        return None
+    return (f"model {name} did not meet its accuracy targets in training: {', '.join(missed)} (its quality record; "
+            "check a design it favours on the full model)")
