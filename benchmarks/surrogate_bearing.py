@@ -35,7 +35,7 @@ from webgear.surrogates.transforms import InputScaler  # noqa: E402
 def ensure(data: Path, spec: Path) -> Path:
     if not (data / "data.parquet").is_file():
         print(f"generating {data} from {spec} ...", flush=True)
-        generate(load_spec(spec), data, LocalPoolExecutor(), resume=True)
+        generate(load_spec(spec), data, LocalPoolExecutor(), resume=data.exists())
     return data
 
 

@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import argparse
+import sys
+import warnings
 from typing import Any
 
 from .common import Refusals, emit_json, print_table
@@ -26,10 +28,11 @@ optuna storage URL (without its password) for optuna-dashboard."""
 
 _WORKER = """\
 Join a running campaign's search from another process or machine: evaluate trials of its current
-study on its surrogate until the study has its budget of trials. Give the run folder (its
-manifest names the study and the storage) or --storage URL --study NAME with --run for the
-surrogate. The storage password comes from the environment (PGPASSWORD, ~/.pgpass, or the whole
-URL in WEBGEAR_STORAGE_URL), never from a file or the command line."""
+study on its surrogate until the study has its budget of trials. Give the run folder: its
+manifest names the study, the storage and the surrogate. --storage URL reaches the same study
+on a database by another address (--study NAME: another study on it). The storage password
+comes from the environment (PGPASSWORD, ~/.pgpass, or the whole URL in WEBGEAR_STORAGE_URL),
+never from a file or the command line."""
 
 
 def _quiet_optuna() -> None:
@@ -38,10 +41,16 @@ def _quiet_optuna() -> None:
 
 
 def _run(args: argparse.Namespace) -> int:
-    from webgear.optimize.campaign import run_campaign
+    from webgear.optimize.campaign import StorageNotUsedWarning, run_campaign
     _quiet_optuna()
-    result = run_campaign(args.config, out=args.out, resume=args.resume, quick=args.quick,
-                          from_scratch=args.from_scratch, progress=not args.json, storage=args.storage)
+    with warnings.catch_warnings():
+        shown = warnings.showwarning
+        warnings.simplefilter("always", StorageNotUsedWarning)
+        warnings.showwarning = lambda message, category, *a, **k: (  # one line, not a source excerpt
+            print(f"webgear: warning: {message}", file=sys.stderr) if issubclass(category, StorageNotUsedWarning)
+            else shown(message, category, *a, **k))
+        result = run_campaign(args.config, out=args.out, resume=args.resume, quick=args.quick,
+                              from_scratch=args.from_scratch, progress=not args.json, storage=args.storage)
     if args.json:
         emit_json(result.to_dict())
     else:
@@ -95,6 +104,10 @@ def _status(args: argparse.Namespace) -> int:
         emit_json(st)
         return 0
     print(f"campaign {st['name']} in {st['run_dir']}: {st['state']}")
+    for problem in st["problems"]:
+        print(f"  {problem}")
+    if st["recover"]:
+        print(f"  {st['recover']}")
     print_table(["stage", "status", "wall s"], [[k, v["status"], v.get("wall_s")] for k, v in st["stages"].items()])
     best = st.get("best_verified")
     if best:
@@ -107,7 +120,8 @@ def _worker(args: argparse.Namespace) -> int:
     from webgear.optimize.campaign import join_worker
     _quiet_optuna()
     r = Refusals()
-    r.needs("--study", bool(args.study) or not args.storage, "--storage", "a storage URL needs the study name")
+    r.needs("--study", bool(args.study) and not args.storage, "--storage",
+            "without it the study is the run folder's own current study")
     r.done()
     out = join_worker(args.run_dir, storage=args.storage, study=args.study, progress=not args.json)
     if args.json:
@@ -143,7 +157,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     w = s.add_parser("worker", help="join a running campaign's search", description=_WORKER,
                      formatter_class=argparse.RawDescriptionHelpFormatter)
     w.add_argument("run_dir", help="campaign run folder (its manifest names storage, study and surrogate)")
-    w.add_argument("--storage", help="storage URL without password, e.g. postgresql+psycopg://user@host/db")
-    w.add_argument("--study", help="study name (with --storage)")
+    w.add_argument("--storage", help="the run's storage by another URL, without password, e.g. "
+                   "postgresql+psycopg://user@host/db (default: the one the manifest names)")
+    w.add_argument("--study", help="another study on --storage (default: the run's current study)")
     w.add_argument("--json", action="store_true", help="machine-readable output")
     w.set_defaults(func=_worker)

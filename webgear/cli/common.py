@@ -9,7 +9,6 @@ import json
 import math
 import os
 import sys
-import tempfile
 from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
@@ -19,6 +18,7 @@ import numpy as np
 
 from webgear.physics.design import Design, load_design, shipped_designs
 from webgear.physics.errors import InputError, Problem
+from webgear.physics.fileio import output_problem
 
 _UNITS = (  # key suffix -> printed unit, longest first
     ("_Nms_per_rad", "N m s/rad"), ("_Nm_per_rad", "N m/rad"), ("_Ns_per_m", "N s/m"), ("_N_per_m", "N/m"),
@@ -271,37 +271,7 @@ def check_outputs(force: bool, *outputs: Output | tuple[str, Any]) -> None:
 
 
 def _output_problem(o: Output, p: Path, force: bool) -> str | None:
-    if o.folder:
-        if p.exists() and not p.is_dir():
-            return "is a file; give a folder path"
-        if p.is_dir() and any(p.iterdir()) and not (force or o.reuse):
-            return "exists and is not empty; pass --force to replace it"
-    else:
-        if p.is_dir():
-            return "is a folder; give a file path"
-        if p.exists() and not force:
-            return "exists already; pass --force to replace it"
-    where = p if (o.folder and p.is_dir()) else p.parent
-    anc = where
-    while not anc.exists() and anc != anc.parent:
-        anc = anc.parent
-    if not anc.is_dir():
-        return f"cannot be written: {anc} is not a folder"
-    if not _writable(anc):
-        return f"cannot be written: folder {anc} is read-only for this user"
-    return None
-
-
-def _writable(folder: Path) -> bool:
-    """Whether a file can be created in ``folder`` (tried, not guessed from mode bits: root,
-    ACLs and read-only mounts all answer correctly)."""
-    try:
-        fd, tmp = tempfile.mkstemp(prefix=".webgear-probe-", dir=folder)
-    except OSError:
-        return False
-    os.close(fd)
-    os.unlink(tmp)
-    return True
+    return output_problem(p, folder=o.folder, force=force, reuse=o.reuse)
 
 
 def load_model(flag: str, path: str) -> Any:

@@ -68,7 +68,8 @@ def _generate(args: argparse.Namespace) -> int:
     out = Path(args.out) if args.out else default_out(spec.name)
     check_outputs(args.force, Output("--out", out, folder=True, reuse=args.resume))
     executor = _executor(args)
-    res = generate(spec, out, executor, resume=args.resume, overwrite=args.force, progress=not args.json)
+    with flags_named({"resume": "--resume", "output": "--out"}):
+        res = generate(spec, out, executor, resume=args.resume, overwrite=args.force, progress=not args.json)
     summary = {"path": str(res.path), "points": res.n_points, "computed_chunks": res.computed_chunks,
                "skipped_chunks": res.skipped_chunks, "failed_points": res.failed_points, "elapsed_s": res.elapsed_s}
     if args.json:
@@ -98,8 +99,10 @@ def _check(args: argparse.Namespace) -> int:
 
 def dataset_info(path: str | Path) -> dict[str, Any]:
     """Counts, column ranges, failures and the manifest of a dataset folder."""
-    from webgear.physics.datagen import load_dataset
+    from webgear.physics.datagen import Store, load_dataset
     df, manifest = load_dataset(path, complete=False)
+    folder = Path(path).parent if Path(path).is_file() else Path(path)
+    damage = Store(folder).damage(manifest)
     ok = df[df["status"] == "ok"] if len(df) else df
     ranges: dict[str, Any] = {}
     for name, meta in manifest["columns"].items():
@@ -112,7 +115,7 @@ def dataset_info(path: str | Path) -> dict[str, Any]:
             v = col.to_numpy(dtype=float)
             ranges[name] = {"unit": meta["unit"], "min": float(np.min(v)), "max": float(np.max(v))}
     failed = df[df["status"] != "ok"] if len(df) else df
-    return {"path": str(path), "name": manifest["name"], "status": run_status(manifest),
+    return {"path": str(path), "name": manifest["name"], "status": damage or run_status(manifest),
             "points": int(manifest["n_points"]), "stored": int(len(df)), "ok": int(len(ok)), "failed": int(len(failed)),
             "failures": [{"point": int(r.point), "error": r.error} for r in failed.head(10).itertuples()],
             "ranges": ranges, "manifest": {k: v for k, v in manifest.items() if k not in ("columns", "failures")}}
@@ -179,8 +182,8 @@ def _harmonic(args: argparse.Namespace) -> int:
     existed = target.exists()
     t = time.perf_counter()
     out = harmonic_dataset(args.path, workers=args.workers, progress=not args.json)
-    import pandas as pd
-    hb = pd.read_parquet(out)
+    from webgear.physics.fileio import read_parquet
+    hb = read_parquet(out, "path", f"delete {out} and run 'webgear dataset harmonic {args.path}' again")
     n_ok = int(hb["hb_dlc_1"].notna().sum())
     info = {"dataset": str(args.path), "file": str(out), "designs": len(hb), "computed": n_ok,
             "refused": len(hb) - n_ok, "infeasible_points": int(len(df) - len(hb)), "reused": existed,

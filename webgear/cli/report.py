@@ -51,8 +51,7 @@ def _campaign(args: argparse.Namespace) -> int:
     t0 = time.perf_counter()
     run = Path(args.run_dir)
     out = Path(args.out) if args.out else run / "report.html"
-    check_outputs(args.force or not args.out, Output("--out", str(out)))  # the default report is remade
-    check_outputs(args.force, Output("--pdf", args.pdf))
+    check_outputs(args.force, Output("--out", str(out)), Output("--pdf", args.pdf))
     doc = campaign_report(run, full_model=not args.no_full_model)
     return _write(doc, out, args.pdf, args.json, t0)
 
@@ -75,7 +74,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     c = s.add_parser("campaign", help="the report of a campaign run folder", description=_CAMPAIGN,
                      formatter_class=argparse.RawDescriptionHelpFormatter)
     c.add_argument("run_dir", metavar="RUN_DIR", help="a campaign run folder (webgear campaign run --out RUN_DIR)")
-    c.add_argument("--out", metavar="FILE.html", help="the HTML file (default RUN_DIR/report.html, replaced)")
+    c.add_argument("--out", metavar="FILE.html", help="the HTML file (default RUN_DIR/report.html)")
     c.add_argument("--pdf", metavar="FILE.pdf", help="also print the report to this PDF (headless Chromium)")
     c.add_argument("--no-full-model", action="store_true",
                    help="leave out the full-model histories, spectra and speed sweep (a minute less)")

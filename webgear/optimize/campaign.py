@@ -39,11 +39,13 @@ from typing import Any
 
 from webgear.physics.datagen.store import write_json_atomic as write_json
 from webgear.physics.errors import InputError, Problem
+from webgear.physics.fileio import read_json
 
 from .campaign_parts import (_Bar, _EpochBar, _best_trial, _better, _complete, _feasible, _quality_head,
                              _search_of, _shown, _space_spec, _table_of)
 from .config import constrained
 from .runfolder import RunFolder
+from .storage import StorageNotUsedWarning, warn_unused_env  # noqa: F401 (the CLI's)
 
 SHIPPED = {"located": "webgear/optimize/campaigns/located.toml"}
 
@@ -114,6 +116,7 @@ def run_campaign(config: Any, out: Any = None, *, resume: bool = False, quick: b
         from .storage import check_no_password
         check_no_password(storage, "--storage")
         spec = replace(spec, storage=StorageSpec(kind="rdb", url=storage))
+    warn_unused_env(spec.storage)
     runner = Runner(spec, Path(out) if out is not None else Path("runs") / spec.name, resume=resume, quick=quick,
                     from_scratch=from_scratch, progress=progress)
     return runner.run()
@@ -131,11 +134,16 @@ class Runner:
         if spec.storage.kind == "rdb":
             check_url(spec.storage.url)   # an unreachable server is refused before any work
         self.folder = RunFolder(out, campaign_digest(spec, quick, from_scratch), resume=resume)
-        write_json(self.folder.file("campaign.json"), {"spec": spec.to_dict(), "quick": quick,
-                                                        "from_scratch": from_scratch})
         self.stage: str | None = None
         self.t0: float | None = None
         self._storage: Any = None
+        self._harmonic: Any = None
+        if spec.budget.rank_pool:
+            self.harmonic_tier()  # refused before any work when the shipped harmonic tier does not serve
+        # every check has passed: only now is anything written
+        self.folder.open()
+        write_json(self.folder.file("campaign.json"), {"spec": spec.to_dict(), "quick": quick,
+                                                        "from_scratch": from_scratch})
 
     def storage(self) -> Any:
         """The campaign's optuna storage, opened once per run (``close`` releases it)."""
@@ -159,8 +167,8 @@ class Runner:
         self.stage, self.t0 = stage, self.folder.start(stage)
         return True
 
-    def _end(self, info: dict[str, Any]) -> None:
-        self.folder.finish(self.stage, self.t0, info)
+    def _end(self, info: dict[str, Any], files: tuple[str, ...] = ()) -> None:
+        self.folder.finish(self.stage, self.t0, info, files)
         self.stage = self.t0 = None
 
     def executor(self) -> Any:
@@ -177,9 +185,11 @@ class Runner:
             result = self._run()
         except KeyboardInterrupt:
             self.folder.interrupted(self.stage, self.t0, "interrupted (Ctrl-C): continue with --resume")
+            self.folder.discard()
             raise
         except BaseException as err:
             self.folder.interrupted(self.stage, self.t0, f"{type(err).__name__}: {err}")
+            self.folder.discard()   # a run refused before its first stage leaves nothing behind
             raise
         finally:
             self.close()
@@ -188,8 +198,6 @@ class Runner:
 
     def _run(self) -> CampaignResult:
         from .problem import SearchProblem
-        if self.spec.budget.rank_pool:
-            self.harmonic_tier()  # refused before any work when the shipped harmonic tier does not serve
         surrogate = self.surrogate_stage()
         spec_r = self.spec
         problem = SearchProblem.from_spec(spec_r, surrogate.space, surrogate.base)
@@ -257,7 +265,8 @@ class Runner:
             active.append(len(self.generate(f"active-{a + 1}", problem, picked)))
             model = self.train(self.frames(), 0)
         self._end({"source": "trained", "why": why, "file": "surrogate-r0.pt", "points": len(frame),
-                   "candidates": n_cand, "active_points": active, "quality": _quality_head(model)})
+                   "candidates": n_cand, "active_points": active, "quality": _quality_head(model)},
+                  files=("surrogate-r0.pt",))
         return model
 
     def active_candidates(self, problem: Any, model: Any, a: int) -> list[dict[str, Any]]:
@@ -284,8 +293,8 @@ class Runner:
 
     def frames(self) -> list[Any]:
         """Every full-model point of the campaign so far (its datasets, and its verified rows)."""
-        import pandas as pd
         from webgear.physics.datagen.store import load_dataset
+        from webgear.physics.fileio import read_parquet
         out = []
         root = self.folder.file("data")
         for d in sorted(root.iterdir()) if root.exists() else []:
@@ -294,7 +303,7 @@ class Runner:
                 out.append(df)
         ver = self.folder.file("verified_points.parquet")
         if ver.exists():
-            out.append(pd.read_parquet(ver))
+            out.append(read_parquet(ver, "--out", "delete it and run the campaign again with --resume"))
         return out
 
     def train(self, frames: list[Any], r: int) -> Any:
@@ -381,7 +390,7 @@ class Runner:
         info = {"baseline": table["candidates"][0], "best_material": table["candidates"][1] if mat is not None
                 and mat != base else None, "bearing_effect": effect}
         write_json(self.folder.file("baseline.json"), info)
-        self._end(info)
+        self._end(info, files=("baseline.json", "verification/baseline.csv"))
         return info
 
     # --- stage 4: verification -------------------------------------------------------------------
@@ -401,7 +410,7 @@ class Runner:
     def verify_stage(self, r: int, problem: Any, surrogate: Any, study: Any) -> dict[str, Any]:
         path = self.folder.file(f"verification/r{r}.json")
         if self.folder.done(f"verify-r{r}"):
-            return json.loads(path.read_text(encoding="utf-8"))
+            return read_json(path, "--out")
         self._begin(f"verify-r{r}")
         from .select import select_candidates
         b = self.spec.budget
@@ -418,13 +427,14 @@ class Runner:
         write_json(path, table)
         self.write_back(study, table)
         self._end({"candidates": len(cands), "disagree": sum(c["disagrees"] for c in table["candidates"]),
-                   "verified_feasible": sum(c["verified_feasible"] for c in table["candidates"])})
+                   "verified_feasible": sum(c["verified_feasible"] for c in table["candidates"])},
+                  files=(f"verification/r{r}.json", f"verification/r{r}.csv"))
         return table
 
     def harmonic_tier(self) -> Any:
         """The shipped harmonic tier of the response surrogate, when it serves this campaign;
         an ``InputError`` naming ``budget.rank_pool`` otherwise."""
-        if getattr(self, "_harmonic", None) is None:
+        if self._harmonic is None:
             h, why = self.shipped_match("harmonic")
             if h is None:
                 raise InputError(Problem("budget.rank_pool", self.spec.budget.rank_pool,
@@ -461,7 +471,7 @@ class Runner:
         that made them, appended to RUN_DIR/verified_points.parquet: the campaign's data."""
         import numpy as np
         import pandas as pd
-        from webgear.physics.fileio import atomic_output
+        from webgear.physics.fileio import atomic_output, read_parquet
         cols = problem.columns(res.candidates)
         n, sc = res.run.status.shape
         df = pd.DataFrame({k: np.asarray(v) for k, v in cols.items()})
@@ -474,7 +484,7 @@ class Runner:
         df = df.assign(bearing=res.run.bearing, source=f"verification {tag}")
         path = self.folder.file("verified_points.parquet")
         if path.exists():
-            old = pd.read_parquet(path)
+            old = read_parquet(path, "--out", "delete it and run the campaign again with --resume")
             df = pd.concat([old[old["source"] != f"verification {tag}"], df], ignore_index=True)
         with atomic_output(path, overwrite=True) as tmp:
             df.to_parquet(tmp)
@@ -493,19 +503,19 @@ class Runner:
             self._end({"points": len(frame), "search": _search_of(spec_r)})
         self._begin(f"train-r{r}")
         model = self.train(self.frames(), r)
-        self._end({"file": f"surrogate-r{r}.pt", "quality": _quality_head(model)})
+        self._end({"file": f"surrogate-r{r}.pt", "quality": _quality_head(model)}, files=(f"surrogate-r{r}.pt",))
         return model
 
     def write_verification_csv(self) -> None:
         """RUN_DIR/verification.csv: every verified (candidate, scenario) row of the campaign, the
         baseline's and each round's (``verification/*.csv``), with the stage that made it."""
         import pandas as pd
-        from webgear.physics.fileio import atomic_output
+        from webgear.physics.fileio import atomic_output, read_csv
         parts = []
         for tag in ["baseline"] + [f"r{r}" for r in range(self.spec.budget.refine_rounds + 1)]:
             f = self.folder.file(f"verification/{tag}.csv")
             if f.exists():
-                parts.append(pd.read_csv(f).assign(stage=tag))
+                parts.append(read_csv(f, "--out", "delete it and run the campaign again with --resume").assign(stage=tag))
         if parts:
             with atomic_output(self.folder.file("verification.csv"), overwrite=True) as tmp:
                 pd.concat(parts, ignore_index=True).to_csv(tmp, index=False)
@@ -515,7 +525,7 @@ class Runner:
         from .results import DesignReport, simulate_dict, summary, write_recommended, write_summary
         from .problem import SearchProblem
         if not self._begin("finish"):
-            data = json.loads(self.folder.file("summary.json").read_text(encoding="utf-8"))
+            data = read_json(self.folder.file("summary.json"), "--out")
             status = self.folder.info("finish")["status"]
             return CampaignResult(self.folder.path, data, status, self.folder.timings())
         base_info = self.folder.info("baseline")
@@ -551,7 +561,10 @@ class Runner:
         write_summary(self.folder.file("summary.json"), data, overwrite=True)
         self.write_verification_csv()
         status = "complete" if best is not None else "no feasible design"
-        self._end({"status": status, "recommended": "recommended.toml" if best else None})
+        made = ("summary.json", "recommended.toml" if best else None,
+                "verification.csv" if self.folder.file("verification.csv").exists() else None)
+        self._end({"status": status, "recommended": "recommended.toml" if best else None},
+                  files=tuple(f for f in made if f))
         data["timings_s"] = self.folder.timings()
         return CampaignResult(self.folder.path, data, status, self.folder.timings())
 

@@ -3,12 +3,12 @@ status|worker``), and the campaign spec from its saved form."""
 
 from __future__ import annotations
 
-import json
 from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
 from webgear.physics.errors import InputError, Problem
+from webgear.physics.fileio import folder_manifest, read_json
 
 from .campaign_parts import _better, _complete, _shown
 
@@ -30,30 +30,40 @@ def spec_from_saved(d: dict[str, Any]) -> Any:
         seed=d["seed"], description=d["description"], materials=d["materials"], source=d["source"])
 
 
-def _read_run(run_dir: Any) -> tuple[Path, dict[str, Any], dict[str, Any]]:
+def read_run(run_dir: Any) -> tuple[Path, dict[str, Any], dict[str, Any]]:
+    """(path, manifest, campaign.json) of a campaign run folder; a path that is not one (missing,
+    another kind of folder, a damaged manifest or campaign.json) is an ``InputError``."""
+    from .runfolder import FORMAT
     path = Path(run_dir)
-    m = path / "manifest.json"
-    if not m.is_file():
-        raise InputError(Problem("run_dir", str(path), "holds no campaign run (no manifest.json)"))
-    manifest = json.loads(m.read_text(encoding="utf-8"))
-    saved = json.loads((path / "campaign.json").read_text(encoding="utf-8"))
+    fix = "the run cannot be continued: start it again in a new folder"
+    manifest = folder_manifest(path, "run_dir", FORMAT, fix)
+    saved = read_json(path / "campaign.json", "run_dir", fix)
+    try:
+        saved["spec"] = spec_from_saved(saved["spec"])
+    except (KeyError, TypeError, ValueError) as err:
+        raise InputError(Problem("run_dir", str(path / "campaign.json"), f"is damaged: not a saved campaign "
+                                 f"({type(err).__name__}: {err}); {fix}")) from None
     return path, manifest, saved
+
 
 
 def campaign_status(run_dir: Any) -> dict[str, Any]:
     """Stages done (status, wall time), the best verified design so far and the storage URL
     (without its password) of a run folder."""
-    path, manifest, saved = _read_run(run_dir)
-    spec = spec_from_saved(saved["spec"])
-    runs = manifest.get("runs", [])
-    state = runs[-1]["status"] if runs else "unknown"
+    from .runfolder import recover_hint, run_state
+    path, manifest, saved = read_run(run_dir)
+    spec = saved["spec"]
+    state, damage = run_state(path, manifest)
     best = None
     for f in sorted((path / "verification").glob("r*.json")):
-        table = json.loads(f.read_text(encoding="utf-8"))
-        best = _better(best, table)
+        if not any(f"verification/{f.name}" in d for ds in damage.values() for d in ds):
+            best = _better(best, read_json(f, "run_dir"))
     rec = path / "recommended.toml"
+    problems = [f"{d} (stage {k})" for k, ds in damage.items() for d in ds]
     return {"name": spec.name, "run_dir": str(path), "state": state,
-            "stages": {k: {"status": v.get("status"), "wall_s": v.get("wall_s")} for k, v in manifest["stages"].items()},
+            "problems": problems, "recover": recover_hint(path, manifest) if problems else None,
+            "stages": {k: {"status": "damaged" if k in damage else v.get("status"), "wall_s": v.get("wall_s")}
+                       for k, v in manifest.get("stages", {}).items()},
             "best_verified": None if best is None else {"objective": best["objective"], "round": best["round"],
                                                         "params": best["params"],
                                                         "label": str(best["params"].get("ring.material", "")),
@@ -71,8 +81,8 @@ def join_worker(run_dir: Any, storage: str | None = None, study: str | None = No
     from .search import make_batch_evaluator
     from .storage import open_storage
     from .workers import run_trials
-    path, manifest, saved = _read_run(run_dir)
-    spec = spec_from_saved(saved["spec"])
+    path, manifest, saved = read_run(run_dir)
+    spec = saved["spec"]
     cur = manifest.get("current_search")
     if cur is None:
         raise InputError(Problem("run_dir", str(path), "has no search running or done yet: start the campaign first "

@@ -3,7 +3,10 @@
 ``RUN_DIR/manifest.json`` records the campaign (its digest, so that ``--resume`` refuses another
 campaign), the versions, the seed, and every stage with its status, its timings and what it
 made. A stage is marked done only after its outputs are written (atomically), so an interrupted
-run resumes at the first stage that is not done and repeats nothing that finished.
+run resumes at the first stage that is not done and repeats nothing that finished. The manifest
+records the size and SHA-256 of every file a stage made; a done stage whose files are missing
+or changed since is not done (``damage``): ``campaign status`` and ``report campaign`` name the
+files, and ``--resume`` makes them again.
 
 Layout::
 
@@ -20,7 +23,7 @@ Layout::
 
 from __future__ import annotations
 
-import json
+import hashlib
 import os
 import platform
 import sys
@@ -32,7 +35,7 @@ from typing import Any
 from webgear.physics import __version__
 from webgear.physics.errors import InputError, Problem
 from webgear.physics.datagen.store import write_json_atomic
-from webgear.physics.fileio import git_revision
+from webgear.physics.fileio import folder_manifest, git_revision, output_problem
 
 FORMAT = "webgear-campaign/1"
 
@@ -69,27 +72,47 @@ class RunFolder:
     def __init__(self, path: str | os.PathLike[str], digest: str, resume: bool = False):
         self.path = Path(path)
         self.manifest_path = self.path / "manifest.json"
-        if self.manifest_path.exists():
+        problem = output_problem(self.path, folder=True, reuse=True)
+        if problem:
+            raise InputError(Problem("--out", str(self.path), problem))
+        self.new = not self.manifest_path.exists()
+        self.made_folder = not self.path.exists()
+        if not self.new:
             if not resume:
                 raise InputError(Problem("--out", str(self.path), "already holds a campaign run; pass --resume to "
                                          "continue it, or choose another folder"))
-            self.manifest = json.loads(self.manifest_path.read_text(encoding="utf-8"))
+            self.manifest = folder_manifest(self.path, "--out", FORMAT, "start the run again in a new folder")
             if self.manifest.get("campaign_digest") != digest:
                 raise InputError(Problem("--out", str(self.path), "holds a run of another campaign (or of other "
                                          "options: --quick, --from-scratch); a resumed run must be the same campaign"))
+        elif resume:
+            raise InputError(Problem("--resume", str(self.path), "there is nothing to resume: the folder "
+                                     f"{'does not exist' if self.made_folder else 'holds no campaign run'}; run "
+                                     "without --resume to start the campaign"))
         else:
-            if self.path.exists() and any(self.path.iterdir()) and not resume:
+            if self.path.exists() and any(self.path.iterdir()):
                 raise InputError(Problem("--out", str(self.path), "exists and is not empty, and holds no campaign run; "
                                          "choose another folder"))
-            self.path.mkdir(parents=True, exist_ok=True)
             self.manifest = {"format": FORMAT, "campaign_digest": digest, "created": _now(),
                              "versions": versions(), "machine": {"host": platform.node(), "cpus": os.cpu_count(),
                                                                  "platform": platform.platform()},
                              "stages": {}, "runs": []}
-            self.save()
         self._run = {"started": _now(), "pid": os.getpid(), "argv": sys.argv[1:], "status": "running"}
         self.manifest.setdefault("runs", []).append(self._run)
+
+    def open(self) -> None:
+        """Make the folder and write the manifest (after every check of the run has passed)."""
+        self.path.mkdir(parents=True, exist_ok=True)
         self.save()
+
+    def discard(self) -> None:
+        """Remove what a new run wrote before any stage started (a refusal leaves nothing)."""
+        if not self.new or self.manifest["stages"]:
+            return
+        for name in ("manifest.json", "campaign.json"):
+            (self.path / name).unlink(missing_ok=True)
+        if self.made_folder and self.path.is_dir() and not any(self.path.iterdir()):
+            self.path.rmdir()
 
     def save(self) -> None:
         write_json_atomic(self.manifest_path, self.manifest)
@@ -103,7 +126,12 @@ class RunFolder:
 
     # --- stages ---------------------------------------------------------------------------
     def done(self, stage: str) -> bool:
-        return self.manifest["stages"].get(stage, {}).get("status") == "done"
+        """The stage finished and its files are there as it wrote them."""
+        return self.manifest["stages"].get(stage, {}).get("status") == "done" and not self.damage(stage)
+
+    def damage(self, stage: str) -> list[str]:
+        """What is wrong with the files a done stage made: 'NAME is missing' or 'NAME has changed'."""
+        return stage_damage(self.path, self.manifest["stages"].get(stage, {}))
 
     def info(self, stage: str) -> dict[str, Any]:
         return self.manifest["stages"].get(stage, {}).get("info", {})
@@ -114,8 +142,10 @@ class RunFolder:
         self.save()
         return time.perf_counter()
 
-    def finish(self, stage: str, t0: float, info: dict[str, Any] | None = None) -> None:
+    def finish(self, stage: str, t0: float, info: dict[str, Any] | None = None, files: tuple[str, ...] = ()) -> None:
+        """Mark ``stage`` done, recording the size and SHA-256 of the ``files`` it made."""
         st = self.manifest["stages"][stage]
+        st["files"] = {name: _stamp(self.path / name) for name in files}
         st["status"], st["finished"] = "done", _now()
         st["wall_s"] = round(st.get("wall_s", 0.0) + time.perf_counter() - t0, 3)
         st["info"] = info or {}
@@ -135,3 +165,43 @@ class RunFolder:
 
     def timings(self) -> dict[str, float]:
         return {k: v.get("wall_s", 0.0) for k, v in self.manifest["stages"].items()}
+
+
+def _stamp(path: Path) -> dict[str, Any]:
+    return {"bytes": path.stat().st_size, "sha256": hashlib.sha256(path.read_bytes()).hexdigest()}
+
+
+def stage_damage(run_dir: Path, stage: dict[str, Any]) -> list[str]:
+    """What is wrong with the files a done stage recorded (none when it is not done)."""
+    if stage.get("status") != "done":
+        return []
+    out = []
+    for name, want in (stage.get("files") or {}).items():
+        f = Path(run_dir) / name
+        if not f.is_file():
+            out.append(f"{name} is missing")
+        elif f.stat().st_size != want.get("bytes") or _stamp(f)["sha256"] != want.get("sha256"):
+            out.append(f"{name} has changed since the stage wrote it ({f.stat().st_size} bytes, not "
+                       f"{want.get('bytes')})")
+    return out
+
+
+def run_state(run_dir: Path, manifest: dict[str, Any]) -> tuple[str, dict[str, list[str]]]:
+    """The state of a run folder from its stages' files, and what is wrong with each damaged
+    stage: "damaged" when a done stage's files are missing or changed, else the last run's
+    status ("complete", "interrupted", "running", "no feasible design")."""
+    damage = {k: d for k, v in manifest.get("stages", {}).items() if (d := stage_damage(run_dir, v))}
+    if damage:
+        return "damaged", damage
+    runs = manifest.get("runs") or []
+    return (str(runs[-1].get("status", "unknown")) if runs else "unknown"), {}
+
+
+def recover_hint(run_dir: Path, manifest: dict[str, Any]) -> str:
+    """How to make a run folder's missing files again: its own command line with --resume."""
+    argv = next((r.get("argv") for r in manifest.get("runs", []) if (r.get("argv") or [])[:2] == ["campaign", "run"]),
+                None)
+    if argv:
+        args = [a for a in argv if a != "--resume"]
+        return "make them again with 'webgear " + " ".join(args) + " --resume'"
+    return f"make them again with 'webgear campaign run CAMPAIGN --out {run_dir} --resume' (the run's campaign and options)"

@@ -250,3 +250,17 @@ def close_storage(storage: Any) -> None:
     if engine is not None:
         storage.remove_session()
         engine.dispose()
+
+
+class StorageNotUsedWarning(UserWarning):
+    """``WEBGEAR_STORAGE_URL`` is set, but the campaign's storage is its journal file."""
+
+
+def warn_unused_env(storage: Any, environ: Mapping[str, str] | None = None) -> None:
+    """A ``StorageNotUsedWarning`` when ``WEBGEAR_STORAGE_URL`` is set and ``storage`` is a journal:
+    the variable gives a database its URL, it never turns a journal campaign into a database one."""
+    environ = os.environ if environ is None else environ
+    if storage.kind == "journal" and environ.get(ENV_URL):
+        warnings.warn(f"{ENV_URL} is set but not used: the campaign's [storage] is kind = 'journal' (a file in the "
+                      "run folder); give --storage URL, or [storage] kind = 'rdb', to run the search on the database",
+                      StorageNotUsedWarning, stacklevel=3)

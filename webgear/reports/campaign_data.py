@@ -9,12 +9,12 @@ surrogate-rK.pt. Nothing in the folder is written.
 
 from __future__ import annotations
 
-import json
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
 from webgear.physics.errors import InputError, Problem
+from webgear.physics.fileio import read_json, read_parquet
 
 
 @dataclass
@@ -42,19 +42,21 @@ class RunRecords:
 
 
 def _json(path: Path) -> Any:
-    return json.loads(path.read_text(encoding="utf-8"))
+    return read_json(path, "run_dir")
 
 
 def load_run(run_dir: Any) -> RunRecords:
-    """Read a campaign run folder (an ``InputError`` when it is not one)."""
-    from webgear.optimize.campaign_status import spec_from_saved
-    path = Path(run_dir)
-    for name in ("manifest.json", "campaign.json"):
-        if not (path / name).is_file():
-            raise InputError(Problem("run_dir", str(path), f"holds no campaign run (no {name}); make one with "
-                                     "'webgear campaign run'"))
-    manifest, saved = _json(path / "manifest.json"), _json(path / "campaign.json")
+    """Read a campaign run folder (an ``InputError`` when it is not one, or when a done stage's
+    files are missing or changed: the report of a damaged run would show what is not there)."""
+    from webgear.optimize.campaign_status import read_run, spec_from_saved
+    from webgear.optimize.runfolder import recover_hint, run_state
+    path, manifest, saved = read_run(run_dir)
+    saved = read_json(path / "campaign.json", "run_dir")
     spec = spec_from_saved(saved["spec"])
+    state, damage = run_state(path, manifest)
+    if damage:
+        what = "; ".join(d for ds in damage.values() for d in ds)
+        raise InputError(Problem("run_dir", str(path), f"is damaged: {what}; {recover_hint(path, manifest)}"))
     if not (path / "baseline.json").is_file():
         raise InputError(Problem("run_dir", str(path), "holds a campaign that has not passed its baseline stage: "
                                  "finish it with 'webgear campaign run --resume'"))
@@ -112,6 +114,5 @@ def _datasets(path: Path) -> list[Any]:
 
 
 def _verified(path: Path) -> Any:
-    import pandas as pd
     f = path / "verified_points.parquet"
-    return pd.read_parquet(f) if f.is_file() else None
+    return read_parquet(f, "run_dir") if f.is_file() else None

@@ -61,7 +61,15 @@ def read_blob(path: str | os.PathLike[str], fmt: str, missing: str, kind: str
         raise InputError(Problem("model", str(p), f"is not a webgear model file ({type(err).__name__})")) from None
     if not isinstance(blob, dict) or blob.get("format") != fmt:
         raise InputError(Problem("model", str(p), f"is not a {fmt} {kind}"))
-    return json.loads(blob["meta"]), blob["state"]
+    try:
+        meta = json.loads(blob["meta"])
+        state = blob["state"]
+    except (KeyError, TypeError, ValueError) as err:  # the record inside the file is damaged
+        raise InputError(Problem("model", str(p), f"is damaged: its record cannot be read ({type(err).__name__}); "
+                                 "train the model again")) from None
+    if not isinstance(meta, dict) or not isinstance(state, dict):
+        raise InputError(Problem("model", str(p), "is damaged: its record is not a model's; train the model again"))
+    return meta, state
 
 
 def read_meta(path: str | os.PathLike[str]) -> tuple[dict[str, Any], dict[str, torch.Tensor]]:

@@ -49,6 +49,7 @@ from typing import Any, Mapping
 import numpy as np
 
 from webgear.physics.errors import InputError, Problem
+from webgear.physics.fileio import read_parquet
 
 from webgear.physics.plugins import register_bearing_model
 
@@ -213,7 +214,8 @@ def harmonic_dataset(data: str | os.PathLike[str], samples: int = DEFAULT_SAMPLE
     finally:
         if bar is not None:
             bar.close()
-    frames = [pd.read_parquet(p) for p in sorted(parts_dir.glob("part_*.parquet"))]
+    frames = [read_parquet(p, "data", f"delete {p} and run 'webgear dataset harmonic {data}' again to compute "
+                           "its points again") for p in sorted(parts_dir.glob("part_*.parquet"))]
     out = pd.concat(frames, ignore_index=True) if frames else pd.DataFrame(columns=["point", *HB_COLUMNS])
     tmp = target.with_suffix(".tmp")
     out.to_parquet(tmp)
@@ -229,8 +231,6 @@ def with_harmonic(data: str | os.PathLike[str], samples: int = DEFAULT_SAMPLES, 
     """``(frame, manifest)`` of the dataset folder ``data`` with the balance's columns joined on
     ``point`` (NaN on infeasible points); computed and stored first (``harmonic_dataset``) when
     ``compute`` and not there yet, refused naming the command otherwise."""
-    import pandas as pd
-
     from .response_quality import response_frame
     path = harmonic_file(data, samples, parametric)
     if not path.exists():
@@ -239,7 +239,7 @@ def with_harmonic(data: str | os.PathLike[str], samples: int = DEFAULT_SAMPLES, 
                                      f"'webgear dataset harmonic {data}'"))
         harmonic_dataset(data, samples, parametric, workers, progress)
     df, manifest, _, _ = response_frame(str(data))
-    hb = pd.read_parquet(path)
+    hb = read_parquet(path, "data", f"delete {path} and make it again with 'webgear dataset harmonic {data}'")
     df = df.drop(columns=[c for c in HB_COLUMNS if c in df.columns]).merge(hb, on="point", how="left")
     df = df.sort_values("point", ignore_index=True)
     df.attrs["harmonic_settings"] = {"samples": int(samples), "parametric": int(parametric)}

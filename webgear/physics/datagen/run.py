@@ -88,41 +88,58 @@ def generate(spec: DatasetSpec, out: str | Path, executor: Any = None, resume: b
     ev = spec.build_evaluator()
     chunks, stratum = make_chunks(spec)
     store = Store(out)
-    if store.exists() and resume:
-        manifest = store.manifest()
-        if manifest.get("spec_digest") != spec.digest():
-            raise InputError(Problem("spec", spec.name, f"differs from the spec of the dataset in {store.path} "
-                                     "(a resumed run must use the same spec); use --force to start over"))
-    else:
-        manifest = store.create(spec, ev, len(chunks), overwrite=overwrite)
-    columns = manifest["columns"]
-    if store.complete():
-        data = pd.read_parquet(store.data_path)
+    manifest = _resumed(store, spec) if resume else None
+    if manifest is None:
+        store.check_new(overwrite)   # refused here: nothing is touched before the executor is up
+    elif store.complete():
+        data = store.read_data()
         return GenerateResult(store.path, spec.n_points, 0, len(chunks), int((data["status"] != "ok").sum()),
                               time.perf_counter() - t0, data)
+    executor = executor if executor is not None else LocalPoolExecutor()
+    with executor:
+        # the executor is up (a scheduler reached, a pool started): only now is an old dataset replaced
+        if manifest is None:
+            manifest = store.create(spec, ev, len(chunks), overwrite=overwrite)
+        return _evaluate(spec, store, manifest, chunks, stratum, executor, progress, on_chunk, t0)
+
+
+def _resumed(store: Store, spec: DatasetSpec) -> dict[str, Any]:
+    """The manifest of the dataset a resumed run continues; nothing to resume is refused."""
+    if not store.path.exists() or (store.path.is_dir() and not any(store.path.iterdir())):
+        raise InputError(Problem("resume", str(store.path), "there is nothing to resume: the folder "
+                                 f"{'does not exist' if not store.path.exists() else 'is empty'}; run without "
+                                 "resume (--resume) to start the dataset"))
+    manifest = store.manifest()
+    if manifest.get("spec_digest") != spec.digest():
+        raise InputError(Problem("spec", spec.name, f"differs from the spec of the dataset in {store.path} "
+                                 "(a resumed run must use the same spec); use --force to start over"))
+    return manifest
+
+
+def _evaluate(spec: DatasetSpec, store: Store, manifest: dict[str, Any], chunks: list[Chunk], stratum: np.ndarray,
+              executor: Any, progress: bool, on_chunk: Any, t0: float) -> GenerateResult:
+    """Evaluate the chunks without a stored part on the open ``executor``; see ``generate``."""
+    columns = manifest["columns"]
     done = store.done_chunks()
     todo = [c for c in chunks if c.chunk_id not in done]
-    executor = executor if executor is not None else LocalPoolExecutor()
-    run = {"started": _now(), "executor": None, "chunks_before": len(done), "chunks_computed": 0,
+    run = {"started": _now(), "executor": executor.describe(), "chunks_before": len(done), "chunks_computed": 0,
            "points_computed": 0, "eval_s": 0.0, "lost": [], "status": "running",
            "pid": os.getpid(), "host": platform.node()}  # lets a reader tell a live run from a killed one
     manifest.setdefault("runs", []).append(run)
     bar = _bar(progress, spec.n_points, sum(len(chunks[c].points) for c in done if c < len(chunks)))
     try:
-        with executor:
-            run["executor"] = executor.describe()
-            store.save_manifest(manifest)
-            for chunk, res in executor.map_unordered(evaluate_chunk, todo):
-                if isinstance(res, TaskLost):
-                    run["lost"].append({"chunk": chunk.chunk_id, "error": res.error})
-                    continue
-                if store.write_chunk(res, stratum[chunk.points], columns):
-                    run["chunks_computed"] += 1
-                    run["points_computed"] += len(chunk.points)
-                    run["eval_s"] += float(res["elapsed_s"])
-                bar.update(len(chunk.points))
-                if on_chunk is not None:
-                    on_chunk(res)
+        store.save_manifest(manifest)
+        for chunk, res in executor.map_unordered(evaluate_chunk, todo):
+            if isinstance(res, TaskLost):
+                run["lost"].append({"chunk": chunk.chunk_id, "error": res.error})
+                continue
+            if store.write_chunk(res, stratum[chunk.points], columns):
+                run["chunks_computed"] += 1
+                run["points_computed"] += len(chunk.points)
+                run["eval_s"] += float(res["elapsed_s"])
+            bar.update(len(chunk.points))
+            if on_chunk is not None:
+                on_chunk(res)
     except BaseException:
         run["status"] = "interrupted"
         _close_run(store, manifest, run, t0, "interrupted")

@@ -31,7 +31,7 @@ from .. import __version__
 from ..fingerprint import PHYSICS_MODEL_VERSION
 from ..errors import InputError, Problem
 from ..space import Continuous
-from ..fileio import atomic_output, git_revision
+from ..fileio import atomic_output, folder_manifest, git_revision, read_parquet
 
 FORMAT = "webgear-dataset/1"
 
@@ -80,9 +80,32 @@ class Store:
         return self.manifest_path.is_file()
 
     def manifest(self) -> dict[str, Any]:
-        if not self.exists():
-            raise InputError(Problem("dataset", str(self.path), "is not a dataset folder (no manifest.json)"))
-        return json.loads(self.manifest_path.read_text(encoding="utf-8"))
+        """The manifest; a missing folder, another kind of folder or a damaged manifest is an
+        ``InputError`` naming ``dataset`` that says which."""
+        return folder_manifest(self.path, "dataset", FORMAT, "make the dataset again with 'webgear dataset "
+                               "generate SPEC --force'")
+
+    def damage(self, manifest: dict[str, Any]) -> str | None:
+        """What is missing from a dataset its manifest calls complete (its data.parquet), or None."""
+        if manifest.get("status") == "complete" and not self.complete():
+            return ("is damaged: its manifest says complete but data.parquet is missing; 'webgear dataset "
+                    "generate SPEC --resume' computes the missing points again")
+        return None
+
+    def read_part(self, path: Path) -> pd.DataFrame:
+        return read_parquet(path, "dataset", f"delete {path.name} and run 'webgear dataset generate SPEC --resume' "
+                            "to compute its chunk again")
+
+    def _part_table(self, path: Path) -> pa.Table:
+        try:
+            return pq.read_table(path)
+        except Exception:  # truncated or foreign: read_part says so and how to recover
+            self.read_part(path)
+            raise
+
+    def read_data(self) -> pd.DataFrame:
+        return read_parquet(self.data_path, "dataset", "delete data.parquet and run 'webgear dataset generate SPEC "
+                            "--resume' to compute it again")
 
     def save_manifest(self, manifest: dict[str, Any]) -> None:
         write_json_atomic(self.manifest_path, manifest)
@@ -96,11 +119,19 @@ class Store:
         return self.data_path.is_file()
 
     # --- creation -----------------------------------------------------------------------
+    def check_new(self, overwrite: bool) -> None:
+        """Refuse a new dataset in a folder that is a file, or holds something, without ``overwrite``."""
+        if self.path.exists() and not self.path.is_dir():
+            raise InputError(Problem("output", str(self.path), "is a file; give a folder path"))
+        if self.path.exists() and any(self.path.iterdir()) and not overwrite:
+            raise InputError(Problem("output", str(self.path), "exists already; pass resume (--resume) to "
+                                     "continue it or overwrite (--force) to replace it"))
+
     def create(self, spec: Any, evaluator: Any, n_chunks: int, overwrite: bool = False) -> dict[str, Any]:
+        """A new dataset's manifest; an existing folder is replaced only with ``overwrite`` (the
+        caller has checked, before this, that the new work can start)."""
+        self.check_new(overwrite)
         if self.path.exists() and any(self.path.iterdir()):
-            if not overwrite:
-                raise InputError(Problem("output", str(self.path), "exists already; pass resume (--resume) to "
-                                         "continue it or overwrite (--force) to replace it"))
             shutil.rmtree(self.path)
         self.parts.mkdir(parents=True, exist_ok=True)
         manifest = {
@@ -145,7 +176,7 @@ class Store:
     def finish(self, n_points: int) -> pd.DataFrame:
         """Join the parts into ``data.parquet`` after checking every point is there exactly once."""
         files = sorted(self.parts.glob("chunk-*.parquet"))
-        table = pa.concat_tables([pq.read_table(f) for f in files]) if files else None
+        table = pa.concat_tables([self._part_table(f) for f in files]) if files else None
         points = np.sort(table.column("point").to_numpy()) if table is not None else np.array([], int)
         if len(points) != n_points or not np.array_equal(points, np.arange(n_points)):
             # the stored data is wrong, not the physics: a data error (exit 2), not a solver failure
@@ -172,12 +203,15 @@ def load_dataset(path: str | os.PathLike[str], complete: bool = True) -> tuple[p
     store = Store(p)
     manifest = store.manifest()
     if store.complete():
-        return pd.read_parquet(store.data_path), manifest
+        return store.read_data(), manifest
+    damage = store.damage(manifest)
+    if damage and complete:
+        raise InputError(Problem("dataset", str(p), damage))
     if complete:
         raise InputError(Problem("dataset", str(p), f"is not complete (status '{manifest.get('status')}'); "
                                  "finish it with 'webgear dataset generate SPEC --resume'"))
     files = sorted(store.parts.glob("chunk-*.parquet")) if store.parts.is_dir() else []
     if not files:
         return pd.DataFrame(columns=list(manifest["columns"])), manifest
-    df = pd.concat([pd.read_parquet(f) for f in files], ignore_index=True)
+    df = pd.concat([store.read_part(f) for f in files], ignore_index=True)
     return df.sort_values("point", ignore_index=True), manifest
