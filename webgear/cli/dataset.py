@@ -68,7 +68,7 @@ def _generate(args: argparse.Namespace) -> int:
     out = Path(args.out) if args.out else default_out(spec.name)
     check_outputs(args.force, Output("--out", out, folder=True, reuse=args.resume))
     executor = _executor(args)
-    with flags_named({"resume": "--resume", "output": "--out"}):
+    with flags_named({"resume": "--resume", "output": "--out", "scheduler": "--scheduler"}):
         res = generate(spec, out, executor, resume=args.resume, overwrite=args.force, progress=not args.json)
     summary = {"path": str(res.path), "points": res.n_points, "computed_chunks": res.computed_chunks,
                "skipped_chunks": res.skipped_chunks, "failed_points": res.failed_points, "elapsed_s": res.elapsed_s}

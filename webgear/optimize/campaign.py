@@ -540,7 +540,7 @@ class Runner:
             if who == "recommended":
                 path = self.folder.file("recommended.toml")
                 write_recommended(path, design, made_by=f"webgear campaign {self.spec.name} (round {best['round']})",
-                                  base=self.base)
+                                  base=self.base, overwrite=True)   # the stage's own file, when it runs again
             reports[who] = DesignReport(name=who, predicted=row.get("predicted_nominal", {}),
                                         predicted_std=row.get("predicted_nominal_std"), verified=simulate_dict(design),
                                         objective={"predicted": row["objective_predicted"],

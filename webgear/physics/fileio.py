@@ -101,8 +101,9 @@ def read_json(path: str | os.PathLike[str], field: str = "file", fix: str = "") 
     try:
         data = json.loads(text)
     except json.JSONDecodeError as err:
-        why = "truncated" if err.pos >= len(text.rstrip()) else "malformed"
-        raise _damaged(field, p, f"is damaged: {why} JSON ({err.msg} at line {err.lineno})", fix) from None
+        cut = err.pos >= len(text.rstrip()) or err.msg.startswith("Unterminated")
+        raise _damaged(field, p, f"is damaged: {'truncated' if cut else 'malformed'} JSON ({err.msg}, line "
+                       f"{err.lineno} column {err.colno})", fix) from None
     if not isinstance(data, dict):
         raise _damaged(field, p, f"is damaged: a JSON {type(data).__name__}, not an object", fix)
     return data

@@ -1,0 +1,77 @@
+"""A campaign run folder's state comes from its stages' files: a done stage whose file is missing
+or changed makes the run "damaged" in ``campaign status`` (naming the file and the --resume that
+makes it again), ``report campaign`` refuses it, and --resume makes the file again. The worker
+joins a run through the command line. References: the shared tiny campaign's own files."""
+
+import json
+import shutil
+
+import pytest
+
+from webgear.optimize.campaign import run_campaign
+
+from response_helpers import run_cli
+from test_cli_damaged_files import refused
+
+DAMAGE = {
+    "deleted": lambda f: f.unlink(),
+    "truncated": lambda f: f.write_bytes(f.read_bytes()[: f.stat().st_size // 2]),
+}
+FILES = {"summary.json": "finish", "verification.csv": "finish", "verification/r0.json": "verify-r0",
+         "baseline.json": "baseline"}
+
+
+@pytest.fixture
+def run_copy(campaign_run, tmp_path):
+    return shutil.copytree(campaign_run.run_dir, tmp_path / "run")
+
+
+@pytest.mark.parametrize("damage", list(DAMAGE))
+@pytest.mark.parametrize("name", list(FILES))
+def test_a_damaged_run_is_not_reported_complete(capsys, tmp_path, run_copy, name, damage):
+    DAMAGE[damage](run_copy / name)
+    code, out, err = run_cli(capsys, ["campaign", "status", str(run_copy), "--json"])
+    st = json.loads(out)
+    assert code == 0 and st["state"] == "damaged", st
+    assert st["stages"][FILES[name]]["status"] == "damaged"
+    assert any(p.startswith(name) and f"(stage {FILES[name]})" in p for p in st["problems"]), st["problems"]
+    assert "--resume" in st["recover"]
+    code, out, _ = run_cli(capsys, ["campaign", "status", str(run_copy)])
+    assert "damaged" in out.splitlines()[0] and name in out and "--resume" in out
+    refused(capsys, ["report", "campaign", str(run_copy), "--out", str(tmp_path / "r.html")], "is damaged", name,
+            "--resume")
+    assert not (tmp_path / "r.html").exists()
+
+
+def test_resume_makes_the_missing_files_again(campaign_run, run_copy):
+    (run_copy / "summary.json").unlink()
+    DAMAGE["truncated"](run_copy / "verification.csv")
+    res = run_campaign("located", out=run_copy, resume=True, quick=True, progress=False)
+    assert res.status == "complete"
+    assert res.summary["recommended"]["objective"] == campaign_run.summary["recommended"]["objective"]
+    assert (run_copy / "verification.csv").read_bytes() == (campaign_run.run_dir / "verification.csv").read_bytes()
+    m = json.loads((run_copy / "manifest.json").read_text())
+    assert m["stages"]["finish"]["attempts"] == 2 and m["stages"]["verify-r0"]["attempts"] == 1   # only finish again
+    from webgear.optimize.campaign import campaign_status
+    st = campaign_status(run_copy)
+    assert st["state"] == "complete" and st["problems"] == []
+
+
+def test_the_worker_joins_through_the_command_line(capsys, run_copy):
+    m = json.loads((run_copy / "manifest.json").read_text())
+    m["current_search"]["budget"] += 8
+    (run_copy / "manifest.json").write_text(json.dumps(m))
+    code, out, err = run_cli(capsys, ["campaign", "worker", str(run_copy), "--json"])
+    assert code == 0, err
+    res = json.loads(out)
+    assert res["complete"] == res["budget"] == m["current_search"]["budget"] and res["evaluated"] == 8
+    assert res["study"] == m["current_search"]["study"]
+    # --study names another study on --storage; alone it has nothing to choose from
+    refused(capsys, ["campaign", "worker", str(run_copy), "--study", "other"], "--study", "only with --storage")
+
+
+def test_the_worker_help_names_only_options_it_has(capsys):
+    with pytest.raises(SystemExit):
+        run_cli(capsys, ["campaign", "worker", "--help"])
+    text = capsys.readouterr().out
+    assert "--run " not in text and "--run\n" not in text and "--storage" in text and "--study" in text
