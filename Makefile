@@ -67,8 +67,9 @@ bench: install
 # on 2 cores; an interrupted run resumes), the study that trains and writes the fast tier, the
 # datasets' harmonic balance (about 3 min, resumable) and the harmonic tier
 response-model: install
-	$(BIN)/webgear dataset generate datasets/specs/web_design.toml --out datasets/out/web_design --resume
-	$(BIN)/webgear dataset generate datasets/specs/web_design_holdout.toml --out datasets/out/web_design_holdout --resume
+	for d in web_design web_design_holdout; do \
+	  $(BIN)/webgear dataset generate datasets/specs/$$d.toml --out datasets/out/$$d \
+	    $$(test -d datasets/out/$$d && echo --resume) || exit 1; done
 	PYTHONPATH=. $(BIN)/python benchmarks/response_study.py --train datasets/out/web_design \
 	  --test datasets/out/web_design_holdout --ship webgear/surrogates/data/response_located.pt
 	$(BIN)/webgear dataset harmonic datasets/out/web_design

@@ -165,3 +165,26 @@ def test_the_python_readers_raise_input_errors(tmp_path, dataset):
         load_dataset(d)
     with pytest.raises(InputError, match="is a dataset folder, not a campaign run folder"):
         webgear.campaign_status(dataset)
+
+
+def test_a_damaged_sweep_checkpoint_chunk_is_computed_again_not_trusted(tmp_path):
+    import numpy as np
+
+    from webgear.physics.dynamics.integrate import _PARTS, _load_chunk, _save_chunk
+    parts = tuple(np.arange(6.0).reshape(2, 3) + k for k in range(len(_PARTS)))
+    f = _save_chunk(tmp_path / "chunk-x.npz", parts) and tmp_path / "chunk-x.npz"
+    assert all(np.array_equal(a, b) for a, b in zip(_load_chunk(f), parts))
+    f.write_bytes(f.read_bytes()[: f.stat().st_size // 2])
+    assert _load_chunk(f) is None           # truncated: computed again
+    f.write_bytes(b"\xff" * 64)
+    assert _load_chunk(f) is None           # not a checkpoint at all
+
+
+@pytest.mark.parametrize("damage", ["not UTF-8", "a cut row"])
+def test_a_damaged_paper_demo_csv_is_named(tmp_path, damage):
+    from webgear.reports.paper_data import read_csv
+    f = tmp_path / "speed.csv"
+    f.write_bytes(b"speed_rpm,imbalance\n1000,0.1\n2000,\xff\n" if damage == "not UTF-8" else
+                  b"speed_rpm,imbalance\n1000,0.1\n2000\n")
+    with pytest.raises(InputError, match="speed.csv.*is damaged.*report paper"):
+        read_csv(f)

@@ -94,10 +94,13 @@ def _number(text: str) -> Any:
 
 def read_csv(path: str | Path) -> dict[str, list[Any]]:
     """A demo CSV as columns: numbers as floats (empty and "nan" as NaN), words as strings."""
-    with open(path, newline="", encoding="utf-8") as fh:
-        rows = list(csv.DictReader(fh))
+    from webgear.physics.fileio import read_text
+    fix = f"delete it and run 'webgear report paper' again to make it ({Path(path).stem})"
+    rows = list(csv.DictReader(io.StringIO(read_text(path, "csv", fix), newline="")))
     if not rows:
         raise InputError(Problem("csv", str(path), "must hold at least one row"))
+    if any(None in r or any(v is None for v in r.values()) for r in rows):   # a cut line, or one too long
+        raise InputError(Problem("csv", str(path), f"is damaged: a row with another number of fields; {fix}"))
     return {k: [_number(r[k]) for r in rows] for k in rows[0]}
 
 

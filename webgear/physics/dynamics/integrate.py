@@ -17,6 +17,7 @@ perturbed state for coexisting attractors.
 from __future__ import annotations
 
 import hashlib
+import zipfile
 from dataclasses import replace
 from pathlib import Path
 from typing import TYPE_CHECKING, Sequence
@@ -173,9 +174,9 @@ def _load_chunk(path: Path | None):
     if path is None or not path.is_file():
         return None
     try:
-        with np.load(path, allow_pickle=False) as z:
+        with open(path, "rb") as fh, np.load(fh, allow_pickle=False) as z:   # closed also when np.load fails
             return tuple(z[k] for k in _PARTS)
-    except (OSError, ValueError, KeyError):  # a damaged file is recomputed, not trusted
+    except (OSError, ValueError, KeyError, EOFError, zipfile.BadZipFile):  # a damaged file is recomputed, not trusted
         return None
 
 
