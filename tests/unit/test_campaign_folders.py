@@ -75,3 +75,19 @@ def test_the_worker_help_names_only_options_it_has(capsys):
         run_cli(capsys, ["campaign", "worker", "--help"])
     text = capsys.readouterr().out
     assert "--run " not in text and "--run\n" not in text and "--storage" in text and "--study" in text
+
+
+def test_a_killed_run_is_interrupted_not_running(capsys, run_copy):
+    """A run whose process was killed (SIGKILL: no chance to write its end) is not "running"."""
+    import platform
+    import subprocess
+    import sys
+    dead = subprocess.run([sys.executable, "-c", "import os; print(os.getpid())"], capture_output=True, text=True)
+    m = json.loads((run_copy / "manifest.json").read_text())
+    m["runs"][-1].update(status="running", pid=int(dead.stdout), host=platform.node())
+    m["runs"][-1]["argv"] = ["campaign", "run", "located", "--quick", "--out", str(run_copy)]
+    (run_copy / "manifest.json").write_text(json.dumps(m))
+    code, out, _ = run_cli(capsys, ["campaign", "status", str(run_copy), "--json"])
+    st = json.loads(out)
+    assert st["state"] == "interrupted" and st["problems"] == []
+    assert st["recover"] == f"continue it with 'webgear campaign run located --quick --out {run_copy} --resume'"

@@ -84,6 +84,14 @@ def test_a_truncated_data_parquet_is_named_by_every_dataset_reader(capsys, tmp_p
     refused(capsys, DATASET_READERS[command](str(d), tmp_path), "data.parquet", "is damaged", "--resume")
 
 
+@pytest.mark.parametrize("command", list(DATASET_READERS))
+def test_a_data_parquet_that_does_not_match_its_manifest_is_named(capsys, tmp_path, dataset, command):
+    import pandas as pd
+    d = _copy(dataset, tmp_path / "d")
+    pd.read_parquet(d / "data.parquet").head(10).to_parquet(d / "data.parquet")
+    refused(capsys, DATASET_READERS[command](str(d), tmp_path), "data.parquet", "holds 10 rows, the manifest 40")
+
+
 @pytest.mark.parametrize("command", ["dataset info", "dataset generate --resume"])
 def test_a_truncated_part_of_an_unfinished_dataset_is_named(capsys, tmp_path, command):
     spec = DatasetSpec.from_dict(SPEC)

@@ -61,7 +61,8 @@ def campaign_status(run_dir: Any) -> dict[str, Any]:
     rec = path / "recommended.toml"
     problems = [f"{d} (stage {k})" for k, ds in damage.items() for d in ds]
     return {"name": spec.name, "run_dir": str(path), "state": state,
-            "problems": problems, "recover": recover_hint(path, manifest) if problems else None,
+            "problems": problems, "recover": recover_hint(path, manifest) if problems else
+            (recover_hint(path, manifest, "continue it") if state == "interrupted" else None),
             "stages": {k: {"status": "damaged" if k in damage else v.get("status"), "wall_s": v.get("wall_s")}
                        for k, v in manifest.get("stages", {}).items()},
             "best_verified": None if best is None else {"objective": best["objective"], "round": best["round"],

@@ -97,7 +97,8 @@ class RunFolder:
                              "versions": versions(), "machine": {"host": platform.node(), "cpus": os.cpu_count(),
                                                                  "platform": platform.platform()},
                              "stages": {}, "runs": []}
-        self._run = {"started": _now(), "pid": os.getpid(), "argv": sys.argv[1:], "status": "running"}
+        self._run = {"started": _now(), "pid": os.getpid(), "host": platform.node(), "argv": sys.argv[1:],
+                     "status": "running"}
         self.manifest.setdefault("runs", []).append(self._run)
 
     def open(self) -> None:
@@ -194,14 +195,29 @@ def run_state(run_dir: Path, manifest: dict[str, Any]) -> tuple[str, dict[str, l
     if damage:
         return "damaged", damage
     runs = manifest.get("runs") or []
-    return (str(runs[-1].get("status", "unknown")) if runs else "unknown"), {}
+    last = runs[-1] if runs else {}
+    status = str(last.get("status", "unknown"))
+    if status == "running" and last.get("host") == platform.node() and not _alive(last.get("pid")):
+        status = "interrupted"   # killed: its process is gone
+    return status, {}
 
 
-def recover_hint(run_dir: Path, manifest: dict[str, Any]) -> str:
-    """How to make a run folder's missing files again: its own command line with --resume."""
+def _alive(pid: Any) -> bool:
+    try:
+        os.kill(int(pid), 0)
+    except ProcessLookupError:
+        return False
+    except (PermissionError, TypeError, ValueError):   # alive under another user, or no pid recorded
+        return True
+    return True
+
+
+def recover_hint(run_dir: Path, manifest: dict[str, Any], what: str = "make them again") -> str:
+    """How to make a run folder's missing files again (or continue it): its own command line
+    with --resume."""
     argv = next((r.get("argv") for r in manifest.get("runs", []) if (r.get("argv") or [])[:2] == ["campaign", "run"]),
                 None)
     if argv:
         args = [a for a in argv if a != "--resume"]
-        return "make them again with 'webgear " + " ".join(args) + " --resume'"
-    return f"make them again with 'webgear campaign run CAMPAIGN --out {run_dir} --resume' (the run's campaign and options)"
+        return f"{what} with 'webgear " + " ".join(args) + " --resume'"
+    return f"{what} with 'webgear campaign run CAMPAIGN --out {run_dir} --resume' (the run's campaign and options)"

@@ -203,7 +203,12 @@ def load_dataset(path: str | os.PathLike[str], complete: bool = True) -> tuple[p
     store = Store(p)
     manifest = store.manifest()
     if store.complete():
-        return store.read_data(), manifest
+        df = store.read_data()
+        if len(df) != manifest.get("n_points"):
+            raise InputError(Problem("dataset", str(store.data_path), f"is damaged: it holds {len(df)} rows, the "
+                                     f"manifest {manifest.get('n_points')} points; delete data.parquet and run "
+                                     "'webgear dataset generate SPEC --resume' to compute it again"))
+        return df, manifest
     damage = store.damage(manifest)
     if damage and complete:
         raise InputError(Problem("dataset", str(p), damage))
