@@ -46,7 +46,6 @@ def read_run(run_dir: Any) -> tuple[Path, dict[str, Any], dict[str, Any]]:
     return path, manifest, saved
 
 
-
 def campaign_status(run_dir: Any) -> dict[str, Any]:
     """Stages done (status, wall time), the best verified design so far and the storage URL
     (without its password) of a run folder."""

@@ -23,7 +23,7 @@ class RunRecords:
 
     path: Path
     manifest: dict[str, Any]
-    saved: dict[str, Any]          # campaign.json: {"spec", "quick", "from_scratch"}
+    saved: dict[str, Any]          # campaign.json: {"spec" (the CampaignSpec), "quick", "from_scratch"}
     spec: Any                      # CampaignSpec
     baseline: dict[str, Any]
     rounds: list[dict[str, Any]]   # verification/rK.json, in round order
@@ -37,8 +37,9 @@ class RunRecords:
 
     @property
     def status(self) -> str:
-        runs = self.manifest.get("runs") or [{}]
-        return str(runs[-1].get("status", "unknown"))
+        """The run's state from its stages' files and its last run (``runfolder.run_state``)."""
+        from webgear.optimize.runfolder import run_state
+        return run_state(self.path, self.manifest)[0]
 
 
 def _json(path: Path) -> Any:
@@ -48,12 +49,11 @@ def _json(path: Path) -> Any:
 def load_run(run_dir: Any) -> RunRecords:
     """Read a campaign run folder (an ``InputError`` when it is not one, or when a done stage's
     files are missing or changed: the report of a damaged run would show what is not there)."""
-    from webgear.optimize.campaign_status import read_run, spec_from_saved
+    from webgear.optimize.campaign_status import read_run
     from webgear.optimize.runfolder import recover_hint, run_state
     path, manifest, saved = read_run(run_dir)
-    saved = read_json(path / "campaign.json", "run_dir")
-    spec = spec_from_saved(saved["spec"])
-    state, damage = run_state(path, manifest)
+    spec = saved["spec"]
+    _, damage = run_state(path, manifest)
     if damage:
         what = "; ".join(d for ds in damage.values() for d in ds)
         raise InputError(Problem("run_dir", str(path), f"is damaged: {what}; {recover_hint(path, manifest)}"))
