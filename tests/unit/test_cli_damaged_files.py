@@ -23,6 +23,8 @@ DATASET_READERS = {
     "dataset harmonic": lambda d, tmp: ["dataset", "harmonic", d, "--workers", "1", "--json"],
     "train bearing": lambda d, tmp: ["train", "bearing", "--data", d, "--out", str(tmp / "m.pt"), "--json"],
     "train response": lambda d, tmp: ["train", "response", "--data", d, "--out", str(tmp / "m.pt"), "--json"],
+    "dataset generate --resume": lambda d, tmp: ["dataset", "generate", _spec_file(tmp), "--out", d, "--resume",
+                                                 "--in-process", "--json"],
 }
 # every command that reads a campaign run folder
 RUN_READERS = {
@@ -33,6 +35,12 @@ RUN_READERS = {
                                              "--json"],
 }
 READERS = {**DATASET_READERS, **RUN_READERS}
+
+
+def _spec_file(tmp: Path) -> str:
+    f = tmp / "spec.toml"
+    f.write_text(_toml(SPEC))
+    return str(f)
 
 
 def refused(capsys, argv, *words):
@@ -128,7 +136,7 @@ def test_a_complete_dataset_without_its_data_says_damaged_and_resume_makes_it_ag
 
 @pytest.mark.parametrize("command", list(READERS))
 def test_a_missing_folder_is_said_not_to_exist(capsys, tmp_path, command):
-    words = ("nothing to resume", "does not exist") if command == "campaign run --resume" else ("does not exist",)
+    words = ("nothing to resume", "does not exist") if command.endswith("--resume") else ("does not exist",)
     refused(capsys, READERS[command](str(tmp_path / "nowhere"), tmp_path), *words)
     assert not (tmp_path / "nowhere").exists()
 

@@ -25,7 +25,7 @@ from ..space import Categorical
 from .executors import LocalPoolExecutor, TaskLost
 from .sampling import given_strata, sample
 from .spec import DatasetSpec
-from .store import Store
+from .store import Store, load_dataset
 from .worker import Chunk, evaluate_chunk
 
 
@@ -92,7 +92,7 @@ def generate(spec: DatasetSpec, out: str | Path, executor: Any = None, resume: b
     if manifest is None:
         store.check_new(overwrite)   # refused here: nothing is touched before the executor is up
     elif store.complete():
-        data = store.read_data()
+        data = load_dataset(store.path)[0]   # read back whole, and checked against the manifest
         return GenerateResult(store.path, spec.n_points, 0, len(chunks), int((data["status"] != "ok").sum()),
                               time.perf_counter() - t0, data)
     executor = executor if executor is not None else LocalPoolExecutor()
