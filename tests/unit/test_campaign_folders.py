@@ -18,7 +18,9 @@ DAMAGE = {
     "truncated": lambda f: f.write_bytes(f.read_bytes()[: f.stat().st_size // 2]),
 }
 FILES = {"summary.json": "finish", "verification.csv": "finish", "verification/r0.json": "verify-r0",
-         "baseline.json": "baseline"}
+         "baseline.json": "baseline", "optuna.journal": "search-r0"}
+# the journal grows after its stage (verified trials, workers): only its presence is checked
+CASES = [(name, damage) for name in FILES for damage in DAMAGE if not (name == "optuna.journal" and damage != "deleted")]
 
 
 @pytest.fixture
@@ -26,8 +28,7 @@ def run_copy(campaign_run, tmp_path):
     return shutil.copytree(campaign_run.run_dir, tmp_path / "run")
 
 
-@pytest.mark.parametrize("damage", list(DAMAGE))
-@pytest.mark.parametrize("name", list(FILES))
+@pytest.mark.parametrize("name, damage", CASES)
 def test_a_damaged_run_is_not_reported_complete(capsys, tmp_path, run_copy, name, damage):
     DAMAGE[damage](run_copy / name)
     code, out, err = run_cli(capsys, ["campaign", "status", str(run_copy), "--json"])

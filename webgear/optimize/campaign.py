@@ -167,8 +167,8 @@ class Runner:
         self.stage, self.t0 = stage, self.folder.start(stage)
         return True
 
-    def _end(self, info: dict[str, Any], files: tuple[str, ...] = ()) -> None:
-        self.folder.finish(self.stage, self.t0, info, files)
+    def _end(self, info: dict[str, Any], files: tuple[str, ...] = (), kept: tuple[str, ...] = ()) -> None:
+        self.folder.finish(self.stage, self.t0, info, files, kept)
         self.stage = self.t0 = None
 
     def executor(self) -> Any:
@@ -355,7 +355,12 @@ class Runner:
                 run_trials(study, min(b.trials, done + b.batch_size), evaluate_batch, b.batch_size, progress=False)
         finally:
             bar.close()
-        self._end({"study": name, "trials": _complete(study), "best": _best_trial(study)})
+        journal = ()
+        if self.spec.storage.kind == "journal":
+            from .storage import journal_path
+            path = journal_path(self.spec.storage, self.folder.path)
+            journal = (str(path.relative_to(self.folder.path)),) if self.folder.path in path.parents else ()
+        self._end({"study": name, "trials": _complete(study), "best": _best_trial(study)}, kept=journal)
         return study
 
 

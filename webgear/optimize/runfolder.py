@@ -143,10 +143,12 @@ class RunFolder:
         self.save()
         return time.perf_counter()
 
-    def finish(self, stage: str, t0: float, info: dict[str, Any] | None = None, files: tuple[str, ...] = ()) -> None:
-        """Mark ``stage`` done, recording the size and SHA-256 of the ``files`` it made."""
+    def finish(self, stage: str, t0: float, info: dict[str, Any] | None = None, files: tuple[str, ...] = (),
+               kept: tuple[str, ...] = ()) -> None:
+        """Mark ``stage`` done, recording the size and SHA-256 of the ``files`` it made, and the
+        files ``kept`` that later work adds to (the optuna journal): those must only be there."""
         st = self.manifest["stages"][stage]
-        st["files"] = {name: _stamp(self.path / name) for name in files}
+        st["files"] = {**{name: _stamp(self.path / name) for name in files}, **{name: {"kept": True} for name in kept}}
         st["status"], st["finished"] = "done", _now()
         st["wall_s"] = round(st.get("wall_s", 0.0) + time.perf_counter() - t0, 3)
         st["info"] = info or {}
@@ -181,6 +183,8 @@ def stage_damage(run_dir: Path, stage: dict[str, Any]) -> list[str]:
         f = Path(run_dir) / name
         if not f.is_file():
             out.append(f"{name} is missing")
+        elif want.get("kept"):
+            continue
         elif f.stat().st_size != want.get("bytes") or _stamp(f)["sha256"] != want.get("sha256"):
             out.append(f"{name} has changed since the stage wrote it ({f.stat().st_size} bytes, not "
                        f"{want.get('bytes')})")
