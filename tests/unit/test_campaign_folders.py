@@ -92,3 +92,30 @@ def test_a_killed_run_is_interrupted_not_running(capsys, run_copy):
     st = json.loads(out)
     assert st["state"] == "interrupted" and st["problems"] == []
     assert st["recover"] == f"continue it with 'webgear campaign run located --quick --out {run_copy} --resume'"
+
+
+@pytest.mark.parametrize("form", ["--storage", "--storage --study"])
+def test_the_worker_joins_by_another_storage_url(capsys, tmp_path, run_copy, form):
+    """The run's study copied onto a database (sqlite here), reached with --storage (and under
+    another name, with --study): the worker completes the raised budget there."""
+    import optuna
+
+    from webgear.optimize.storage import journal_path
+    from webgear.optimize.specs import StorageSpec
+    m = json.loads((run_copy / "manifest.json").read_text())
+    m["current_search"]["budget"] += 8
+    (run_copy / "manifest.json").write_text(json.dumps(m))
+    url = f"sqlite:///{tmp_path / 'db.sqlite'}"
+    name = m["current_search"]["study"] if form == "--storage" else "other"
+    journal = optuna.storages.JournalStorage(optuna.storages.journal.JournalFileBackend(
+        str(journal_path(StorageSpec(), run_copy))))
+    optuna.copy_study(from_study_name=m["current_search"]["study"], from_storage=journal, to_storage=url,
+                      to_study_name=name)
+    argv = ["campaign", "worker", str(run_copy), "--storage", url, "--json"] + (
+        ["--study", name] if form != "--storage" else [])
+    code, out, err = run_cli(capsys, argv)
+    assert code == 0, err
+    res = json.loads(out)
+    assert res["study"] == name and res["complete"] == m["current_search"]["budget"] and res["evaluated"] == 8
+    refused(capsys, ["campaign", "worker", str(run_copy), "--storage", url, "--study", "missing"], "--study",
+            "is not a study on that storage", name)

@@ -92,7 +92,15 @@ def join_worker(run_dir: Any, storage: str | None = None, study: str | None = No
         spec = replace(spec, storage=StorageSpec(kind="rdb", url=storage))
     st = open_storage(spec.storage, path)
     name = study or cur["study"]
-    s = optuna.load_study(study_name=name, storage=st)
+    try:
+        s = optuna.load_study(study_name=name, storage=st)
+    except KeyError:   # optuna: no such study on this storage
+        from .storage import close_storage
+        names = sorted(x.study_name for x in optuna.get_all_study_summaries(st, include_best_trial=False))
+        close_storage(st)
+        raise InputError(Problem("--study" if study else "--storage", name if study else _shown(spec.storage, path),
+                                 f"{'is not a study' if study else f'holds no study {name!r}'} on that storage "
+                                 f"(its studies: {', '.join(names) or 'none'})")) from None
     surrogate = bundled_response() if cur["surrogate"] in (None, "shipped") else load_response(path / cur["surrogate"])
     sr = cur["search"]
     spec_r = replace(spec, search=replace(spec.search, bounds={k: tuple(v) for k, v in sr["bounds"].items()},
