@@ -3,6 +3,7 @@ existing output is touched, every output path of a command is checked against th
 refused run writes nothing, and --resume with nothing to resume is refused. One test per kind
 of input, over every entry point that takes it."""
 
+import json
 from pathlib import Path
 
 import pandas as pd
@@ -152,3 +153,10 @@ def test_an_unused_storage_variable_is_said(tmp_path, capsys, monkeypatch):
     from webgear.optimize.storage import StorageNotUsedWarning
     with pytest.warns(StorageNotUsedWarning), pytest.raises(InputError, match="is a file"):
         webgear.campaign("located", out=f, quick=True, progress=False)
+    # the worker of a journal run says the same (here before it finds no search in the folder)
+    run = tmp_path / "run"
+    run.mkdir()
+    (run / "manifest.json").write_text('{"format": "webgear-campaign/1", "stages": {}, "runs": []}')
+    (run / "campaign.json").write_text(json.dumps({"spec": webgear.load_campaign(LOCATED, quick=True).to_dict()}))
+    err = refused(capsys, ["campaign", "worker", str(run)], "has no search running")
+    assert "webgear: warning: WEBGEAR_STORAGE_URL is set but not used" in err and "secret" not in err

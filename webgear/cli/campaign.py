@@ -5,7 +5,8 @@ from __future__ import annotations
 import argparse
 import sys
 import warnings
-from typing import Any
+from contextlib import contextmanager
+from typing import Any, Iterator
 
 from .common import Refusals, emit_json, print_table
 
@@ -40,15 +41,23 @@ def _quiet_optuna() -> None:
     optuna.logging.set_verbosity(optuna.logging.WARNING)   # the progress bars say what its INFO lines say
 
 
-def _run(args: argparse.Namespace) -> int:
-    from webgear.optimize.campaign import StorageNotUsedWarning, run_campaign
-    _quiet_optuna()
+@contextmanager
+def _storage_warnings() -> Iterator[None]:
+    """Within the block, a ``StorageNotUsedWarning`` is one ``webgear: warning:`` line on stderr."""
+    from webgear.optimize.storage import StorageNotUsedWarning
     with warnings.catch_warnings():
         shown = warnings.showwarning
         warnings.simplefilter("always", StorageNotUsedWarning)
         warnings.showwarning = lambda message, category, *a, **k: (  # one line, not a source excerpt
             print(f"webgear: warning: {message}", file=sys.stderr) if issubclass(category, StorageNotUsedWarning)
             else shown(message, category, *a, **k))
+        yield
+
+
+def _run(args: argparse.Namespace) -> int:
+    from webgear.optimize.campaign import run_campaign
+    _quiet_optuna()
+    with _storage_warnings():
         result = run_campaign(args.config, out=args.out, resume=args.resume, quick=args.quick,
                               from_scratch=args.from_scratch, progress=not args.json, storage=args.storage)
     if args.json:
@@ -123,7 +132,8 @@ def _worker(args: argparse.Namespace) -> int:
     r.needs("--study", bool(args.study) and not args.storage, "--storage",
             "without it the study is the run folder's own current study")
     r.done()
-    out = join_worker(args.run_dir, storage=args.storage, study=args.study, progress=not args.json)
+    with _storage_warnings():
+        out = join_worker(args.run_dir, storage=args.storage, study=args.study, progress=not args.json)
     if args.json:
         emit_json(out)
     else:

@@ -79,17 +79,20 @@ def join_worker(run_dir: Any, storage: str | None = None, study: str | None = No
     from webgear.surrogates.response_io import bundled_response, load_response
     from .problem import SearchProblem
     from .search import make_batch_evaluator
-    from .storage import open_storage
+    from .storage import open_storage, warn_unused_env
     from .workers import run_trials
     path, manifest, saved = read_run(run_dir)
     spec = saved["spec"]
+    if storage is not None:
+        from .specs import StorageSpec
+        from .storage import check_no_password
+        check_no_password(storage, "--storage")
+        spec = replace(spec, storage=StorageSpec(kind="rdb", url=storage))
+    warn_unused_env(spec.storage)
     cur = manifest.get("current_search")
     if cur is None:
         raise InputError(Problem("run_dir", str(path), "has no search running or done yet: start the campaign first "
                                  "(webgear campaign run)"))
-    if storage is not None:
-        from .specs import StorageSpec
-        spec = replace(spec, storage=StorageSpec(kind="rdb", url=storage))
     st = open_storage(spec.storage, path)
     name = study or cur["study"]
     try:
