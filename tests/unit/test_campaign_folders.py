@@ -119,3 +119,19 @@ def test_the_worker_joins_by_another_storage_url(capsys, tmp_path, run_copy, for
     assert res["study"] == name and res["complete"] == m["current_search"]["budget"] and res["evaluated"] == 8
     refused(capsys, ["campaign", "worker", str(run_copy), "--storage", url, "--study", "missing"], "--study",
             "is not a study on that storage", name)
+
+
+def test_a_run_made_before_files_were_recorded_is_checked_by_its_stages_files(capsys, run_copy):
+    m = json.loads((run_copy / "manifest.json").read_text())
+    for st in m["stages"].values():
+        st.pop("files")
+    (run_copy / "manifest.json").write_text(json.dumps(m))
+    code, out, _ = run_cli(capsys, ["campaign", "status", str(run_copy), "--json"])
+    assert json.loads(out)["state"] == "complete"
+    (run_copy / "summary.json").write_text('{"baseline": ')
+    (run_copy / "verification" / "r0.csv").unlink()
+    code, out, _ = run_cli(capsys, ["campaign", "status", str(run_copy), "--json"])
+    st = json.loads(out)
+    assert st["state"] == "damaged" and st["stages"]["finish"]["status"] == "damaged"
+    assert st["problems"] == ["verification/r0.csv is missing (stage verify-r0)",
+                              "summary.json is damaged: truncated JSON (Expecting value, line 1 column 14) (stage finish)"]

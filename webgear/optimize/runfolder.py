@@ -132,7 +132,7 @@ class RunFolder:
 
     def damage(self, stage: str) -> list[str]:
         """What is wrong with the files a done stage made: 'NAME is missing' or 'NAME has changed'."""
-        return stage_damage(self.path, self.manifest["stages"].get(stage, {}))
+        return stage_damage(self.path, stage, self.manifest["stages"].get(stage, {}))
 
     def info(self, stage: str) -> dict[str, Any]:
         return self.manifest["stages"].get(stage, {}).get("info", {})
@@ -174,20 +174,48 @@ def _stamp(path: Path) -> dict[str, Any]:
     return {"bytes": path.stat().st_size, "sha256": hashlib.sha256(path.read_bytes()).hexdigest()}
 
 
-def stage_damage(run_dir: Path, stage: dict[str, Any]) -> list[str]:
-    """What is wrong with the files a done stage recorded (none when it is not done)."""
+def stage_damage(run_dir: Path, name: str, stage: dict[str, Any]) -> list[str]:
+    """What is wrong with the files a done stage recorded (none when it is not done). A stage of
+    a run made before the files were recorded is checked by the files its kind makes: there,
+    readable."""
     if stage.get("status") != "done":
         return []
+    if "files" not in stage:
+        return _unrecorded_damage(run_dir, name, stage.get("info") or {})
     out = []
-    for name, want in (stage.get("files") or {}).items():
-        f = Path(run_dir) / name
+    for file, want in (stage.get("files") or {}).items():
+        f = Path(run_dir) / file
         if not f.is_file():
-            out.append(f"{name} is missing")
+            out.append(f"{file} is missing")
         elif want.get("kept"):
             continue
         elif f.stat().st_size != want.get("bytes") or _stamp(f)["sha256"] != want.get("sha256"):
-            out.append(f"{name} has changed since the stage wrote it ({f.stat().st_size} bytes, not "
+            out.append(f"{file} has changed since the stage wrote it ({f.stat().st_size} bytes, not "
                        f"{want.get('bytes')})")
+    return out
+
+
+def _unrecorded_damage(run_dir: Path, name: str, info: dict[str, Any]) -> list[str]:
+    from webgear.physics.fileio import read_csv, read_json
+    kind, _, r = name.partition("-r")
+    files = {"surrogate": [info.get("file")] if info.get("source") == "trained" else [],
+             "baseline": ["baseline.json", "verification/baseline.csv"],
+             "verify": [f"verification/r{r}.json", f"verification/r{r}.csv"], "train": [f"surrogate-r{r}.pt"],
+             "finish": ["summary.json", "verification.csv"] + (["recommended.toml"] if info.get("recommended") else [])
+             }.get(kind, [])
+    out = []
+    for file in filter(None, files):
+        f = Path(run_dir) / file
+        if not f.is_file():
+            out.append(f"{file} is missing")
+            continue
+        try:
+            if f.suffix == ".json":
+                read_json(f)
+            elif f.suffix == ".csv":
+                read_csv(f)
+        except InputError as err:
+            out.append(f"{file} {err.problems[0].allowed.split(';')[0]}")
     return out
 
 
@@ -195,7 +223,7 @@ def run_state(run_dir: Path, manifest: dict[str, Any]) -> tuple[str, dict[str, l
     """The state of a run folder from its stages' files, and what is wrong with each damaged
     stage: "damaged" when a done stage's files are missing or changed, else the last run's
     status ("complete", "interrupted", "running", "no feasible design")."""
-    damage = {k: d for k, v in manifest.get("stages", {}).items() if (d := stage_damage(run_dir, v))}
+    damage = {k: d for k, v in manifest.get("stages", {}).items() if (d := stage_damage(run_dir, k, v))}
     if damage:
         return "damaged", damage
     runs = manifest.get("runs") or []
