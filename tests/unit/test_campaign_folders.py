@@ -20,7 +20,8 @@ DAMAGE = {
 FILES = {"summary.json": "finish", "verification.csv": "finish", "verification/r0.json": "verify-r0",
          "baseline.json": "baseline", "optuna.journal": "search-r0"}
 # the journal grows after its stage (verified trials, workers): only its presence is checked
-CASES = [(name, damage) for name in FILES for damage in DAMAGE if not (name == "optuna.journal" and damage != "deleted")]
+CASES = [(name, damage) for name in FILES for damage in DAMAGE
+         if not (name == "optuna.journal" and damage != "deleted")]
 
 
 @pytest.fixture
@@ -133,5 +134,6 @@ def test_a_run_made_before_files_were_recorded_is_checked_by_its_stages_files(ca
     code, out, _ = run_cli(capsys, ["campaign", "status", str(run_copy), "--json"])
     st = json.loads(out)
     assert st["state"] == "damaged" and st["stages"]["finish"]["status"] == "damaged"
-    assert st["problems"] == ["verification/r0.csv is missing (stage verify-r0)",
-                              "summary.json is damaged: truncated JSON (Expecting value, line 1 column 14) (stage finish)"]
+    assert st["problems"] == [
+        "verification/r0.csv is missing (stage verify-r0)",
+        "summary.json is damaged: truncated JSON (Expecting value, line 1 column 14) (stage finish)"]

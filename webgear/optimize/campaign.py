@@ -520,7 +520,8 @@ class Runner:
         for tag in ["baseline"] + [f"r{r}" for r in range(self.spec.budget.refine_rounds + 1)]:
             f = self.folder.file(f"verification/{tag}.csv")
             if f.exists():
-                parts.append(read_csv(f, "--out", "delete it and run the campaign again with --resume").assign(stage=tag))
+                table = read_csv(f, "--out", "delete it and run the campaign again with --resume")
+                parts.append(table.assign(stage=tag))
         if parts:
             with atomic_output(self.folder.file("verification.csv"), overwrite=True) as tmp:
                 pd.concat(parts, ignore_index=True).to_csv(tmp, index=False)
