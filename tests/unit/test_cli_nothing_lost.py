@@ -160,3 +160,13 @@ def test_an_unused_storage_variable_is_said(tmp_path, capsys, monkeypatch):
     (run / "campaign.json").write_text(json.dumps({"spec": webgear.load_campaign(LOCATED, quick=True).to_dict()}))
     err = refused(capsys, ["campaign", "worker", str(run)], "has no search running")
     assert "webgear: warning: WEBGEAR_STORAGE_URL is set but not used" in err and "secret" not in err
+
+
+@pytest.mark.parametrize("where", ["an existing file", "a path under a file"])
+def test_the_python_generate_refuses_a_file_for_its_folder(tmp_path, where):
+    f = tmp_path / "file"
+    f.write_text("keep me")
+    out = f if where == "an existing file" else f / "x"
+    with pytest.raises(InputError, match="is a file" if where == "an existing file" else "is not a folder"):
+        generate(DatasetSpec.from_dict(SPEC), out, InProcessExecutor(), progress=False)
+    assert f.read_text() == "keep me"

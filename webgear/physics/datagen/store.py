@@ -31,7 +31,7 @@ from .. import __version__
 from ..fingerprint import PHYSICS_MODEL_VERSION
 from ..errors import InputError, Problem
 from ..space import Continuous
-from ..fileio import atomic_output, folder_manifest, git_revision, read_parquet
+from ..fileio import atomic_output, folder_manifest, git_revision, output_problem, read_parquet
 
 FORMAT = "webgear-dataset/1"
 
@@ -120,9 +120,11 @@ class Store:
 
     # --- creation -----------------------------------------------------------------------
     def check_new(self, overwrite: bool) -> None:
-        """Refuse a new dataset in a folder that is a file, or holds something, without ``overwrite``."""
-        if self.path.exists() and not self.path.is_dir():
-            raise InputError(Problem("output", str(self.path), "is a file; give a folder path"))
+        """Refuse a new dataset in a folder that is a file or cannot be written (the one check of an
+        output folder, ``fileio.output_problem``), or holds something, without ``overwrite``."""
+        problem = output_problem(self.path, folder=True, force=True)
+        if problem:
+            raise InputError(Problem("output", str(self.path), problem))
         if self.path.exists() and any(self.path.iterdir()) and not overwrite:
             raise InputError(Problem("output", str(self.path), "exists already; pass resume (--resume) to "
                                      "continue it or overwrite (--force) to replace it"))
