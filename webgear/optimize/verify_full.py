@@ -112,7 +112,7 @@ def _value_of(design: Any, dotted: str) -> float:
 
 def solve_task(task: Mapping[str, Any]) -> dict[str, Any]:
     """Worker side: one candidate's scenarios in one batch (plain data in and out)."""
-    from webgear.physics.datagen.response import _single_threaded
+    from webgear.physics.datagen.response_run import single_threaded
     from webgear.physics.datagen.response_run import evaluate_points
     from webgear.physics.design import Design
     from webgear.physics.dynamics.settings import ModelOptions
@@ -120,7 +120,7 @@ def solve_task(task: Mapping[str, Any]) -> dict[str, Any]:
     bearing = BEARINGS[task["bearing"]]
     options = ModelOptions(**{**OPTIONS_DEFAULTS, **task["options"]})
     options = options.updated(bearing=load_target(bearing) if ":" in bearing else bearing)
-    _single_threaded()   # after loading a learned bearing: it imports torch
+    single_threaded()   # after loading a learned bearing: it imports torch
     design = Design.from_dict(task["design"])
     values = {k: np.asarray(v) for k, v in task["columns"].items()}
     out = evaluate_points(design, values, options, SolverSettings(**task["solver"]), OUTPUTS)

@@ -82,7 +82,7 @@ def _solve_into(models: list, where: list[int], settings: Any, solve: Any, cols:
                 status[i], error[i] = "failed", "non-finite output of an ok solve: dlc_1"
 
 
-def _single_threaded() -> None:
+def single_threaded() -> None:
     """In a worker process of a pool the pool is the parallelism: one numba thread each (two
     workers with two kernel threads each would fight over 2 cores), and one torch thread when a
     learned bearing brought torch in (its fast path is NumPy, but any torch call stays serial)."""
@@ -108,7 +108,7 @@ def make_full(settings: Mapping[str, Any]) -> Any:
 
     def run(values: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
         options = opts_of()   # first: loading a learned bearing imports torch
-        _single_threaded()
+        single_threaded()
         return evaluate_points(base, values, options, sol, outputs)
 
     return Evaluator("dynamics.full", DesignSpace(DOMAIN), outputs, resolved, run, GROUPS,
