@@ -193,7 +193,13 @@ def _outputs(a: Any, u: np.ndarray, contact: np.ndarray, engaged: np.ndarray, st
     """The static outputs of the solved rows ``u`` in their final states."""
     b = a.half_backlash_m
     status[(status == 0) & ~np.any(contact == 1, axis=1)] = 3
-    delta = u @ a.h.T
+    # the mesh deflections h_i u, summed in one fixed order for every row: a BLAS product
+    # rounds a row alone, in a block's tail or inside a block differently, and the deflections'
+    # cancellation against the separations turned that into 1e-12 of a mesh force and 3e-6 of
+    # a near-zero mean-load imbalance that depended on the batch (measured)
+    delta = np.zeros((len(u), a.h.shape[0]))
+    for j in range(u.shape[1]):
+        delta += u[:, j, None] * a.h[:, j]
     F = km * (delta - e - contact * b) * (contact != 0)
     total = F.sum(axis=1)
     with np.errstate(invalid="ignore", divide="ignore"):
