@@ -31,12 +31,17 @@ from webgear.physics.errors import InputError, Problem
 from webgear.physics.space import Continuous
 
 from .model import MLPSurrogate
+from .response_net import NumpyEnsemble
 
 INPUTS = ("ld", "eccentricity", "cavitation")
 OUTPUTS = ["sommerfeld", "attitude_rad", "Kxx", "Kxy", "Kyx", "Kyy", "Cxx", "Cxy", "Cyx", "Cyy"]
 GROUPS = {"K": ["Kxx", "Kxy", "Kyx", "Kyy"], "C": ["Cxx", "Cxy", "Cyx", "Cyy"]}
 BUNDLED = "bearing_reynolds.pt"
 ENGINES = ("numpy", "torch")
+NUMPY_BLOCK = 8
+"""Rows of every product of the NumPy forward pass: few, for the one-point queries of a bearing
+search (measured on the 2-core machine: ~0.2 ms a point against ~0.1-0.2 ms in unpadded products;
+10,000 points in ~0.1 s against ~0.45 s in the earlier broadcast products)."""
 
 
 class SurrogateRangeWarning(UserWarning):
@@ -138,8 +143,9 @@ class BearingSurrogate:
         ``engine="numpy"``: the same float64 forward pass as the torch model's
         (``MLPSurrogate.predict_mean_std``) in NumPy on a copy of its weights kept here. A bearing
         search asks for one point at a time, ~20 times per model, where torch's per-call cost
-        (~6 ms per batched product on 2 cores) is the whole cost; NumPy answers in ~0.1 ms and
-        equals torch to rounding (``test_surrogate_bearing_numpy``: 1e-12 relative).
+        (~6 ms per batched product on 2 cores) is the whole cost; NumPy answers in ~0.2 ms and
+        equals torch to rounding (``test_surrogate_bearing_numpy``). Both paths give a point the
+        same answer whatever the points queried with it (``test_response_batch_invariance``).
         ``engine="torch"``: the model's own path. None: this surrogate's ``engine``.
         """
         engine = self.engine if engine is None else engine
@@ -151,23 +157,17 @@ class BearingSurrogate:
         x = m.scaler_.transform({k: X[k] for k in m.space.names})
         if x.shape[0] == 0:
             return np.empty((0, len(OUTPUTS))), np.empty((0, len(OUTPUTS)))
-        layers = self._numpy_layers()
-        x = np.broadcast_to(x, (layers[0][0].shape[0],) + x.shape)
-        for i, (w, b) in enumerate(layers):
-            x = b + x @ w
-            if i < len(layers) - 1:
-                x = x / (1.0 + np.exp(-x))   # SiLU x sigmoid(x), as torch.nn.functional.silu
-        Ym = m.transform_.inverse(x)
+        Ym = m.transform_.inverse(self._numpy_net()(x))
         std = Ym.std(axis=0, ddof=1) if Ym.shape[0] > 1 else np.zeros(Ym.shape[1:])
         return Ym.mean(axis=0), std * m.std_scale_
 
-    def _numpy_layers(self) -> list[tuple[np.ndarray, np.ndarray]]:
-        # float64 copies of the float32 weights (exact), as the model's own float64 prediction
-        if getattr(self, "_layers", None) is None:
-            net = self.model.net_
-            self._layers = [(w.detach().double().numpy().copy(), b.detach().double().numpy().copy())
-                            for w, b in zip(net.weights, net.biases)]
-        return self._layers
+    def _numpy_net(self) -> NumpyEnsemble:
+        # float64 copies of the float32 weights (exact), as the model's own float64 prediction,
+        # in blocks of NUMPY_BLOCK rows (every BLAS call of one shape: a point's answer does not
+        # depend on the points queried with it; NumpyEnsemble.__call__)
+        if getattr(self, "_net", None) is None:
+            self._net = NumpyEnsemble.from_torch(self.model.net_, block=NUMPY_BLOCK)
+        return self._net
 
     def _raise(self, ld: np.ndarray, e: np.ndarray, cavitation: str) -> None:
         problems = []

@@ -29,7 +29,7 @@ from webgear.physics.space import DesignSpace
 from .ensemble import EnsembleMLP, train_ensemble
 from .transforms import InputScaler, OutputTransform, choose_transforms
 
-BLOCK = 2048      # rows per forward pass in prediction
+BLOCK = 256       # rows of every forward pass in prediction (see _members)
 COVERAGE = 0.95  # fraction of validation errors inside 2 calibrated standard deviations
 
 
@@ -145,18 +145,32 @@ class MLPSurrogate:
             raise InputError(Problem("surrogate", "unfitted", "must be fitted (fit) or loaded (load) first"))
 
     def _members(self, F: np.ndarray) -> np.ndarray:
-        # blocks of a few thousand rows keep each layer's activations in cache: on a CPU that is
-        # ~2.5x faster than one pass over 100,000 rows
         # Prediction runs in float64 on an exact copy of the float32 weights: the answer is then
         # a smooth function of the inputs to rounding (float32 noise of ~1e-7 in ln S stalls a
         # root find that asks for 1e-8), at ~25 % of the float32 speed.
+        # Every forward pass takes exactly BLOCK rows, the last block padded with zero rows, in a
+        # tensor of its own, on one thread: the batched products then have one shape, so a row
+        # is computed with the same arithmetic alone, in a block's tail or inside a block (BLAS
+        # picks its kernels, and the order of a row's sums, from the shape and the threads).
         if getattr(self, "_net64", None) is None:
             self._net64 = copy.deepcopy(self.net_).double()
-        Ft = torch.as_tensor(F, dtype=torch.float64)
-        if len(Ft) == 0:
+        Ft = torch.as_tensor(np.asarray(F, dtype=np.float64))
+        n = len(Ft)
+        if n == 0:
             return np.empty((self.members, 0, len(self.outputs_)))
-        with torch.no_grad():
-            Z = torch.cat([self._net64(Ft[i:i + BLOCK]) for i in range(0, len(Ft), BLOCK)], dim=1)
+        threads = torch.get_num_threads()
+        torch.set_num_threads(1)
+        try:
+            with torch.no_grad():
+                parts = []
+                for i in range(0, n, BLOCK):
+                    r = min(BLOCK, n - i)
+                    x = torch.zeros(BLOCK, Ft.shape[1], dtype=torch.float64)
+                    x[:r] = Ft[i:i + r]
+                    parts.append(self._net64(x)[:, :r])
+                Z = torch.cat(parts, dim=1)
+        finally:
+            torch.set_num_threads(threads)
         return self.transform_.inverse(Z.numpy())
 
     def _mean_std(self, F: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

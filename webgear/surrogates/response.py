@@ -276,13 +276,12 @@ class ResponseSurrogate:
         Z = (logs - self.exact_mean_) / self.exact_scale_
         S = ((np.asarray(statics["static_mesh_share_1"], float) - self.static_mean_) / self.static_scale_)[:, None]
         Z = np.hstack([Z, S])
-        return np.hstack([self.encoder.features(cols, checked), np.nan_to_num(Z, nan=0.0, posinf=0.0, neginf=0.0)
-                          .astype(np.float32)])
+        return np.hstack([self.encoder.features(cols, checked), np.nan_to_num(Z, nan=0.0, posinf=0.0, neginf=0.0)])
 
     def predict_all_features(self, F: np.ndarray, offsets: np.ndarray | None = None) -> np.ndarray:
         """Ensemble mean on ready-made features (``_features``) and static offsets (``_offsets``;
         None: zero): for baselines on the same inputs."""
-        return self._mean_std(np.asarray(F, dtype=np.float32), offsets)[0]
+        return self._mean_std(np.asarray(F, dtype=np.float64), offsets)[0]
 
     def _mean_std(self, F: np.ndarray, offsets: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
         return self._ensemble(self.reg_, self.transform_, self.std_scale_, F, offsets)

@@ -142,7 +142,7 @@ class ResponseEncoder:
         return out
 
     def features(self, values: Mapping[str, Any], checked: bool = False) -> np.ndarray:
-        """Rows of network features in [-1, 1] (float32); values outside the space are refused
+        """Rows of network features in [-1, 1] (float64); values outside the space are refused
         (``checked=True``: the caller has run ``check`` on these values already)."""
         if not checked:
             self.check(values)
@@ -152,10 +152,10 @@ class ResponseEncoder:
             if isinstance(v, Categorical):
                 raw = values[v.name]
                 idx = np.full(n, v.levels.index(raw)) if isinstance(raw, str) else v.index(raw)
-                cols.append(np.eye(len(v.levels), dtype=np.float32)[idx] * 2.0 - 1.0)
+                cols.append(np.eye(len(v.levels))[idx] * 2.0 - 1.0)
             else:
                 u = v.to_unit(np.broadcast_to(np.asarray(values[v.name], dtype=float), (n,)))
-                cols.append((2.0 * u - 1.0).astype(np.float32)[:, None])
+                cols.append((2.0 * u - 1.0)[:, None])
         return np.hstack(cols)
 
 

@@ -400,7 +400,7 @@ class HarmonicResponseSurrogate(ResponseSurrogate):
     def _features(self, cols, exact, statics, checked=False):
         F = super()._features(cols, exact, statics, checked)
         Z = (self._hb_features(self._hb_now) - self.hb_mean_) / self.hb_scale_
-        return np.hstack([F, np.nan_to_num(Z, nan=0.0, posinf=0.0, neginf=0.0).astype(np.float32)])
+        return np.hstack([F, np.nan_to_num(Z, nan=0.0, posinf=0.0, neginf=0.0)])
 
     def _offsets(self, st):
         out = super()._offsets(st)

@@ -19,9 +19,17 @@ members on both sides of a bound still says how unsure the model is: a projectio
 onto the values it can take, never of an input. Every latent column is standardised on the
 training rows.
 
-Prediction runs the stacked ensemble weights in numpy (float32, blocks of ``BLOCK`` rows that
-stay in cache): for nets of this size that is faster than torch's per-call overhead and needs
-no torch at all once the weights are read.
+Prediction runs the stacked ensemble weights in numpy, in float64 on exact copies of the
+float32 weights (blocks of ``BLOCK`` rows that stay in cache): for nets of this size that is
+faster than torch's per-call overhead and needs no torch at all once the weights are read.
+float64, not float32, because a design's prediction must not depend on the batch it sits in:
+BLAS computes a row alone, a row in the tail of a block and a row inside a block with different
+kernels (another order of the sums, FMA or not), and another CPU picks other kernels again. In
+float32 that moved a prediction by up to 1e-7 relative (a campaign's recorded objective was not
+the design's prediction alone); in float64 any order of the sums agrees to ~1e-15, so a
+prediction is the same to 1e-12 whatever its batch, its position in it or the machine
+(``tests/unit/test_response_batch_invariance.py``). The cost, measured in ``docs/response.md``:
+the networks take about 3x longer than in float32.
 """
 
 from __future__ import annotations
@@ -32,7 +40,10 @@ from typing import Any
 import numpy as np
 
 ASINH_REF = 0.01
-BLOCK = 4096
+BLOCK = 256
+"""Rows of every BLAS call of a forward pass (``NumpyEnsemble.__call__``)."""
+SMALL = 64
+"""Blocks of at most this many rows run the members' later layers as stacked products."""
 _ASINH = ("imbalance", "mean_load_imbalance")
 _FRACTION = ("contact_loss_fraction", "spline_engagement_fraction")
 
@@ -91,8 +102,8 @@ class ResponseTransform:
 
     def inverse(self, Z: np.ndarray) -> np.ndarray:
         """Latents (..., n_outputs) -> physical values (not yet projected, see ``project``).
-        Runs in the dtype of ``Z`` (float32 member outputs stay float32: 1e-7 relative is far
-        below any surrogate error), one ufunc call per kind of transform."""
+        Runs in the dtype of ``Z`` (float64 member outputs, see the module docstring), one ufunc
+        call per kind of transform."""
         R = Z * self.scale.astype(Z.dtype) + self.mean.astype(Z.dtype)
         for kind, cols in self._by_kind().items():
             if kind == "log":
@@ -128,45 +139,61 @@ class ResponseTransform:
 class NumpyEnsemble:
     """The stacked weights of an ``EnsembleMLP`` run in numpy (SiLU hidden layers).
 
-    The first layer of every member is one matrix product (the members share the input), the
-    later ones a BLAS product per member; activations are computed in place. Measured on this
-    project's 2-core machine this is about twice as fast as ``np.matmul`` broadcast over the
-    stacked weights (which numpy does not hand to BLAS as one call)."""
+    ``weights``/``biases`` are the trained float32 arrays (what a model file stores); the forward
+    pass runs on exact float64 copies of them. The first layer of every member is one matrix
+    product (the members share the input), the later ones a BLAS product per member;
+    activations are computed in place. Measured on this project's 2-core machine this is about
+    twice as fast as ``np.matmul`` broadcast over the stacked weights (which numpy does not hand
+    to BLAS as one call). ``block``: the rows of every BLAS call (see ``__call__``)."""
 
-    def __init__(self, weights: list[np.ndarray], biases: list[np.ndarray]):
+    def __init__(self, weights: list[np.ndarray], biases: list[np.ndarray], block: int = BLOCK):
         self.weights = [np.ascontiguousarray(w, dtype=np.float32) for w in weights]
         self.biases = [np.ascontiguousarray(b, dtype=np.float32) for b in biases]
+        self.block = int(block)
+        self._w = [w.astype(np.float64) for w in self.weights]
+        self._b = [b.astype(np.float64) for b in self.biases]
         M, d, h = self.weights[0].shape
-        self._w0 = np.ascontiguousarray(self.weights[0].transpose(1, 0, 2).reshape(d, M * h))
-        self._b0 = np.ascontiguousarray(self.biases[0].transpose(1, 0, 2).reshape(1, M * h))
+        self._w0 = np.ascontiguousarray(self._w[0].transpose(1, 0, 2).reshape(d, M * h))
+        self._b0 = np.ascontiguousarray(self._b[0].transpose(1, 0, 2).reshape(1, M * h))
 
     @classmethod
-    def from_torch(cls, net: Any) -> "NumpyEnsemble":
-        return cls([w.detach().cpu().numpy() for w in net.weights], [b.detach().cpu().numpy() for b in net.biases])
+    def from_torch(cls, net: Any, block: int = BLOCK) -> "NumpyEnsemble":
+        return cls([w.detach().cpu().numpy() for w in net.weights], [b.detach().cpu().numpy() for b in net.biases],
+                   block)
 
     @property
     def members(self) -> int:
         return self.weights[0].shape[0]
 
     def __call__(self, F: np.ndarray) -> np.ndarray:
-        """Features (n, n_in) -> member outputs (M, n, n_out), float32.
+        """Features (n, n_in) -> member outputs (M, n, n_out), float64.
 
-        Blocks of rows run on a pool of one thread per available core, each block's BLAS on one
-        thread: OpenBLAS's own threads cost more than they give on products this small (measured
-        5-10x slower on the 2-core machine), while numpy releases the GIL in BLAS and ufuncs, so
-        blocks in parallel threads use every core. The result does not depend on the thread
-        count (each block is computed alone, in the same order of operations)."""
-        F = np.ascontiguousarray(F, dtype=np.float32)
-        out = np.empty((self.members, len(F), self.weights[-1].shape[2]), dtype=np.float32)
-        starts = range(0, len(F), BLOCK)
+        Every row is computed with the same arithmetic whatever its batch: the rows go through
+        the network in blocks of exactly ``block`` rows, the last one padded with zero rows, each
+        copied into a buffer of its own, so that every BLAS call has the same shape and strides
+        (a BLAS picks its kernels, and a row's order of sums, from the shape: a row alone, in a
+        block's tail or inside a block would otherwise be rounded differently), and every
+        element-wise function sees a row at the same place in an array of the same size.
+
+        Blocks run on a pool of one thread per available core, each block's BLAS on one thread:
+        OpenBLAS's own threads cost more than they give on products this small (measured 5-10x
+        slower on the 2-core machine), while numpy releases the GIL in BLAS and ufuncs, so
+        blocks in parallel threads use every core; each block is computed alone, so the result
+        does not depend on the thread count either."""
+        F = np.asarray(F, dtype=np.float64)
+        n, G = len(F), self.block
+        out = np.empty((self.members, n, self.weights[-1].shape[2]), dtype=np.float64)
+        starts = range(0, n, G)
         threads = min(len(starts), _cores())
 
         def run(i: int) -> None:
+            r = min(G, n - i)
+            x = np.zeros((G, F.shape[1]))
+            x[:r] = F[i:i + r]
             with np.errstate(over="ignore"):  # exp(-x) -> inf for x << 0 is SiLU's exact limit 0
-                self._block(F[i:i + BLOCK], out[:, i:i + BLOCK])
+                out[:, i:i + r] = self._block(x)[:, :r]
 
-        from threadpoolctl import threadpool_limits
-        with threadpool_limits(1, user_api="blas"):
+        with _one_blas_thread():
             if threads <= 1:
                 for i in starts:
                     run(i)
@@ -176,22 +203,46 @@ class NumpyEnsemble:
                     list(pool.map(run, starts))
         return out
 
-    def _block(self, x: np.ndarray, out: np.ndarray) -> None:
+    def _block(self, x: np.ndarray) -> np.ndarray:
         M, h, last = self.members, self.weights[0].shape[2], len(self.weights) - 1
         z0 = x @ self._w0
         z0 += self._b0
         if last == 0:
-            out[:] = z0.reshape(len(x), M, -1).transpose(1, 0, 2)
-            return
+            return np.ascontiguousarray(z0.reshape(len(x), M, -1).transpose(1, 0, 2))
         _silu(z0)
+        if len(x) <= SMALL:
+            # a small block: the members' later layers as stacked products, a few numpy calls in
+            # all (per member, the calls' own cost would be most of the time)
+            z = z0.reshape(len(x), M, h).transpose(1, 0, 2)
+            for j in range(1, last + 1):
+                z = np.matmul(z, self._w[j])
+                z += self._b[j]
+                if j < last:
+                    _silu(z)
+            return z
+        out = np.empty((M, len(x), self.weights[-1].shape[2]))
         for m in range(M):
             z = z0[:, m * h:(m + 1) * h]
             for j in range(1, last + 1):
-                z = z @ self.weights[j][m]
-                z += self.biases[j][m]
+                z = z @ self._w[j][m]
+                z += self._b[j][m]
                 if j < last:
                     _silu(z)
             out[m] = z
+        return out
+
+
+_CONTROLLER: Any = None
+
+
+def _one_blas_thread() -> Any:
+    """A context in which BLAS runs on one thread (threadpoolctl's controller, made once: making
+    one inspects every loaded library, ~0.7 ms a call, measured)."""
+    global _CONTROLLER
+    if _CONTROLLER is None:
+        from threadpoolctl import ThreadpoolController
+        _CONTROLLER = ThreadpoolController()
+    return _CONTROLLER.limit(limits=1, user_api="blas")
 
 
 def _cores() -> int:
@@ -203,9 +254,9 @@ def _cores() -> int:
 
 
 def _silu(x: np.ndarray) -> None:
-    """x <- x * sigmoid(x), in place (float32)."""
+    """x <- x * sigmoid(x) = x / (1 + exp(-x)), in place (one division: numpy's float64
+    reciprocal is slower than a divide, measured)."""
     t = np.negative(x)
     np.exp(t, out=t)
     t += 1.0
-    np.reciprocal(t, out=t)
-    x *= t
+    np.divide(x, t, out=x)
