@@ -6,6 +6,7 @@ exactly (``np.array_equal`` / ``==`` on the float bits), not just to the search 
 """
 
 import json
+import os
 import subprocess
 import sys
 from pathlib import Path
@@ -22,6 +23,10 @@ from webgear.physics.evaluate import evaluate
 ROOT = Path(__file__).resolve().parents[2]
 # Reynolds bearings (the warm-started solver) in a model that is cheap to integrate
 OPTS = ModelOptions(mesh="contact_line")
+# the variables that choose the numeric kernels (BLAS core type and cache sizes, threads, numpy's
+# and torch's CPU features, numba's target): the other process must compute the same way as this
+# one for its bits to be comparable, so it gets this process's values of them
+KERNEL_ENV = ("OPENBLAS_", "GOTO", "OMP_", "MKL_", "KMP_", "NUMBA_", "NPY_", "ATEN_CPU_CAPABILITY")
 CHEAP = SolverSettings(lyapunov=False, record_series=False, min_transient_periods=5,
                        max_transient_periods=40, window_periods=8, min_window_periods=8, poincare_samples=8)
 
@@ -69,7 +74,8 @@ def test_same_input_same_bits_after_other_solves(ref, first):
 def test_same_bits_in_another_process(first):
     code = ("import json; from webgear.physics.design import reference_design; import tests.unit.test_reproducible as t; "
             "print(json.dumps(t._hex(t._all(reference_design()))))")
-    out = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True, timeout=600,
-                         env={"PYTHONPATH": str(ROOT), "PATH": "/usr/bin:/bin", "PYTHONHASHSEED": "123"})
+    env = {k: v for k, v in os.environ.items() if k.startswith(KERNEL_ENV)}
+    env.update({"PYTHONPATH": str(ROOT), "PATH": "/usr/bin:/bin", "PYTHONHASHSEED": "123"})
+    out = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True, timeout=600, env=env)
     assert out.returncode == 0, out.stderr
     assert json.loads(out.stdout.strip().splitlines()[-1]) == _hex(first)
