@@ -22,11 +22,20 @@ from webgear.physics.dynamics.reference import ks_lyapunov_reference
 
 CASE = KSParameters(zeta=0.05, Fm=0.1, F=(0.2, 0.0, 0.0), a=(0.2, 0.0, 0.0))
 OMEGA_CHAOS = 1.0
-# ks_lyapunov_reference(CASE, 1.0, 4000, transient=200): exponent per unit tau and the standard
-# error of its mean from 10 blocks of 400 periods (test_reference_exponent_of_the_chaotic_case)
-REF_LAMBDA = 0.0378603   # per unit tau (lambda T = 0.238 per forcing period); 5367 switches located
-REF_SE = 0.00119
-TOL = 3 * math.sqrt(2) * REF_SE  # 3 standard errors of the difference of two finite-time estimates: 13 %
+# A finite-time exponent of a chaotic motion is a random number: a change in the last bits of
+# one step (another CPU's vector kernels, another libm) sends the trajectory elsewhere within a
+# few dozen periods, and the 4000-period estimate scatters about the exponent. One run's value
+# therefore depends on the platform (on the machine that last stored one, 0.03786; on another,
+# 0.03602 with the same code). What does not is the scatter's mean. Measured here over 16 starts
+# 1e-9 apart (x0 = 1.1 + k 1e-9, k = 0..15; the platform's rounding does no more than that):
+# ks_lyapunov_reference(CASE, 1.0, 4000, transient=200) gave 0.03735 on average, one run's std
+# 0.0016 (min 0.0342, max 0.0402); the kernel (_kernel, 64 steps a period, 30 starts) gave
+# 0.03740 on average, one run's std 0.0020 (0.0015 at 128 steps, 0.0014 at 256).
+REF_LAMBDA = 0.03735     # per unit tau (lambda T = 0.235 per forcing period): the reference's mean
+REF_MEAN_SE = 0.00041    # the standard error of that mean (0.0016 / sqrt(16))
+REF_SCATTER = 0.0016     # the std of one reference run
+KERNEL_SCATTER = 0.0020  # the std of one kernel run at 64 steps a period
+TOL = 3 * math.hypot(KERNEL_SCATTER, REF_MEAN_SE)  # 3 std of one kernel run against the mean: 16 %
 PERIODS = 4000
 
 
@@ -40,9 +49,9 @@ def _label(r, omega):
 
 
 def test_chaotic_case_exponent_matches_the_independent_method():
-    """lambda_1 of the kernel (64 steps per forcing period, 4000 periods; measured 0.03803) against
-    the event-located variational reference 0.03786 +- ``TOL`` (the two estimates follow different
-    trajectories, so they agree only statistically)."""
+    """lambda_1 of the kernel (64 steps per forcing period, 4000 periods; 0.0374 +- 0.0020 over 30
+    starts) against the event-located variational reference's mean 0.03735 +- ``TOL`` (the two
+    follow different trajectories, so they agree only statistically: see ``REF_LAMBDA``)."""
     r = _kernel(OMEGA_CHAOS)
     assert not r["steady"]
     assert_allclose(r["lyapunov"], REF_LAMBDA, atol=TOL)
@@ -57,15 +66,16 @@ def test_chaotic_exponent_converges_with_the_step(steps):
     with the reference at finer steps, within the same tolerance (64 steps: the test above; 32
     steps per period is not resolved, ``test_32_steps_is_not_resolved``)."""
     r = _kernel(OMEGA_CHAOS, steps=steps)
-    assert_allclose(r["lyapunov"], REF_LAMBDA, atol=TOL)  # measured 0.03820 (128), 0.03760 (256), 0.03631 (512)
+    assert_allclose(r["lyapunov"], REF_LAMBDA, atol=TOL)  # over 30 starts: 0.0370 +- 0.0015 (128), 0.0376 +- 0.0014 (256)
 
 
 def test_32_steps_is_not_resolved():
     """At 32 steps per forcing period the step error changes the attractor: the estimate is far
     from the reference (which is why the kernel's step rule takes the mesh mode's 0.5 rad per step,
-    here 2 pi / 64 ~ 0.1 rad at 64 steps)."""
+    here 2 pi / 64 ~ 0.1 rad at 64 steps). Measured over 10 starts: 0.0093 +- 0.0001, 0.028 from
+    the reference, more than 4 ``TOL``."""
     r = _kernel(OMEGA_CHAOS, steps=32)
-    assert abs(r["lyapunov"] - REF_LAMBDA) > 8 * REF_SE
+    assert abs(r["lyapunov"] - REF_LAMBDA) > 3 * TOL
 
 
 def test_period_1_in_contact_has_exponent_minus_zeta():
@@ -127,9 +137,16 @@ def test_coexisting_attractors_found_by_two_starts():
 
 @pytest.mark.slow
 def test_reference_exponent_of_the_chaotic_case():
-    """Regenerates REF_LAMBDA and REF_SE (about 2 CPU minutes, 4 on a loaded machine)."""
+    """The reference recomputed here (about 30 s) against its stored mean and against the kernel's
+    estimate from the same start, each within 3 standard deviations of the difference (the
+    measured scatters of one run, ``REF_LAMBDA``); and the spread of its 10 blocks of 400 periods,
+    an estimate of one run's std, against the measured one (over the 16 runs the block estimate
+    was 0.6-1.6 times it: bounds 0.3-3)."""
     ref = ks_lyapunov_reference(CASE, OMEGA_CHAOS, PERIODS, transient=200)
     T = 2 * math.pi / OMEGA_CHAOS
     blocks = ref["log_growth"].reshape(10, -1).sum(axis=1) / (PERIODS // 10 * T)
-    assert_allclose(ref["lyapunov"], REF_LAMBDA, rtol=1e-6)
-    assert_allclose(blocks.std(ddof=1) / math.sqrt(10), REF_SE, rtol=0.01)
+    assert_allclose(ref["lyapunov"], REF_LAMBDA, atol=3 * math.hypot(REF_SCATTER, REF_MEAN_SE))
+    kernel = _kernel(OMEGA_CHAOS)["lyapunov"]
+    assert_allclose(kernel, ref["lyapunov"], atol=3 * math.hypot(REF_SCATTER, KERNEL_SCATTER))
+    se = blocks.std(ddof=1) / math.sqrt(10)
+    assert 0.3 * REF_SCATTER <= se <= 3 * REF_SCATTER
