@@ -77,7 +77,9 @@ def test_point_and_its_design_encode_alike(setup):
                 assert_allclose(back[k], point[k], rtol=1e-13)
         f_point = model.encoder.features(model.encoder.columns(point))
         f_design = model.encoder.features(model.encoder.values_of_designs([d]))
-        assert_allclose(f_design, f_point, rtol=0, atol=1e-6)  # float32 features
+        # float64 features of values equal to 1e-13 relative (above): a feature is 2 (x - low) /
+        # (high - low) - 1, which scales that by 2 |x| / (high - low), at most ~10 in this space
+        assert_allclose(f_design, f_point, rtol=0, atol=1e-11)
 
 
 def _user(base, E, name="my_pu"):
@@ -129,6 +131,9 @@ def test_exact_quantities_equal_the_per_design_path(setup):
     for i in np.flatnonzero(ok)[:8]:
         ref = analytic_of(design_of(base, {k: data[k][i] for k in space.names}))
         for k in ANALYTIC_OUTPUTS:
+            # the batched closed forms against the per-design code: the same formulas in another
+            # order (and numpy's vector functions against math's), a few roundings each; 1e-9
+            # leaves room for the cancellations in the stiffness combinations
             assert_allclose(p.exact[k][i], ref[k], rtol=1e-9)
     bad = np.flatnonzero(~ok)
     assert len(bad) and np.all(np.isnan(p.mean[bad])) and np.all(np.isnan(p.proba[bad]))
