@@ -38,10 +38,12 @@ OUTPUTS = ["sommerfeld", "attitude_rad", "Kxx", "Kxy", "Kyx", "Kyy", "Cxx", "Cxy
 GROUPS = {"K": ["Kxx", "Kxy", "Kyx", "Kyy"], "C": ["Cxx", "Cxy", "Cyx", "Cyy"]}
 BUNDLED = "bearing_reynolds.pt"
 ENGINES = ("numpy", "torch")
-NUMPY_BLOCK = 8
-"""Rows of every product of the NumPy forward pass: few, for the one-point queries of a bearing
-search (measured on the 2-core machine: ~0.2 ms a point against ~0.1-0.2 ms in unpadded products;
-10,000 points in ~0.1 s against ~0.45 s in the earlier broadcast products)."""
+NUMPY_BLOCK = 32
+"""Rows of every product of the NumPy forward pass (every product of one shape, the last block
+padded: a point's answer does not depend on the points queried with it). Few, for the one-point
+queries of a bearing search, enough for batches: measured on the shared 2-core machine, a point
+in ~0.2-0.3 ms as in unpadded products, and 100,000 points at ~140,000 a second against ~46,000
+in blocks of 8 and ~22,000 in the earlier broadcast products."""
 
 
 class SurrogateRangeWarning(UserWarning):
