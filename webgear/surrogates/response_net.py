@@ -150,8 +150,17 @@ class NumpyEnsemble:
         self.weights = [np.ascontiguousarray(w, dtype=np.float32) for w in weights]
         self.biases = [np.ascontiguousarray(b, dtype=np.float32) for b in biases]
         self.block = int(block)
-        self._w = [w.astype(np.float64) for w in self.weights]
-        self._b = [b.astype(np.float64) for b in self.biases]
+        # float64, with signs that let every hidden layer carry u = -z (the negated pre-activation):
+        # SiLU is then u <- u / (1 + exp(u)) = -silu(z), one pass fewer than negating z first,
+        # and the next layer's weights and biases absorb the signs. Negation is exact, so this
+        # gives the bits of the plain x @ W + b, z / (1 + exp(-z)).
+        w = [w.astype(np.float64) for w in self.weights]
+        b = [b.astype(np.float64) for b in self.biases]
+        last = len(w) - 1
+        sign_in = [1.0] + [-1.0] * last            # the sign of each layer's input (-silu after a hidden layer)
+        sign_out = [-1.0] * last + [1.0]           # the sign of each layer's output (u, or the output itself)
+        self._w = [w[j] * (sign_in[j] * sign_out[j]) for j in range(last + 1)]
+        self._b = [b[j] * sign_out[j] for j in range(last + 1)]
         M, d, h = self.weights[0].shape
         self._w0 = np.ascontiguousarray(self._w[0].transpose(1, 0, 2).reshape(d, M * h))
         self._b0 = np.ascontiguousarray(self._b[0].transpose(1, 0, 2).reshape(1, M * h))
@@ -190,7 +199,7 @@ class NumpyEnsemble:
             r = min(G, n - i)
             x = np.zeros((G, F.shape[1]))
             x[:r] = F[i:i + r]
-            with np.errstate(over="ignore"):  # exp(-x) -> inf for x << 0 is SiLU's exact limit 0
+            with np.errstate(over="ignore"):  # exp(u) -> inf for u = -z >> 0 is SiLU's exact limit 0
                 out[:, i:i + r] = self._block(x)[:, :r]
 
         with _one_blas_thread():
@@ -253,10 +262,10 @@ def _cores() -> int:
         return max(1, os.cpu_count() or 1)
 
 
-def _silu(x: np.ndarray) -> None:
-    """x <- x * sigmoid(x) = x / (1 + exp(-x)), in place (one division: numpy's float64
-    reciprocal is slower than a divide, measured)."""
-    t = np.negative(x)
-    np.exp(t, out=t)
+def _silu(u: np.ndarray) -> None:
+    """u <- u / (1 + exp(u)), in place: for u = -z, -silu(z) = -z sigmoid(z) (see
+    ``NumpyEnsemble.__init__``; one division: numpy's float64 reciprocal is slower than a
+    divide, measured)."""
+    t = np.exp(u)
     t += 1.0
-    np.divide(x, t, out=x)
+    np.divide(u, t, out=u)
