@@ -26,10 +26,11 @@ float64, not float32, because a design's prediction must not depend on the batch
 BLAS computes a row alone, a row in the tail of a block and a row inside a block with different
 kernels (another order of the sums, FMA or not), and another CPU picks other kernels again. In
 float32 that moved a prediction by up to 1e-7 relative (a campaign's recorded objective was not
-the design's prediction alone); in float64 any order of the sums agrees to ~1e-15, so a
-prediction is the same to 1e-12 whatever its batch, its position in it or the machine
-(``tests/unit/test_response_batch_invariance.py``). The cost, measured in ``docs/response.md``:
-the networks take about 3x longer than in float32.
+the design's prediction alone); in float64 another order of the sums moves a value by ~1e-15 of
+its scale (another machine's kernels), and every BLAS call has one shape, so that on one machine
+a row gets the same bits whatever its batch (``NumpyEnsemble.__call__``;
+``tests/unit/test_response_batch_invariance.py``). The
+cost, measured in ``docs/response.md``: ``predict_all`` about 20 % slower than in float32.
 """
 
 from __future__ import annotations
