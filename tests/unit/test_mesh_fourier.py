@@ -45,6 +45,8 @@ def test_chunked_evaluation_and_shape():
     _, y = samples()
     km, A, B = spline_fourier(y, 50)
     phi = np.linspace(0, 4 * np.pi, 1001).reshape(7, 143)
+    # the chunks change the shape of the matrix-vector products, so BLAS may sum the 50 terms in
+    # another order: a few roundings of the terms, which the mean stiffness dominates (~1e-15)
     assert_allclose(fourier_series_value(km, A, B, phi, chunk=100), fourier_series_value(km, A, B, phi), rtol=1e-13)
     assert fourier_series_value(km, A, B, phi).shape == (7, 143)
 

@@ -136,6 +136,9 @@ def test_exact_constraints_equal_ring_summary(surrogate):
         d = p.design(c)
         r = ring_summary(d)
         assert r["load_path"] == c["ring.load_path"]
+        # the batched exact path (webgear.physics.ring_batch) against the per-design ring summary:
+        # the same closed forms in another order, numpy's vector functions against math's (each
+        # within an ulp or two); 1e-9 leaves room for the stiffness combinations' cancellations
         assert_allclose(ev.constraints["shear_safety_factor"].value[i],
                         r["allowable_shear_stress_Pa"] / r["max_shear_stress_Pa"], rtol=1e-9)
         assert_allclose(ev.constraints["max_windup_deg"].value[i], abs(r["static_windup_deg"]), rtol=1e-9)
@@ -144,6 +147,7 @@ def test_exact_constraints_equal_ring_summary(surrogate):
         assert_allclose(ev.constraints["spline_free"].value[i], 1.4 / 1.05, rtol=1e-9)
     exact, ok, _ = p.exact(cands)
     assert ok.all()
+    # a sum of a few body masses, each a product of dimensions, on both sides: a few roundings
     assert_allclose(exact["web_mass_kg"], [web_node(p.design(c)).mass_kg for c in cands], rtol=1e-12)
 
 

@@ -82,6 +82,8 @@ def test_verified_values_equal_evaluate(problem, result):
 def test_exact_constraints_agree_with_ring_summary(problem, result):
     for i, c in enumerate((LOCATED, OTHER)):
         rs = ring_summary(problem.design(c))
+        # batched and per-design closed forms of the stress (no solve, no cancellation): a few
+        # roundings apart, so 1e-12 holds on any machine
         assert_allclose(result.run.exact["ring_max_shear_stress_Pa"][i], rs["max_shear_stress_Pa"], rtol=1e-12)
         sf = rs["allowable_shear_stress_Pa"] / rs["max_shear_stress_Pa"]
         assert_allclose(result.verified.constraints["shear_safety_factor"].value[i], sf, rtol=1e-12)

@@ -84,6 +84,9 @@ def test_exact_km_agrees_with_build_model(base, batch, reference):
                                 ("static_ring_windup_1_rad", "static_ring_windup_2_rad"))):
         want = reference[("mesh_forces_N", "mesh_share", "ring_windup_rad")[i]][built]
         got = np.stack([r[a][built], r[b][built]], axis=1)
+        # the reduced, scaled 15 x 15 LU against the full model's own static solve: two float64
+        # solves of a system whose springs span 1e3-1e11 in their units, so their roundings are
+        # amplified by its conditioning and measured against the largest value, not each one
         assert_allclose(got, want, rtol=1e-9, atol=1e-9 * np.abs(want).max())
     for k, (a, b) in (("mesh_contact", ("static_mesh_contact_1", "static_mesh_contact_2")),
                       ("spline_engaged", ("static_spline_engaged_1", "static_spline_engaged_2"))):
