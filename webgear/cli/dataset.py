@@ -6,6 +6,7 @@ from __future__ import annotations
 import argparse
 import os
 import platform
+import sys
 from pathlib import Path
 from typing import Any
 
@@ -13,6 +14,7 @@ import numpy as np
 
 from webgear.physics.errors import InputError, Problem
 
+from ._progress import note_cold_kernels
 from .common import Output, Refusals, add_force_arg, check_outputs, emit_json, flags_named, print_table
 
 # webgear.physics.datagen (scipy.stats, pyarrow) is imported inside the commands to keep every other
@@ -68,14 +70,23 @@ def _generate(args: argparse.Namespace) -> int:
     out = Path(args.out) if args.out else default_out(spec.name)
     check_outputs(args.force, Output("--out", out, folder=True, reuse=args.resume))
     executor = _executor(args)
+    if spec.evaluator.startswith("dynamics."):
+        note_cold_kernels()
     res = generate(spec, out, executor, resume=args.resume, overwrite=args.force, progress=not args.json)
+    counts = {str(k): int(v) for k, v in res.data["status"].value_counts().items()}
     summary = {"path": str(res.path), "points": res.n_points, "computed_chunks": res.computed_chunks,
-               "skipped_chunks": res.skipped_chunks, "failed_points": res.failed_points, "elapsed_s": res.elapsed_s}
+               "skipped_chunks": res.skipped_chunks, "failed_points": res.failed_points, "status_counts": counts,
+               "elapsed_s": res.elapsed_s}
+    statuses = ", ".join(f"{v} {k}" for k, v in sorted(counts.items(), key=lambda kv: (kv[0] != "ok", kv[0])))
     if args.json:
         emit_json(summary)
     else:
         print(f"dataset '{spec.name}': {res.n_points} points in {res.path} ({res.computed_chunks} chunks computed, "
-              f"{res.skipped_chunks} already stored, {res.failed_points} failed) in {res.elapsed_s:.1f} s")
+              f"{res.skipped_chunks} already stored; {statuses}) in {res.elapsed_s:.1f} s")
+    if res.n_points and not counts.get("ok"):
+        print(f"webgear: error: no point of '{spec.name}' is ok ({statuses}): the dataset in {res.path} holds "
+              "no result to learn from; 'webgear dataset info' lists the reasons", file=sys.stderr)
+        return 1
     return 0
 
 

@@ -8,6 +8,7 @@ import time
 from pathlib import Path
 from typing import Any
 
+from ._progress import Stages, note_cold_kernels
 from .common import Output, add_force_arg, check_outputs, emit_json
 
 _CAMPAIGN = """\
@@ -38,6 +39,13 @@ def _write(doc: Any, out: Path, pdf: str | None, as_json: bool, t0: float) -> in
     return 0
 
 
+def _browser(pdf: str | None) -> None:
+    """A PDF needs a browser: without one, --pdf is refused before the report is built."""
+    if pdf:
+        from webgear.reports.render import require_chromium
+        require_chromium(pdf)
+
+
 def _pages(pdf: Path) -> int | None:
     try:
         import pypdf
@@ -53,7 +61,12 @@ def _campaign(args: argparse.Namespace) -> int:
     out = Path(args.out) if args.out else run / "report.html"
     check_outputs(args.force or not args.out, Output("--out", str(out)))  # the default report is remade
     check_outputs(args.force, Output("--pdf", args.pdf))
-    doc = campaign_report(run, full_model=not args.no_full_model)
+    _browser(args.pdf)
+    if not args.no_full_model:
+        note_cold_kernels()
+    stage = Stages()
+    doc = campaign_report(run, full_model=not args.no_full_model, progress=stage)
+    stage("writing the HTML" + (" and printing the PDF" if args.pdf else ""))
     return _write(doc, out, args.pdf, args.json, t0)
 
 
@@ -66,6 +79,7 @@ def _paper(args: argparse.Namespace) -> int:
         raise InputError(Problem("report paper", "", f"is not available in this installation ({err})"))
     out = Path(args.out or "paper_report.html")
     check_outputs(args.force, Output("--out", str(out)), Output("--pdf", args.pdf))
+    _browser(args.pdf)
     return _write(paper_report(), out, args.pdf, args.json, t0)
 
 

@@ -14,6 +14,7 @@ from webgear.physics.errors import InputError, Problem
 from webgear.physics.evaluate import evaluate
 from webgear.physics.fileio import write_atomic
 
+from ._progress import note_cold_kernels
 from .common import (Output, Refusals, add_design_arg, add_force_arg, check_outputs, design_from_args, emit_json,
                      flags_named, load_model, parse_value, print_table, suggest, updated_by)
 
@@ -27,11 +28,11 @@ chaotic, largest Lyapunov exponent) and the power balance. DLC_i = max F_i / F_s
 F_static = T_in / (2 r_bp cos beta_b), the nominal normal force of one half."""
 
 _SWEEP = """\
-Run the full model over a range of one parameter in one batch (progress bar on stderr) and write
-a table, CSV and figures: speed (seed Fig. 11-12: RMS acceleration and the bifurcation diagram),
-power (Fig. 13-14), torque fluctuations (Fig. 15-16), groove diameters and lengths (Fig. 17-19),
-web mass factor (Fig. 20), ring material incl. 'rigid' (Fig. 10, Table 3). --param takes a short
-name (%s) or any numeric design key in dotted form.""" % ", ".join(sorted(ALIASES))
+Run the full model over a range of one parameter in one batch (progress bars on stderr: the
+models, then the runs) and write a table, CSV and figures: speed (seed Fig. 11-12: RMS
+acceleration and the bifurcation diagram), power (Fig. 13-14), torque fluctuations (Fig.
+15-16), groove diameters and lengths (Fig. 17-19), web mass factor (Fig. 20), ring material
+incl. 'rigid' (Fig. 10, Table 3). --param takes a short name (%s) or any numeric design key in dotted form.""" % ", ".join(sorted(ALIASES))
 
 
 _SETTING_FLAGS = {"settings.steps_per_mesh": "--steps", "options.mesh": "--mesh", "options.bearing": "--bearing"}
@@ -147,9 +148,10 @@ def _simulate(args: argparse.Namespace) -> int:
     check_outputs(args.force, ("--plot", args.plot))
     d = _design(args)
     settings = _settings(args).updated(record_series=True)
+    note_cold_kernels()
     if args.ics > 1:  # several starts of one operating point: a one-value sweep with perturbed starts
         sr = sweep(d, "operating.speed_rpm", [d.operating.speed_rpm], options=_options(args), settings=settings,
-                   initial_conditions=args.ics, seed=args.seed or 0, chunk=None)
+                   initial_conditions=args.ics, seed=args.seed or 0, chunk=None, progress=True)
         batch = sr.response
         r = batch[0]
     else:
@@ -282,6 +284,7 @@ def _sweep(args: argparse.Namespace) -> int:
     settings = _settings(args)
     categorical = any(isinstance(v, str) for v in values)
     settings = settings.updated(record_series=categorical)
+    note_cold_kernels()
     sr = sweep(d, args.param, values, options=_options(args), settings=settings, initial_conditions=args.ics,
                seed=args.seed or 0, progress=True, shared_mesh=args.shared_mesh, checkpoint=args.checkpoint)
     rows = sr.rows()

@@ -14,7 +14,7 @@ from __future__ import annotations
 import time
 from collections import Counter
 from pathlib import Path
-from typing import Any
+from typing import Any, Callable
 
 import numpy as np
 
@@ -24,7 +24,8 @@ from .campaign_tables import provenance_section, recommended_section, verificati
 from .document import Document, Figure, Section, Table
 
 
-def campaign_report(run_dir: str | Path, *, sobol: bool = True, full_model: bool = True) -> Document:
+def campaign_report(run_dir: str | Path, *, sobol: bool = True, full_model: bool = True,
+                    progress: Callable[[str], None] | None = None) -> Document:
     """The report of the campaign run in ``run_dir`` (see the module docstring).
 
     Parameters
@@ -35,14 +36,28 @@ def campaign_report(run_dir: str | Path, *, sobol: bool = True, full_model: bool
         Compute the Sobol' indices on the surrogate (a few seconds).
     full_model : bool
         Run the full model for the recommended design's histories and speed sweep (20-40 s).
+    progress : callable or None
+        Called with the name of each section as its building starts (the CLI prints it).
     """
     t0 = time.perf_counter()
+    say = progress or (lambda what: None)
+    say("reading the run folder")
     R = load_run(run_dir)
     spec = R.spec
     doc = Document(title=f"Design campaign '{spec.name}'",
                    subtitle=f"{spec.description} -- run folder {R.path.name}, status: {R.status}")
-    doc.sections = [problem_section(R), data_section(R), surrogate_section(R), search_section(R, sobol),
-                    verification_section(R), recommended_section(R, full_model), provenance_section(R)]
+    builders: list[tuple[str, Callable[[], Section]]] = [
+        ("the problem", lambda: problem_section(R)), ("the data", lambda: data_section(R)),
+        ("the surrogate's quality", lambda: surrogate_section(R)),
+        ("the search" + (" and its Sobol' indices" if sobol else ""), lambda: search_section(R, sobol)),
+        ("the verification", lambda: verification_section(R)),
+        ("the recommended design" + (" (full-model runs, the longest part)" if full_model else ""),
+         lambda: recommended_section(R, full_model)),
+        ("the provenance", lambda: provenance_section(R))]
+    doc.sections = []
+    for what, build in builders:
+        say(what)
+        doc.sections.append(build())
     doc.provenance = _provenance(R, time.perf_counter() - t0)
     return doc
 

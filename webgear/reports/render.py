@@ -154,6 +154,20 @@ def find_chromium() -> str | None:
     return None
 
 
+NO_CHROMIUM = ("needs headless Chromium to print the HTML: install it (Debian/Ubuntu: apt-get install chromium) "
+               "or set WEBGEAR_CHROMIUM to a Chrome or Chromium executable")
+"""What a PDF without a browser is refused with (and what ``make demo`` says when it skips the PDFs)."""
+
+
+def require_chromium(pdf_path: str | os.PathLike[str]) -> str:
+    """The browser's executable, or ``InputError`` naming ``--pdf``: called before a report's work
+    starts, so that a PDF asked for on a machine without a browser is refused at once."""
+    exe = find_chromium()
+    if exe is None:
+        raise InputError(Problem("--pdf", str(pdf_path), NO_CHROMIUM))
+    return exe
+
+
 def render_pdf(html_path: str | os.PathLike[str], pdf_path: str | os.PathLike[str],
                overwrite: bool = True, timeout_s: float = 120.0) -> Path:
     """Print the HTML file ``html_path`` to ``pdf_path`` with headless Chromium and return it.
@@ -170,10 +184,7 @@ def render_pdf(html_path: str | os.PathLike[str], pdf_path: str | os.PathLike[st
     Raises ``InputError`` when no Chromium is installed (Debian: ``apt-get install chromium``)
     or the print fails.
     """
-    exe = find_chromium()
-    if exe is None:
-        raise InputError(Problem("--pdf", str(pdf_path), "needs headless Chromium to print the HTML: install it "
-                                 "(Debian/Ubuntu: apt-get install chromium) or set WEBGEAR_CHROMIUM"))
+    exe = require_chromium(pdf_path)
     src = Path(html_path).resolve()
     with atomic_output(pdf_path, overwrite, field="--pdf", suffix=".pdf") as tmp:
         cmd = [exe, "--headless", "--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage",

@@ -59,7 +59,9 @@ def solve(models: Model | Sequence[Model], settings: SolverSettings | None = Non
         When given, the models are rebuilt at these operating points (with their own options).
     initial : (states (B, 52), times (B,) s) or None
     labels : optional names of the items (kept in the Response)
-    chunk : items per kernel call (None: all at once); with ``progress`` a bar per chunk.
+    chunk : items per kernel call (None: all at once).
+    progress : a bar on stderr (tqdm) over the items, updated as each kernel call ends; the calls
+        are then at most ``progress_chunk(B)`` items, so that a small batch shows progress too.
     checkpoint : folder or None
         Keep each finished chunk's raw results there (``.npz``, written atomically, named by a
         digest of the chunk's packed inputs); a rerun with the same inputs reads them back
@@ -82,6 +84,8 @@ def solve(models: Model | Sequence[Model], settings: SolverSettings | None = Non
             s.t0 = float(initial[1][b])
         systems.append(s)
     size = chunk or len(systems)
+    if progress:
+        size = min(size, progress_chunk(len(systems)))
     parts = []
     starts = list(range(0, len(systems), size))
     bar = None
@@ -114,6 +118,13 @@ def solve(models: Model | Sequence[Model], settings: SolverSettings | None = Non
         out = run_packed(pack(again), max(s.n_poincare for s in again))
         met, poin, series, yend, res = _replace_items((met, poin, series, yend, res), out, retry)
     return build_response(ms, systems, met, poin, series, yend, res, labels)
+
+
+def progress_chunk(n: int) -> int:
+    """Items per kernel call when a batch of ``n`` shows its progress: about an eighth of the
+    batch, never fewer than numba's threads (each call runs its items in parallel)."""
+    import numba
+    return max(numba.get_num_threads(), -(-n // 8))
 
 
 def _with_section(s):

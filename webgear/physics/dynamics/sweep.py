@@ -142,6 +142,8 @@ def sweep(design: Design, param: str, values: Sequence[Any], *, options: ModelOp
     ``options`` (``ModelOptions``) build each point's model, ``settings`` (``SolverSettings``)
     integrate the batch.
 
+    ``progress``: bars on stderr (tqdm) while the models are built (the tooth contact analysis
+    and the bearings' equilibria of each point) and while the batch is integrated.
     ``shared_mesh``: run the tooth contact analysis once, at the base design's nominal load, for
     every point (else each point's own load: the mesh stiffness grows slightly with load).
     ``checkpoint``: a folder where finished chunks are kept, so that an interrupted sweep rerun
@@ -160,12 +162,20 @@ def sweep(design: Design, param: str, values: Sequence[Any], *, options: ModelOp
     designs = _designs(design, key, values)
     models, kept, failed = [], [], []
     warm = WarmStarts()
+    bar = None
+    if progress and len(values) > 1:
+        from tqdm import tqdm
+        bar = tqdm(total=len(values), unit="model", desc="models")
     for v, d in zip(values, designs):
         try:
             models.append(build_model(d, options=options, warm=warm))
             kept.append(v)
         except WebgearError as err:  # one impossible point (no static state, ...) must not sink the sweep
             failed.append((v, str(err).splitlines()[0]))
+        if bar is not None:
+            bar.update(1)
+    if bar is not None:
+        bar.close()
     if not models:
         raise InputError([Problem(f"{param}", v, msg) for v, msg in failed], context="sweep: no value could be run")
     values = kept
