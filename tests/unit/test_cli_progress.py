@@ -110,3 +110,25 @@ def test_a_pdf_without_a_browser_is_refused_before_any_work(tmp_path, capsys, mo
     err = capsys.readouterr().err
     assert "--pdf" in err and "apt-get install chromium" in err and "WEBGEAR_CHROMIUM" in err
     assert sorted(p.name for p in tmp_path.iterdir()) == ["RUN"] and not any((tmp_path / "RUN").iterdir())
+
+
+def test_campaign_report_names_each_section_before_building_it(monkeypatch):
+    import types
+
+    import webgear.reports.campaign as rc
+    said, built = [], []
+    run = types.SimpleNamespace(spec=types.SimpleNamespace(name="c", description="d"), path=Path("RUN"),
+                                status="complete")
+    monkeypatch.setattr(rc, "load_run", lambda d: said.append("read") or run)
+    monkeypatch.setattr(rc, "_provenance", lambda R, s: {})
+    names = ["problem_section", "data_section", "surrogate_section", "search_section", "verification_section",
+             "recommended_section", "provenance_section"]
+    for name in names:
+        monkeypatch.setattr(rc, name, lambda *a, _n=name: built.append((_n, len(said))) or _n)
+    doc = rc.campaign_report("RUN", progress=said.append)
+    assert doc.sections == names
+    assert said[:2] == ["reading the run folder", "read"]
+    # each section is announced just before it is built: section i is built after i + 1 lines (and the read)
+    assert [n for n, _ in built] == names
+    assert [k for _, k in built] == list(range(3, 3 + len(names)))
+    assert "full-model runs" in said[-2] and said[-1] == "the provenance"

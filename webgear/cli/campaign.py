@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
+from ._progress import note_cold_kernels
 from .common import Refusals, emit_json, print_table
 
 _RUN = """\
@@ -40,6 +41,7 @@ def _quiet_optuna() -> None:
 def _run(args: argparse.Namespace) -> int:
     from webgear.optimize.campaign import run_campaign
     _quiet_optuna()
+    note_cold_kernels()   # the baseline and the verification run the full model
     result = run_campaign(args.config, out=args.out, resume=args.resume, quick=args.quick,
                           from_scratch=args.from_scratch, progress=not args.json, storage=args.storage)
     if args.json:
@@ -127,7 +129,8 @@ def register(sub: argparse._SubParsersAction) -> None:
                    "campaign's name (located)")
     r.add_argument("--out", help="run folder (default runs/NAME, NAME from the campaign file)")
     r.add_argument("--resume", action="store_true", help="continue an interrupted run in --out")
-    r.add_argument("--quick", action="store_true", help="small budgets (a smoke run in under 2 minutes)")
+    r.add_argument("--quick", action="store_true", help="small budgets (a smoke run of about a minute on 2 cores; the "
+                   "first run after installing adds a minute or two to compile the dynamics kernels)")
     r.add_argument("--from-scratch", action="store_true", help="generate full-model data and train a surrogate "
                    "instead of starting from the shipped one")
     r.add_argument("--storage", metavar="URL", help="run the search on this database (RDBStorage with heartbeats), "
