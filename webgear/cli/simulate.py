@@ -361,7 +361,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     s.add_argument("--points", type=int, help="number of values from --from to --to (default 21); an integer "
                    "parameter needs integer points")
     s.add_argument("--log", action="store_true", help="logarithmic spacing (e.g. web_mass_factor 0.01-10)")
-    s.add_argument("--values", help="comma-separated values instead of --from/--to/--points (materials: names)")
+    s.add_argument("--values", help="comma-separated values instead of --from/--to/--points (materials: names; "
+                   "ring_material without --values: rigid, the seed's four materials and the real Ni alloy, Fig. 10)")
     s.add_argument("--checkpoint", metavar="DIR",
                    help="keep finished chunks in DIR; rerunning the same sweep resumes where it stopped")
     s.add_argument("--shared-mesh", action="store_true",
