@@ -58,15 +58,28 @@ def test_warm_cache_after_a_run(ref):
     sweep(ref, "speed_rpm", [8000.0, 9000.0], options=STEADY, settings=FAST)   # the parallel driver
     sweep(ref, "speed_rpm", [8000.0], options=STEADY, settings=FAST)           # the serial one
     assert _progress.kernels_cached() is True
+    assert _progress.kernels_cached(("run_batch",)) is True and _progress.kernels_cached(("run_batch_serial",)) is True
 
 
 @pytest.mark.parametrize("cached,noted", [(False, True), (True, False), (None, False)])
 def test_simulate_notes_a_cold_cache_on_stderr_only(capsys, monkeypatch, cached, noted):
-    monkeypatch.setattr(_progress, "kernels_cached", lambda: cached)
+    asked = []
+    monkeypatch.setattr(_progress, "kernels_cached", lambda drivers: asked.append(drivers) or cached)
     assert main(["simulate", "--mesh", "constant", "--no-lyapunov", "--json"]) == 0
     out, err = capsys.readouterr()
     assert json.loads(out)["status"] == "ok"        # stdout stays one JSON document
     assert (_progress.COLD_NOTE in err) == noted
+    assert asked == [("run_batch_serial",)]         # one run: the serial driver is the one compiled
+
+
+@pytest.mark.parametrize("cmd", [["simulate", "--ics", "2"], ["sweep", "--param", "speed_rpm", "--values", "7000,9000"]])
+def test_a_batch_asks_for_the_parallel_driver(capsys, monkeypatch, cmd):
+    asked = []
+    monkeypatch.setattr(_progress, "kernels_cached", lambda drivers: asked.append(drivers) or False)
+    assert main(cmd + ["--mesh", "constant", "--no-lyapunov", "--json"]) == 0
+    out, err = capsys.readouterr()
+    json.loads(out)
+    assert asked == [("run_batch",)] and _progress.COLD_NOTE in err
 
 
 def _no_ok_spec(tmp_path):
@@ -132,3 +145,13 @@ def test_campaign_report_names_each_section_before_building_it(monkeypatch):
     assert [n for n, _ in built] == names
     assert [k for _, k in built] == list(range(3, 3 + len(names)))
     assert "full-model runs" in said[-2] and said[-1] == "the provenance"
+
+
+def test_stage_lines_go_to_stderr_with_the_seconds_since_the_first(capsys, monkeypatch):
+    clock = iter([100.0, 100.4, 112.6])
+    monkeypatch.setattr(_progress.time, "perf_counter", lambda: next(clock))
+    stage = _progress.Stages()
+    stage("the data")
+    stage("the search")
+    out, err = capsys.readouterr()
+    assert out == "" and err.splitlines() == ["webgear: [   0 s] the data", "webgear: [  13 s] the search"]

@@ -32,7 +32,8 @@ Run the full model over a range of one parameter in one batch (progress bars on 
 models, then the runs) and write a table, CSV and figures: speed (seed Fig. 11-12: RMS
 acceleration and the bifurcation diagram), power (Fig. 13-14), torque fluctuations (Fig.
 15-16), groove diameters and lengths (Fig. 17-19), web mass factor (Fig. 20), ring material
-incl. 'rigid' (Fig. 10, Table 3). --param takes a short name (%s) or any numeric design key in dotted form.""" % ", ".join(sorted(ALIASES))
+incl. 'rigid' (Fig. 10, Table 3). --param takes a short name (%s) or any numeric design key in
+dotted form.""" % ", ".join(sorted(ALIASES))
 
 
 _SETTING_FLAGS = {"settings.steps_per_mesh": "--steps", "options.mesh": "--mesh", "options.bearing": "--bearing"}
@@ -148,7 +149,7 @@ def _simulate(args: argparse.Namespace) -> int:
     check_outputs(args.force, ("--plot", args.plot))
     d = _design(args)
     settings = _settings(args).updated(record_series=True)
-    note_cold_kernels()
+    note_cold_kernels(batch=args.ics > 1)
     if args.ics > 1:  # several starts of one operating point: a one-value sweep with perturbed starts
         sr = sweep(d, "operating.speed_rpm", [d.operating.speed_rpm], options=_options(args), settings=settings,
                    initial_conditions=args.ics, seed=args.seed or 0, chunk=None, progress=True)
@@ -284,7 +285,7 @@ def _sweep(args: argparse.Namespace) -> int:
     settings = _settings(args)
     categorical = any(isinstance(v, str) for v in values)
     settings = settings.updated(record_series=categorical)
-    note_cold_kernels()
+    note_cold_kernels(batch=len(values) * args.ics > 1)
     sr = sweep(d, args.param, values, options=_options(args), settings=settings, initial_conditions=args.ics,
                seed=args.seed or 0, progress=True, shared_mesh=args.shared_mesh, checkpoint=args.checkpoint)
     rows = sr.rows()

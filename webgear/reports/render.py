@@ -156,7 +156,7 @@ def find_chromium() -> str | None:
 
 NO_CHROMIUM = ("needs headless Chromium to print the HTML: install it (Debian/Ubuntu: apt-get install chromium) "
                "or set WEBGEAR_CHROMIUM to a Chrome or Chromium executable")
-"""What a PDF without a browser is refused with (and what ``make demo`` says when it skips the PDFs)."""
+"""What ``--pdf`` is refused with when no browser is found."""
 
 
 def require_chromium(pdf_path: str | os.PathLike[str]) -> str:
