@@ -16,15 +16,15 @@ $(STAMP): pyproject.toml
 	touch $(STAMP)
 
 # `make demo`: nine stages, each announced with what it runs and about how long it takes on 2
-# cores (measured on a shared machine: about 5 minutes in all; the first run adds about a minute,
-# in which numba compiles the dynamics kernels once). The PDFs need headless Chromium: without one
+# cores (measured on a shared machine: 4 min on a first run, in which numba compiles the dynamics
+# kernels once, about a minute; up to 6 min with the machine busy). The PDFs need headless Chromium: without one
 # the HTML reports are written and one line says how to get the PDFs.
 HAS_BROWSER = $(BIN)/python -c "import sys; from webgear.reports.render import find_chromium; sys.exit(find_chromium() is None)"
 NO_BROWSER  = echo "make demo: no headless Chromium here, so $(1) without its PDF; for the PDF: apt-get install chromium (or set WEBGEAR_CHROMIUM to a Chrome or Chromium executable) and run make demo again"
 
 demo: install
 	@mkdir -p demo
-	@echo "== make demo: the reference design through every model, the seed paper's studies, a design campaign and its report: about 5 minutes on 2 cores, 6 on the first run"
+	@echo "== make demo: the reference design through every model, the seed paper's studies, a design campaign and its report: 4-6 minutes on 2 cores"
 	@echo "== 1/9 the reference design, its ring, mesh and bearings (about 15 s)"
 	$(BIN)/webgear design show reference
 	$(BIN)/webgear ring compare --design reference
@@ -56,7 +56,7 @@ demo: install
 	@echo "== 6/9 the shipped response surrogate's predictions (about 15 s)"
 	$(BIN)/webgear predict --model bundled --design located
 	$(BIN)/webgear predict --model bundled --design located --set ring.thickness_m=0.004 --set gear_pair.errors.timing_error_m=-5e-6
-	@echo "== 7/9 a design campaign on the located design: search, verification on the full model (about 2 minutes)"
+	@echo "== 7/9 a design campaign on the located design: search, verification on the full model (1-2 minutes)"
 	rm -rf runs/located
 	$(BIN)/webgear campaign run located --out runs/located
 	$(BIN)/webgear campaign status runs/located
