@@ -22,8 +22,8 @@ _COUNTS = {"dataset_points": 1, "active_rounds": 0, "active_batch": 1, "trials":
 QUICK = {"dataset_points": 48, "active_rounds": 0, "trials": 256, "batch_size": 64, "top_k": 2,
          "refine_rounds": 0, "refine_points": 16}
 """What ``--quick`` changes when a file has no ``[budget.quick]``: a campaign from the shipped
-surrogate in seconds, from scratch in under 2 minutes on 2 cores (48 full-model points, 2
-candidates verified, no refinement)."""
+surrogate in about a minute on 2 cores (the baseline and 2 candidates verified on the full model,
+no refinement; 54 s measured), from scratch 48 full-model points more."""
 _OPTUNA_CLASSES = {"tpe": "TPESampler", "gp": "GPSampler", "nsga2": "NSGAIISampler", "cmaes": "CmaEsSampler",
                    "random": "RandomSampler"}
 SINGLE_OBJECTIVE_ONLY = ("cmaes",)
