@@ -67,6 +67,7 @@ demo: install
 	  $(BIN)/webgear report campaign runs/located --pdf runs/located/report.pdf --force; \
 	else \
 	  echo "$(BIN)/webgear report campaign runs/located --force"; \
+	  rm -f runs/located/report.pdf; \
 	  $(BIN)/webgear report campaign runs/located --force && $(call NO_BROWSER,runs/located/report.html); \
 	fi
 	@echo "== 9/9 the seed paper's report from the sweeps above (about 10 s)"
@@ -75,6 +76,7 @@ demo: install
 	  $(BIN)/webgear report paper --out demo/paper_report.html --pdf demo/paper_report.pdf --force; \
 	else \
 	  echo "$(BIN)/webgear report paper --out demo/paper_report.html --force"; \
+	  rm -f demo/paper_report.pdf; \
 	  $(BIN)/webgear report paper --out demo/paper_report.html --force && $(call NO_BROWSER,demo/paper_report.html); \
 	fi
 	@echo "demo figures and tables are in demo/; the campaign's run folder and report are in runs/located"
