@@ -9,6 +9,7 @@ from contextlib import contextmanager
 from pathlib import Path
 from typing import Any, Iterator
 
+from ._progress import note_cold_kernels
 from .common import IMBALANCE, Refusals, emit_json, print_table, without_series, wrote
 
 _RUN = """\
@@ -58,6 +59,7 @@ def _storage_warnings() -> Iterator[None]:
 def _run(args: argparse.Namespace) -> int:
     from webgear.optimize.campaign import run_campaign
     _quiet_optuna()
+    note_cold_kernels()   # the baseline and the verification run the full model
     with _storage_warnings():
         result = run_campaign(args.config, out=args.out, resume=args.resume, quick=args.quick,
                               from_scratch=args.from_scratch, progress=not args.json, storage=args.storage)
@@ -162,7 +164,8 @@ def register(sub: argparse._SubParsersAction) -> None:
                    "campaign's name (located)")
     r.add_argument("--out", help="run folder (default runs/NAME, NAME from the campaign file)")
     r.add_argument("--resume", action="store_true", help="continue an interrupted run in --out")
-    r.add_argument("--quick", action="store_true", help="small budgets (a smoke run in under 2 minutes)")
+    r.add_argument("--quick", action="store_true", help="small budgets (a smoke run of about a minute on 2 cores; the "
+                   "first run after installing adds a minute or two to compile the dynamics kernels)")
     r.add_argument("--from-scratch", action="store_true", help="generate full-model data and train a surrogate "
                    "instead of starting from the shipped one")
     r.add_argument("--storage", metavar="URL", help="run the search on this database (RDBStorage with heartbeats), "
