@@ -79,6 +79,15 @@ def test_missing_parent_is_created(capsys, tmp_path):
     check_outputs(False, ("--plot", tmp_path / "a" / "b" / "c.png"), Output("--out", tmp_path / "x" / "y", folder=True))
 
 
+@pytest.mark.parametrize("argv", [["mesh", "--positions", "16", "--plot"],
+                                  ["bearing", "sweep", "--load-N", "2000", "--points", "3", "--plot"]],
+                         ids=lambda a: a[0])
+def test_a_figure_is_drawn_into_a_missing_folder(capsys, tmp_path, argv):
+    out = tmp_path / "new" / "deeper" / "figure.png"
+    assert main([*argv, str(out)]) == 0, capsys.readouterr().err
+    assert out.is_file() and out.stat().st_size > 0
+
+
 def test_force_and_deprecated_overwrite(capsys, tmp_path):
     out = tmp_path / "g.toml"
     assert main(["design", "init", str(out)]) == 0

@@ -127,7 +127,7 @@ def test_lyapunov_is_rounded_or_not_computed(estimated, capsys):
 def _fake_report(monkeypatch):
     import webgear.reports.campaign as rc
     from webgear.reports.document import Document, Section
-    monkeypatch.setattr(rc, "campaign_report", lambda run, full_model=True: Document(
+    monkeypatch.setattr(rc, "campaign_report", lambda run, full_model=True, progress=None: Document(
         "campaign", "a report", [Section("s", "section", ["text"])]))
 
 

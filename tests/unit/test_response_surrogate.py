@@ -83,9 +83,11 @@ def test_point_and_its_design_encode_alike(setup):
 
 
 def _user(base, E, name="my_pu"):
-    """A user's own ring material in a [materials.NAME] table (a cast polyurethane, Shore 90A-like)."""
+    """A user's own ring material in a [materials.NAME] table (a cast polyurethane, Shore 90A-like):
+    5 MPa allowable shear, or half the shear modulus where that is less (a physical material's
+    allowable shear strain stays below 1)."""
     table = {"density_kg_per_m3": 1200.0, "youngs_modulus_Pa": E, "poisson_ratio": 0.48, "damping_ratio": 0.1,
-             "allowable_shear_stress_Pa": 5e6, "source": "test: a user's polyurethane"}
+             "allowable_shear_stress_Pa": min(5e6, 0.5 * E / (2 * 1.48)), "source": "test: a user's polyurethane"}
     return base.updated({"materials": {name: table}, "ring.material": name, "ring.thickness_m": 0.004})
 
 

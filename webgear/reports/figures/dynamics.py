@@ -18,15 +18,16 @@ import numpy as np
 from matplotlib.figure import Figure
 
 from webgear.physics.errors import InputError, Problem
-from webgear.physics.fileio import atomic_output
+from webgear.physics.fileio import atomic_output, output_problem
 
 _C = ("tab:blue", "tab:red")
 
 
 def _save(fig: Figure, path: str | Path, overwrite: bool) -> Path:
     path = Path(path)
-    if not path.parent.is_dir():
-        raise InputError(Problem("--plot", str(path), "must be in an existing folder"))
+    problem = output_problem(path, force=overwrite)   # a missing parent folder is made when writing
+    if problem:
+        raise InputError(Problem("--plot", str(path), problem))
     with atomic_output(path, overwrite, field="--plot", suffix=".png") as tmp:
         fig.savefig(tmp, dpi=130)
     return path

@@ -8,7 +8,7 @@ import numpy as np
 from matplotlib.figure import Figure
 
 from webgear.physics.errors import InputError, Problem
-from webgear.physics.fileio import atomic_output
+from webgear.physics.fileio import atomic_output, output_problem
 
 
 def plot_mesh(mesh, path: str | Path, overwrite: bool = False) -> Path:
@@ -18,10 +18,9 @@ def plot_mesh(mesh, path: str | Path, overwrite: bool = False) -> Path:
     periods (phi / 2 pi of half 1); stiffness along the normal line of action in N/um, TE in um.
     """
     path = Path(path)
-    if path.exists() and not overwrite:  # checked before the drawing, and again when writing
-        raise InputError(Problem("--plot", str(path), "exists; choose another file or pass --force"))
-    if not path.parent.is_dir():
-        raise InputError(Problem("--plot", str(path), "must be in an existing folder"))
+    problem = output_problem(path, force=overwrite)   # before the drawing (atomic_output checks again when writing)
+    if problem:
+        raise InputError(Problem("--plot", str(path), problem))
     fig = Figure(figsize=(8.0, 6.0), constrained_layout=True)
     ax_k, ax_t = fig.subplots(2, 1, sharex=True)
     t = np.linspace(0.0, 2.0, 801)
