@@ -70,6 +70,10 @@ def test_status_reports_stages_and_the_best_verified_design(campaign_run, capsys
     assert all(v["status"] == "done" for v in st["stages"].values())
     assert_allclose(st["best_verified"]["objective"], campaign_run.summary["recommended"]["objective"]["verified"])
     assert st["storage"].endswith("optuna.journal")
+    assert st["objective"] == {"kind": "robust", "output": "imbalance"}
+    assert main(["campaign", "status", str(campaign_run.run_dir)]) == 0
+    line = next(ln for ln in capsys.readouterr().out.splitlines() if ln.startswith("best verified"))
+    assert line.startswith("best verified: robust imbalance (fraction) ")   # the objective and its unit
 
 
 def test_a_finished_run_resumes_without_recomputing(campaign_run, tmp_path):

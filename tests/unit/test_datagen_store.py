@@ -118,3 +118,21 @@ def test_a_damaged_store_is_a_data_error_that_says_what_is_wrong(tmp_path):
     # 32 rows stored for 40 points: the second copy of 16 points duplicates them, 24 points are missing
     assert "32 rows for 40 points (24 missing, 16 duplicated, 0 out of range)" in str(err.value)
     assert "did not converge" not in str(err.value)
+
+
+def test_a_dataset_interrupted_before_its_first_run_is_not_running():
+    """An interrupt between the manifest's creation and its first recorded run leaves a manifest
+    "running" with no run: the creating process, recorded with it, tells a reader it is gone."""
+    import os
+    import platform
+    import subprocess
+    import sys
+
+    from webgear.cli.dataset import run_status
+    gone = subprocess.run([sys.executable, "-c", "import os; print(os.getpid())"], capture_output=True,
+                          text=True, check=True)
+    dead = {"status": "running", "runs": [], "created_by": {"pid": int(gone.stdout), "host": platform.node()}}
+    assert run_status(dead).startswith("interrupted")
+    alive = {**dead, "created_by": {"pid": os.getpid(), "host": platform.node()}}
+    assert run_status(alive) == "running"
+    assert run_status({"status": "running", "runs": []}).startswith("running or interrupted")

@@ -133,7 +133,10 @@ def _status(args: argparse.Namespace) -> int:
     print_table(["stage", "status", "wall s"], [[k, v["status"], v.get("wall_s")] for k, v in st["stages"].items()])
     best = st.get("best_verified")
     if best:
-        print(f"best verified: objective {best['objective']:.5g} ({best['label']}), {best['file'] or ''}")
+        obj = st.get("objective") or {}
+        what = f"{obj.get('kind', '')} {obj.get('output', '')}".strip() or "objective"
+        unit = " (fraction)" if "imbalance" in str(obj.get("output", "")) else ""
+        print(f"best verified: {what}{unit} {best['objective']:.5g} ({best['label']}), {best['file'] or ''}")
     print(f"optuna storage: {st['storage']}  (optuna-dashboard {st['storage']})")
     return 0
 

@@ -139,7 +139,7 @@ def run_status(manifest: dict[str, Any]) -> str:
     status = manifest.get("status", "unknown")
     if status != "running":
         return status
-    run = (manifest.get("runs") or [{}])[-1]
+    run = (manifest.get("runs") or [manifest.get("created_by") or {}])[-1]
     pid, host = run.get("pid"), run.get("host")
     if pid is None:
         return "running or interrupted (no process recorded)"

@@ -66,6 +66,7 @@ def campaign_status(run_dir: Any) -> dict[str, Any]:
             (recover_hint(path, manifest, "continue it") if state == "interrupted" else None),
             "stages": {k: {"status": "damaged" if k in damage else v.get("status"), "wall_s": v.get("wall_s")}
                        for k, v in manifest.get("stages", {}).items()},
+            "objective": {"kind": spec.objective.kind, "output": spec.objective.output},
             "best_verified": None if best is None else {"objective": best["objective"], "round": best["round"],
                                                         "params": best["params"],
                                                         "label": str(best["params"].get("ring.material", "")),

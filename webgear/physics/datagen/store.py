@@ -149,6 +149,9 @@ class Store:
             "environment": {"python": platform.python_version(), "numpy": np.__version__,
                             "platform": platform.platform()},
             "runs": [], "counts": {}, "failures": [],
+            # the process that made it: a reader tells a live run from a killed one even before its
+            # first run is recorded (an interrupt in between)
+            "created_by": {"pid": os.getpid(), "host": platform.node()},
         }
         self.save_manifest(manifest)
         return manifest
