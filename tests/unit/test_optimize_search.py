@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 import optuna
 import pytest
@@ -55,6 +57,25 @@ def test_every_sampler_runs_batches(surrogate, name, options, constraints, searc
     assert len(done) == (16 if name == "gp" else 24)
     assert all(np.isfinite(t.value) for t in done)
     assert any(t.user_attrs["feasible"] for t in done)
+
+
+@pytest.mark.parametrize("name, options, constraints, search, n", [
+    ("tpe", {"n_startup_trials": 8}, None, None, 16), ("gp", {"n_startup_trials": 4}, UNCONSTRAINED, SMALL, 6),
+    ("nsga2", {"population_size": 8}, None, None, 16), ("random", {}, None, None, 16),
+    ("cmaes", {}, UNCONSTRAINED, None, 16),
+])
+def test_every_sampler_is_deterministic_for_its_seed(surrogate, name, options, constraints, search, n):
+    """The same campaign seed gives the same trials, parameters and values, for every sampler (a
+    resumed or repeated campaign searches the same way); another seed gives other trials."""
+    runs = {}
+    for seed in (7, 7, 8):
+        spec = replace(make_spec(sampler=SamplerSpec(name, options), constraints=constraints, search=search),
+                       seed=seed)
+        _, study = _run(spec, surrogate, n_trials=n, batch=4)
+        runs.setdefault(seed, []).append([(t.params, t.value) for t in study.trials])
+    first, again = runs[7]
+    assert len(first) == n and first == again
+    assert [p for p, _ in runs[8][0]] != [p for p, _ in first]
 
 
 def test_trial_records_match_the_surrogate(surrogate):
