@@ -52,7 +52,7 @@ demo: install
 	$(BIN)/webgear design show located
 	$(BIN)/webgear sweep --design located --param ring_material --plot demo/located_materials.png --csv demo/located_materials.csv --force
 	$(BIN)/webgear sweep --design located --param speed_rpm --from 1000 --to 15000 --points 29 --shared-mesh --plot demo/located_speed.png --csv demo/located_speed.csv --force
-	$(BIN)/webgear sweep --design located --param power_kW --from 1 --to 2000 --points 12 --log --plot demo/located_power.png --csv demo/located_power.csv --force
+	$(BIN)/webgear sweep --design located --param power_kW --from 1 --to 1500 --points 12 --log --plot demo/located_power.png --csv demo/located_power.csv --force
 	@echo "== 6/9 the shipped response surrogate's predictions (about 15 s)"
 	$(BIN)/webgear predict --model bundled --design located
 	$(BIN)/webgear predict --model bundled --design located --set ring.thickness_m=0.004 --set gear_pair.errors.timing_error_m=-5e-6

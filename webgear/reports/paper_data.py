@@ -79,7 +79,7 @@ DEMO_SWEEPS: dict[str, DemoSweep] = {s.name: s for s in (
     _dyn("fig20_web_mass", "reference", "web_mass_factor", 0.01, 10, 7, log=True),
     _dyn("located_materials", "located", "ring_material"),
     _dyn("located_speed", "located", "speed_rpm", 1000, 15000, 29, shared=True),
-    _dyn("located_power", "located", "power_kW", 1, 2000, 12, log=True),
+    _dyn("located_power", "located", "power_kW", 1, 1500, 12, log=True),
 )}
 
 
