@@ -59,7 +59,8 @@ def main() -> int:
     from webgear.physics.datagen import LocalPoolExecutor, load_spec
     from webgear.surrogates.active import run_active
     from webgear.surrogates.response import ResponseSurrogate
-    from webgear.surrogates.response_harmonic import HarmonicResponseSurrogate, gate_record, with_harmonic
+    from webgear.surrogates.response_harmonic import HarmonicResponseSurrogate, with_harmonic
+    from webgear.surrogates.response_quality import gate_record
     from webgear.surrogates.response_quality import assess_response, response_frame, slim_manifest
 
     hb_kw = {"samples": args.samples, "parametric": args.parametric}

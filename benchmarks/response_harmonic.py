@@ -150,7 +150,8 @@ def main() -> int:
     skip = set(filter(None, args.skip.split(",")))
     import webgear  # noqa: F401
     from webgear.surrogates.response import ResponseSurrogate
-    from webgear.surrogates.response_harmonic import HarmonicResponseSurrogate, gate_record, harmonic_file, with_harmonic
+    from webgear.surrogates.response_harmonic import HarmonicResponseSurrogate, harmonic_file, with_harmonic
+    from webgear.surrogates.response_quality import gate_record
     from webgear.surrogates.response_quality import assess_response, slim_manifest
 
     hb_kw = {"samples": args.samples, "parametric": args.parametric}

@@ -143,7 +143,7 @@ def train_response_cmd(args: argparse.Namespace) -> int:
     with flags_named({"data": "--test", "dataset": "--test"}):
         record = assess_response(model, test)
         if args.harmonic:
-            from webgear.surrogates.response_harmonic import gate_record
+            from webgear.surrogates.response_quality import gate_record
             record["gate"] = gate_record(model, test)
     if not args.test:
         record["test_data"] = f"{len(hold)} points held out of {manifest.get('name')} (--holdout {args.holdout})"

@@ -22,6 +22,7 @@ from .errors import DesignError, Problem
 from .materials import RIGID, Material, library, material_from_table
 from .schema import between, int_within, nonempty, nonneg, positive, spec, within
 from .fileio import write_atomic
+from .argcheck import changes as check_changes, path as check_path, shown
 from .fit import fit_problems
 from .tomlio import dumps, read_toml
 
@@ -408,8 +409,7 @@ class Design(_Section):
         """The TOML text of this design; written atomically to ``path`` when given."""
         text = dumps(self.to_dict())
         if path is not None:
-            from .arguments import path as _path
-            _path(path, "path", "a file path")
+            check_path(path, "path", "a file path")
             write_atomic(path, text, overwrite=overwrite)
         return text
 
@@ -418,9 +418,8 @@ class Design(_Section):
         validated like a file. A key inside an optional section the design does not have
         (``bearing.pinion_axial.stiffness_N_per_m``) adds that section, its other keys taking
         their defaults."""
-        from .arguments import changes as _changes
         data = self.to_dict()
-        for dotted, value in _changes(changes).items():
+        for dotted, value in check_changes(changes).items():
             node, cls = data, Design
             *parents, leaf = dotted.split(".")
             for p in parents:
@@ -505,8 +504,7 @@ def load_design(which: str | Path) -> Design:
     working folder (write ``./reference`` for that file)."""
     import os
     if not isinstance(which, (str, os.PathLike)):
-        from .arguments import _shown
-        raise DesignError(Problem("design", _shown(which), "must be a shipped design's name ("
+        raise DesignError(Problem("design", shown(which), "must be a shipped design's name ("
                                   + ", ".join(shipped_designs()) + ") or a path to a design TOML file"))
     text = str(which)
     if isinstance(which, str) and text in shipped_designs():

@@ -337,7 +337,7 @@ def search_catalogue(extra: dict[str, Material] | None = None, *,
     puts them back (to reproduce the seed's studies). ``"rigid"`` is not a material: a search
     that offers it adds it itself.
     """
-    from .arguments import mapping_or_none
+    from .argcheck import mapping_or_none
     mapping_or_none(extra, "extra", "Material by name (e.g. Design.materials)")
     if extra and not all(isinstance(m, Material) for m in extra.values()):
         raise InputError(Problem("extra", "<dict>", "must map names to Material objects (e.g. Design.materials)"))

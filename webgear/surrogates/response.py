@@ -49,7 +49,6 @@ CLASSES = ("period-1", "other motion", "failed")
 STATIC_EXACT = ("static_mesh_share_1", "static_mesh_share_2", "static_mean_load_imbalance",
                 "static_ring_windup_1_rad", "static_ring_windup_2_rad")
 """The exact static quantities a prediction carries beside the ring's."""
-COVERAGE = 0.95
 STATIC_OFFSETS = {"imbalance": "static_mean_load_imbalance", "mean_load_imbalance": "static_mean_load_imbalance"}
 """Outputs learned as the dynamic part over the exact static value (``webgear.physics.statics_batch``):
 the static load split is a linear solve, computed exactly for every point, and the network
@@ -317,16 +316,28 @@ class ResponseSurrogate:
 
     # --- persistence --------------------------------------------------------------------
     def save(self, path: Any, overwrite: bool = False) -> Any:
-        from .response_io import save_response
+        from .response_file import save_response   # torch: imported when a model is saved
         self._check_fitted()
         return save_response(self, path, overwrite=overwrite)
 
     @classmethod
     def load(cls, path: Any, on_mismatch: str = "error") -> "ResponseSurrogate":
-        """Load a model file; a model whose physics fingerprint or base design differs from the
-        installed physics is refused (``on_mismatch="warn"``: loaded with a warning)."""
-        from .response_io import load_response
-        return load_response(path, on_mismatch=on_mismatch)
+        """Load a model file of this class (or of a subclass of it); a model whose physics
+        fingerprint or base design differs from the installed physics is refused
+        (``on_mismatch="warn"``: loaded with a warning). ``response_io.load_response`` loads
+        either tier."""
+        from .response_file import read_checked, restore   # torch: imported when a model is read
+        meta, state = read_checked(path, on_mismatch)
+        kinds, todo = {}, [cls]
+        while todo:
+            k = todo.pop()
+            kinds[k.__name__] = k
+            todo += k.__subclasses__()
+        name = meta.get("class", "ResponseSurrogate")
+        if name not in kinds:
+            raise InputError(Problem("path", str(path), f"holds a {name}, not a {cls.__name__}: load it with "
+                                     "webgear.load_response (or its own class)"))
+        return restore(kinds[name], meta, state, path)
 
     def _set_statics(self, meta: Mapping[str, Any]) -> None:
         from webgear.physics.statics_table import MeshStiffnessTable

@@ -16,7 +16,7 @@ import torch
 from webgear.physics.errors import InputError, Problem
 
 from .ensemble import EnsembleMLP, train_ensemble
-from .response_net import NumpyEnsemble, ResponseTransform
+from .response_net import COVERAGE, NumpyEnsemble, ResponseTransform
 
 N_CLASSES = 3
 
@@ -53,7 +53,6 @@ def calibration_scale(ratio: np.ndarray) -> np.ndarray:
     """Per output, the factor that puts ``COVERAGE`` of the validation errors (``ratio``: error
     over the ensemble spread, rows x outputs) inside 2 std; an output that is exactly reproduced
     (a fraction that is 0 on every point) keeps its spread as it is."""
-    from .response import COVERAGE
     scale = np.quantile(ratio, COVERAGE, axis=0) / 2.0
     return np.where(np.isfinite(scale) & (scale > 0), scale, 1.0)
 

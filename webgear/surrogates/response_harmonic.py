@@ -202,7 +202,7 @@ def harmonic_dataset(data: str | os.PathLike[str], samples: int = DEFAULT_SAMPLE
     ones; the parts are joined into the file at the end. Returns the file."""
     import pandas as pd
 
-    from .response_quality import response_frame
+    from .response_data import response_frame
     target = harmonic_file(data, samples, parametric)
     if target.exists():
         return target
@@ -252,7 +252,7 @@ def with_harmonic(data: str | os.PathLike[str], samples: int = DEFAULT_SAMPLES, 
     """``(frame, manifest)`` of the dataset folder ``data`` with the balance's columns joined on
     ``point`` (NaN on infeasible points); computed and stored first (``harmonic_dataset``) when
     ``compute`` and not there yet, refused naming the command otherwise."""
-    from .response_quality import response_frame
+    from .response_data import response_frame
     path = harmonic_file(data, samples, parametric)
     if not path.exists():
         if not compute:
@@ -465,36 +465,5 @@ def _plain(v: Any) -> Any:
     return v
 
 
-def gate_record(model: HarmonicResponseSurrogate, data: Any) -> dict[str, Any]:
-    """The harmonic tier's record on a held-out ``(frame, manifest)`` with the balance's columns
-    (``with_harmonic``): ``assess_response``'s measures on the trusted period-1 points and on the
-    flagged ones, and the gate against the full model's spline engagement (a stop engaged any
-    part of the time)."""
-    from .response import classes_of
-    from .response_quality import assess_response, response_frame
-    df, manifest, _, _ = response_frame(data)
-    p = model.predict_all(df)
-    trusted = np.asarray(p.trusted, bool)
-    labels = classes_of(df["status"].to_numpy(object), df["motion"].to_numpy(object))
-    p1 = (labels == 0) & p.feasible
-    eng = (df["spline_engagement_fraction_1"].to_numpy(float) + df["spline_engagement_fraction_2"].to_numpy(float)) > 0
-    conf = [[int((p1 & trusted & ~eng).sum()), int((p1 & ~trusted & ~eng).sum())],
-            [int((p1 & trusted & eng).sum()), int((p1 & ~trusted & eng).sum())]]
-    balanced = 0.5 * (conf[0][0] / max(1, sum(conf[0])) + conf[1][1] / max(1, sum(conf[1])))
-    rec = {"n_period_1": int(p1.sum()), "n_trusted": int((p1 & trusted).sum()),
-           "gate_confusion": {"rows": ["stops free", "a stop engages"], "columns": ["trusted", "flagged"],
-                              "counts": conf},
-           "gate_balanced_accuracy": float(balanced) if all(sum(r) for r in conf) else None,
-           "engaged_fraction_max_of_trusted": float(np.max(
-               np.fmax(df["spline_engagement_fraction_1"], df["spline_engagement_fraction_2"]).to_numpy(float)[
-                   p1 & trusted], initial=0.0))}
-    for name, keep in (("trusted", trusted), ("flagged", ~trusted)):
-        sub = df[keep].reset_index(drop=True)
-        r = assess_response(model, (sub, manifest))
-        rec[name] = {"n_period_1": r["period_1"]["n"], "headline": r["headline"], "meets": r["meets"],
-                     "calibration_within_2std": r["calibration"]["within_2std"]}
-    return rec
-
-
-__all__ = ["HB_COLUMNS", "HarmonicResponseSurrogate", "gate_record", "harmonic_columns", "harmonic_dataset",
+__all__ = ["HB_COLUMNS", "HarmonicResponseSurrogate", "harmonic_columns", "harmonic_dataset",
            "harmonic_file", "with_harmonic"]

@@ -41,6 +41,8 @@ from typing import Any
 import numpy as np
 
 ASINH_REF = 0.01
+COVERAGE = 0.95
+"""The share of validation errors the calibrated 2-std band holds (``response_fit.calibration_scale``)."""
 BLOCK = 256
 """Rows of every BLAS call of a forward pass (``NumpyEnsemble.__call__``)."""
 SMALL = 64

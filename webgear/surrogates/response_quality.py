@@ -16,40 +16,18 @@ import math
 from typing import Any, Callable
 
 import numpy as np
-import pandas as pd
 
-from webgear.physics.datagen.response import design_digest
-from webgear.physics.datagen.store import load_dataset
 from webgear.physics.errors import InputError, Problem
-from webgear.physics.space import DesignSpace
 
 from .response import CLASSES, ResponseSurrogate, classes_of
-from .response_io import fingerprint_of, slim_manifest
+from .response_data import response_frame
+from .response_file import fingerprint_of, slim_manifest
 
 TARGETS = {"imbalance_abs_p95": 0.005, "imbalance_low_tenth_abs_p95": 0.005, "dlc_rel_p95": 0.01,
            "lsc_rel_p95": 0.005, "rms_acceleration_rel_p95": 0.05, "balanced_accuracy": 0.95,
            "coverage_2std": (0.90, 0.99)}
 RELATIVE = ("dlc_", "lsc_", "rms_acceleration_", "thrust_film_min_ratio")
 LEVELS = (0.5, 0.68, 0.8, 0.9, 0.95, 0.99)
-
-
-def response_frame(data: Any) -> tuple[pd.DataFrame, dict[str, Any], DesignSpace, Any]:
-    """Points (sorted by ``point``), manifest, space and base design of a ``dynamics.full`` dataset
-    (a folder, or a ``(DataFrame, manifest)`` pair)."""
-    from webgear.physics.datagen.response import base_design_of
-    df, manifest = load_dataset(data) if not isinstance(data, tuple) else data
-    ev = manifest.get("evaluator") or {}
-    if ev.get("name") != "dynamics.full":
-        raise InputError(Problem("data", manifest.get("name"), f"is a '{ev.get('name')}' dataset, not a "
-                                 "dynamics.full one (webgear dataset generate datasets/specs/web_design.toml)"))
-    settings = ev["settings"]
-    base = base_design_of(settings["base_design"])
-    if design_digest(base) != settings.get("base_design_digest"):
-        raise InputError(Problem("data", manifest.get("name"), f"was made on base design '{settings['base_design']}' "
-                                 f"with digest {settings.get('base_design_digest')}, not the installed "
-                                 f"{design_digest(base)}: regenerate it with the installed physics"))
-    space = DesignSpace.from_dict(manifest["spec"]["variables"])
-    return df.sort_values("point", ignore_index=True), manifest, space, base
 
 
 def train_response(data: Any, n_train: int | None = None, exclude: np.ndarray | None = None,
@@ -247,3 +225,32 @@ def _p95_table(model: ResponseSurrogate, pred: np.ndarray, truth: np.ndarray) ->
     from .response_net import project
     pred = project(model.outputs_, np.array(pred, dtype=float))
     return {c: _p95(errors_of(c, pred[:, j], truth[:, j])) for j, c in enumerate(model.outputs_)}
+
+
+def gate_record(model: Any, data: Any) -> dict[str, Any]:
+    """The harmonic tier's record on a held-out ``(frame, manifest)`` with the balance's columns
+    (``with_harmonic``): ``assess_response``'s measures on the trusted period-1 points and on the
+    flagged ones, and the gate against the full model's spline engagement (a stop engaged any
+    part of the time)."""
+    df, manifest, _, _ = response_frame(data)
+    p = model.predict_all(df)
+    trusted = np.asarray(p.trusted, bool)
+    labels = classes_of(df["status"].to_numpy(object), df["motion"].to_numpy(object))
+    p1 = (labels == 0) & p.feasible
+    eng = (df["spline_engagement_fraction_1"].to_numpy(float) + df["spline_engagement_fraction_2"].to_numpy(float)) > 0
+    conf = [[int((p1 & trusted & ~eng).sum()), int((p1 & ~trusted & ~eng).sum())],
+            [int((p1 & trusted & eng).sum()), int((p1 & ~trusted & eng).sum())]]
+    balanced = 0.5 * (conf[0][0] / max(1, sum(conf[0])) + conf[1][1] / max(1, sum(conf[1])))
+    rec = {"n_period_1": int(p1.sum()), "n_trusted": int((p1 & trusted).sum()),
+           "gate_confusion": {"rows": ["stops free", "a stop engages"], "columns": ["trusted", "flagged"],
+                              "counts": conf},
+           "gate_balanced_accuracy": float(balanced) if all(sum(r) for r in conf) else None,
+           "engaged_fraction_max_of_trusted": float(np.max(
+               np.fmax(df["spline_engagement_fraction_1"], df["spline_engagement_fraction_2"]).to_numpy(float)[
+                   p1 & trusted], initial=0.0))}
+    for name, keep in (("trusted", trusted), ("flagged", ~trusted)):
+        sub = df[keep].reset_index(drop=True)
+        r = assess_response(model, (sub, manifest))
+        rec[name] = {"n_period_1": r["period_1"]["n"], "headline": r["headline"], "meets": r["meets"],
+                     "calibration_within_2std": r["calibration"]["within_2std"]}
+    return rec

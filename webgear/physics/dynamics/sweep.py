@@ -153,7 +153,7 @@ def sweep(design: Design, param: str, values: Sequence[Any], *, options: ModelOp
     so the same arguments give bit for bit the same result."""
     arguments.design(design)
     if not isinstance(param, str):
-        raise InputError(Problem("param", arguments._shown(param), "must be a parameter name (a string), e.g. "
+        raise InputError(Problem("param", arguments.shown(param), "must be a parameter name (a string), e.g. "
                                  "'speed_rpm' or a dotted design key"))
     values = arguments.values(values)
     arguments.instance(options, ModelOptions, "options")
