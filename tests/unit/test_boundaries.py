@@ -97,3 +97,82 @@ def test_the_bundled_bearing_surrogate_is_registered_in_one_place():
     from webgear.optimize.verify_full import BEARINGS
     from webgear.physics.plugins import bearing_target
     assert BEARINGS["surrogate"] == bearing_target("surrogate") == "webgear.surrogates.bearing:bundled"
+
+
+def _module_graph() -> dict[str, set[str]]:
+    """Every import between webgear's modules, those inside functions and under TYPE_CHECKING too
+    (an import hidden in a function is still a dependency)."""
+    mods = {}
+    for f in PKG.rglob("*.py"):
+        parts = list(f.relative_to(ROOT).with_suffix("").parts)
+        ispkg = parts[-1] == "__init__"
+        mods[".".join(parts[:-1] if ispkg else parts)] = (f, ispkg)
+    graph: dict[str, set[str]] = {m: set() for m in mods}
+    for m, (f, ispkg) in mods.items():
+        for node in ast.walk(ast.parse(f.read_text(encoding="utf-8"))):
+            if isinstance(node, ast.Import):
+                targets = [a.name for a in node.names]
+            elif isinstance(node, ast.ImportFrom):
+                base = m.split(".") if ispkg else m.split(".")[:-1]
+                if node.level > 1:
+                    base = base[:-(node.level - 1)]
+                b = ".".join(base + [node.module]) if node.level and node.module else (
+                    ".".join(base) if node.level else node.module)
+                targets = [b] + [f"{b}.{a.name}" for a in node.names]
+            else:
+                continue
+            for t in targets:
+                while t and t not in mods:
+                    t = t.rpartition(".")[0]
+                if t and t != m and not m.startswith(t + ".") and t != "webgear":
+                    graph[m].add(t)
+    return graph
+
+
+def _circles(graph: dict[str, set[str]]) -> list[frozenset[str]]:
+    """The strongly connected components of more than one module (Tarjan)."""
+    index: dict[str, int] = {}
+    low: dict[str, int] = {}
+    stack: list[str] = []
+    out: list[frozenset[str]] = []
+
+    def visit(v: str) -> None:
+        index[v] = low[v] = len(index)
+        stack.append(v)
+        for w in sorted(graph[v]):
+            if w not in index:
+                visit(w)
+                low[v] = min(low[v], low[w])
+            elif w in stack:
+                low[v] = min(low[v], index[w])
+        if low[v] == index[v]:
+            comp = []
+            while True:
+                w = stack.pop()
+                comp.append(w)
+                if w == v:
+                    break
+            if len(comp) > 1:
+                out.append(frozenset(comp))
+
+    for v in sorted(graph):
+        if v not in index:
+            visit(v)
+    return out
+
+
+# The one circle that stays, for now: a Design validates itself on construction (fit), and fit's
+# checks read the gear geometry and the operating limits, whose functions annotate their arguments
+# with the design's section types (type-only imports, never executed). Splitting the section
+# records out of design.py removes it.
+KNOWN_CIRCLES = {frozenset({"webgear.physics.design", "webgear.physics.fit", "webgear.physics.limits",
+                            "webgear.physics.mesh.geometry"})}
+
+
+def test_no_import_circles_but_the_known_one():
+    assert set(_circles(_module_graph())) <= KNOWN_CIRCLES
+
+
+def test_the_circle_check_finds_a_circle():
+    assert _circles({"a": {"b"}, "b": {"c"}, "c": {"a"}, "d": {"a"}}) == [frozenset({"a", "b", "c"})]
+    assert _circles({"a": {"b"}, "b": set()}) == []
