@@ -5,6 +5,8 @@ from __future__ import annotations
 import argparse
 import csv
 import io
+from dataclasses import asdict
+from typing import Any
 
 import numpy as np
 
@@ -55,14 +57,35 @@ def _options(args) -> ModelOptions:
         return ModelOptions(mesh=args.mesh, bearing=_bearing(args))
 
 
+def solver_changes(items: list[str] | None) -> dict[str, Any]:
+    """``--solver KEY=VALUE`` options as SolverSettings changes (VALUE a TOML value: 1200, 1e-4,
+    true, "static"); a malformed item, or a key given twice, is an ``InputError`` naming it."""
+    out: dict[str, Any] = {}
+    for item in items or []:
+        key, sep, text = item.partition("=")
+        key = key.strip()
+        if not sep or not key or not text.strip():
+            raise InputError(Problem("--solver", item, "must be KEY=VALUE with a SolverSettings field, e.g. "
+                                     "--solver max_transient_periods=6000"))
+        if key in out:
+            raise InputError(Problem(f"--solver {key}", text, "is given twice: give each setting once"))
+        out[key] = parse_value(text.strip())
+    return out
+
+
 def _settings(args) -> SolverSettings:
-    kw = {}
+    kw = solver_changes(getattr(args, "solver", None))
+    for flag, key, given in (("--steps", "steps_per_mesh", args.steps is not None),
+                             ("--no-lyapunov", "lyapunov", args.no_lyapunov)):
+        if given and key in kw:
+            raise InputError(Problem(f"--solver {key}", kw[key], f"contradicts {flag}: give the setting once"))
+    names = {**_SETTING_FLAGS, **{f"settings.{k}": f"--solver {k}" for k in kw}}   # what the user typed
     if args.steps is not None:  # 0 is a value to refuse, not "the default"
         kw["steps_per_mesh"] = args.steps
     if args.no_lyapunov:
         kw["lyapunov"] = False
-    with flags_named(_SETTING_FLAGS):
-        return SolverSettings(**kw)
+    with flags_named(names):
+        return SolverSettings().updated(**kw)
 
 
 MAX_STEPS = 8192
@@ -149,7 +172,7 @@ def _simulate(args: argparse.Namespace) -> int:
     if args.harmonic:
         for flag, given in (("--ics", args.ics != 1), ("--seed", args.seed is not None), ("--series", args.series),
                             ("--plot", args.plot is not None), ("--steps", args.steps is not None),
-                            ("--no-lyapunov", args.no_lyapunov)):
+                            ("--no-lyapunov", args.no_lyapunov), ("--solver", bool(args.solver))):
             r.conflict(flag, "--harmonic", given, "the harmonic balance does not integrate in time")
     r.done()
     if args.harmonic:
@@ -174,7 +197,8 @@ def _simulate(args: argparse.Namespace) -> int:
     out = r.to_dict(series=args.series)
     starts = [batch.item_dict(i, series=args.series) for i in range(len(batch))] if batch is not None else None
     if args.json:
-        emit_json({"design": d.meta.name, **out, **({"initial_conditions": starts} if starts else {})})
+        emit_json({"design": d.meta.name, **out, **({"initial_conditions": starts} if starts else {}),
+                   "solver_settings": asdict(settings)})
         return 0 if r.status[0] == "ok" else 1
     print(f"design '{d.meta.name}', ring {d.ring.material}, {d.operating.power_kW:g} kW at {d.operating.speed_rpm:g} rpm: "
           f"{out['status']}, motion {out['motion']}" + (", pinion located axially" if d.bearing.pinion_axial else ""))
@@ -320,7 +344,7 @@ def _sweep(args: argparse.Namespace) -> int:
                    **({"poincare_delta_1_m": [sr.response.poincare[i, :, 0] for i in range(len(sr.values))]}
                       if args.series else {}),
                    "failed": [{"value": v, "message": m} for v, m in sr.failed],
-                   "seed_table3": SEED_TABLE3 if categorical else None})
+                   "seed_table3": SEED_TABLE3 if categorical else None, "solver_settings": asdict(settings)})
         return 0
     cols = ["dlc_1", "dlc_2", "lsc_1", "lsc_2", "imbalance", "rms_acceleration_1_m_per_s2", "motion", "status"]
     print(f"sweep of {sr.key} for design '{d.meta.name}' ({len(rows)} runs)")
@@ -343,6 +367,10 @@ def _common(p: argparse.ArgumentParser) -> None:
                         "(instead of --bearing)")
     p.add_argument("--steps", type=int, help="least steps per mesh period, >= 8 (default 48)")
     p.add_argument("--no-lyapunov", action="store_true", help="skip the Lyapunov-exponent estimate (faster)")
+    p.add_argument("--solver", action="append", metavar="KEY=VALUE",
+                   help="a solver setting (a SolverSettings field, repeatable), e.g. --solver max_transient_periods=6000 "
+                        "--solver steady_tol=1e-4; the value is a TOML value. What a command needs wins: --plot and "
+                        "--series record the series")
     p.add_argument("--pinion-axial", type=float, metavar="N_PER_M",
                    help="locate the pinion axially with this stiffness instead of floating (same as --set "
                         "bearing.pinion_axial.stiffness_N_per_m=N_PER_M)")
