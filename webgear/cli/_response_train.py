@@ -91,6 +91,7 @@ def _summary(record: dict[str, Any]) -> None:
 
 
 def train_response_cmd(args: argparse.Namespace) -> int:
+    """``webgear train response``: train either tier on a dataset folder, assess it on a held-out set, write the model file."""
     from webgear.physics.datagen.store import Store
     params = _params(args)
     check_outputs(args.force, ("--out", args.out))
@@ -122,6 +123,7 @@ def train_response_cmd(args: argparse.Namespace) -> int:
     shown = {"stage": stages[0]}
 
     def on_epoch(tag: str, epoch: int, val: float) -> None:
+        """Advance the progress bar by one epoch."""
         if bar is not None:
             k = stages.index(tag)
             if shown["stage"] != tag:
@@ -183,6 +185,7 @@ def _gate_summary(g: dict[str, Any]) -> None:
 
 
 def add_parser(s: argparse._SubParsersAction) -> None:
+    """Add ``train response`` and its options to the ``train`` subcommands."""
     r = s.add_parser("response", help="the response surrogate (DLC, LSC, imbalance, motion over a design space)",
                      description=_DESCRIPTION, formatter_class=argparse.RawDescriptionHelpFormatter)
     r.add_argument("--data", required=True, help="training dataset folder (evaluator dynamics.full)")

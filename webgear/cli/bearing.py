@@ -184,6 +184,7 @@ def _thrust(args: argparse.Namespace) -> int:
 
 
 def register(sub: argparse._SubParsersAction) -> None:
+    """Add ``webgear bearing`` and its subcommands to the command parser."""
     p = sub.add_parser("bearing", help="journal-bearing coefficients and equilibrium; squeeze-film thrust plates")
     s = p.add_subparsers(dest="action", metavar="ACTION", required=True)
 

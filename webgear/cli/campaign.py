@@ -159,6 +159,7 @@ def _worker(args: argparse.Namespace) -> int:
 
 
 def register(sub: argparse._SubParsersAction) -> None:
+    """Add ``webgear campaign`` (run, status, worker) to the command parser."""
     p = sub.add_parser("campaign", help="design campaigns: search on the surrogate, verify on the full model")
     s = p.add_subparsers(dest="action", metavar="ACTION", required=True)
     r = s.add_parser("run", help="run (or resume) a campaign", description=_RUN,

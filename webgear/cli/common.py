@@ -31,6 +31,7 @@ _UNITS = (  # key suffix -> printed unit, longest first
 
 
 def unit_of(key: str) -> str:
+    """The unit of a key by its suffix (``_m``, ``_N_per_m``, ...), or "-" when it has none."""
     for suffix, unit in _UNITS:
         if key.endswith(suffix):
             return unit
@@ -93,11 +94,13 @@ def without_series(obj: Any) -> Any:
 
 
 def emit_json(obj: Any) -> None:
+    """Print ``obj`` as JSON on stdout (numpy values as plain numbers, non-finite as null)."""
     json.dump(to_jsonable(obj), sys.stdout, indent=2)
     sys.stdout.write("\n")
 
 
 def fmt(value: Any) -> str:
+    """A table cell: floats with 6 significant digits, integers as they are, booleans as true/false, None as "-"."""
     if isinstance(value, bool) or value is None:
         return str(value).lower() if isinstance(value, bool) else "-"
     if isinstance(value, (int, np.integer)):
@@ -121,6 +124,7 @@ def print_tree(data: dict[str, Any], title: str = "", indent: int = 0) -> None:
 
 
 def print_table(headers: list[str], rows: Iterable[Iterable[Any]]) -> None:
+    """Print rows under a header as aligned columns."""
     rows = [[fmt(c) for c in r] for r in rows]
     widths = [max(len(h), *(len(r[i]) for r in rows)) if rows else len(h) for i, h in enumerate(headers)]
     print("  ".join(h.ljust(w) for h, w in zip(headers, widths)))
@@ -143,6 +147,7 @@ def add_design_arg(p: argparse.ArgumentParser, positional: bool = False) -> None
 
 
 def parse_value(text: str) -> Any:
+    """A ``--set``/``--solver`` value as its TOML value (1e-3, true, \"peek\"), else the text itself."""
     import tomllib
     try:
         return tomllib.loads(f"v = {text}")["v"]
@@ -223,6 +228,8 @@ class Parser(argparse.ArgumentParser):
         self._negative_number_matcher = _NEGATIVE_NUMBERS
 
     def error(self, message: str):  # noqa: D401 (argparse API)
+        """argparse's own complaint (an unknown or malformed option): one line with a pointer to
+        ``--help``, exit 2."""
         self.exit(2, f"{self.prog}: error: {message} (see '{self.prog} --help')\n")
 
 
@@ -249,6 +256,7 @@ class Refusals:
         self.problems: list[Problem] = []
 
     def add(self, flag: str, value: Any, allowed: str, unit: str = "") -> None:
+        """Record one problem."""
         self.problems.append(Problem(flag, value, allowed, unit))
 
     def number(self, flag: str, value: Any, lo: float | None = None, hi: float | None = None,
@@ -281,6 +289,7 @@ class Refusals:
             self.add(a, value, f"contradicts {b}: give one{'; ' + why if why else ''}")
 
     def done(self) -> None:
+        """Raise the collected problems, if any, as one ``InputError``."""
         if self.problems:
             raise InputError(self.problems)
 

@@ -212,6 +212,7 @@ def _harmonic(args: argparse.Namespace) -> int:
 
 
 def register(sub: argparse._SubParsersAction) -> None:
+    """Add ``webgear dataset`` and its subcommands to the command parser."""
     p = sub.add_parser("dataset", help="generate datasets from specs and inspect them")
     s = p.add_subparsers(dest="action", metavar="ACTION", required=True)
     g = s.add_parser("generate", help="evaluate a dataset spec into a Parquet dataset (resumable)",

@@ -60,6 +60,7 @@ def _init(args: argparse.Namespace) -> int:
 
 
 def register(sub: argparse._SubParsersAction) -> None:
+    """Add ``webgear design`` (show, init, check) to the command parser."""
     p = sub.add_parser("design", help="show, check or start a design file",
                        description="Inspect, validate and start design files (TOML, SI units; degrees and rpm "
                                    "where the key says so).")

@@ -19,6 +19,7 @@ created."""
 
 
 def build_parser():
+    """The parser of every webgear command (no abbreviations; negative numbers as values)."""
     import argparse
     import importlib
     import pkgutil
@@ -72,6 +73,7 @@ def _on_sigint(signum, frame):
 
 
 def main(argv: list[str] | None = None) -> int:
+    """Run the command of ``argv`` (default: the process's); return its exit code (2 for a user's mistake, one line per problem)."""
     try:
         previous = signal.getsignal(signal.SIGINT)
         ours = previous is signal.default_int_handler  # leave an ignored SIGINT (nohup, &) ignored

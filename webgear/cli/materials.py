@@ -29,6 +29,7 @@ def _list(args: argparse.Namespace) -> int:
 
 
 def register(sub: argparse._SubParsersAction) -> None:
+    """Add ``webgear materials`` to the command parser."""
     p = sub.add_parser("materials", help="list the material library",
                        description="List built-in materials (and user materials from a TOML file of "
                                    "[materials.NAME] tables with density_kg_per_m3, exactly two of "

@@ -97,6 +97,7 @@ def _run(args: argparse.Namespace) -> int:
 
 
 def register(sub: argparse._SubParsersAction) -> None:
+    """Add ``webgear mesh`` to the command parser."""
     p = sub.add_parser("mesh", help="time-varying mesh stiffness and transmission error (LTCA, ISO 6336)",
                        description=_DESCRIPTION, formatter_class=argparse.RawDescriptionHelpFormatter)
     add_design_arg(p)

@@ -183,6 +183,7 @@ def _predict(args: argparse.Namespace) -> int:
 
 
 def register(sub: argparse._SubParsersAction) -> None:
+    """Add ``webgear predict`` to the command parser."""
     p = sub.add_parser("predict", help="predict a design's responses with the response surrogate",
                        description=_DESCRIPTION, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--model", required=True, metavar="MODEL|bundled|bundled-harmonic",

@@ -85,6 +85,7 @@ def _paper(args: argparse.Namespace) -> int:
 
 
 def register(sub: argparse._SubParsersAction) -> None:
+    """Add ``webgear report`` (campaign, paper) to the command parser."""
     p = sub.add_parser("report", help="design reports (HTML and PDF): a campaign's, the seed paper's studies")
     s = p.add_subparsers(dest="report_command", metavar="REPORT", required=True)
     c = s.add_parser("campaign", help="the report of a campaign run folder", description=_CAMPAIGN,

@@ -56,6 +56,7 @@ def _compare(args: argparse.Namespace) -> int:
 
 
 def register(sub: argparse._SubParsersAction) -> None:
+    """Add ``webgear ring`` to the command parser."""
     p = sub.add_parser("ring", help="elastic-ring stiffness, wind-up and stress by material and load path")
     s = p.add_subparsers(dest="action", metavar="ACTION", required=True)
     c = s.add_parser("compare", help="the design's ring made of each material, on both load paths",

@@ -236,6 +236,7 @@ def sweepable(design) -> dict[str, type]:
     out: dict[str, type] = {}
 
     def walk(cls, prefix):
+        """Record the numeric dotted keys of the design section ``cls`` (under ``prefix``) with their types."""
         hints = typing.get_type_hints(cls)
         for f in dataclasses.fields(cls):
             tp = hints[f.name]
@@ -382,6 +383,7 @@ def _common(p: argparse.ArgumentParser) -> None:
 
 
 def register(sub: argparse._SubParsersAction) -> None:
+    """Add ``webgear simulate`` and ``webgear sweep`` to the command parser."""
     p = sub.add_parser("simulate", help="run the full dynamic model at one operating point",
                        description=_SIM, formatter_class=argparse.RawDescriptionHelpFormatter)
     _common(p)

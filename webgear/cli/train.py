@@ -78,6 +78,7 @@ def _bearing(args: argparse.Namespace) -> int:
         bar = tqdm(total=args.epochs, unit="epoch", desc="training")
 
     def on_epoch(epoch: int, val: float) -> None:
+        """Advance the progress bar by one epoch and show the validation loss."""
         if bar is not None:
             bar.update(1)
             bar.set_postfix(val_loss=f"{val:.2e}")
@@ -143,6 +144,7 @@ def _curve(args: argparse.Namespace, params: dict[str, Any]) -> int:
 
 
 def register(sub: argparse._SubParsersAction) -> None:
+    """Add ``webgear train`` (bearing, response) to the command parser."""
     p = sub.add_parser("train", help="train surrogates on generated datasets")
     s = p.add_subparsers(dest="what", metavar="WHAT", required=True)
     b = s.add_parser("bearing", help="the journal-bearing surrogate (deep ensemble of torch MLPs)",

@@ -100,6 +100,7 @@ class BearingSurrogate:
 
     @property
     def fallback(self) -> Any:
+        """The Reynolds solver the training data came from (its settings), made on first use: it answers the points outside the trained range (``on_out_of_range="fallback"``)."""
         if self._fallback is None:  # the solver the training data came from, same settings
             from webgear.physics.datagen.evaluators import reynolds_from_settings
             settings = (self.model.manifest_.get("evaluator") or {}).get("settings") or {}
@@ -190,6 +191,7 @@ class BearingSurrogate:
 def _record(ld: np.ndarray, e: np.ndarray, mean: np.ndarray, std: np.ndarray, shape: tuple,
             cavitation: str, from_solver: np.ndarray) -> DimensionlessCoefficients:
     def split(a: np.ndarray) -> tuple[np.ndarray, ...]:
+        """Columns (S, phi, K 2x2, C 2x2) of a (n, 10) table, in the caller's shape."""
         return (a[:, 0].reshape(shape), a[:, 1].reshape(shape), a[:, 2:6].reshape(shape + (2, 2)),
                 a[:, 6:10].reshape(shape + (2, 2)))
     S, phi, K, C = split(mean)

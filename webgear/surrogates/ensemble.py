@@ -49,6 +49,7 @@ class EnsembleMLP(nn.Module):
 
 @dataclass
 class TrainLog:
+    """What training an ensemble did: epochs run, each member's best epoch and validation loss, and the wall time in s."""
     epochs: int
     best_epoch: list[int]
     best_val_loss: list[float]
@@ -74,6 +75,7 @@ def train_ensemble(model: EnsembleMLP, X: np.ndarray, Z: np.ndarray, X_val: np.n
     w = torch.as_tensor(weights, dtype=torch.float32).to(device)
     if loss is None:
         def loss(pred: torch.Tensor, target: torch.Tensor) -> torch.Tensor:
+            """Weighted mean squared error per member, (members,)."""
             return (((pred - target) ** 2) * w).mean(dim=(1, 2))
     n = Xt.shape[0]
     bs = min(batch_size, n)

@@ -74,6 +74,7 @@ class MLPSurrogate:
         self.loss_weights = loss_weights
 
     def get_params(self) -> dict[str, Any]:
+        """The hyperparameters (the scikit-learn contract), as the constructor takes them."""
         return {k: getattr(self, k) for k in ("members", "hidden", "epochs", "batch_size", "lr", "patience",
                                               "val_fraction", "seed")}
 
@@ -186,13 +187,16 @@ class MLPSurrogate:
         return self._mean_std(self.scaler_.transform(values))
 
     def predict(self, X: Any) -> np.ndarray:
+        """Ensemble mean of every output, (n, len(outputs_)), in the outputs' units."""
         return self.predict_mean_std(X)[0]
 
     def predict_std(self, X: Any) -> np.ndarray:
+        """Calibrated standard deviation of every output, (n, len(outputs_)), in the outputs' units."""
         return self.predict_mean_std(X)[1]
 
     # --- persistence --------------------------------------------------------------------
     def save(self, path: Any, overwrite: bool = False) -> Any:
+        """Write the fitted model to ``path`` (``checkpoint.save_checkpoint``); an existing file is replaced only with ``overwrite``."""
         self._check_fitted()
         return save_checkpoint(self, path, overwrite=overwrite)
 

@@ -90,6 +90,7 @@ class ResponsePrediction:
     """The harmonic tier's balance values per row (``HB_COLUMNS``); None for the fast tier."""
 
     def column(self, name: str) -> np.ndarray:
+        """The predicted mean of output ``name`` over the batch, (n,)."""
         return self.mean[:, self.outputs.index(name)]
 
 
@@ -119,6 +120,7 @@ class ResponseSurrogate:
         self.encoder = ResponseEncoder(space, base)
 
     def get_params(self) -> dict[str, Any]:
+        """The hyperparameters (the scikit-learn contract), as the constructor takes them."""
         return {k: getattr(self, k) for k in ("members", "hidden", "cls_hidden", "epochs", "batch_size", "lr",
                                               "patience", "val_fraction", "seed")}
 
@@ -316,6 +318,7 @@ class ResponseSurrogate:
 
     # --- persistence --------------------------------------------------------------------
     def save(self, path: Any, overwrite: bool = False) -> Any:
+        """Write the fitted model to ``path`` (``response_file.save_response``); an existing file is replaced only with ``overwrite``."""
         from .response_file import save_response   # torch: imported when a model is saved
         self._check_fitted()
         return save_response(self, path, overwrite=overwrite)

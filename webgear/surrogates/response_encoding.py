@@ -78,6 +78,7 @@ class ResponseEncoder:
 
     @property
     def feature_names(self) -> list[str]:
+        """Names of the network's input features, in column order."""
         return self.net_space.feature_names()
 
     # --- designs ------------------------------------------------------------------------

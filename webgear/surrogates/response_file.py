@@ -57,6 +57,7 @@ def fingerprint_of(manifest: dict[str, Any]) -> str | None:
 
 
 def save_response(model: Any, path: str | os.PathLike[str], overwrite: bool = False) -> Path:
+    """Write a fitted response surrogate (either tier) to ``path``: its networks' weights and the JSON record (space, base design, transforms, calibration, quality, physics fingerprint); an existing file is replaced only with ``overwrite``."""
     p = Path(path)
     if p.exists() and not overwrite:
         raise InputError(Problem("output", str(p), "exists already; pass overwrite (--force) to replace it"))
@@ -84,6 +85,7 @@ def save_response(model: Any, path: str | os.PathLike[str], overwrite: bool = Fa
 
 
 def read_response_meta(path: str | os.PathLike[str]) -> tuple[dict[str, Any], dict[str, torch.Tensor]]:
+    """(meta, state) of a response model file; a missing, truncated or foreign file is an ``InputError``."""
     return read_blob(path, FORMAT, "must be an existing response model file (webgear train response)",
                      "model (a response surrogate)")
 

@@ -52,6 +52,7 @@ _FRACTION = ("contact_loss_fraction", "spline_engagement_fraction")
 
 
 def kind_of(name: str, y: np.ndarray) -> str:
+    """The transform of output ``name`` given its training values ``y``: asinh, identity or log (see the module docstring)."""
     if name in _ASINH:
         return "asinh"
     if name.startswith(_FRACTION):
@@ -66,6 +67,7 @@ def project(outputs: list[str], Y: np.ndarray) -> np.ndarray:
 
 
 def bounds_of(name: str) -> tuple[float, float]:
+    """The physical range (low, high) of output ``name``."""
     if name in _ASINH:
         return (0.0, np.inf)
     if name.startswith(_FRACTION):
@@ -84,6 +86,7 @@ class ResponseTransform:
 
     @classmethod
     def choose(cls, Y: np.ndarray, outputs: list[str]) -> "ResponseTransform":
+        """The transforms of ``outputs`` chosen from their names and training values ``Y`` (n, len(outputs)), standardised on them."""
         t = cls(list(outputs), {c: "constant" if np.ptp(Y[:, j]) == 0 else kind_of(c, Y[:, j])
                                 for j, c in enumerate(outputs)})
         Z = t._raw(Y)
@@ -101,6 +104,7 @@ class ResponseTransform:
         return Z
 
     def forward(self, Y: np.ndarray) -> np.ndarray:
+        """Outputs (n, k) to standardised latents (n, k)."""
         return (self._raw(Y) - self.mean) / self.scale
 
     def inverse(self, Z: np.ndarray) -> np.ndarray:
@@ -131,11 +135,13 @@ class ResponseTransform:
         return b[:, 0], b[:, 1]
 
     def to_dict(self) -> dict[str, Any]:
+        """The JSON form (a model file's record)."""
         return {"outputs": self.outputs, "kinds": self.kinds, "asinh_ref": ASINH_REF,
                 "mean": self.mean.tolist(), "scale": self.scale.tolist()}
 
     @classmethod
     def from_dict(cls, d: dict[str, Any]) -> "ResponseTransform":
+        """The transform of its ``to_dict`` form."""
         return cls(list(d["outputs"]), dict(d["kinds"]), np.asarray(d["mean"], float), np.asarray(d["scale"], float))
 
 
@@ -170,11 +176,13 @@ class NumpyEnsemble:
 
     @classmethod
     def from_torch(cls, net: Any, block: int = BLOCK) -> "NumpyEnsemble":
+        """The numpy ensemble of a trained torch ``EnsembleMLP`` (its stacked weights, copied)."""
         return cls([w.detach().cpu().numpy() for w in net.weights], [b.detach().cpu().numpy() for b in net.biases],
                    block)
 
     @property
     def members(self) -> int:
+        """Members of the ensemble."""
         return self.weights[0].shape[0]
 
     def __call__(self, F: np.ndarray) -> np.ndarray:
@@ -199,6 +207,7 @@ class NumpyEnsemble:
         threads = min(len(starts), _cores())
 
         def run(i: int) -> None:
+            """Block ``i``: its rows, padded to the block's fixed shape, through every member."""
             r = min(G, n - i)
             x = np.zeros((G, F.shape[1]))
             x[:r] = F[i:i + r]

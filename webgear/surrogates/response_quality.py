@@ -150,6 +150,7 @@ def assess_response(model: ResponseSurrogate, data: Any, parity_points: int = 30
 
 
 def model_fingerprint(model: ResponseSurrogate) -> str | None:
+    """The physics fingerprint of the data ``model`` was trained on (None without a manifest)."""
     return fingerprint_of(model.manifest_)
 
 
@@ -182,6 +183,7 @@ def baselines(model: ResponseSurrogate, train: Any, test: Any, gp_points: int = 
     from sklearn.gaussian_process.kernels import RBF, ConstantKernel, WhiteKernel
 
     def xy(data: Any, drop: np.ndarray | None) -> tuple[np.ndarray, np.ndarray]:
+        """Encoded features and latent targets of a dataset, rows ``drop`` left out."""
         df = response_frame(data)[0]
         if drop is not None:
             df = df.drop(index=drop).reset_index(drop=True)

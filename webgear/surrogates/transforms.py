@@ -37,9 +37,11 @@ class InputScaler:
 
     @property
     def n_features(self) -> int:
+        """Number of encoded input features."""
         return len(self.space.feature_names())
 
     def transform(self, values: Any) -> np.ndarray:
+        """Design-space values to network features in [-1, 1], (n, n_features)."""
         return 2.0 * self.space.encode(values) - 1.0
 
 
@@ -56,6 +58,7 @@ class OutputTransform:
     # latent layout: for each column not in a norm group one latent; for each norm group
     # "log|G|" then one latent per member column
     def latent_names(self) -> list[str]:
+        """Names of the latent (network) outputs in order: one per ungrouped output, then per group log|G| and one per member column."""
         grouped = {c for cols in self.groups.values() for c in cols}
         names = [c if self.kinds.get(c) != "log" else f"log({c})" for c in self.outputs if c not in grouped]
         for g, cols in self.groups.items():
@@ -79,12 +82,14 @@ class OutputTransform:
         return np.stack(parts, axis=-1)
 
     def fit(self, Y: np.ndarray) -> "OutputTransform":
+        """Fit the latents' standardisation on training outputs ``Y``; returns self."""
         Z = self._raw_latent(Y)
         self.mean = Z.mean(axis=0)
         self.scale = np.where(Z.std(axis=0) > 0, Z.std(axis=0), 1.0)
         return self
 
     def forward(self, Y: np.ndarray) -> np.ndarray:
+        """Outputs (n, k) to standardised latents."""
         return (self._raw_latent(Y) - self.mean) / self.scale
 
     def inverse(self, Z: np.ndarray) -> np.ndarray:
@@ -110,11 +115,13 @@ class OutputTransform:
         return out
 
     def to_dict(self) -> dict[str, Any]:
+        """The JSON form (a checkpoint's record)."""
         return {"outputs": self.outputs, "kinds": self.kinds, "groups": self.groups,
                 "mean": self.mean.tolist(), "scale": self.scale.tolist()}
 
     @classmethod
     def from_dict(cls, d: dict[str, Any]) -> "OutputTransform":
+        """The transform of its ``to_dict`` form."""
         return cls(list(d["outputs"]), dict(d["kinds"]), {k: list(v) for k, v in d["groups"].items()},
                    np.asarray(d["mean"], float), np.asarray(d["scale"], float))
 
