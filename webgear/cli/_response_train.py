@@ -91,7 +91,8 @@ def _summary(record: dict[str, Any]) -> None:
 
 
 def train_response_cmd(args: argparse.Namespace) -> int:
-    """``webgear train response``: train either tier on a dataset folder, assess it on a held-out set, write the model file."""
+    """``webgear train response``: train either tier on a dataset folder, assess it on a held-out set, write the
+    model file."""
     from webgear.physics.datagen.store import Store
     params = _params(args)
     check_outputs(args.force, ("--out", args.out))

@@ -73,7 +73,8 @@ def _on_sigint(signum, frame):
 
 
 def main(argv: list[str] | None = None) -> int:
-    """Run the command of ``argv`` (default: the process's); return its exit code (2 for a user's mistake, one line per problem)."""
+    """Run the command of ``argv`` (default: the process's); return its exit code (2 for a user's mistake, one
+    line per problem)."""
     try:
         previous = signal.getsignal(signal.SIGINT)
         ours = previous is signal.default_int_handler  # leave an ignored SIGINT (nohup, &) ignored

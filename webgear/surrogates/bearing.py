@@ -100,7 +100,8 @@ class BearingSurrogate:
 
     @property
     def fallback(self) -> Any:
-        """The Reynolds solver the training data came from (its settings), made on first use: it answers the points outside the trained range (``on_out_of_range="fallback"``)."""
+        """The Reynolds solver the training data came from (its settings), made on first use: it answers the
+        points outside the trained range (``on_out_of_range="fallback"``)."""
         if self._fallback is None:  # the solver the training data came from, same settings
             from webgear.physics.datagen.evaluators import reynolds_from_settings
             settings = (self.model.manifest_.get("evaluator") or {}).get("settings") or {}

@@ -25,7 +25,9 @@ FORMAT = "webgear-surrogate/1"
 
 
 def save_checkpoint(model: Any, path: str | os.PathLike[str], overwrite: bool = False) -> Path:
-    """Write ``model`` (an ``MLPSurrogate``) to ``path``: its weights and the JSON record of its space, transforms, calibration, parameters, training and dataset; an existing file is replaced only with ``overwrite``."""
+    """Write ``model`` (an ``MLPSurrogate``) to ``path``: its weights and the JSON record of its space,
+    transforms, calibration, parameters, training and dataset; an existing file is replaced only with
+    ``overwrite``."""
     p = Path(path)
     if p.exists() and not overwrite:
         raise InputError(Problem("output", str(p), "exists already; pass overwrite (--force) to replace it"))
@@ -71,5 +73,6 @@ def read_blob(path: str | os.PathLike[str], fmt: str, missing: str, kind: str
 
 
 def read_meta(path: str | os.PathLike[str]) -> tuple[dict[str, Any], dict[str, torch.Tensor]]:
-    """(meta, state) of a bearing-surrogate checkpoint file; a missing, truncated or foreign file is an ``InputError``."""
+    """(meta, state) of a bearing-surrogate checkpoint file; a missing, truncated or foreign file is an
+    ``InputError``."""
     return read_blob(path, FORMAT, "must be an existing model file", "checkpoint")

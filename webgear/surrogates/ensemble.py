@@ -49,7 +49,8 @@ class EnsembleMLP(nn.Module):
 
 @dataclass
 class TrainLog:
-    """What training an ensemble did: epochs run, each member's best epoch and validation loss, and the wall time in s."""
+    """What training an ensemble did: epochs run, each member's best epoch and validation loss, and the wall time
+    in s."""
     epochs: int
     best_epoch: list[int]
     best_val_loss: list[float]

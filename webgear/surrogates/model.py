@@ -196,7 +196,8 @@ class MLPSurrogate:
 
     # --- persistence --------------------------------------------------------------------
     def save(self, path: Any, overwrite: bool = False) -> Any:
-        """Write the fitted model to ``path`` (``checkpoint.save_checkpoint``); an existing file is replaced only with ``overwrite``."""
+        """Write the fitted model to ``path`` (``checkpoint.save_checkpoint``); an existing file is replaced only
+        with ``overwrite``."""
         self._check_fitted()
         return save_checkpoint(self, path, overwrite=overwrite)
 

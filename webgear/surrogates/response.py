@@ -318,7 +318,8 @@ class ResponseSurrogate:
 
     # --- persistence --------------------------------------------------------------------
     def save(self, path: Any, overwrite: bool = False) -> Any:
-        """Write the fitted model to ``path`` (``response_file.save_response``); an existing file is replaced only with ``overwrite``."""
+        """Write the fitted model to ``path`` (``response_file.save_response``); an existing file is replaced
+        only with ``overwrite``."""
         from .response_file import save_response   # torch: imported when a model is saved
         self._check_fitted()
         return save_response(self, path, overwrite=overwrite)

@@ -57,7 +57,9 @@ def fingerprint_of(manifest: dict[str, Any]) -> str | None:
 
 
 def save_response(model: Any, path: str | os.PathLike[str], overwrite: bool = False) -> Path:
-    """Write a fitted response surrogate (either tier) to ``path``: its networks' weights and the JSON record (space, base design, transforms, calibration, quality, physics fingerprint); an existing file is replaced only with ``overwrite``."""
+    """Write a fitted response surrogate (either tier) to ``path``: its networks' weights and the JSON record
+    (space, base design, transforms, calibration, quality, physics fingerprint); an existing file is replaced
+    only with ``overwrite``."""
     p = Path(path)
     if p.exists() and not overwrite:
         raise InputError(Problem("output", str(p), "exists already; pass overwrite (--force) to replace it"))

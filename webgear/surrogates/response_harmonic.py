@@ -190,7 +190,8 @@ def harmonic_columns(settings: Mapping[str, Any], rows: list[Mapping[str, Any]],
 
 def harmonic_file(data: str | os.PathLike[str], samples: int = DEFAULT_SAMPLES,
                   parametric: int = DEFAULT_PARAMETRIC) -> Path:
-    """The file of the harmonic balance's columns beside the dataset folder ``data`` (a folder or its data.parquet), for these balance settings."""
+    """The file of the harmonic balance's columns beside the dataset folder ``data`` (a folder or its
+    data.parquet), for these balance settings."""
     folder = Path(data).parent if str(data).endswith(".parquet") else Path(data)
     return folder / f"harmonic_s{samples}_p{parametric}.parquet"
 
@@ -320,7 +321,8 @@ class HarmonicResponseSurrogate(ResponseSurrogate):
     # --- training -----------------------------------------------------------------------
     def fit(self, X: Any, Y: Any | None = None, manifest: dict | None = None, on_epoch=None,
             progress: bool = False) -> "HarmonicResponseSurrogate":
-        """Fit the regressions and the classifier on ``X`` (the dataset's frame) against ``Y`` (default ``X``), the balance's columns computed first; returns the fitted model."""
+        """Fit the regressions and the classifier on ``X`` (the dataset's frame) against ``Y`` (default ``X``),
+        the balance's columns computed first; returns the fitted model."""
         self.manifest_ = manifest or {}
         Y = X if Y is None else Y
         self._hb_now = self.harmonic(X, progress=progress)

@@ -52,7 +52,8 @@ _FRACTION = ("contact_loss_fraction", "spline_engagement_fraction")
 
 
 def kind_of(name: str, y: np.ndarray) -> str:
-    """The transform of output ``name`` given its training values ``y``: asinh, identity or log (see the module docstring)."""
+    """The transform of output ``name`` given its training values ``y``: asinh, identity or log (see the module
+    docstring)."""
     if name in _ASINH:
         return "asinh"
     if name.startswith(_FRACTION):
@@ -86,7 +87,8 @@ class ResponseTransform:
 
     @classmethod
     def choose(cls, Y: np.ndarray, outputs: list[str]) -> "ResponseTransform":
-        """The transforms of ``outputs`` chosen from their names and training values ``Y`` (n, len(outputs)), standardised on them."""
+        """The transforms of ``outputs`` chosen from their names and training values ``Y`` (n, len(outputs)),
+        standardised on them."""
         t = cls(list(outputs), {c: "constant" if np.ptp(Y[:, j]) == 0 else kind_of(c, Y[:, j])
                                 for j, c in enumerate(outputs)})
         Z = t._raw(Y)

@@ -58,7 +58,8 @@ class OutputTransform:
     # latent layout: for each column not in a norm group one latent; for each norm group
     # "log|G|" then one latent per member column
     def latent_names(self) -> list[str]:
-        """Names of the latent (network) outputs in order: one per ungrouped output, then per group log|G| and one per member column."""
+        """Names of the latent (network) outputs in order: one per ungrouped output, then per group log|G| and
+        one per member column."""
         grouped = {c for cols in self.groups.values() for c in cols}
         names = [c if self.kinds.get(c) != "log" else f"log({c})" for c in self.outputs if c not in grouped]
         for g, cols in self.groups.items():
