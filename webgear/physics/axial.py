@@ -42,10 +42,12 @@ class AxialCompliance:
 
     @property
     def gear_m_per_N(self) -> float:
+        """The gear side's axial compliance, m/N: its support and its ring in series."""
         return self.gear_support_m_per_N + self.gear_ring_m_per_N
 
     @property
     def total_m_per_N(self) -> float:
+        """The axial compliance between the two mesh halves, m/N: pinion side plus gear side."""
         return self.pinion_m_per_N + self.gear_m_per_N
 
     def share(self, part: str) -> float:

@@ -32,6 +32,7 @@ if TYPE_CHECKING:
 
 @dataclass(frozen=True)
 class GrooveStiffness:
+    """A relief groove's shaft-section stiffness: torsion (N m/rad), axial and lateral (N/m)."""
     torsional_Nm_per_rad: float
     axial_N_per_m: float
     lateral_N_per_m: float
@@ -40,6 +41,8 @@ class GrooveStiffness:
 
 @dataclass(frozen=True)
 class GrooveDamping:
+    """A relief groove's damping from its material's damping ratio: torsion (N m s/rad), axial and lateral
+    (N s/m)."""
     torsional_Nms_per_rad: float
     axial_Ns_per_m: float
     lateral_Ns_per_m: float

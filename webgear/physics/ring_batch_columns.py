@@ -64,6 +64,7 @@ class Columns:
     rigid: np.ndarray | bool
 
     def value(self, key: str) -> np.ndarray | float:
+        """The batch's column ``key``, or the base design's value where the batch does not vary it."""
         got = self.given.get(key)
         return got if got is not None else float(_NUMERIC[key](self.base))
 

@@ -35,14 +35,17 @@ def spec(unit: str = "-", check: Check | None = None, doc: str = "", default: An
 # --- checks: each returns None when fine, else a phrase saying what is allowed -------------
 
 def positive(v: float) -> str | None:
+    """A field check: None when > 0, else the message."""
     return None if v > 0 else "must be > 0"
 
 
 def nonneg(v: float) -> str | None:
+    """A field check: None when >= 0, else the message."""
     return None if v >= 0 else "must be >= 0"
 
 
 def between(lo: float, hi: float, lo_open: bool = False, hi_open: bool = False) -> Check:
+    """A field check for [lo, hi] (either end open with ``lo_open``/``hi_open``)."""
     def _c(v: float) -> str | None:
         ok_lo = v > lo if lo_open else v >= lo
         ok_hi = v < hi if hi_open else v <= hi
@@ -74,10 +77,12 @@ def int_within(lo: int, hi: int, why: str) -> Check:
 
 
 def int_at_least(n: int) -> Check:
+    """A field check for an integer >= ``n``."""
     return lambda v: None if v >= n else f"must be an integer >= {n}"
 
 
 def nonempty(v: str) -> str | None:
+    """A field check for a non-blank string."""
     return None if v.strip() else "must not be empty"
 
 

@@ -46,6 +46,8 @@ class Continuous:
     doc: str = ""
 
     def problems(self, path: str) -> list[Problem]:
+        """What is wrong with this variable's definition (``path`` names it in the spec), as ``Problem``
+        records."""
         out = []
         for key in ("low", "high"):
             v = getattr(self, key)
@@ -79,6 +81,8 @@ class Continuous:
         return (self._fwd(x) - lo) / (hi - lo)
 
     def from_unit(self, u: np.ndarray) -> np.ndarray:
+        """Values of the unit cube [0, 1] mapped onto the variable's range on its scale (linear, log or
+        logit)."""
         u = np.asarray(u, dtype=float)
         lo, hi = self._fwd(self.low), self._fwd(self.high)
         t = lo + u * (hi - lo)
@@ -92,6 +96,7 @@ class Continuous:
         return np.clip(x, self.low, self.high)
 
     def to_dict(self) -> dict[str, Any]:
+        """The spec's table of this variable (``from_dict`` reads it back)."""
         d = {"kind": "continuous", "low": float(self.low), "high": float(self.high), "scale": self.scale,
              "unit": self.unit}
         return d | ({"doc": self.doc} if self.doc else {})
@@ -108,6 +113,8 @@ class Categorical:
     unit = "-"
 
     def problems(self, path: str) -> list[Problem]:
+        """What is wrong with this variable's definition (``path`` names it in the spec), as ``Problem``
+        records."""
         if not self.levels:
             return [Problem(f"{path}.levels", list(self.levels), "must list at least one level (empty range)")]
         bad = [lv for lv in self.levels if not isinstance(lv, str) or not lv]
@@ -130,6 +137,7 @@ class Categorical:
         return idx
 
     def to_dict(self) -> dict[str, Any]:
+        """The spec's table of this variable (``from_dict`` reads it back)."""
         return {"kind": "categorical", "levels": list(self.levels)} | ({"doc": self.doc} if self.doc else {})
 
 
@@ -201,19 +209,23 @@ class DesignSpace:
         return cls(out)
 
     def to_dict(self) -> dict[str, Any]:
+        """The spec's table of this variable (``from_dict`` reads it back)."""
         return {v.name: v.to_dict() for v in self.variables}
 
     # --- queries ------------------------------------------------------------------------
     @property
     def names(self) -> list[str]:
+        """The variables' names in order."""
         return [v.name for v in self.variables]
 
     @property
     def continuous(self) -> list[Continuous]:
+        """The continuous variables."""
         return [v for v in self.variables if isinstance(v, Continuous)]
 
     @property
     def categorical(self) -> list[Categorical]:
+        """The categorical variables."""
         return [v for v in self.variables if isinstance(v, Categorical)]
 
     def __getitem__(self, name: str) -> Variable:
@@ -232,6 +244,8 @@ class DesignSpace:
         return f"DesignSpace({', '.join(self.names)})"
 
     def feature_names(self, categorical: str = "onehot") -> list[str]:
+        """Names of the encoded features: one per continuous variable, one per level of a categorical one
+        (``onehot``) or one for it (``index``)."""
         out: list[str] = []
         for v in self.variables:
             if isinstance(v, Categorical) and categorical == "onehot":

@@ -71,11 +71,13 @@ class MeshStiffnessTable:
         return out
 
     def to_dict(self) -> dict[str, np.ndarray]:
+        """The table's nodes and values as arrays (a model file's record)."""
         return {"radius_m": np.array(self.radius_m), "log_load": np.array(self.log_load),
                 "km_N_per_m": np.array(self.km_N_per_m), "te_mean_m": np.array(self.te_mean_m)}
 
     @classmethod
     def from_dict(cls, d: Mapping[str, Any]) -> "MeshStiffnessTable":
+        """The table of its ``to_dict`` form; a missing key is an ``InputError``."""
         missing = [k for k in ("radius_m", "log_load", "km_N_per_m", "te_mean_m") if k not in d]
         if missing:
             raise InputError([Problem(k, "<missing>", "is a key of a MeshStiffnessTable dict") for k in missing])

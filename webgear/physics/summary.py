@@ -81,6 +81,7 @@ def ring_summary(d: Design) -> dict[str, Any]:
 
 
 def groove_summary(d: Design, which: str) -> dict[str, Any]:
+    """Stiffness and damping of the pinion's or the gear's relief groove (``which``), SI."""
     gr = getattr(d.groove, which)
     mat = d.gear_material
     k = groove_stiffness(gr, mat)

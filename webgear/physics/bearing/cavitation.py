@@ -50,6 +50,8 @@ class Factor:
     _lu: object | None = None
 
     def solve(self, rhs: np.ndarray) -> np.ndarray:
+        """The film pressure of the factorised system for ``rhs`` (one or several right-hand sides), zero
+        on the cavitated nodes."""
         squeeze = rhs.ndim == 2
         r = rhs[..., None] if squeeze else rhs
         out = np.zeros_like(r)

@@ -65,6 +65,7 @@ class FilmSolution:
 
 
 def check_cavitation(cavitation: str) -> None:
+    """Refuse a cavitation model that is not 'reynolds' or 'gumbel' (``InputError``)."""
     if cavitation not in CAVITATION_MODELS:
         raise InputError(Problem("cavitation", cavitation, "must be 'reynolds' or 'gumbel'"))
 

@@ -31,6 +31,7 @@ from ..errors import InputError, Problem
 
 
 def check_rotation(rotation: int) -> None:
+    """Refuse a rotation other than +1 (counter-clockwise seen from +z) or -1 (``InputError``)."""
     if rotation not in (1, -1):
         raise InputError(Problem("rotation", rotation, "must be +1 (counter-clockwise seen from +z) or -1"))
 

@@ -94,6 +94,7 @@ class Mesh:
 
     @property
     def shape(self) -> tuple[int, int]:
+        """(circumferential, axial) node counts."""
         return (self.theta.size, self.zeta.size)
 
 

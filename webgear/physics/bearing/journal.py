@@ -54,6 +54,8 @@ def load_frame(f: np.ndarray, spin: float = 1.0) -> np.ndarray:
 
 
 def check_point(ld: float, eccentricity: float) -> None:
+    """Refuse an L/D outside [0.01, 20] or an eccentricity ratio outside (0, MAX_ECCENTRICITY] (one
+    ``InputError`` naming each)."""
     problems = []
     if not (np.isfinite(ld) and 0.01 <= ld <= 20.0):
         problems.append(Problem("ld", float(ld), "L/D must be in [0.01, 20]"))
@@ -368,6 +370,8 @@ class BearingCoefficients:
     dimensionless: DimensionlessCoefficients
 
     def to_dict(self) -> dict:
+        """The operating point as JSON-ready SI values (angles in degrees, speed in rpm, the 2 x 2 K and
+        C)."""
         d = self.dimensionless
         return {
             "eccentricity": self.eccentricity, "attitude_deg": math.degrees(self.attitude_rad),
@@ -382,6 +386,7 @@ class BearingCoefficients:
 
 
 def grooves_of(bearing: JournalBearing) -> AxialGrooves:
+    """The axial oil-supply grooves of a journal bearing's design record, angles in rad."""
     return AxialGrooves(bearing.grooves, math.radians(bearing.groove_width_deg), math.radians(bearing.groove_angle_deg))
 
 

@@ -37,6 +37,8 @@ class Operator:
     gz: np.ndarray
 
     def diagonal(self) -> np.ndarray:
+        """The diagonal of the five-point Reynolds operator at every node (the sum of the neighbour
+        conductances)."""
         gz_below = np.zeros_like(self.gz)
         gz_below[:, 1:] = self.gz[:, :-1]
         return self.gth + np.roll(self.gth, 1, axis=0) + self.gz + gz_below

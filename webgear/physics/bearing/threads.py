@@ -20,6 +20,8 @@ _controller = None
 
 @contextmanager
 def single_threaded_blas():
+    """Within the block BLAS runs on one thread (nested blocks cost nothing): the bearing solver's small
+    products are faster so, and the result does not depend on the thread count."""
     global _controller
     if getattr(_local, "active", False):
         yield

@@ -43,6 +43,8 @@ class Evaluator:
 
 
 def checked_settings(name: str, given: Mapping[str, Any], defaults: Mapping[str, Any]) -> dict[str, Any]:
+    """An evaluator's settings ``given`` merged over its ``defaults``; a key it does not know is an
+    ``InputError`` naming it (with the closest known key)."""
     problems = []
     for k in given:
         if k not in defaults:

@@ -42,6 +42,7 @@ class TaskLost:
 
 
 class InProcessExecutor:
+    """Runs every task in this process, in order (the reference executor; no pickling)."""
     name = "in-process"
     workers = 1
 
@@ -52,9 +53,11 @@ class InProcessExecutor:
         pass
 
     def describe(self) -> dict[str, Any]:
+        """What ran the tasks, for the dataset manifest: the kind and the worker count."""
         return {"kind": self.name, "workers": 1}
 
     def map_unordered(self, fn: Callable, tasks: Iterable) -> Iterator[tuple[Any, Any]]:
+        """(task, result) pairs of ``fn`` over ``tasks``, as they finish."""
         for t in tasks:
             yield t, fn(t)
 
@@ -164,6 +167,7 @@ class LocalPoolExecutor:
             self._interrupt.raise_now()
 
     def describe(self) -> dict[str, Any]:
+        """What ran the tasks, for the dataset manifest: the kind and the worker count."""
         return {"kind": self.name, "workers": self.workers}
 
     def _submit(self, fn: Callable, task: Any) -> cf.Future:
@@ -180,6 +184,7 @@ class LocalPoolExecutor:
                 return done
 
     def map_unordered(self, fn: Callable, tasks: Iterable) -> Iterator[tuple[Any, Any]]:
+        """(task, result) pairs of ``fn`` over ``tasks``, as they finish."""
         if self._pool is None:  # a programming error, not a user's: say how to use it
             raise RuntimeError("LocalPoolExecutor.map_unordered needs the executor opened as a context manager "
                                "('with LocalPoolExecutor(n) as ex: ...')")
@@ -287,13 +292,16 @@ class DaskExecutor:
 
     @property
     def workers(self) -> int:
+        """Workers the scheduler has now (0 without a client)."""
         return len(self.client.scheduler_info().get("workers", {})) if self.client is not None else 0
 
     def describe(self) -> dict[str, Any]:
+        """What ran the tasks, for the dataset manifest: the kind and the worker count."""
         where = self.scheduler or (f"LocalCluster({self.local_workers})" if self.local_workers else "client")
         return {"kind": self.name, "scheduler": where, "workers": self.workers, "retries": self.retries}
 
     def map_unordered(self, fn: Callable, tasks: Iterable) -> Iterator[tuple[Any, Any]]:
+        """(task, result) pairs of ``fn`` over ``tasks``, as they finish."""
         from dask.distributed import as_completed
         tasks = list(tasks)
         if not tasks:

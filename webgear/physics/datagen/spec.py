@@ -63,6 +63,8 @@ class DatasetSpec:
     """Given points instead of a sample (``with_points``): the variables' values, one list each."""
 
     def to_dict(self) -> dict[str, Any]:
+        """The spec's TOML tables ([dataset], [settings], [variables]) as a dict; ``from_dict`` reads it
+        back."""
         ds = {"name": self.name, "description": self.description, "evaluator": self.evaluator,
               "n_points": self.n_points, "seed": self.seed, "sampler": self.sampler, "chunk_size": self.chunk_size}
         out = {"dataset": ds, "settings": dict(self.settings), "variables": self.space.to_dict()}
@@ -115,10 +117,13 @@ class DatasetSpec:
         return hashlib.sha256(text.encode()).hexdigest()[:16]
 
     def build_evaluator(self) -> Evaluator:
+        """The evaluator the spec names, built with its settings (cached per process)."""
         return get_evaluator(self.evaluator, self.settings)
 
     @classmethod
     def from_dict(cls, data: Mapping[str, Any], source: str = "dataset spec") -> "DatasetSpec":
+        """A checked spec from its tables; every problem at once in one ``InputError`` (``source`` names
+        the file)."""
         problems: list[Problem] = []
         for k in data:
             if k not in _TOP:

@@ -37,6 +37,7 @@ FORMAT = "webgear-dataset/1"
 
 
 def write_json_atomic(path: Path, data: dict[str, Any]) -> None:
+    """Write ``data`` as indented JSON to ``path`` atomically (a temporary file renamed)."""
     with atomic_output(path, overwrite=True) as tmp:
         tmp.write_text(json.dumps(data, indent=2, default=str) + "\n", encoding="utf-8")
 
@@ -77,6 +78,7 @@ class Store:
 
     # --- state --------------------------------------------------------------------------
     def exists(self) -> bool:
+        """Whether the folder holds a dataset manifest."""
         return self.manifest_path.is_file()
 
     def manifest(self) -> dict[str, Any]:
@@ -93,6 +95,7 @@ class Store:
         return None
 
     def read_part(self, path: Path) -> pd.DataFrame:
+        """One stored chunk; a damaged part is an ``InputError`` saying how to recompute it."""
         return read_parquet(path, "dataset", f"delete {path.name} and run 'webgear dataset generate SPEC --resume' "
                             "to compute its chunk again")
 
@@ -104,18 +107,22 @@ class Store:
             raise
 
     def read_data(self) -> pd.DataFrame:
+        """The joined data.parquet; a damaged file is an ``InputError`` saying how to recompute it."""
         return read_parquet(self.data_path, "dataset", "delete data.parquet and run 'webgear dataset generate SPEC "
                             "--resume' to compute it again")
 
     def save_manifest(self, manifest: dict[str, Any]) -> None:
+        """Write the manifest atomically."""
         write_json_atomic(self.manifest_path, manifest)
 
     def done_chunks(self) -> set[int]:
+        """The chunk numbers with a stored part."""
         if not self.parts.is_dir():
             return set()
         return {int(p.stem.split("-")[1]) for p in self.parts.glob("chunk-*.parquet")}
 
     def complete(self) -> bool:
+        """Whether the joined data.parquet has been written (every point stored)."""
         return self.data_path.is_file()
 
     # --- creation -----------------------------------------------------------------------

@@ -65,6 +65,7 @@ def names() -> list[str]:
 
 
 def is_rotation(i: int) -> bool:
+    """Whether DOF ``i`` is a rotation (theta of a node, or the input or output shaft)."""
     return i in (IN, OUT) or (i - 1) % 4 == 3
 
 

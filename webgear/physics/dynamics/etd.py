@@ -81,4 +81,5 @@ def step_matrix(mats: tuple[np.ndarray, ...], J: np.ndarray) -> np.ndarray:
 
 
 def spectral_radius(G: np.ndarray) -> float:
+    """The largest eigenvalue modulus of ``G`` (a step matrix is stable when it is <= 1)."""
     return float(np.max(np.abs(np.linalg.eigvals(G))))

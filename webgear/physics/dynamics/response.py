@@ -73,6 +73,9 @@ class Status(StrEnum):
 
 @dataclass
 class Response:
+    """The full model's answer for a batch: DLC, LSC, imbalance, accelerations, contact loss, motion and
+    its evidence, optional series and spectra, and a ``Status`` per item; ``to_dict``/``item_dict`` for
+    JSON."""
     dlc: np.ndarray
     lsc: np.ndarray
     imbalance: np.ndarray
@@ -162,6 +165,7 @@ class Response:
 
     @property
     def ok(self) -> np.ndarray:
+        """Per item, whether its solve ended ok."""
         return np.array([s == Status.OK for s in self.status])
 
     def item_dict(self, i: int = 0, series: bool = False) -> dict[str, Any]:

@@ -57,6 +57,7 @@ SEED_TABLE3 = {
 
 
 def resolve(param: str) -> str:
+    """The dotted design key of a sweep parameter (a short alias such as ``speed_rpm``, or the key itself)."""
     return ALIASES.get(param, param)
 
 

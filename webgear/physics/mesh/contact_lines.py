@@ -30,6 +30,7 @@ class ContactPoints:
 
     @property
     def in_contact(self) -> np.ndarray:
+        """Per line, whether it lies inside the contact zone (a positive length)."""
         return self.length_m > 0.0
 
 

@@ -83,17 +83,21 @@ class HelicalGeometry:
 
     @property
     def contact_ratio_total(self) -> float:
+        """Total contact ratio: transverse plus overlap."""
         return self.contact_ratio_transverse + self.contact_ratio_overlap
 
     @property
     def base_radius_pinion_m(self) -> float:
+        """Pinion base radius, m."""
         return 0.5 * self.base_diameter_pinion_m
 
     @property
     def base_radius_gear_m(self) -> float:
+        """Gear base radius, m."""
         return 0.5 * self.base_diameter_gear_m
 
     def as_dict(self) -> dict[str, float]:
+        """Every field and the total contact ratio, SI."""
         d = {k: getattr(self, k) for k in self.__dataclass_fields__}
         d["contact_ratio_total"] = self.contact_ratio_total
         return d

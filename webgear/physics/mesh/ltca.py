@@ -123,6 +123,7 @@ class MeshModel:
             self.kernels = tuple(t.face_kernel(settings.slices, length, settings.face_coupling) for t in self.teeth)
 
     def points(self, tau: np.ndarray) -> ContactPoints:
+        """The contact points of the slices at mesh phases ``tau`` (fractions of a mesh cycle)."""
         return contact_points(self.poa, tau, self.settings.slices)
 
     def fractions(self, s_m: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
