@@ -35,8 +35,8 @@ def _status(code: int, motion: str, ntr: int, model, film_min: float) -> tuple[S
 
 def build_response(models, systems, met, poin, series, yend, res, labels=None) -> Response:
     """The ``Response`` of a batch from the kernel's outputs: per-item metrics, motion labels (classified
-    from the Poincare samples and the exponent), series, end states and status; ``labels``: a name per item, carried
-    into its JSON (``label``)."""
+    from the Poincare samples and the exponent), series, end states and status; ``labels``: a name
+    per item, carried into its JSON (``label``)."""
     B = len(models)
     nan2 = lambda: np.full((B, 2), np.nan)
     r = {k: nan2() for k in ("dlc", "lsc", "mean_mesh_force_N", "max_mesh_force_N", "min_mesh_force_N",
