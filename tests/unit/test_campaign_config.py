@@ -4,6 +4,7 @@ bad file reported at once, one problem each, naming the field, the value and wha
 from __future__ import annotations
 
 import copy
+from pathlib import Path
 import math
 
 import pytest
@@ -130,7 +131,31 @@ def test_relative_base_design_and_space_paths(tmp_path):
                                          .read_text(encoding="utf-8"), encoding="utf-8")
     t = table(campaign__base_design="mine.toml", campaign__space="space.toml")
     spec = campaign_from_dict(t, source=str(tmp_path / "c.toml"))
-    assert spec.base_design == "mine.toml" and spec.space_table == load(table()).space_table
+    # kept resolved against the campaign file's folder: the run loads the same files from any folder
+    assert spec.base_design == str((tmp_path / "mine.toml").resolve())
+    assert spec.space == str((tmp_path / "space.toml").resolve())
+    assert spec.space_table == load(table()).space_table
+    assert campaign_from_dict(table(), source=str(tmp_path / "c.toml")).base_design == "located"   # a name stays
+
+
+def test_a_campaign_file_read_from_another_folder_finds_its_files(tmp_path, monkeypatch):
+    """The run's own loaders (the base design, the space's spec file) find what the campaign file
+    names relative to its folder, whatever the working folder."""
+    from webgear.physics.design import load_design, shipped_design
+    sub = tmp_path / "gearbox"
+    sub.mkdir()
+    (sub / "mine.toml").write_text(shipped_design("located").to_toml(), encoding="utf-8")
+    (sub / "space.toml").write_text((ROOT.parents[2] / "datasets" / "specs" / "web_design.toml")
+                                    .read_text(encoding="utf-8"), encoding="utf-8")
+    (sub / "c.toml").write_text((DEFAULT_CAMPAIGN.read_text(encoding="utf-8")
+                                 .replace('base_design = "located"', 'base_design = "mine.toml"')
+                                 .replace('space = "web_design"', 'space = "space.toml"')), encoding="utf-8")
+    elsewhere = tmp_path / "elsewhere"
+    elsewhere.mkdir()
+    monkeypatch.chdir(elsewhere)
+    spec = load_campaign("../gearbox/c.toml")
+    assert load_design(spec.base_design).to_toml() == shipped_design("located").to_toml()
+    assert Path(spec.space) == (sub / "space.toml").resolve() and Path(spec.space).is_file()   # the spec's [settings]
 
 
 # --- every kind of bad file -------------------------------------------------------------------

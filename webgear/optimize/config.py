@@ -114,7 +114,8 @@ def campaign_from_dict(table: Mapping[str, Any], source: str | None = None, *, b
     verification = read_verification(R.table(table, "verification", "verification"), R)
     if R.problems:
         raise InputError(R.problems, f"campaign {source}" if source else "campaign")
-    return CampaignSpec(name=name, base_design=str(base_label), space=space_label, space_table=space_table,
+    return CampaignSpec(name=name, base_design=_resolved_base(base_label, root), space=space_label,
+                        space_table=space_table,
                         objective=objective, constraints=cons, search=search,
                         budget=qbudget if quick else budget, sampler=sampler, storage=storage, executor=executor,
                         verification=verification, seed=seed, description=description,
@@ -140,6 +141,14 @@ def _name(v: Any, R: Reader) -> str:
     R.add("campaign.name", v, "must be a plain folder name (letters, digits, '.', '_', '-'; at most 100 "
           "characters): it names the run folder runs/NAME")
     return str(v)
+
+
+def _resolved_base(label: Any, root: Path) -> str:
+    """A shipped design's name as it is; a design file's path resolved against the campaign file's
+    folder (``root``), so that the run, the verification and the summary load the same file from
+    any working folder."""
+    from webgear.physics.design import shipped_designs
+    return str(label) if label in shipped_designs() else str((root / str(label)).resolve())
 
 
 def _space_value(c: Mapping[str, Any], table: Mapping[str, Any], R: Reader) -> Any:

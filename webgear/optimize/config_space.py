@@ -82,7 +82,9 @@ def read_space(value: Any, base_dir: Path, R: Reader) -> tuple[str, dict[str, An
     if not isinstance(table, Mapping) or not table:
         R.add("campaign.space", value, f"{path.name} has no [variables.NAME] tables (empty space)")
         return value, {}, None
-    return value, dict(table), _space(table, "space.variables", R)
+    # a path is kept resolved against the campaign file's folder, so the run finds it from any folder
+    label = value if path.parent == SPECS_DIR else str(path.resolve())
+    return label, dict(table), _space(table, "space.variables", R)
 
 
 def _space(table: Mapping[str, Any], path: str, R: Reader) -> DesignSpace | None:
