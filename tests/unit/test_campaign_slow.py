@@ -91,3 +91,34 @@ def test_refinement_round_retrains_in_a_trust_region_and_verifies_again(tmp_path
     import pandas as pd
     rows = pd.read_csv(res.run_dir / "verification.csv")
     assert set(rows["stage"]) == {"baseline", "r0", "r1"}
+
+
+def test_a_campaign_file_runs_from_another_working_folder(tmp_path, monkeypatch, capsys):
+    """A campaign file whose base design and space are files beside it (``mine.toml``,
+    ``space.toml``), run through the command line from another folder (``--quick --from-scratch``):
+    every stage finds them, and the run completes with a verified recommendation."""
+    from pathlib import Path
+
+    from webgear.cli.main import main
+    from webgear.optimize.config import DEFAULT_CAMPAIGN
+    from webgear.physics.design import shipped_design
+    root = Path(__file__).resolve().parents[2]
+    sub = tmp_path / "gearbox"
+    sub.mkdir()
+    (sub / "mine.toml").write_text(shipped_design("located").to_toml(), encoding="utf-8")
+    (sub / "space.toml").write_text((root / "datasets" / "specs" / "web_design.toml").read_text(encoding="utf-8"),
+                                    encoding="utf-8")
+    (sub / "c.toml").write_text(DEFAULT_CAMPAIGN.read_text(encoding="utf-8")
+                                .replace('base_design = "located"', 'base_design = "mine.toml"')
+                                .replace('space = "web_design"', 'space = "space.toml"'), encoding="utf-8")
+    elsewhere = tmp_path / "elsewhere"
+    elsewhere.mkdir()
+    monkeypatch.chdir(elsewhere)
+    code = main(["campaign", "run", "../gearbox/c.toml", "--quick", "--from-scratch", "--out", "run", "--json"])
+    assert code == 0, capsys.readouterr().err
+    out = json.loads(capsys.readouterr().out)
+    assert out["status"] == "complete"
+    saved = json.loads((elsewhere / "run" / "campaign.json").read_text(encoding="utf-8"))["spec"]
+    assert saved["base_design"] == str((sub / "mine.toml").resolve())
+    assert saved["space"] == str((sub / "space.toml").resolve())
+    assert (elsewhere / "run" / "recommended.toml").is_file()
