@@ -187,3 +187,20 @@ def test_physics_fingerprint_mismatch_is_refused_or_warned(setup, tmp_path, monk
     assert physics_mismatches(meta) == []
     meta["base_design_digest"] = "0" * 16  # the shipped base design was edited since
     assert [p.field for p in physics_mismatches(meta)] == ["base_design_digest"]
+
+
+def test_too_little_usable_data_names_what_the_data_holds(setup):
+    """Data with fewer than 4 ok period-1 points is refused naming the status counts (and the ok
+    points' motions), so the cause (every point not steady, say) shows in the one line."""
+    space, base, _ = setup
+    data, ok = _synthetic(space, base, 40, 11)
+    status = np.where(ok, "not_steady", "infeasible").astype(object)
+    status[np.flatnonzero(ok)[:2]] = "ok"
+    motion = np.where(status == "ok", "period-1", None).astype(object)
+    with pytest.raises(InputError) as err:
+        ResponseSurrogate(space, base, members=2, hidden=(8,), epochs=2).fit({**data, "status": status,
+                                                                               "motion": motion})
+    text = str(err.value)
+    n_ns, n_inf = int((status == "not_steady").sum()), int((status == "infeasible").sum())
+    assert f"2 ok period-1 points of 40 (2 ok (2 period-1), {n_inf} infeasible, {n_ns} not_steady)" in text, text
+    assert "at least 4" in text

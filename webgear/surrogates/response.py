@@ -94,6 +94,23 @@ class ResponsePrediction:
         return self.mean[:, self.outputs.index(name)]
 
 
+def status_counts(Y: Any) -> str:
+    """The points' statuses and the ok points' motions, counted ("31 not_steady, 17 ok (12 period-1,
+    5 quasi-periodic)"): what a refusal for too little usable data names, so the cause shows."""
+    status = np.asarray(Y["status"], dtype=object)
+    motion = np.asarray(Y["motion"], dtype=object) if "motion" in Y else np.full(len(status), None, dtype=object)
+    out = []
+    for s_ in sorted({str(x) for x in status}, key=lambda x: (x != "ok", x)):
+        n = int(np.sum(status.astype(str) == s_))
+        text = f"{n} {s_}"
+        if s_ == "ok":
+            m = motion[status.astype(str) == "ok"].astype(str)
+            kinds = ", ".join(f"{int(np.sum(m == k))} {k}" for k in sorted(set(m)))
+            text += f" ({kinds})" if kinds else ""
+        out.append(text)
+    return ", ".join(out) or "no points"
+
+
 class ResponseSurrogate:
     """Deep-ensemble surrogate of ``dynamics.full`` (see the module docstring).
 
@@ -149,8 +166,9 @@ class ResponseSurrogate:
         labels = classes_of(np.asarray(Y["status"], dtype=object), np.asarray(Y["motion"], dtype=object))
         reg = labels == 0
         if reg.sum() < 4:
-            raise InputError(Problem("data", f"{int(reg.sum())} ok period-1 points",
-                                     "must hold at least 4 ok period-1 points to train the response regression"))
+            raise InputError(Problem("data", f"{int(reg.sum())} ok period-1 points of {len(labels)} "
+                                     f"({status_counts(Y)})", "must hold at least 4 ok period-1 points to train the "
+                                     "response regression"))
         Yall = np.column_stack([np.asarray(Y[c], dtype=float) if c in Y else np.full(len(F), np.nan)
                                 for c in REGRESSION])
         present = [j for j, c in enumerate(REGRESSION) if np.isfinite(Yall[reg, j]).any()]

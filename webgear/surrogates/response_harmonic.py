@@ -355,7 +355,9 @@ class HarmonicResponseSurrogate(ResponseSurrogate):
         if t.sum() < MIN_TRUSTED:
             raise InputError(Problem("data", f"{int(t.sum())} trusted ok period-1 points", f"must hold at least "
                                      f"{MIN_TRUSTED} ok period-1 points whose spline stops stay free in the harmonic "
-                                     "balance to train the harmonic tier's trusted regression"))
+                                     "balance to train the harmonic tier's trusted regression",
+                                     hint=f"{int(t.size - t.sum())} ok period-1 points are flagged (a spline stop "
+                                     "reaches its clearance)"))
         self.reg_trusted_, self.transform_trusted_, self.std_scale_trusted_, self._trusted_info = fit_regression(
             self, F[t], Y[t], on_epoch, tag="regression (trusted)")
 
