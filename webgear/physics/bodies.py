@@ -24,7 +24,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from .mesh.geometry import helical_geometry
+from .mesh.geometry import HelicalGeometry, helical_geometry
 
 if TYPE_CHECKING:
     from .design import Design
@@ -60,11 +60,13 @@ def ring_body(design: Design) -> Body:
     return Body(mat.rho * half * float(w @ area), mat.rho * half * float(w @ jp))
 
 
-def pinion_half(design: Design) -> Body:
+def pinion_half(design: Design, geometry: HelicalGeometry | None = None) -> Body:
+    """The pinion half's mass and inertia (``geometry``: the pair's ``helical_geometry``, when the
+    caller has it)."""
     gp = design.gear_pair
     if gp.pinion_mass_kg is not None and gp.pinion_inertia_kgm2 is not None:
         return Body(gp.pinion_mass_kg, gp.pinion_inertia_kgm2)
-    g = helical_geometry(gp)
+    g = helical_geometry(gp) if geometry is None else geometry
     rho = design.gear_material.rho
     gr = design.groove.pinion
     wheel = annulus(rho, g.reference_diameter_pinion_m / 2, gr.bore_m / 2, gp.face_width_m)
@@ -74,11 +76,12 @@ def pinion_half(design: Design) -> Body:
     return Body(m, j)
 
 
-def gear_rim(design: Design) -> Body:
+def gear_rim(design: Design, geometry: HelicalGeometry | None = None) -> Body:
+    """The gear rim's mass and inertia (``geometry`` as for ``pinion_half``)."""
     gp = design.gear_pair
     if gp.rim_mass_kg is not None and gp.rim_inertia_kgm2 is not None:
         return Body(gp.rim_mass_kg, gp.rim_inertia_kgm2)
-    g = helical_geometry(gp)
+    g = helical_geometry(gp) if geometry is None else geometry
     rim = annulus(design.gear_material.rho, g.reference_diameter_gear_m / 2,
                   design.ring.outer_diameter_m / 2, gp.face_width_m)
     return Body(gp.rim_mass_kg if gp.rim_mass_kg is not None else rim.mass_kg,

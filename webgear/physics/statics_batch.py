@@ -5,12 +5,14 @@
 mesh forces and shares, contact states, spline states, ring wind-ups -- by the same
 piecewise-linear iteration as ``webgear.physics.dynamics.statics.solve_statics``.
 
-Structure. Inside the space the static stiffness is K = K_fixed + sum_j k_j P_j: P_j the fixed DOF
-patterns (``model._add_spring``) of the springs the rows vary -- the rings g_i-eg_i (bending in x
-and y, axial z, torsion theta, both halves alike), the pinion groove p1-p2 and the gear groove
-eg1-eg2 (lateral x and y, axial, torsion), the meshes k_m,i h_i h_i^T in contact and the engaged
-spline stops -- and K_fixed everything else, taken from the base's own assembled ``Model``
-(``build_model(base).K0`` less the base's ring and groove springs: shafts, axial supports). The
+Structure. Inside the space the static stiffness is K = K_fixed + sum_j k_j P_j: P_j the stamps at
+unit stiffness of the base model's elements (``webgear.physics.dynamics.elements``) whose stiffness
+the rows vary -- the ``Spring`` elements of the rings g_i-eg_i (bending in x and y, axial z, torsion
+theta, both halves alike) and of the pinion groove p1-p2 and the gear groove eg1-eg2 (lateral x and
+y, axial, torsion; ``VARYING``), the meshes k_m,i h_i h_i^T in contact and the engaged spline stops
+-- and K_fixed everything else, taken from the base's own assembled ``Model`` (``build_model(base).K0``
+less those elements' own stamps: shafts, axial supports). A row sets the varying elements'
+stiffness; the wiring (which DOFs each element joins) is the base model's. The
 journals' x and y are held at zero (``solve_statics``), so their bearings never enter (the base is
 built with the short bearing); the disks theta_in and theta_out, which only the fixed shafts
 touch, are condensed once (exact: the shafts pass T_in and T_out on); the free rotation is removed
@@ -20,7 +22,7 @@ up to a rigid rotation). 15 unknowns per row remain.
 
 Forces: the input torque P / omega on theta_in and T_in z2/z1 on theta_out, the mesh terms
 k_m,i (e_i + s_i b) h_i with e_i = unloaded TE mean (``MeshStiffnessTable.te_mean_m``) and
-e_2 -= timing error (``model._mesh_lines``), the spline terms, and the base's f0.
+e_2 -= timing error (the ``MeshLine`` elements), the spline terms, and the base's f0.
 
 Spring values: rings from ``webgear.physics.ring_batch.exact_quantities`` (the lateral stiffness is what
 ``build_model`` puts in x and y), grooves from ``webgear.physics.groove.groove_stiffness_arrays`` with the
@@ -41,9 +43,9 @@ from typing import Any, Mapping
 import numpy as np
 
 from .dynamics import dofs
-from .dynamics.model import DEFAULT_SPLINE_STIFFNESS_NM_PER_RAD, _add_spring, build_model
+from .dynamics.model import build_model, spline_stiffness
 from .dynamics.settings import ModelOptions
-from .groove import groove_stiffness, groove_stiffness_arrays
+from .groove import groove_stiffness_arrays
 from .mesh.geometry import helical_geometry
 from .ring_batch import quantities_of
 from .ring_batch_columns import columns
@@ -82,39 +84,34 @@ class StaticAssembly:
     options: ModelOptions
 
 
-def _pattern(pairs) -> np.ndarray:
-    P = np.zeros((dofs.NDOF, dofs.NDOF))
-    for i, j in pairs:
-        _add_spring(P, i, j, 1.0)
-    return P
+VARYING = (("ring.1.x", "ring.1.y", "ring.2.x", "ring.2.y"), ("ring.1.z", "ring.2.z"), ("ring.1.theta", "ring.2.theta"),
+           ("groove.pinion.x", "groove.pinion.y"), ("groove.pinion.z",), ("groove.pinion.theta",),
+           ("groove.gear.x", "groove.gear.y"), ("groove.gear.z",), ("groove.gear.theta",))
+"""The base model's springs whose stiffness the rows vary, in groups of one stiffness each (both
+halves of a ring alike, x and y alike), in the order of ``iterate_states``' ``k_spring`` columns."""
 
 
 def static_assembly(base: Any, options: ModelOptions | None = None) -> StaticAssembly:
     """The fixed part of ``base``'s static problem (one ``build_model`` of the base, short bearing)."""
     options = replace(options or ModelOptions(mesh_reuse=True), bearing="short")
     model = build_model(base, options=options)
-    halves = (("g1", "eg1"), ("g2", "eg2"))
-    ring = [_pattern([(D(g, a), D(e, a)) for g, e in halves for a in ax]) for ax in (("x", "y"), ("z",), ("theta",))]
-    groove = [_pattern([(D(p, a), D(q, a)) for a in ax]) for p, q in (("p1", "p2"), ("eg1", "eg2"))
-              for ax in (("x", "y"), ("z",), ("theta",))]
-    spl = [_pattern([(D(g, "theta"), D(e, "theta"))]) for g, e in halves]
+    if base.ring_material is None:
+        raise ValueError("static_assembly needs an elastic ring on the base (a rigid ring has no ring springs)")
+    springs = {e.name: e for e in model.springs}
+    groups = [[springs[name] for name in group] for group in VARYING]
+    # the varying springs' patterns (their elements' stamps at k = 1; the DOFs of a group are disjoint)
+    patterns = [sum(e.pattern() for e in group) for group in groups]
+    halves = [springs["ring.1.theta"], springs["ring.2.theta"]]
+    spl = [e.pattern() for e in halves]  # a spline stop acts on its ring's wind-up
     mesh = [np.outer(m.h, m.h) for m in model.meshes]
     # the base's own varying springs, taken out of its K0 (the bearings sit on held DOFs only)
     K = model.K0.copy()
-    if base.ring_material is None:
-        raise ValueError("static_assembly needs an elastic ring on the base (a rigid ring has no ring springs)")
-    from .ring import ring_stiffness
-    rk = ring_stiffness(base.ring, base.ring_material)
-    for P, k in zip(ring, (rk.bending_N_per_m, rk.axial_N_per_m, rk.torsional_Nm_per_rad)):
-        K -= k * P
-    for name, Ps in (("pinion", groove[:3]), ("gear", groove[3:])):
-        gk = groove_stiffness(getattr(base.groove, name), base.gear_material)
-        for P, k in zip(Ps, (gk.lateral_N_per_m, gk.axial_N_per_m, gk.torsional_Nm_per_rad)):
-            K -= k * P
+    for P, group in zip(patterns, groups):
+        K -= group[0].k * P
     held = {D(n, a) for n in dofs.JOURNALS for a in ("x", "y")}
     cond = [dofs.IN, dofs.OUT]
     free = [i for i in range(dofs.NDOF) if i not in held and i not in cond]
-    varying = np.array(ring + groove + mesh + spl)
+    varying = np.array(patterns + mesh + spl)
     if np.any(varying[:, cond, :] != 0):
         raise AssertionError("a varying spring touches a condensed disk")  # structure of the model, not input
     Kcc_inv = np.linalg.inv(K[np.ix_(cond, cond)])
@@ -130,16 +127,15 @@ def static_assembly(base: Any, options: ModelOptions | None = None) -> StaticAss
     sub = lambda P: P[np.ix_(keep, keep)]  # noqa: E731
     g = helical_geometry(base.gear_pair)
     sp = [np.zeros(len(keep)) for _ in halves]
-    for v, (gi, ei) in zip(sp, halves):
-        v[pos[D(gi, "theta")]], v[pos[D(ei, "theta")]] = 1.0, -1.0
+    for v, e in zip(sp, halves):
+        v[pos[e.i]], v[pos[e.j]] = 1.0, -1.0
     return StaticAssembly(
         keep=keep, K_fixed=Kc[np.ix_(k, k)], f_fixed=f_fixed[k], f_per_torque=f_tq[k],
         patterns=np.array([sub(P) for P in varying]), h=np.array([m.h[keep] for m in model.meshes]),
-        windup=np.array([[pos[D(gi, "theta")], pos[D(ei, "theta")]] for gi, ei in halves]),
+        windup=np.array([[pos[e.i], pos[e.j]] for e in halves]),
         spline_vec=np.array(sp), pinion_z=np.array([pos[D("p1", "z")], pos[D("p2", "z")]]),
         half_backlash_m=model.meshes[0].half_backlash_m,
-        spline_k_Nm_per_rad=float(getattr(base.ring, "spline_stiffness_Nm_per_rad", None)
-                                  or DEFAULT_SPLINE_STIFFNESS_NM_PER_RAD),
+        spline_k_Nm_per_rad=float(spline_stiffness(base)),
         gear_ratio=model.torque_out_Nm / model.torque_in_Nm,
         load_arm_m=g.base_radius_pinion_m * math.cos(g.base_helix_angle_rad), options=options)
 

@@ -31,6 +31,7 @@ from ..mesh.geometry import helical_geometry
 
 if TYPE_CHECKING:
     from ..design import Design, GearPair
+    from ..mesh.geometry import HelicalGeometry
 
 C_PRIME_N_PER_M2 = 14e9
 """ISO 6336-1 standard single stiffness, 14 N/(mm um) = 14e9 N/m per m of face width."""
@@ -52,9 +53,9 @@ class MeshHalf:
     source: str
 
 
-def iso_mean_stiffness(pair: GearPair) -> float:
-    """c_gamma_alpha b with c' = 14 N/(mm um), N/m."""
-    g = helical_geometry(pair)
+def iso_mean_stiffness(pair: GearPair, geometry: HelicalGeometry | None = None) -> float:
+    """c_gamma_alpha b with c' = 14 N/(mm um), N/m (``geometry``: the pair's, when the caller has it)."""
+    g = helical_geometry(pair) if geometry is None else geometry
     return C_PRIME_N_PER_M2 * (0.75 * g.contact_ratio_transverse + 0.25) * pair.face_width_m
 
 
@@ -75,8 +76,8 @@ def contact_line_length(pair: GearPair, u: np.ndarray) -> np.ndarray:
     return total / math.cos(bb)
 
 
-def analytic_mesh(design: Design, shape: str = "contact_line",
-                  km_N_per_m: float | None = None) -> tuple[MeshHalf, MeshHalf]:
+def analytic_mesh(design: Design, shape: str = "contact_line", km_N_per_m: float | None = None,
+                  geometry: HelicalGeometry | None = None) -> tuple[MeshHalf, MeshHalf]:
     """The two halves of a closed-form mesh model ('constant' or 'contact_line').
 
     Half 2 lags half 1 by the stagger: its teeth are turned by ``stagger_deg`` of pinion
@@ -85,10 +86,10 @@ def analytic_mesh(design: Design, shape: str = "contact_line",
     if shape not in ("constant", "contact_line"):
         raise InputError(Problem("options.mesh", shape, "must be 'ltca', 'contact_line' or 'constant'"))
     pair = design.gear_pair
-    km = iso_mean_stiffness(pair) if km_N_per_m is None else float(km_N_per_m)
+    g = helical_geometry(pair) if geometry is None else geometry
+    km = iso_mean_stiffness(pair, g) if km_N_per_m is None else float(km_N_per_m)
     if not km > 0:
         raise InputError(Problem("km_N_per_m", km, "must be > 0", "N/m"))
-    g = helical_geometry(pair)
     mean_len = g.contact_ratio_transverse * pair.face_width_m / math.cos(g.base_helix_angle_rad)
     zero = lambda phi: np.zeros_like(np.asarray(phi, dtype=float))
     halves = []

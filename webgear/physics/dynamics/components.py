@@ -33,17 +33,20 @@ from .analytic_mesh import MeshHalf, analytic_mesh
 
 if TYPE_CHECKING:
     from ..bearing.warm import WarmStarts
+    from ..mesh.geometry import HelicalGeometry
     from ..design import Design
     from .settings import ModelOptions
 
 
 # --- mesh -----------------------------------------------------------------------------------
 
-def mesh_halves(design: Design, options: ModelOptions) -> tuple[MeshHalf, MeshHalf]:
-    """The mesh of both halves as the model options ask (see module docstring)."""
+def mesh_halves(design: Design, options: ModelOptions, geometry: HelicalGeometry | None = None
+                ) -> tuple[MeshHalf, MeshHalf]:
+    """The mesh of both halves as the model options ask (see module docstring); ``geometry``: the
+    pair's ``helical_geometry`` when the caller has it (the closed forms reuse it)."""
     choice = options.mesh
     if isinstance(choice, str) and choice in ("constant", "contact_line"):
-        return analytic_mesh(design, choice, options.mesh_km_N_per_m)
+        return analytic_mesh(design, choice, options.mesh_km_N_per_m, geometry)
     if choice != "ltca":
         raise InputError(Problem("options.mesh", choice, "must be 'ltca', 'contact_line' or 'constant'"))
     from ..mesh.stiffness import mesh_excitation

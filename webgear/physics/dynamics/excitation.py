@@ -60,13 +60,10 @@ def mesh_tables(model, n_steps: int) -> tuple[np.ndarray, np.ndarray]:
 
 
 def torque_loads(model) -> tuple[list[tuple[int, float]], list[tuple[int, float, float, float]]]:
-    """Mean torques [(dof, N m)] and harmonic loads [(dof, amplitude N m, w rad/s, phase rad)]."""
-    mean = [(dofs.IN, model.torque_in_Nm), (dofs.OUT, model.torque_out_Nm)]
-    harm = []
-    if model.input_fluctuation:
-        harm.append((dofs.IN, model.torque_in_Nm * model.input_fluctuation, model.omega_in_rad_per_s, 0.0))
-    if model.output_fluctuation:
-        harm.append((dofs.OUT, model.torque_out_Nm * model.output_fluctuation, model.omega_out_fluct_rad_per_s, 0.0))
+    """Mean torques [(dof, N m)] and harmonic loads [(dof, amplitude N m, w rad/s, phase rad)]:
+    the model's ``ExternalLoad`` elements and their kernel blocks."""
+    mean = [(ld.dof, ld.mean) for ld in model.loads]
+    harm = [b for b in (ld.block(model.alias) for ld in model.loads) if b is not None]
     return mean, harm
 
 

@@ -166,9 +166,7 @@ def harmonic_response(model, samples: int = 96, parametric: int = 8) -> Harmonic
     # a spline stop engaged at rest (a half carrying more than its stop's share of the torque) is
     # in the linearisation: its stiffness joins the ring's
     for sp, e in zip(model.splines, np.atleast_1d(model.static.get("spline_engaged", []))):
-        if e != 0:
-            for i, j, sign in ((sp.i, sp.i, 1), (sp.j, sp.j, 1), (sp.i, sp.j, -1), (sp.j, sp.i, -1)):
-                K[i, j] += sign * sp.k_Nm_per_rad
+        sp.stamp(K, None, int(e))
     # the solve's coordinates are the model's slots: a rigid ring's rim DOFs are its web's
     T = reduce(model)[0][:, used_slots(model)]
     K, C = T.T @ K @ T, T.T @ C @ T

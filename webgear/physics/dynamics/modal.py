@@ -57,25 +57,26 @@ def linear_matrices(model, spline_engaged: bool = False) -> tuple[np.ndarray, np
     K = model.K0.copy()
     C = model.C0.copy()
     for m in model.meshes:
-        K += m.km_N_per_m * np.outer(m.h, m.h)
-        C += m.c_Ns_per_m * np.outer(m.h, m.h)
+        m.stamp(K, C)
     if spline_engaged:
         for sp in model.splines:
-            for i, j, s in ((sp.i, sp.i, 1), (sp.j, sp.j, 1), (sp.i, sp.j, -1), (sp.j, sp.i, -1)):
-                K[i, j] += s * sp.k_Nm_per_rad
-    for i, D in thrust_linear(model):
-        C[i, i] += abs(D)
+            sp.stamp(K, None, 1)
+    for plate, h in zip(model.thrust_plates, static_films(model)):
+        plate.stamp(K, C, h)
     return K, C
+
+
+def static_films(model) -> list[float]:
+    """The thrust plates' static film thickness h_s, m (their nominal h0 before the statics)."""
+    plates = model.thrust_plates
+    films = model.static.get("thrust_film_m") if model.static is not None else None
+    return list(films) if films is not None else [p.film.h0_m for p in plates]
 
 
 def thrust_linear(model) -> list[tuple[int, float]]:
     """(DOF, D) of each thrust film linearised at its static thickness h_s: D = D0 (h0 / h_s)^3,
     the squeeze damping (N s/m, negative: W = D dh/dt) the linear part carries."""
-    if model.thrust is None:
-        return []
-    th = model.thrust
-    films = model.static.get("thrust_film_m", [th.h0_m, th.h0_m])
-    return [(dofs.dof(node, "z"), th.D0_Ns_per_m * (th.h0_m / h) ** 3) for node, h in zip(("p1", "p2"), films)]
+    return [(p.dof, p.damping(h)) for p, h in zip(model.thrust_plates, static_films(model))]
 
 
 def linearise(model, spline_engaged: bool = False) -> Linearised:

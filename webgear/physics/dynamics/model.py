@@ -7,6 +7,13 @@ backlash, stiffness and transmission error as functions of the mesh phase), the 
 the thrust films, the torques, the static state and the bearings' operating points. DOF order
 and signs: ``webgear.physics.dynamics.dofs``.
 
+The model is an assembly of elements (``webgear.physics.dynamics.elements``, one record per
+kind): ``build_model`` computes the design's derived geometry once (``helical_geometry``), makes
+the elements below, stamps the linear ones into K0 and C0 in a fixed order (grooves, rings,
+shafts, axial supports; the journals last, at their static loads), and keeps the list
+(``Model.elements``; ``Model.meshes``, ``.splines``, ... are its kinds). The statics, ``modal``,
+``harmonic``, ``statics_batch`` and the integrator's plan read that list.
+
 Element by element (i = 1, 2):
 
 * mesh i: F_i = k_i(t) f(delta_i - e_i(t)) + c_m d(delta_i)/dt, f the dead zone of half the
@@ -45,7 +52,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, replace
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -57,8 +64,9 @@ from ..mesh.geometry import helical_geometry
 from ..ring import ring_damping, ring_stiffness
 from ..summary import design_torques
 from . import dofs
-from .analytic_mesh import MeshHalf
 from .components import BearingState, ThrustFilm, journal_state, mesh_halves, thrust_film
+from .elements import ExternalLoad, Journal, MeshLine, SplineStop, Spring, ThrustPlate, of_kind
+from .statics import StaticState
 from .settings import ModelOptions
 
 if TYPE_CHECKING:
@@ -66,47 +74,6 @@ if TYPE_CHECKING:
 
 DEFAULT_SPLINE_STIFFNESS_NM_PER_RAD = 2.0e6
 """Used when ``ring.spline_stiffness_Nm_per_rad`` is not given; see ``ElasticRing``."""
-
-
-@dataclass(frozen=True)
-class MeshLine:
-    """One helical half's mesh: direction d(delta)/dq (26,), mean stiffness N/m, damping N s/m,
-    half backlash m, and its stiffness / transmission error as functions of the mesh phase."""
-
-    h: np.ndarray
-    km_N_per_m: float
-    c_Ns_per_m: float
-    half_backlash_m: float
-    m_eq_kg: float
-    half: MeshHalf
-    stiffness_variation: bool
-    transmission_error: bool
-    error_m: float = 0.0   # constant separation of this half from the design's errors (timing), m
-
-    def stiffness(self, phi: np.ndarray) -> np.ndarray:
-        phi = np.asarray(phi, float)
-        return self.half.stiffness(phi) if self.stiffness_variation else np.full_like(phi, self.km_N_per_m)
-
-    def te(self, phi: np.ndarray) -> np.ndarray:
-        """Separation e(phi) of the unloaded flanks, m: the tooth contact's unloaded TE (unless the
-        setting switches it off) plus the constant error of this half; the runouts are added by the
-        kernel (they are not periodic in the mesh cycle)."""
-        phi = np.asarray(phi, float)
-        return (self.half.te(phi) if self.transmission_error else np.zeros_like(phi)) + self.error_m
-
-    @property
-    def te_mean_m(self) -> float:
-        return (self.half.te_mean_m if self.transmission_error else 0.0) + self.error_m
-
-
-@dataclass(frozen=True)
-class SplineStop:
-    """Spline stop of a ring: DOFs (theta_g, theta_eg), stiffness N m/rad, clearance rad."""
-
-    i: int
-    j: int
-    k_Nm_per_rad: float
-    clearance_rad: float
 
 
 @dataclass(frozen=True)
@@ -123,11 +90,9 @@ class Model:
     K0: np.ndarray
     C0: np.ndarray
     f0: np.ndarray
-    meshes: tuple[MeshLine, MeshLine]
-    splines: tuple[SplineStop, ...]
+    elements: tuple
     ring_k_Nm_per_rad: float
     ring_c_Nms_per_rad: float
-    thrust: ThrustFilm | None
     alias: np.ndarray
     phi: np.ndarray
     torque_in_Nm: float
@@ -142,8 +107,43 @@ class Model:
     base_radii_m: tuple[float, float]
     runout: tuple[tuple[float, float, float], ...]   # (amplitude m, w rad/s, phase rad) on both meshes
     q_static: np.ndarray
-    static: dict[str, Any]
+    static: StaticState | None
     bearings: dict[str, BearingState]
+
+    @property
+    def meshes(self) -> tuple[MeshLine, ...]:
+        return of_kind(self.elements, MeshLine)
+
+    @property
+    def splines(self) -> tuple[SplineStop, ...]:
+        return of_kind(self.elements, SplineStop)
+
+    @property
+    def springs(self) -> tuple[Spring, ...]:
+        return of_kind(self.elements, Spring)
+
+    @property
+    def thrust_plates(self) -> tuple[ThrustPlate, ...]:
+        return of_kind(self.elements, ThrustPlate)
+
+    @property
+    def journals(self) -> tuple[Journal, ...]:
+        return of_kind(self.elements, Journal)
+
+    @property
+    def loads(self) -> tuple[ExternalLoad, ...]:
+        return of_kind(self.elements, ExternalLoad)
+
+    @property
+    def thrust(self) -> ThrustFilm | None:
+        """The thrust plates' film model (None: a located pinion)."""
+        plates = self.thrust_plates
+        return plates[0].film if plates else None
+
+    @property
+    def ring_springs(self) -> tuple[Spring, ...]:
+        """The rings' torsion springs g_i-eg_i (none for a rigid ring), whose torque the kernel reads."""
+        return tuple(e for e in self.springs if e.name.startswith("ring.") and e.name.endswith(".theta"))
 
     @property
     def mesh_period_s(self) -> float:
@@ -161,15 +161,8 @@ class Model:
         return common_period(self, max_cycles)
 
 
-def _add_spring(K: np.ndarray, i: int, j: int, k: float) -> None:
-    K[i, i] += k
-    K[j, j] += k
-    K[i, j] -= k
-    K[j, i] -= k
-
-
-def _masses(design) -> tuple[Body, Body, Body]:
-    return pinion_half(design), gear_rim(design), web_node(design)
+def _masses(design, g) -> tuple[Body, Body, Body]:
+    return pinion_half(design, g), gear_rim(design, g), web_node(design)
 
 
 def _check_operating(op) -> None:
@@ -196,9 +189,9 @@ def build_model(design: Design, operating: Operating | None = None, options: Mod
     _check_operating(op)
     if op is not design.operating:
         design = design.updated({f"operating.{k}": v for k, v in op.to_dict().items()})
-    g = helical_geometry(design.gear_pair)
+    g = helical_geometry(design.gear_pair)  # the design's derived geometry, once per build
     gp = design.gear_pair
-    pin, rim, web = _masses(design)
+    pin, rim, web = _masses(design, g)
     sh = design.shafts
     rigid = design.ring_material is None
     D = dofs.dof
@@ -211,61 +204,28 @@ def build_model(design: Design, operating: Operating | None = None, options: Mod
             M[D(node, a)] = body.mass_kg
         M[D(node, "theta")] = body.inertia_kgm2
 
-    K = np.zeros((n, n))
-    C = np.zeros((n, n))
-    # relief grooves (gear material)
-    mat = design.gear_material
-    for name, a, b, body in (("pinion", "p1", "p2", pin), ("gear", "eg1", "eg2", web)):
-        k = groove_stiffness(getattr(design.groove, name), mat)
-        c = groove_damping(k, mat.damping_ratio, reduced(body.mass_kg, body.mass_kg),
-                           reduced(body.inertia_kgm2, body.inertia_kgm2))
-        for ax, kk, cc in (("x", k.lateral_N_per_m, c.lateral_Ns_per_m), ("y", k.lateral_N_per_m, c.lateral_Ns_per_m),
-                           ("z", k.axial_N_per_m, c.axial_Ns_per_m),
-                           ("theta", k.torsional_Nm_per_rad, c.torsional_Nms_per_rad)):
-            _add_spring(K, D(a, ax), D(b, ax), kk)
-            _add_spring(C, D(a, ax), D(b, ax), cc)
-    # rings
-    ring_k = ring_c = 0.0
-    splines: list[SplineStop] = []
-    if not rigid:
-        rmat = design.ring_material
-        rk = ring_stiffness(design.ring, rmat)
-        rc = ring_damping(rk, rmat.damping_ratio, reduced(rim.mass_kg, web.mass_kg),
-                          reduced(rim.inertia_kgm2, web.inertia_kgm2))
-        ring_k, ring_c = rk.torsional_Nm_per_rad, rc.torsional_Nms_per_rad
-        t_ring = design_torques(design)["ring_torque_Nm"]
-        k_spline = getattr(design.ring, "spline_stiffness_Nm_per_rad", None) or DEFAULT_SPLINE_STIFFNESS_NM_PER_RAD
-        for gi, ei in (("g1", "eg1"), ("g2", "eg2")):
-            for ax, kk, cc in (("x", rk.bending_N_per_m, rc.bending_Ns_per_m), ("y", rk.bending_N_per_m, rc.bending_Ns_per_m),
-                               ("z", rk.axial_N_per_m, rc.axial_Ns_per_m), ("theta", ring_k, ring_c)):
-                _add_spring(K, D(gi, ax), D(ei, ax), kk)
-                _add_spring(C, D(gi, ax), D(ei, ax), cc)
-            if options.spline:
-                clearance = design.ring.spline_engage_load_ratio * t_ring / ring_k
-                splines.append(SplineStop(D(gi, "theta"), D(ei, "theta"), k_spline, clearance))
-    # shafts
-    for i, j, k, I_red in ((dofs.IN, D("p1", "theta"), sh.input_stiffness_Nm_per_rad,
-                            reduced(sh.input_inertia_kgm2, pin.inertia_kgm2)),
-                           (D("eg2", "theta"), dofs.OUT, sh.output_stiffness_Nm_per_rad,
-                            reduced(web.inertia_kgm2, sh.output_inertia_kgm2))):
-        _add_spring(K, i, j, k)
-        _add_spring(C, i, j, 2 * sh.damping_ratio * math.sqrt(k * I_red))
-    # axial supports
-    wa = design.bearing.web_axial
-    for node in ("eg1", "eg2"):
-        K[D(node, "z"), D(node, "z")] += wa.stiffness_N_per_m
-        C[D(node, "z"), D(node, "z")] += 2 * wa.damping_ratio * math.sqrt(wa.stiffness_N_per_m * web.mass_kg)
-    pa = design.bearing.pinion_axial
-    thrust = None
-    if pa is not None:
-        for node in ("p1", "p2"):
-            K[D(node, "z"), D(node, "z")] += pa.stiffness_N_per_m
-            C[D(node, "z"), D(node, "z")] += 2 * pa.damping_ratio * math.sqrt(pa.stiffness_N_per_m * pin.mass_kg)
-    else:
-        thrust = thrust_film(design)
-
+    thrust = None if design.bearing.pinion_axial is not None else thrust_film(design)
+    springs, splines, ring_k, ring_c = _springs(design, options, pin, rim, web)
+    plates = () if thrust is None else (ThrustPlate(D("p1", "z"), 1.0, thrust), ThrustPlate(D("p2", "z"), -1.0, thrust))
     meshes = _mesh_lines(design, options, g, pin, rim)
     rbp, rbg = g.base_radius_pinion_m, g.base_radius_gear_m
+    w_in = op.speed_rad_per_s
+    ratio = gp.gear_ratio
+    t_in = op.input_torque_Nm
+    fl = options.fluctuations
+    loads = (ExternalLoad(dofs.IN, t_in, t_in * op.input_fluctuation if fl else 0.0, w_in),
+             ExternalLoad(dofs.OUT, t_in * ratio, t_in * ratio * op.output_fluctuation if fl else 0.0,
+                          op.blade_harmonic * op.blades * w_in / ratio))
+    elements = (*springs, *splines, *plates, *meshes, *loads)
+
+    # the linear part, element by element in the assembly's order
+    K = np.zeros((n, n))
+    C = np.zeros((n, n))
+    for e in springs:
+        e.stamp(K, C)
+    f0 = np.zeros(n)
+    for e in plates:
+        f0[e.dof] += e.force(f0)[e.dof]
 
     alias = np.arange(n)
     if rigid:  # rim and web move as one body: every DOF of g_i is the DOF of eg_i
@@ -278,33 +238,89 @@ def build_model(design: Design, operating: Operating | None = None, options: Mod
     for node in ("g1", "g2", "eg1", "eg2", "out"):
         phi[D(node, "theta")] = -rbp / rbg
 
-    w_in = op.speed_rad_per_s
-    ratio = gp.gear_ratio
-    t_in = op.input_torque_Nm
-    fl = options.fluctuations
-    f0 = np.zeros(n)
-    if thrust is not None:
-        f0[D("p1", "z")] += thrust.supply_force_N
-        f0[D("p2", "z")] -= thrust.supply_force_N
     # statics and bearings need the assembled linear part: a draft record first, the final one
-    # (with the static state and the bearings' K, C and static reactions) once, at the end
+    # (with the static state and the journals' K, C and static reactions) once, at the end
     draft = Model(
         design=design, operating=op, options=options, M=M, K0=K, C0=C, f0=f0,
-        meshes=meshes, splines=tuple(splines), ring_k_Nm_per_rad=ring_k, ring_c_Nms_per_rad=ring_c,
-        thrust=thrust, alias=alias, phi=phi, torque_in_Nm=t_in, torque_out_Nm=t_in * ratio,
+        elements=elements, ring_k_Nm_per_rad=ring_k, ring_c_Nms_per_rad=ring_c,
+        alias=alias, phi=phi, torque_in_Nm=t_in, torque_out_Nm=t_in * ratio,
         input_fluctuation=op.input_fluctuation if fl else 0.0, output_fluctuation=op.output_fluctuation if fl else 0.0,
         omega_in_rad_per_s=w_in, omega_out_rad_per_s=w_in / ratio, omega_out_fluct_rad_per_s=op.blade_harmonic * op.blades * w_in / ratio,
         omega_mesh_rad_per_s=w_in * gp.teeth_pinion,
         F_static_N=0.5 * t_in / (rbp * math.cos(g.base_helix_angle_rad)),
         base_radii_m=(rbp, rbg), runout=runout_terms(gp.errors, w_in, w_in / ratio),
-        q_static=np.zeros(n), static={}, bearings={})
+        q_static=np.zeros(n), static=None, bearings={})
     q, static = solve_statics(draft)
     # without the caller's WarmStarts the four journals share a fresh one: each starts from the
     # equilibria of those solved before it in this build (a third faster for the reference),
     # and the model still depends on its inputs alone
     warm = WarmStarts() if warm is None else warm
-    K_b, C_b, f_b, bearings = _bearings(replace(draft, q_static=q, static=static), warm)
-    return replace(draft, K0=K + K_b, C0=C + C_b, f0=f0 + f_b, q_static=q, static=static, bearings=bearings)
+    journals = _journals(replace(draft, q_static=q, static=static), warm)
+    K_b, C_b, f_b = np.zeros((n, n)), np.zeros((n, n)), np.zeros(n)
+    for e in journals:
+        e.stamp(K_b, C_b)
+        e.stamp_force(f_b)
+    return replace(draft, K0=K + K_b, C0=C + C_b, f0=f0 + f_b, elements=elements + journals, q_static=q,
+                   static=static, bearings={e.node: e.bearing for e in journals})
+
+
+def _springs(design, options, pin: Body, rim: Body, web: Body
+             ) -> tuple[list[Spring], list[SplineStop], float, float]:
+    """The linear spring-dampers (relief grooves, rings, shafts, axial supports, in the order they
+    are stamped), the spline stops, and the ring's torsional stiffness and damping."""
+    D = dofs.dof
+    sh = design.shafts
+    out: list[Spring] = []
+    # relief grooves (gear material)
+    mat = design.gear_material
+    for name, a, b, body in (("pinion", "p1", "p2", pin), ("gear", "eg1", "eg2", web)):
+        k = groove_stiffness(getattr(design.groove, name), mat)
+        c = groove_damping(k, mat.damping_ratio, reduced(body.mass_kg, body.mass_kg),
+                           reduced(body.inertia_kgm2, body.inertia_kgm2))
+        for ax, kk, cc in (("x", k.lateral_N_per_m, c.lateral_Ns_per_m), ("y", k.lateral_N_per_m, c.lateral_Ns_per_m),
+                           ("z", k.axial_N_per_m, c.axial_Ns_per_m),
+                           ("theta", k.torsional_Nm_per_rad, c.torsional_Nms_per_rad)):
+            out.append(Spring(f"groove.{name}.{ax}", D(a, ax), D(b, ax), kk, cc))
+    # rings
+    ring_k = ring_c = 0.0
+    splines: list[SplineStop] = []
+    if design.ring_material is not None:
+        rmat = design.ring_material
+        rk = ring_stiffness(design.ring, rmat)
+        rc = ring_damping(rk, rmat.damping_ratio, reduced(rim.mass_kg, web.mass_kg),
+                          reduced(rim.inertia_kgm2, web.inertia_kgm2))
+        ring_k, ring_c = rk.torsional_Nm_per_rad, rc.torsional_Nms_per_rad
+        t_ring = design_torques(design)["ring_torque_Nm"]
+        k_spline = spline_stiffness(design)
+        for half, (gi, ei) in enumerate((("g1", "eg1"), ("g2", "eg2")), start=1):
+            for ax, kk, cc in (("x", rk.bending_N_per_m, rc.bending_Ns_per_m), ("y", rk.bending_N_per_m, rc.bending_Ns_per_m),
+                               ("z", rk.axial_N_per_m, rc.axial_Ns_per_m), ("theta", ring_k, ring_c)):
+                out.append(Spring(f"ring.{half}.{ax}", D(gi, ax), D(ei, ax), kk, cc))
+            if options.spline:
+                clearance = design.ring.spline_engage_load_ratio * t_ring / ring_k
+                splines.append(SplineStop(D(gi, "theta"), D(ei, "theta"), k_spline, clearance))
+    # shafts
+    for name, i, j, k, I_red in (("input", dofs.IN, D("p1", "theta"), sh.input_stiffness_Nm_per_rad,
+                                  reduced(sh.input_inertia_kgm2, pin.inertia_kgm2)),
+                                 ("output", D("eg2", "theta"), dofs.OUT, sh.output_stiffness_Nm_per_rad,
+                                  reduced(web.inertia_kgm2, sh.output_inertia_kgm2))):
+        out.append(Spring(f"shaft.{name}", i, j, k, 2 * sh.damping_ratio * math.sqrt(k * I_red)))
+    # axial supports
+    wa = design.bearing.web_axial
+    for node in ("eg1", "eg2"):
+        out.append(Spring(f"support.{node}.z", D(node, "z"), None, wa.stiffness_N_per_m,
+                          2 * wa.damping_ratio * math.sqrt(wa.stiffness_N_per_m * web.mass_kg)))
+    pa = design.bearing.pinion_axial
+    if pa is not None:
+        for node in ("p1", "p2"):
+            out.append(Spring(f"support.{node}.z", D(node, "z"), None, pa.stiffness_N_per_m,
+                              2 * pa.damping_ratio * math.sqrt(pa.stiffness_N_per_m * pin.mass_kg)))
+    return out, splines, ring_k, ring_c
+
+
+def spline_stiffness(design) -> float:
+    """The spline stops' stiffness of ``design``, N m/rad (``ring.spline_stiffness_Nm_per_rad`` or the default)."""
+    return getattr(design.ring, "spline_stiffness_Nm_per_rad", None) or DEFAULT_SPLINE_STIFFNESS_NM_PER_RAD
 
 
 def _journal(model: Model, node: str, W: np.ndarray, w: float, rot: int, warm: WarmStarts) -> BearingState:
@@ -335,7 +351,7 @@ def _mesh_lines(design, options, g, pin: Body, rim: Body) -> tuple[MeshLine, Mes
     psi = g.working_pressure_angle_rad
     bb = g.base_helix_angle_rad
     rbp, rbg = g.base_radius_pinion_m, g.base_radius_gear_m
-    halves = mesh_halves(design, options)
+    halves = mesh_halves(design, options, g)
     gp = design.gear_pair
     out = []
     for i, (hand, half) in enumerate(zip((1.0, -1.0), halves), start=1):
@@ -363,17 +379,13 @@ def runout_terms(errors, w_pinion: float, w_gear: float) -> tuple[tuple[float, f
     return tuple(out)
 
 
-def _bearings(model: Model, warm: WarmStarts | None = None
-              ) -> tuple[np.ndarray, np.ndarray, np.ndarray, dict[str, BearingState]]:
-    """Bearing coefficients at the static loads found by ``solve_statics``, as the stiffness,
-    damping and constant force (their static reactions) they add, and each journal's state."""
-    D = dofs.dof
-    n = dofs.NDOF
-    K, C, f = np.zeros((n, n)), np.zeros((n, n)), np.zeros(n)
-    bearings: dict[str, BearingState] = {}
+def _journals(model: Model, warm: WarmStarts | None = None) -> tuple[Journal, ...]:
+    """The journal elements at the static loads found by ``solve_statics``: each bearing's
+    coefficients and its static reaction (a constant force)."""
     speeds = {"p1": (model.omega_in_rad_per_s, 1), "p2": (model.omega_in_rad_per_s, 1),
               "eg1": (model.omega_out_rad_per_s, -1), "eg2": (model.omega_out_rad_per_s, -1)}
     done: dict = {}
+    out = []
     for node in dofs.JOURNALS:
         R = model.static["journal_reactions_N"][node]  # bearing force on the journal
         W = -R
@@ -381,11 +393,5 @@ def _bearings(model: Model, warm: WarmStarts | None = None
         key = (round(float(np.hypot(*W)), 9), round(float(math.atan2(W[1], W[0])), 12), w, rot)
         if key not in done:  # the halves of a floating pinion load their bearings alike
             done[key] = _journal(model, node, W, w, rot, warm)
-        st = done[key]
-        ix, iy = D(node, "x"), D(node, "y")
-        K[np.ix_([ix, iy], [ix, iy])] += st.K
-        C[np.ix_([ix, iy], [ix, iy])] += st.C
-        f[ix] += R[0]
-        f[iy] += R[1]
-        bearings[node] = st
-    return K, C, f, bearings
+        out.append(Journal(node, done[key], R))
+    return tuple(out)

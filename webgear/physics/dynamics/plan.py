@@ -49,14 +49,6 @@ MIN_FILM_MARGIN = 0.1
 that thins it more stops, status film, and ``solve`` repeats it with 4 times the steps)."""
 
 
-def _slot_vec(model, v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Sparse slot representation (indices, values) of a q-space direction vector."""
-    out = np.zeros(dofs.NDOF)
-    np.add.at(out, model.alias, v)
-    idx = np.nonzero(out)[0]
-    return idx, out[idx]
-
-
 def linear_part(model: Model) -> dict:
     T, m_slot, phi = reduce(model)
     K, C = linear_matrices(model, spline_engaged=False)
@@ -173,27 +165,18 @@ def model_system(model: Model, settings: SolverSettings | None = None, y0: np.nd
     mean, harm = torque_loads(model)
     for d, tq in mean:
         f0[d] += tq
+    # every element's kernel block, in the element list's order
     meshes = []
     for ml in model.meshes:
         f0 += ml.km_N_per_m * ml.half_backlash_m * ml.h  # the linear part has k_m (delta - b)
-        idx, val = _slot_vec(model, ml.h)
-        meshes.append((idx, val, ml.km_N_per_m, ml.half_backlash_m, ml.c_Ns_per_m))
+        meshes.append(ml.block(alias))
     ktab, etab = mesh_tables(model, N)
     f0s = T.T @ f0
-    rings = []
-    if not model.rigid_ring:
-        for g, e in (("g1", "eg1"), ("g2", "eg2")):
-            rings.append((alias[dofs.dof(g, "theta")], alias[dofs.dof(e, "theta")],
-                          model.ring_k_Nm_per_rad, model.ring_c_Nms_per_rad))
-    splines = [(alias[sp.i], alias[sp.j], sp.k_Nm_per_rad, sp.clearance_rad) for sp in model.splines]
+    rings = [sp.block(alias) for sp in model.ring_springs]
+    splines = [sp.block(alias) for sp in model.splines]
     # the kernel's film ratio and explicit damping are relative to the static films h_s
-    thrust = [(alias[i], sign, model.thrust.h0_m, D, h_s) for (i, D), sign, h_s in
-              zip(thrust_linear(model), (1.0, -1.0), model.static.get("thrust_film_m", []))]
-    journals = []
-    for node in dofs.JOURNALS:
-        b = model.bearings[node]
-        journals.append((alias[dofs.dof(node, "x")], alias[dofs.dof(node, "y")], b.offset_m[0], b.offset_m[1],
-                         b.clearance_m))
+    thrust = [p.block(alias, h_s) for p, h_s in zip(model.thrust_plates, model.static.get("thrust_film_m", []))]
+    journals = [j.block(alias) for j in model.journals]
     if y0 is None:
         u0 = np.zeros(n)
         u0[alias] = model.q_static  # aliased DOFs share their value in the static state

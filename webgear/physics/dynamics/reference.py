@@ -18,7 +18,6 @@ from scipy.integrate import solve_ivp
 from ..errors import SolverError
 from . import dofs
 from .excitation import torque_loads
-from .modal import thrust_linear
 from .plan import linear_part, model_system
 
 if TYPE_CHECKING:
@@ -44,10 +43,9 @@ class ReferenceRHS:
             f0 += ml.km_N_per_m * ml.half_backlash_m * ml.h
         self.f0 = self.T.T @ f0
         a = model.alias
-        self.splines = [(a[sp.i], a[sp.j], sp.k_Nm_per_rad, sp.clearance_rad) for sp in model.splines]
+        self.splines = [sp.block(a) for sp in model.splines]
         # squeeze films relative to their static thickness, as the linear part has them
-        self.thrust = [(a[i], sign, model.thrust.h0_m, D, h_s) for (i, D), sign, h_s in
-                       zip(thrust_linear(model), (1.0, -1.0), model.static.get("thrust_film_m", []))]
+        self.thrust = [p.block(a, h_s) for p, h_s in zip(model.thrust_plates, model.static.get("thrust_film_m", []))]
         self.deadzone = model.options.backlash
 
     def _f(self, x: float, b: float) -> float:

@@ -19,12 +19,49 @@ torque on the free rotation would show up as a nonzero gauge multiplier; it is c
 
 from __future__ import annotations
 
-from typing import Any
+from dataclasses import dataclass, fields
 
 import numpy as np
 
 from ..errors import SolverError
 from . import dofs
+
+
+@dataclass(frozen=True)
+class StaticState:
+    """The static record of a model (``solve_statics``; ``Model.static``). Read by attribute or,
+    as before it was a record, by key (``static["mesh_forces_N"]``, ``static.get(...)``): the
+    journals' reactions (N, on the journal, per node), the mesh forces (N), contact states (1
+    drive, 0 separated, -1 back) and deflections (m), the spline states and ring wind-ups (rad),
+    the rims' lateral offsets (m), the net torque on the free rotation (N m), the halves' shares,
+    the pinion's axial positions (m) and, with thrust films, their static thickness (m; None for
+    a located pinion, and then no key)."""
+
+    journal_reactions_N: dict[str, np.ndarray]
+    mesh_forces_N: list[float]
+    mesh_contact: list[int]
+    spline_engaged: list[int]
+    mesh_deflection_m: list[float]
+    ring_windup_rad: list[float]
+    rim_offset_m: list[float]
+    net_torque_Nm: float
+    mesh_share: list[float]
+    pinion_axial_m: list[float]
+    thrust_film_m: list[float] | None = None
+
+    def keys(self) -> list[str]:
+        return [f.name for f in fields(self) if getattr(self, f.name) is not None]
+
+    def __contains__(self, key: str) -> bool:
+        return key in self.keys()
+
+    def __getitem__(self, key: str):
+        if key not in self.keys():
+            raise KeyError(key)
+        return getattr(self, key)
+
+    def get(self, key: str, default=None):
+        return getattr(self, key) if key in self.keys() else default
 
 
 def reduce(model) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -48,29 +85,21 @@ def used_slots(model) -> np.ndarray:
 
 
 def _linear_system(model, contact: list[int], engaged: list[int]) -> tuple[np.ndarray, np.ndarray]:
-    """K (q-space, incl. mesh and engaged splines) and f for the given element states."""
+    """K (q-space, incl. mesh and engaged splines) and f for the given element states: the
+    linear part and the mean loads, then each switching element's linear law in its state."""
     K = model.K0.copy()
     f = model.f0.copy()
-    f[dofs.IN] += model.torque_in_Nm
-    f[dofs.OUT] += model.torque_out_Nm
+    for ld in model.loads:
+        f[ld.dof] += ld.mean
     for m, s in zip(model.meshes, contact):
-        if s == 0:
-            continue
-        K += m.km_N_per_m * np.outer(m.h, m.h)
-        f += m.km_N_per_m * (m.te_mean_m + s * m.half_backlash_m) * m.h
+        m.stamp_state(K, f, s)
     for sp, s in zip(model.splines, engaged):
-        if s == 0:
-            continue
-        K[sp.i, sp.i] += sp.k_Nm_per_rad
-        K[sp.j, sp.j] += sp.k_Nm_per_rad
-        K[sp.i, sp.j] -= sp.k_Nm_per_rad
-        K[sp.j, sp.i] -= sp.k_Nm_per_rad
-        f[sp.i] += s * sp.k_Nm_per_rad * sp.clearance_rad
-        f[sp.j] -= s * sp.k_Nm_per_rad * sp.clearance_rad
+        sp.stamp(K, None, s)
+        sp.stamp_force(f, s)
     return K, f
 
 
-def solve_statics(model, max_iter: int = 20) -> tuple[np.ndarray, dict[str, Any]]:
+def solve_statics(model, max_iter: int = 20) -> tuple[np.ndarray, StaticState]:
     """The static state q (26,) and the static record (forces, contact states, reactions, ...)
     of ``model`` (see module docstring); ``build_model`` stores both on the Model."""
     D = dofs.dof
@@ -97,15 +126,8 @@ def solve_statics(model, max_iter: int = 20) -> tuple[np.ndarray, dict[str, Any]
         if not res < 1e-7:  # the saddle system mixes 1e10 N/m springs and unit constraints
             raise SolverError(f"static solve: relative residual {res:.2e} (system singular?)")
         q = T @ u
-        new_contact = []
-        for mline in model.meshes:
-            x = float(mline.h @ q) - mline.te_mean_m
-            b = mline.half_backlash_m
-            new_contact.append(1 if x > b else (-1 if x < -b else 0))
-        new_engaged = []
-        for sp in model.splines:
-            w = q[sp.i] - q[sp.j]
-            new_engaged.append(1 if w > sp.clearance_rad else (-1 if w < -sp.clearance_rad else 0))
+        new_contact = [mline.state(q) for mline in model.meshes]
+        new_engaged = [sp.state(q) for sp in model.splines]
         if new_contact == contact and new_engaged == engaged:
             break
         contact, engaged = new_contact, new_engaged
@@ -115,24 +137,9 @@ def solve_statics(model, max_iter: int = 20) -> tuple[np.ndarray, dict[str, Any]
     reactions = {}
     for k, node in enumerate(dofs.JOURNALS):
         reactions[node] = -scale * np.array([lam[2 * k], lam[2 * k + 1]])
-    forces = [mline.km_N_per_m * (float(mline.h @ q) - mline.te_mean_m - s * mline.half_backlash_m) if s else 0.0
-              for mline, s in zip(model.meshes, contact)]
+    forces = [mline.static_force(q, s) for mline, s in zip(model.meshes, contact)]
     net_torque = float(phi @ fs)  # on the free rotation; zero when the mean torques balance
-    static = {
-        "journal_reactions_N": reactions,
-        "mesh_forces_N": forces,
-        "mesh_contact": contact,
-        "spline_engaged": engaged,
-        "mesh_deflection_m": [float(mline.h @ q) for mline in model.meshes],
-        "ring_windup_rad": [float(q[sp.i] - q[sp.j]) for sp in model.splines] if model.splines else
-        [float(q[D(g, "theta")] - q[D(e, "theta")]) for g, e in (("g1", "eg1"), ("g2", "eg2"))],
-        "rim_offset_m": [float(np.hypot(q[D(g, "x")] - q[D(e, "x")], q[D(g, "y")] - q[D(e, "y")]))
-                         for g, e in (("g1", "eg1"), ("g2", "eg2"))],
-        "net_torque_Nm": net_torque,
-        # what the errors do in statics: the halves' shares F_i / (F_1 + F_2) and the pinion's axial position
-        "mesh_share": [f / sum(forces) if sum(forces) > 0 else float("nan") for f in forces],
-        "pinion_axial_m": [float(q[D("p1", "z")]), float(q[D("p2", "z")])],
-    }
+    films = None
     if model.thrust is not None:
         h0 = model.thrust.h0_m
         films = [h0 + float(q[D("p1", "z")]), h0 - float(q[D("p2", "z")])]
@@ -143,7 +150,21 @@ def solve_statics(model, max_iter: int = 20) -> tuple[np.ndarray, dict[str, Any]
                 "force on the floating pinion closes the film of a thrust plate (films "
                 + ", ".join(f"{h * 1e6:.4g} um" for h in films) + f" of {h0 * 1e6:.4g} um): lower the power, or "
                 "locate the pinion axially (bearing.pinion_axial)")
-        static["thrust_film_m"] = films
+    static = StaticState(
+        journal_reactions_N=reactions,
+        mesh_forces_N=forces,
+        mesh_contact=contact,
+        spline_engaged=engaged,
+        mesh_deflection_m=[float(mline.h @ q) for mline in model.meshes],
+        ring_windup_rad=[float(q[sp.i] - q[sp.j]) for sp in model.splines] if model.splines else
+        [float(q[D(g, "theta")] - q[D(e, "theta")]) for g, e in (("g1", "eg1"), ("g2", "eg2"))],
+        rim_offset_m=[float(np.hypot(q[D(g, "x")] - q[D(e, "x")], q[D(g, "y")] - q[D(e, "y")]))
+                      for g, e in (("g1", "eg1"), ("g2", "eg2"))],
+        net_torque_Nm=net_torque,
+        # what the errors do in statics: the halves' shares F_i / (F_1 + F_2) and the pinion's axial position
+        mesh_share=[f / sum(forces) if sum(forces) > 0 else float("nan") for f in forces],
+        pinion_axial_m=[float(q[D("p1", "z")]), float(q[D("p2", "z")])],
+        thrust_film_m=films)
     # A timing error larger than a light load's mesh deflection leaves one half unloaded at rest
     # (the located pinion cannot shift to close it): a real static state, which the dynamics
     # start from. Only a pair in which no half carries the load in drive contact is refused.
