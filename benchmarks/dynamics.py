@@ -43,16 +43,15 @@ FAST = SolverSettings(lyapunov=False, record_series=False)
 def backend_choice() -> dict:
     """Per-step cost of the numba kernel vs a batched torch (CPU) ETDRK4 step."""
     import torch
-    from webgear.physics.dynamics import kernel as K
-    from webgear.physics.dynamics.system import pack
+    from webgear.physics.dynamics.system import pack, run_packed
     m = build_model(reference_design())
     s = model_system(m, FAST)
     s.min_transient = s.max_transient = 200
     s.n_window = 1
     s.n_poincare = 1
     pk = pack([s])
-    K.run_packed(pk, 1)
-    t_numba = best_time(lambda: K.run_packed(pk, 1), repeat=3) / (201 * s.n_steps)
+    run_packed(pk, 1)
+    t_numba = best_time(lambda: run_packed(pk, 1), repeat=3) / (201 * s.n_steps)
     E, E2, Q, F1, F2, F3 = (torch.tensor(a) for a in s.mats)
     idx = [torch.tensor(i) for i, *_ in s.meshes]
     val = [torch.tensor(v) for _, v, *_ in s.meshes]
@@ -247,6 +246,7 @@ def errors_speed(baseline: Path | None = None, rounds: int = 60, periods: int = 
     case scatter by tens of per cent; the slowdowns are the median over the rounds of the ratio of
     runs next to each other in time (which see the same load), with its interquartile range."""
     from webgear.physics.dynamics import kernel as K
+    from webgear.physics.dynamics.system import run_packed
     kernels = {name: (K, *_packed(c, periods)) for name, c in ERROR_CASES.items()}
     out: dict = {"timing": "CPU time per step (process_time), one process, cases interleaved round by round",
                  "rounds": rounds, "mesh_periods_per_run": periods}
@@ -254,15 +254,15 @@ def errors_speed(baseline: Path | None = None, rounds: int = 60, periods: int = 
         KB = _baseline_kernel(baseline)
         kernels["baseline_none"] = (KB, *kernels["none"][1:])
         out["baseline_checkout"] = str(baseline)
-        new, old = K.run_packed(*kernels["none"][1:2], 1), KB.run_packed(*kernels["none"][1:2], 1)
+        new, old = run_packed(*kernels["none"][1:2], 1), run_packed(*kernels["none"][1:2], 1, kernel=KB)
         out["baseline_results_identical_without_errors"] = all(np.array_equal(a, b) for a, b in zip(new, old))
     for kern, pk, _ in kernels.values():
-        kern.run_packed(pk, 1)  # compile / load
+        run_packed(pk, 1, kernel=kern)  # compile / load
     times: dict = {k: [] for k in kernels}
     for _ in range(rounds):
         for name, (kern, pk, steps) in kernels.items():
             t0 = time.process_time()
-            kern.run_packed(pk, 1)
+            run_packed(pk, 1, kernel=kern)
             times[name].append((time.process_time() - t0) / steps)
     ps = {k: min(v) for k, v in times.items()}
     out["per_step_cpu_s"] = ps

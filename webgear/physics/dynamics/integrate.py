@@ -29,9 +29,9 @@ from .metrics import build_response
 from .model import Model, build_model
 from .plan import model_system
 from .response import Response
-from .kernel import ST_FILM, run_packed
+from .kernel import ST_FILM
 from .settings import SolverSettings
-from .system import pack
+from .system import pack, run_packed
 
 if TYPE_CHECKING:
     from ..design import Operating

@@ -25,9 +25,20 @@ passes array arguments field by field, so few arguments keep the per-call cost l
 vectors of a step are rows of a few work arrays addressed by row number: an array view made in
 a hot loop costs an atomic reference-count update, which dominated the step before.
 
-Every compiled function lives in this one module: numba's on-disk cache is keyed on the source
-file of each function, so a driver in another file would keep stale copies of the offsets and
-functions it inlined from here.
+Every compiled function lives in this one module, and only they (with the constants they read):
+numba's on-disk cache is keyed on the source file of each function, so a compiled driver in
+another file would keep stale copies of the offsets and functions it inlined from here (a
+correctness reason, and why this file is exempt from the 600-line rule, docs/architecture.md).
+What is not compiled lives elsewhere: the packing (``system.pack``) and the Python call that
+allocates a batch's outputs and runs it (``system.run_packed``).
+
+The header names below are the only layout fixed here. The offsets they hold are computed per
+batch by ``system._layout`` from the element table: one block per element kind
+(``webgear.physics.dynamics.elements``), sized by how many elements of that kind an item holds
+(``elements.KERNEL_LIMITS``: 2 meshes, 2 spline stops, 2 rings, 2 thrust films, 4 journals, 4
+harmonic loads, 2 runouts), and the counts of an item's elements are its I_N* entries. The element
+values in ``aux`` (meshes 0-7, spline stops 8-9, films 12-13) and the metrics' pairs are laid out
+for those limits.
 
 The driver (``run_item``, ``run_batch``):
 
@@ -854,16 +865,3 @@ def run_batch(ip, fp, mat, y0, ydir, met, poin, series, yend, res):
 def run_batch_serial(ip, fp, mat, y0, ydir, met, poin, series, yend, res):
     for b in range(y0.shape[0]):
         run_item(ip[b], fp[b], mat[b], y0[b], ydir[b], met[b], poin[b], series[b], yend[b], res[b])
-
-
-def run_packed(pk, n_poin_max: int, parallel: bool | None = None):
-    """Allocate the outputs and run; returns (met, poin, series, yend, res)."""
-    B, m = pk.y0.shape
-    met = np.zeros((B, NMET))
-    poin = np.full((B, max(n_poin_max, 1), 4), np.nan)
-    series = np.zeros((B, pk.n_series, NCH))
-    yend = np.zeros((B, m))
-    res = np.zeros((B, 6))
-    par = B > 1 if parallel is None else parallel
-    (run_batch if par else run_batch_serial)(pk.ip, pk.fp, pk.mat, pk.y0, pk.ydir, met, poin, series, yend, res)
-    return met, poin, series, yend, res

@@ -22,7 +22,6 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.linalg import null_space
 
-from . import dofs
 from .statics import reduce, used_slots
 
 

@@ -19,8 +19,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .kernel import ST_STEADY, run_packed
-from .system import System, pack
+from .kernel import ST_STEADY
+from .system import System, pack, run_packed
 
 
 @dataclass(frozen=True)

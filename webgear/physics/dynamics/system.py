@@ -15,6 +15,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from . import kernel as K
+from .elements import KERNEL_LIMITS
 from .etd import etd_matrices
 
 
@@ -87,32 +88,53 @@ def _coo(A: np.ndarray | None) -> tuple[np.ndarray, np.ndarray]:
     return np.stack([i, j], 1).astype(np.int64), A[i, j].astype(float)
 
 
+# The blocks of fp and ip, in their order: (offset name, element kind of KERNEL_LIMITS or None,
+# entries per element or per item). A kind's block has room for its limit of elements; the other
+# sizes follow the item (n_max DOFs, N_max steps, the nonzeros of the dissipation and skew forms).
+_FLOAT_BLOCKS = (("O_MINV", None, "n"), ("O_PHI", None, "n"), ("O_F0", None, "n"), ("O_MVAL", "meshes", K.MAXNNZ),
+                 ("O_MKM", "meshes", 1), ("O_MB", "meshes", 1), ("O_MC", "meshes", 1), ("O_SPK", "splines", 1),
+                 ("O_SPW", "splines", 1), ("O_RK", "rings", 1), ("O_RC", "rings", 1), ("O_THS", "thrust", 1),
+                 ("O_THH0", "thrust", 1), ("O_THHS", "thrust", 1), ("O_THD0", "thrust", 1), ("O_HL", "harmonic", 3),
+                 ("O_EXTM", "ext_mean", 1), ("O_JOFF", "journals", 2), ("O_JC", "journals", 1),
+                 ("O_HROW", "meshes", "2n"), ("O_CV", None, "nc"), ("O_KSV", None, "nk"), ("O_KTAB", "meshes", "tab"),
+                 ("O_ETAB", "meshes", "tab"), ("O_RO", "runout", 3))
+_INT_BLOCKS = (("O_MIDX", "meshes", K.MAXNNZ), ("O_MNNZ", "meshes", 1), ("O_SPIJ", "splines", 2), ("O_RIJ", "rings", 2),
+               ("O_THDOF", "thrust", 1), ("O_HLD", "harmonic", 1), ("O_EXTD", "ext_mean", 1), ("O_JXY", "journals", 2),
+               ("O_CIJ", None, "2nc"), ("O_KSIJ", None, "2nk"))
+
+
 def _layout(nmax: int, Nmax: int, nc: int, nk: int) -> tuple[dict, int, dict, int]:
-    """Offsets of every block in fp and ip (the same for every item of a batch)."""
-    fsz = [("O_MINV", nmax), ("O_PHI", nmax), ("O_F0", nmax), ("O_MVAL", 2 * K.MAXNNZ), ("O_MKM", 2),
-           ("O_MB", 2), ("O_MC", 2), ("O_SPK", 2), ("O_SPW", 2), ("O_RK", 2), ("O_RC", 2), ("O_THS", 2),
-           ("O_THH0", 2), ("O_THHS", 2), ("O_THD0", 2), ("O_HL", 12), ("O_EXTM", 4), ("O_JOFF", 8), ("O_JC", 4),
-           ("O_HROW", 2 * 2 * nmax), ("O_CV", nc), ("O_KSV", nk), ("O_KTAB", 2 * (2 * Nmax + 1)),
-           ("O_ETAB", 2 * (2 * Nmax + 1)), ("O_RO", 6)]
-    isz = [("O_MIDX", 2 * K.MAXNNZ), ("O_MNNZ", 2), ("O_SPIJ", 4), ("O_RIJ", 4), ("O_THDOF", 2), ("O_HLD", 4),
-           ("O_EXTD", 4), ("O_JXY", 8), ("O_CIJ", 2 * nc), ("O_KSIJ", 2 * nk)]
-    fo, pos = {}, K.NS_HEAD
-    for name, size in fsz:
-        fo[name], pos = pos, pos + size
-    io, ipos = {}, K.NI_HEAD
-    for name, size in isz:
-        io[name], ipos = ipos, ipos + size
+    """Offsets of every block in fp and ip (the same for every item of a batch), their sizes from
+    the element counts the kernel holds (``elements.KERNEL_LIMITS``)."""
+    per = {"n": nmax, "2n": 2 * nmax, "nc": nc, "nk": nk, "2nc": 2 * nc, "2nk": 2 * nk, "tab": 2 * Nmax + 1}
+
+    def offsets(blocks, start):
+        out, pos = {}, start
+        for name, kind, width in blocks:
+            size = per[width] if isinstance(width, str) else width
+            out[name], pos = pos, pos + size * (1 if kind is None else KERNEL_LIMITS[kind])
+        return out, pos
+
+    fo, pos = offsets(_FLOAT_BLOCKS, K.NS_HEAD)
+    io, ipos = offsets(_INT_BLOCKS, K.NI_HEAD)
     return fo, pos, io, ipos
+
+
+def _limit_problems(s: System) -> list[str]:
+    out = [f"{len(getattr(s, kind))} {kind} (the kernel holds {lim})" for kind, lim in KERNEL_LIMITS.items()
+           if len(getattr(s, kind)) > lim]
+    if not (s.n_window >= 1 and 1 <= s.L0 and s.p_max >= 1 and s.n_steps >= 1):
+        out.append("an empty plan (window, forcing period, periods checked and steps must be >= 1)")
+    return out
 
 
 def pack(systems: list[System]) -> Packed:
     """Flat batch arrays for ``kernel.run_batch`` (every item padded to the largest)."""
     B = len(systems)
     for s in systems:
-        if not (s.n_window >= 1 and 1 <= s.L0 and s.p_max >= 1 and s.n_steps >= 1 and len(s.meshes) <= 2
-                and len(s.splines) <= 2 and len(s.thrust) <= 2 and len(s.harmonic) <= 4 and len(s.journals) <= 4
-                and len(s.rings) <= 2 and len(s.ext_mean) <= 4 and len(s.runout) <= 2):
-            raise ValueError("system outside the kernel's fixed limits")
+        problems = _limit_problems(s)
+        if problems:
+            raise ValueError("system outside the kernel's fixed limits: " + "; ".join(problems))
     nmax = max(s.n for s in systems)
     mm = 2 * nmax
     Nmax = max(s.n_steps for s in systems)
@@ -177,8 +199,8 @@ def pack(systems: list[System]) -> Packed:
         for i, (a, c, k, cc) in enumerate(s.rings):
             I[io["O_RIJ"] + 2 * i: io["O_RIJ"] + 2 * i + 2] = (a, c)
             F[fo["O_RK"] + i], F[fo["O_RC"] + i] = k, cc
-        F[fo["O_THH0"]:fo["O_THH0"] + 2] = 1.0
-        F[fo["O_THHS"]:fo["O_THHS"] + 2] = 1.0
+        F[fo["O_THH0"]:fo["O_THH0"] + KERNEL_LIMITS["thrust"]] = 1.0   # unused films: ratio 1
+        F[fo["O_THHS"]:fo["O_THHS"] + KERNEL_LIMITS["thrust"]] = 1.0
         for i, (d, sg, h0, D0, hs) in enumerate(s.thrust):
             I[io["O_THDOF"] + i] = d
             F[fo["O_THS"] + i], F[fo["O_THH0"] + i], F[fo["O_THD0"] + i], F[fo["O_THHS"] + i] = sg, h0, D0, hs
@@ -191,7 +213,7 @@ def pack(systems: list[System]) -> Packed:
         for i, (d, mean) in enumerate(s.ext_mean):
             I[io["O_EXTD"] + i] = d
             F[fo["O_EXTM"] + i] = mean
-        F[fo["O_JC"]:fo["O_JC"] + 4] = 1.0
+        F[fo["O_JC"]:fo["O_JC"] + KERNEL_LIMITS["journals"]] = 1.0
         for i, (ix, iy, ox, oy, c) in enumerate(s.journals):
             I[io["O_JXY"] + 2 * i: io["O_JXY"] + 2 * i + 2] = (ix, iy)
             F[fo["O_JOFF"] + 2 * i: fo["O_JOFF"] + 2 * i + 2] = (ox, oy)
@@ -205,3 +227,18 @@ def pack(systems: list[System]) -> Packed:
         if s.lyap_dir is not None:
             ydir[b, :ms] = s.lyap_dir
     return Packed(ip, fp, mat, y0, ydir, n_series)
+
+
+def run_packed(pk: Packed, n_poin_max: int, parallel: bool | None = None, kernel=K):
+    """Allocate the outputs and run ``kernel.run_batch`` (or its serial form); returns (met, poin,
+    series, yend, res). ``kernel``: the compiled kernel module (another checkout's, to compare)."""
+    B, m = pk.y0.shape
+    met = np.zeros((B, kernel.NMET))
+    poin = np.full((B, max(n_poin_max, 1), 4), np.nan)
+    series = np.zeros((B, pk.n_series, kernel.NCH))
+    yend = np.zeros((B, m))
+    res = np.zeros((B, 6))
+    par = B > 1 if parallel is None else parallel
+    (kernel.run_batch if par else kernel.run_batch_serial)(pk.ip, pk.fp, pk.mat, pk.y0, pk.ydir, met, poin, series,
+                                                           yend, res)
+    return met, poin, series, yend, res
