@@ -105,9 +105,16 @@ FLOAT_KEYS = sorted(_float_keys(D.Design))
 @pytest.mark.parametrize("key", FLOAT_KEYS)
 def test_every_quantity_has_an_upper_bound(key):
     """1e300 of any quantity (a mass, a stiffness, a length, an error) is refused naming its key."""
-    changes = {key: 1e300}
-    if key.startswith("bearing.pinion_axial.") and key != "bearing.pinion_axial.stiffness_N_per_m":
-        changes["bearing.pinion_axial.stiffness_N_per_m"] = 1e8  # the optional section's required key
+    # an optional section's required keys (the end-play stop also needs the located pinion)
+    required = {"bearing.pinion_axial.": {"bearing.pinion_axial.stiffness_N_per_m": 1e8},
+                "bearing.pinion_endplay.": {"bearing.pinion_axial.stiffness_N_per_m": 1e8,
+                                            "bearing.pinion_endplay.clearance_m": 1e-5,
+                                            "bearing.pinion_endplay.stiffness_N_per_m": 1e9}}
+    changes = {}
+    for prefix, keys in required.items():
+        if key.startswith(prefix):
+            changes.update(keys)
+    changes[key] = 1e300
     with pytest.raises(InputError) as ex:
         REF.updated(changes)
     assert any(p.field == key for p in ex.value.problems), str(ex.value)

@@ -24,9 +24,14 @@ from webgear.physics.dynamics.system import pack
 OPT = ModelOptions(mesh="constant", bearing="short", transmission_error=False)
 
 
-@pytest.fixture(scope="module", params=["reference", "located"])
+ENDPLAY = {"bearing.pinion_endplay.clearance_m": 1e-7, "bearing.pinion_endplay.stiffness_N_per_m": 1e9}
+
+
+@pytest.fixture(scope="module", params=["reference", "located", "located_endplay"])
 def model(request):
-    return build_model(load_design(request.param), options=OPT)
+    name = request.param.split("_")[0]
+    d = load_design(name)
+    return build_model(d.updated(ENDPLAY) if request.param.endswith("endplay") else d, options=OPT)
 
 
 def _points(e, q0: np.ndarray) -> list[np.ndarray]:
@@ -50,6 +55,8 @@ def test_every_kind_is_in_the_models(model):
     expected = {el.Spring, el.SplineStop, el.MeshLine, el.Journal, el.ExternalLoad}
     if model.thrust is not None:
         expected.add(el.ThrustPlate)
+    if model.design.bearing.pinion_endplay is not None:
+        expected.add(el.AxialStop)
     assert kinds == expected
     assert model.meshes == tuple(e for e in model.elements if isinstance(e, el.MeshLine))
 
@@ -71,8 +78,8 @@ def test_static_law_is_its_linearisation_in_each_state(model):
                 dq *= 0.1
             df = e.force(q + dq) - f
             assert_allclose(df, -Ks @ dq, rtol=0, atol=1e-7 * max(np.abs(Ks @ dq).max(), 1e-300), err_msg=f"{e}")
-    # both switching kinds were seen open and in contact on both sides
-    for kind in ("SplineStop", "MeshLine"):
+    # the switching kinds were seen open and in contact on both sides
+    for kind in ("SplineStop", "MeshLine") + (("AxialStop",) if model.axial_stops else ()):
         assert {s for k, s in seen if k == kind} == {-1, 0, 1}
 
 
@@ -80,7 +87,7 @@ def test_linear_stamp_is_the_linearisation(model):
     n = dofs.NDOF
     for e in model.elements:
         K, C = np.zeros((n, n)), np.zeros((n, n))
-        if isinstance(e, el.SplineStop):
+        if isinstance(e, (el.SplineStop, el.AxialStop)):
             e.stamp(K, C, 1)  # the engaged stop (the step's stiffer state); open it stamps nothing
             assert_allclose(K, e.linearised(1)[0], rtol=0, atol=0)
             K0 = np.zeros((n, n))
@@ -117,6 +124,8 @@ def test_kernel_blocks_give_the_static_law(model):
     v = np.zeros(n)
     for p in model.thrust_plates:
         v[p.dof] = 1e-3 * p.sign
+    for st in model.axial_stops:  # the stops 3 clearances out, either way
+        q[st.dof] = 3 * st.clearance_m * (1 if st.dof == dofs.dof("p1", "z") else -1)
     u = np.zeros(n)
     u[model.alias] = q
     W = np.zeros((2, 2 * n))
@@ -134,14 +143,20 @@ def test_kernel_blocks_give_the_static_law(model):
     for i, sp in enumerate(model.splines):
         assert aux[8 + i] == pytest.approx(sp.torque(sp.windup(q)), rel=1e-12)
         assert aux[8 + i] > 0
+    def axial(slot):  # G on an axial DOF less the constant forces and the meshes' share
+        g = G[slot] - s.f0[slot]
+        for f, ml in zip(fnl, model.meshes):
+            idx, val = ml.block(model.alias)[:2]
+            g += f * float(val[idx == slot].sum())
+        return g
+
     for i, p in enumerate(model.thrust_plates):
         h_s = model.static["thrust_film_m"][i]
         assert aux[12 + i] == pytest.approx(p.thickness(q) / h_s, rel=1e-12)
         # kernel part + the linear part's squeeze damping at h_s = the film's law at h
-        slot = model.alias[p.dof]
-        g_kernel = G[slot] - s.f0[slot]  # less the meshes' share on z (the stops act on theta only)
-        for f, ml in zip(fnl, model.meshes):
-            idx, val = ml.block(model.alias)[:2]
-            g_kernel += f * float(val[idx == slot].sum())
-        assert g_kernel - abs(p.damping(h_s)) * v[p.dof] == pytest.approx(p.damping(p.thickness(q)) * v[p.dof],
-                                                                         rel=1e-9)
+        g = axial(model.alias[p.dof])
+        assert g - abs(p.damping(h_s)) * v[p.dof] == pytest.approx(p.damping(p.thickness(q)) * v[p.dof], rel=1e-9)
+    for st in model.axial_stops:
+        g = axial(model.alias[st.dof])
+        assert g == pytest.approx(st.force(q)[st.dof], rel=1e-9)
+        assert abs(g) == pytest.approx(2 * st.k_N_per_m * st.clearance_m, rel=1e-9)

@@ -21,8 +21,14 @@ def test_deadzone():
     assert K.deadzone(0.3, 0.5) == 0.0 and K.deadzone(-0.5, 0.5) == 0.0
 
 
+ENDPLAY = {"bearing.pinion_axial.stiffness_N_per_m": 1e9, "bearing.pinion_endplay.clearance_m": 1e-7,
+           "bearing.pinion_endplay.stiffness_N_per_m": 2e9}
+"""A located pinion with end-play stops that the random states engage and open."""
+
+
 @pytest.mark.parametrize("material,extra", [("silicone_rubber", {}), ("rigid", {}),
-                                            ("spring_steel", {"gear_pair.stagger_deg": 3.0})])
+                                            ("spring_steel", {"gear_pair.stagger_deg": 3.0}),
+                                            ("silicone_rubber", ENDPLAY)])
 def test_kernel_rhs_equals_reference_rhs(ref, material, extra):
     """At random states (teeth apart, back contact, splines engaged, thin films included) the
     kernel's N and the reference's full derivative agree to round-off."""
@@ -76,7 +82,8 @@ def _dense_etdrk4(s, ip, fp, y, t, j):
     return E @ y + F1 @ nu + F2 @ (2 * (na + nb)) + F3 @ nc, nu
 
 
-@pytest.mark.parametrize("material,extra", [("silicone_rubber", {}), ("spring_steel", {"gear_pair.stagger_deg": 3.0})])
+@pytest.mark.parametrize("material,extra", [("silicone_rubber", {}), ("spring_steel", {"gear_pair.stagger_deg": 3.0}),
+                                            ("silicone_rubber", ENDPLAY)])
 def test_lowrank_step_equals_dense_etdrk4(ref, material, extra):
     """``etd_step`` (the forces' low-rank form) is the dense ETDRK4 step to round-off (about
     1e-15 of the state's scale measured), at random states with the teeth apart, in back contact

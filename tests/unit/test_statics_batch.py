@@ -143,3 +143,13 @@ def test_threads_do_not_change_the_result(base, batch):
     for k in one:
         assert np.array_equal(one[k], many[k], equal_nan=True), k
     assert np.isfinite(one["static_mesh_share_1"]).sum() >= 10
+
+
+def test_an_endplay_stop_on_the_base_is_refused(base):
+    """The batch statics solve the meshes' and spline stops' states only: a base with the pinion's
+    end-play stop is refused rather than solved without it."""
+    from webgear.physics.statics_batch import static_assembly
+    d = base.updated({"bearing.pinion_axial.stiffness_N_per_m": 1e9, "bearing.pinion_endplay.clearance_m": 1e-6,
+                      "bearing.pinion_endplay.stiffness_N_per_m": 1e9})
+    with pytest.raises(InputError, match="bearing.pinion_endplay"):
+        static_assembly(d, ModelOptions(mesh="contact_line"))

@@ -320,11 +320,29 @@ class AxialSupport(_Section):
 
 
 @dataclass(frozen=True)
+class EndPlay(_Section):
+    """Axial end-play stop of the located pinion: each half moves freely within +-clearance_m of
+    its undeformed axial position, and beyond it a stop of stiffness_N_per_m pushes back (a
+    piecewise-linear element beside the locating spring, like the ring's spline stop)."""
+
+    clearance_m: float = spec("m", within(0, 0.01, "10 mm, far beyond any bearing's end play"), "end play each way")
+    stiffness_N_per_m: float = spec("N/m", within(0, 1e13, _STIFF, lo_open=True), "stiffness of the engaged stop")
+
+
+@dataclass(frozen=True)
 class Bearings(_Section):
     journal: JournalBearing = spec(doc="the four sliding bearings")
     thrust: ThrustPlate = spec(doc="squeeze-film thrust plates of the pinion")
     web_axial: AxialSupport = spec(doc="axial location of the gear webs")
     pinion_axial: AxialSupport | None = spec(doc="locate the pinion axially instead of floating", default=None)
+    pinion_endplay: EndPlay | None = spec(doc="axial end-play stop of the located pinion (needs pinion_axial)",
+                                          default=None)
+
+    def __post_init__(self) -> None:
+        schema.validate(self)
+        if self.pinion_endplay is not None and self.pinion_axial is None:
+            raise DesignError(Problem("pinion_endplay", "given", "needs [bearing.pinion_axial]: the end-play stop "
+                                      "acts on a located pinion (a floating pinion rides on its thrust films)"))
 
 
 @dataclass(frozen=True)

@@ -97,6 +97,10 @@ def static_assembly(base: Any, options: ModelOptions | None = None) -> StaticAss
     model = build_model(base, options=options)
     if base.ring_material is None:
         raise ValueError("static_assembly needs an elastic ring on the base (a rigid ring has no ring springs)")
+    if model.axial_stops:
+        from .errors import InputError, Problem
+        raise InputError(Problem("bearing.pinion_endplay", "given", "is not in the batch statics (its rows solve the "
+                                 "meshes' and spline stops' states only): leave it out of the base design"))
     springs = {e.name: e for e in model.springs}
     groups = [[springs[name] for name in group] for group in VARYING]
     # the varying springs' patterns (their elements' stamps at k = 1; the DOFs of a group are disjoint)

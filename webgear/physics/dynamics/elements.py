@@ -21,7 +21,7 @@ its one definition:
 Generalised forces follow ``dofs``: an element's force on DOF i enters M q'' + ... = G with G_i.
 
 Kinds: ``Spring`` (a linear spring-damper between two DOFs or to ground: relief grooves, rings,
-shafts, axial supports), ``SplineStop``, ``MeshLine``, ``ThrustPlate``, ``Journal`` and
+shafts, axial supports), ``SplineStop``, ``AxialStop`` (the located pinion's end play), ``MeshLine``, ``ThrustPlate``, ``Journal`` and
 ``ExternalLoad`` (a torque with its harmonic). The kernel keeps one loop per nonlinear kind over
 these blocks (``kernel``); ``KERNEL_LIMITS`` gives each block's capacity there.
 """
@@ -40,7 +40,7 @@ if TYPE_CHECKING:
     from .components import BearingState, ThrustFilm
 
 KERNEL_LIMITS = {"meshes": 2, "splines": 2, "thrust": 2, "harmonic": 4, "journals": 4, "rings": 2,
-                 "ext_mean": 4, "runout": 2}
+                 "ext_mean": 4, "runout": 2, "axial_stops": 2}
 """The most blocks of each kind one item of the compiled kernel holds (the fixed-size blocks of
 ``system.pack``'s layout)."""
 
@@ -143,6 +143,11 @@ class SplineStop:
         K[i, j] -= k
         K[j, i] -= k
 
+    def stamp_state(self, K: np.ndarray, f: np.ndarray, s: int) -> None:
+        """State s's linear law."""
+        self.stamp(K, None, s)
+        self.stamp_force(f, s)
+
     def stamp_force(self, f: np.ndarray, s: int) -> None:
         """The constant force of state s's linear law (the clearance's offset)."""
         if s == 0:
@@ -176,6 +181,52 @@ class SplineStop:
     def block(self, alias: np.ndarray) -> tuple[int, int, float, float]:
         """(slot i, slot j, k, clearance)."""
         return (alias[self.i], alias[self.j], self.k_Nm_per_rad, self.clearance_rad)
+
+
+@dataclass(frozen=True)
+class AxialStop:
+    """An axial end-play stop of the located pinion on DOF ``dof`` (z_p1 or z_p2), to the ground:
+    free within +-``clearance_m`` of the undeformed position, beyond it the force
+    -k (|z| - c) sign(z) (``bearing.pinion_endplay``). The spline stop's law on one DOF."""
+
+    dof: int
+    k_N_per_m: float
+    clearance_m: float
+
+    def dofs(self) -> tuple[int]:
+        return (self.dof,)
+
+    def stamp(self, K: np.ndarray, C: np.ndarray | None = None, s: int = 0) -> None:
+        if s != 0:
+            K[self.dof, self.dof] += self.k_N_per_m
+
+    def stamp_state(self, K: np.ndarray, f: np.ndarray, s: int) -> None:
+        if s != 0:
+            K[self.dof, self.dof] += self.k_N_per_m
+            f[self.dof] += s * self.k_N_per_m * self.clearance_m
+
+    def load(self, z: float) -> float:
+        """The stop's force against the motion at position z, N (the kernel's law)."""
+        return self.k_N_per_m * dead_zone(z, self.clearance_m)
+
+    def state(self, q: np.ndarray) -> int:
+        return zone(float(q[self.dof]), self.clearance_m)
+
+    def force(self, q: np.ndarray) -> np.ndarray:
+        return -self.load(float(q[self.dof])) * _unit(self.dof, None)
+
+    def linearised(self, s: int) -> tuple[np.ndarray, np.ndarray]:
+        K, f = np.zeros((dofs.NDOF, dofs.NDOF)), np.zeros(dofs.NDOF)
+        self.stamp_state(K, f, s)
+        return K, f
+
+    def surfaces(self) -> tuple[tuple[np.ndarray, float], ...]:
+        a = _unit(self.dof, None)
+        return ((a, self.clearance_m), (a, -self.clearance_m))
+
+    def block(self, alias: np.ndarray) -> tuple[int, float, float]:
+        """(slot, k, clearance)."""
+        return (alias[self.dof], self.k_N_per_m, self.clearance_m)
 
 
 @dataclass(frozen=True)
@@ -401,7 +452,7 @@ class ExternalLoad:
         return (self.dof, self.amplitude, self.omega_rad_per_s, self.phase_rad)
 
 
-KINDS = (Spring, SplineStop, MeshLine, ThrustPlate, Journal, ExternalLoad)
+KINDS = (Spring, SplineStop, AxialStop, MeshLine, ThrustPlate, Journal, ExternalLoad)
 """Every element kind of the model."""
 
 

@@ -167,6 +167,8 @@ def harmonic_response(model, samples: int = 96, parametric: int = 8) -> Harmonic
     # in the linearisation: its stiffness joins the ring's
     for sp, e in zip(model.splines, np.atleast_1d(model.static.get("spline_engaged", []))):
         sp.stamp(K, None, int(e))
+    for st, e in zip(model.axial_stops, model.static.get("endplay_engaged") or []):  # the same for the end play
+        st.stamp(K, None, int(e))
     # the solve's coordinates are the model's slots: a rigid ring's rim DOFs are its web's
     T = reduce(model)[0][:, used_slots(model)]
     K, C = T.T @ K @ T, T.T @ C @ T

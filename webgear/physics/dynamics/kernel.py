@@ -11,7 +11,8 @@ the acceleration operator that removes the free rotation (``plan``). G_nl holds:
   sum a sin(w t + p), common to both meshes (once per revolution: not periodic in the mesh cycle);
 * per spline stop, the stop torque k_s (|w| - w_c) sign(w) beyond the clearance;
 * per thrust film, s D_s ((h_s/h)^3 - 1) dh/dt with h = h0 + s u_d, h_s the static film and
-  D_s = D0 (h0/h_s)^3 (L has D_s dh/dt).
+  D_s = D0 (h0/h_s)^3 (L has D_s dh/dt);
+* per axial stop (the located pinion's end play), -k (|u_d| - c) sign(u_d) beyond its clearance c.
 
 Stiffness and transmission-error tables hold 2N + 1 values per mesh period (the starts and
 midpoints of the N steps and the period's end), so no interpolation is needed.
@@ -85,7 +86,9 @@ from numba import njit, prange
  # offsets into ip
  O_MIDX, O_MNNZ, O_SPIJ, O_RIJ, O_THDOF, O_HLD, O_EXTD, O_JXY, O_CIJ, O_KSIJ) = range(56)
 I_NRO, O_RO = 56, 57  # runout terms: count, and their offset into fp (amplitude, w, phase each)
-NI_HEAD = 58
+# axial stops (``elements.AxialStop``): count, offsets of their slots (ip), stiffness and clearance (fp)
+I_NAX, O_AXD, O_AXK, O_AXW = 58, 59, 60, 61
+NI_HEAD = 62
 # float header
 S_H, S_TM, S_INVMR, S_DREF, S_VREF, S_TOL, S_D0LYAP, S_FILMMIN, S_FREF, S_WREF, S_T0, S_WSC = range(12)
 NS_HEAD = 12
@@ -107,6 +110,16 @@ def deadzone(x: float, b: float) -> float:
         return x - b
     if x < -b:
         return x + b
+    return 0.0
+
+
+@njit(cache=True, inline="always")
+def _stop(x: float, k: float, c: float) -> float:
+    """The force k (|x| - c) sign(x) of an axial stop of clearance c beyond it, 0 within."""
+    if x > c:
+        return k * (x - c)
+    if x < -c:
+        return k * (x + c)
     return 0.0
 
 
@@ -171,6 +184,9 @@ def nonlinear(W, zr, t, it, ip, fp, outr, aux, G):
         r = hs / hf
         G[dof] += fp[ip[O_THD0] + i] * (r * r * r - 1.0) * W[zr, n + dof]  # s D_s (..) (s v)
         aux[12 + i] = hf / hs
+    for i in range(ip[I_NAX]):
+        dof = ip[ip[O_AXD] + i]
+        G[dof] -= _stop(W[zr, dof], fp[ip[O_AXK] + i], fp[ip[O_AXW] + i])
     proj = 0.0
     om, op = ip[O_MINV], ip[O_PHI]
     for k in range(n):
@@ -206,8 +222,8 @@ def nonlinear(W, zr, t, it, ip, fp, outr, aux, G):
 @njit(cache=True, error_model="numpy")
 def _sizes(ip):
     """(q readouts, r coefficients incl. f0) of an item."""
-    nmesh, nsp, nth = ip[I_NMESH], ip[I_NSP], ip[I_NTH]
-    return 2 * nmesh + nsp + 2 * nth, nmesh + nsp + nth + ip[I_NHL] + 1
+    nmesh, nsp, nth, nax = ip[I_NMESH], ip[I_NSP], ip[I_NTH], ip[I_NAX]
+    return 2 * nmesh + nsp + 2 * nth + nax, nmesh + nsp + nth + nax + ip[I_NHL] + 1
 
 
 @njit(cache=True, error_model="numpy")
@@ -229,6 +245,8 @@ def _readouts(ip, fp, n):
         dof = ip[ip[O_THDOF] + i]
         rho[2 * nmesh + nsp + 2 * i, dof] = 1.0
         rho[2 * nmesh + nsp + 2 * i + 1, n + dof] = 1.0
+    for i in range(ip[I_NAX]):
+        rho[2 * nmesh + nsp + 2 * ip[I_NTH] + i, ip[ip[O_AXD] + i]] = 1.0
     return rho
 
 
@@ -257,12 +275,13 @@ def _lowrank(ip, fp, mat):
     h_i . (P_a g_k) of the accelerations (nmesh));
     [m + 4 r, m + 4 r + n): row b = D[:, b] (n), D the metrics' damping-power form (the ``O_CV``
     entries summed: v^T D v = sum_e c_e v_i v_j).
-    Coefficient order: meshes, spline stops, films, harmonic loads, f0 (coefficient 1)."""
+    Coefficient order: meshes, spline stops, films, axial stops, harmonic loads, f0 (coefficient 1)."""
     n = ip[I_NDOF]
     m = 2 * n
     nmax = ip[I_NMAX]
     mm = 2 * nmax
     nmesh, nsp, nth, nhl = ip[I_NMESH], ip[I_NSP], ip[I_NTH], ip[I_NHL]
+    nax = ip[I_NAX]
     q, r = _sizes(ip)
     rE, rE2, rQ = 0, mm, 2 * mm
     # the load vectors g_k and N_k = P_a g_k
@@ -282,8 +301,10 @@ def _lowrank(ip, fp, mat):
             g[ip[ip[O_SPIJ] + 2 * i + 1]] += 1.0
         elif k < nmesh + nsp + nth:
             g[ip[ip[O_THDOF] + k - nmesh - nsp]] += 1.0
-        elif k < nmesh + nsp + nth + nhl:
-            g[ip[ip[O_HLD] + k - nmesh - nsp - nth]] += 1.0
+        elif k < nmesh + nsp + nth + nax:
+            g[ip[ip[O_AXD] + k - nmesh - nsp - nth]] -= 1.0
+        elif k < nmesh + nsp + nth + nax + nhl:
+            g[ip[ip[O_HLD] + k - nmesh - nsp - nth - nax]] += 1.0
         else:
             for j in range(n):
                 g[j] = fp[ip[O_F0] + j]
@@ -397,7 +418,10 @@ def _coeffs(Z, zr, sr, it, ip, fp, cr, aux):
         rr = hs / hf
         Z[cr, nmesh + nsp + i] = fp[ip[O_THD0] + i] * (rr * rr * rr - 1.0) * Z[zr, 2 * nmesh + nsp + 2 * i + 1]
         aux[12 + i] = hf / hs
-    o = nmesh + nsp + nth
+    nax = ip[I_NAX]
+    for i in range(nax):
+        Z[cr, nmesh + nsp + nth + i] = _stop(Z[zr, 2 * nmesh + nsp + 2 * nth + i], fp[ip[O_AXK] + i], fp[ip[O_AXW] + i])
+    o = nmesh + nsp + nth + nax
     for k in range(nhl):
         Z[cr, o + k] = Z[sr, k]
     Z[cr, o + nhl] = 1.0
@@ -442,6 +466,8 @@ def etd_step(W, yr, ynr, t, it, h, ip, fp, lr, aux, aux_s, Z):
         dof = ip[ip[O_THDOF] + i]
         Z[Z_Z, 2 * nmesh + nsp + 2 * i] = W[yr, dof]
         Z[Z_Z, 2 * nmesh + nsp + 2 * i + 1] = W[yr, n + dof]
+    for i in range(ip[I_NAX]):
+        Z[Z_Z, 2 * nmesh + nsp + 2 * nth + i] = W[yr, ip[ip[O_AXD] + i]]
     _coeffs(Z, Z_Z, Z_LT, it, ip, fp, Z_CU, aux)
     # P = [E y, rho E2 y, rho E2 E2 y, HROW y]: y into a local row, four inputs per pass
     for j in range(m):

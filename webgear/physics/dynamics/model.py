@@ -30,6 +30,8 @@ Element by element (i = 1, 2):
   bearing also carries its static reaction as a constant force (in f0): the static state is an
   exact equilibrium of the dynamic equations and the bearing loads follow from the statics
   without iteration (``statics``).
+* pinion end play (``bearing.pinion_endplay``, optional, with ``pinion_axial``): on z_p1 and z_p2 a
+  stop to the ground that adds k_e (|z| - c) sign(z) beyond the clearance c (``AxialStop``).
 * pinion axial: two squeeze-film thrust plates, one at the outer face of each pinion half
   (p1 at -Z, p2 at +Z), film h = h0 + z_p1 and h0 - z_p2, force W(h, dh/dt) (nonlinear, in the
   integrator); or ``bearing.pinion_axial``: a linear spring-damper on z_p1 and on z_p2.
@@ -65,7 +67,7 @@ from ..ring import ring_damping, ring_stiffness
 from ..summary import design_torques
 from . import dofs
 from .components import BearingState, ThrustFilm, journal_state, mesh_halves, thrust_film
-from .elements import ExternalLoad, Journal, MeshLine, SplineStop, Spring, ThrustPlate, of_kind
+from .elements import AxialStop, ExternalLoad, Journal, MeshLine, SplineStop, Spring, ThrustPlate, of_kind
 from .statics import StaticState
 from .settings import ModelOptions
 
@@ -117,6 +119,16 @@ class Model:
     @property
     def splines(self) -> tuple[SplineStop, ...]:
         return of_kind(self.elements, SplineStop)
+
+    @property
+    def axial_stops(self) -> tuple[AxialStop, ...]:
+        return of_kind(self.elements, AxialStop)
+
+    @property
+    def switching(self) -> tuple:
+        """The piecewise-linear elements, in the order the statics iterate them: the meshes, the
+        spline stops, the axial stops."""
+        return self.meshes + self.splines + self.axial_stops
 
     @property
     def springs(self) -> tuple[Spring, ...]:
@@ -216,7 +228,10 @@ def build_model(design: Design, operating: Operating | None = None, options: Mod
     loads = (ExternalLoad(dofs.IN, t_in, t_in * op.input_fluctuation if fl else 0.0, w_in),
              ExternalLoad(dofs.OUT, t_in * ratio, t_in * ratio * op.output_fluctuation if fl else 0.0,
                           op.blade_harmonic * op.blades * w_in / ratio))
-    elements = (*springs, *splines, *plates, *meshes, *loads)
+    ep = design.bearing.pinion_endplay
+    stops = () if ep is None else tuple(AxialStop(D(node, "z"), ep.stiffness_N_per_m, ep.clearance_m)
+                                        for node in ("p1", "p2"))
+    elements = (*springs, *splines, *stops, *plates, *meshes, *loads)
 
     # the linear part, element by element in the assembly's order
     K = np.zeros((n, n))

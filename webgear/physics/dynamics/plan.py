@@ -12,7 +12,7 @@ Step: h = T_m / N with N >= ``steps_per_mesh`` and h * w_nl <= ``MAX_PHASE_PER_S
 mesh mode's frequency sqrt(k_m / m_eq) (the fastest motion the nonlinear part drives), then
 doubled until the ETDRK4 step matrix has spectral radius <= 1 for the nonlinear part's
 extreme Jacobians (``etd``): both meshes separated, both at their stiffest, the spline stops
-engaged, and a thrust film at least 10 % thinner than its static thickness (the squeeze
+(and the axial stops) engaged, and a thrust film at least 10 % thinner than its static thickness (the squeeze
 damping grows as h^-3 and is explicit beyond its linearisation); the thinnest film the step
 tolerates is found by bisection and enforced by the kernel.
 """
@@ -81,6 +81,8 @@ def _jacobians(model, lp: dict) -> list[np.ndarray]:
         e[sp.i], e[sp.j] = 1.0, -1.0
         es = T.T @ e
         spl -= sp.k_Nm_per_rad * np.outer(es, es)
+    for st in model.axial_stops:  # engaged: their stiffness on their DOF
+        spl -= T.T @ st.linearised(1)[0] @ T
     out = []
     for Kx in (sep, stiff, spl, sep + spl):
         if np.any(Kx):
@@ -177,6 +179,7 @@ def model_system(model: Model, settings: SolverSettings | None = None, y0: np.nd
     # the kernel's film ratio and explicit damping are relative to the static films h_s
     thrust = [p.block(alias, h_s) for p, h_s in zip(model.thrust_plates, model.static.get("thrust_film_m", []))]
     journals = [j.block(alias) for j in model.journals]
+    axial_stops = [e.block(alias) for e in model.axial_stops]
     if y0 is None:
         u0 = np.zeros(n)
         u0[alias] = model.q_static  # aliased DOFs share their value in the static state
@@ -211,7 +214,8 @@ def model_system(model: Model, settings: SolverSettings | None = None, y0: np.nd
     s = System(
         n=n, L=lp["L"], minv=1.0 / m_slot, f0=f0s, n_steps=N, h=h, period_s=Tm, phi=phi, inv_mr=1.0 / lp["m_r"],
         meshes=meshes, ktab=ktab, etab=etab, deadzone=model.options.backlash, splines=splines,
-        rings=rings, thrust=thrust, harmonic=harm, runout=list(model.runout), ext_mean=[], journals=journals, C_diss=lp["C"], K_skew=Kskew,
+        rings=rings, thrust=thrust, harmonic=harm, runout=list(model.runout), ext_mean=[], journals=journals, axial_stops=axial_stops,
+        C_diss=lp["C"], K_skew=Kskew,
         y0=y0, lyap_dir=dvec / norm, L0=L0 or 1, p_max=PERIOD_N_MAX, min_transient=st.min_transient_periods,
         max_transient=st.max_transient_periods, n_window=win, n_poincare=min(st.poincare_samples, win),
         lyapunov=st.lyapunov, lyapunov_periods=st.lyapunov_periods, record=st.record_series, d_ref=d_ref, v_ref=w_m * d_ref, tol=st.steady_tol,

@@ -77,6 +77,9 @@ class ReferenceRHS:
         for dof, s, h0, D, hs in self.thrust:
             hf = h0 + s * u[dof]
             G[dof] += D * ((hs / hf) ** 3 - 1.0) * v[dof]
+        for st in self.model.axial_stops:  # the element's own law
+            slot = self.model.alias[st.dof]
+            G[slot] -= st.load(float(u[slot]))
         return G, F
 
     def __call__(self, t: float, y: np.ndarray) -> np.ndarray:

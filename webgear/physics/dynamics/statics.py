@@ -2,8 +2,9 @@
 does) and the source of the journal-bearing loads.
 
 The static problem is piecewise linear: each mesh is in drive-side contact, separated or in
-back-side contact, each spline stop open or engaged. Starting from drive-side contact and open
-splines, the linear problem is solved, the states are read off the solution and the problem is
+back-side contact, each spline stop (and end-play stop) open or engaged (``Model.switching``, each
+element's ``state`` and ``stamp_state``). Starting from drive-side contact and open stops, the
+linear problem is solved, the states are read off the solution and the problem is
 solved again until the states no longer change.
 
 The meshes' unloaded separations are their mean e_i (``MeshLine.te_mean_m``), the design's
@@ -35,7 +36,7 @@ class StaticState:
     drive, 0 separated, -1 back) and deflections (m), the spline states and ring wind-ups (rad),
     the rims' lateral offsets (m), the net torque on the free rotation (N m), the halves' shares,
     the pinion's axial positions (m) and, with thrust films, their static thickness (m; None for
-    a located pinion, and then no key)."""
+    a located pinion, and then no key), with end-play stops their states (1, 0, -1; else None)."""
 
     journal_reactions_N: dict[str, np.ndarray]
     mesh_forces_N: list[float]
@@ -48,6 +49,7 @@ class StaticState:
     mesh_share: list[float]
     pinion_axial_m: list[float]
     thrust_film_m: list[float] | None = None
+    endplay_engaged: list[int] | None = None
 
     def keys(self) -> list[str]:
         return [f.name for f in fields(self) if getattr(self, f.name) is not None]
@@ -84,18 +86,15 @@ def used_slots(model) -> np.ndarray:
     return np.unique(model.alias)
 
 
-def _linear_system(model, contact: list[int], engaged: list[int]) -> tuple[np.ndarray, np.ndarray]:
-    """K (q-space, incl. mesh and engaged splines) and f for the given element states: the
+def _linear_system(model, states: list[int]) -> tuple[np.ndarray, np.ndarray]:
+    """K (q-space, incl. mesh and engaged stops) and f for the states of ``model.switching``: the
     linear part and the mean loads, then each switching element's linear law in its state."""
     K = model.K0.copy()
     f = model.f0.copy()
     for ld in model.loads:
         f[ld.dof] += ld.mean
-    for m, s in zip(model.meshes, contact):
-        m.stamp_state(K, f, s)
-    for sp, s in zip(model.splines, engaged):
-        sp.stamp(K, None, s)
-        sp.stamp_force(f, s)
+    for e, s in zip(model.switching, states):
+        e.stamp_state(K, f, s)
     return K, f
 
 
@@ -109,10 +108,11 @@ def solve_statics(model, max_iter: int = 20) -> tuple[np.ndarray, StaticState]:
     used[model.alias] = True
     fixed = [D(node, a) for node in dofs.JOURNALS for a in ("x", "y")]
     dummies = [i for i in range(n) if not used[i]]
-    contact = [1, 1]
-    engaged = [0] * len(model.splines)
+    switching = model.switching
+    nm, ns = len(model.meshes), len(model.splines)
+    states = [1] * nm + [0] * (len(switching) - nm)  # drive contact, stops open
     for _ in range(max_iter):
-        K, f = _linear_system(model, contact, engaged)
+        K, f = _linear_system(model, states)
         Ks, fs = T.T @ K @ T, T.T @ f
         scale = float(np.max(np.abs(np.diag(Ks))))
         rows = [np.eye(n)[i] * scale for i in fixed + dummies]
@@ -126,14 +126,15 @@ def solve_statics(model, max_iter: int = 20) -> tuple[np.ndarray, StaticState]:
         if not res < 1e-7:  # the saddle system mixes 1e10 N/m springs and unit constraints
             raise SolverError(f"static solve: relative residual {res:.2e} (system singular?)")
         q = T @ u
-        new_contact = [mline.state(q) for mline in model.meshes]
-        new_engaged = [sp.state(q) for sp in model.splines]
-        if new_contact == contact and new_engaged == engaged:
+        new = [e.state(q) for e in switching]
+        if new == states:
             break
-        contact, engaged = new_contact, new_engaged
+        states = new
     else:
+        contact, engaged = states[:nm], states[nm:nm + ns]
         raise SolverError(f"static contact states did not settle in {max_iter} iterations "
                           f"(meshes {contact}, splines {engaged})")
+    contact, engaged, endplay = states[:nm], states[nm:nm + ns], states[nm + ns:]
     reactions = {}
     for k, node in enumerate(dofs.JOURNALS):
         reactions[node] = -scale * np.array([lam[2 * k], lam[2 * k + 1]])
@@ -164,7 +165,8 @@ def solve_statics(model, max_iter: int = 20) -> tuple[np.ndarray, StaticState]:
         # what the errors do in statics: the halves' shares F_i / (F_1 + F_2) and the pinion's axial position
         mesh_share=[f / sum(forces) if sum(forces) > 0 else float("nan") for f in forces],
         pinion_axial_m=[float(q[D("p1", "z")]), float(q[D("p2", "z")])],
-        thrust_film_m=films)
+        thrust_film_m=films,
+        endplay_engaged=endplay if model.axial_stops else None)
     # A timing error larger than a light load's mesh deflection leaves one half unloaded at rest
     # (the located pinion cannot shift to close it): a real static state, which the dynamics
     # start from. Only a pair in which no half carries the load in drive contact is refused.

@@ -2,7 +2,7 @@
 
 Any model the integrator runs is first written as a ``System``: n slot DOFs, the first-order
 linear part L (2n x 2n), the acceleration operator (1/m and the removed rigid mode), constant
-forces, mesh elements with dead zones, spline stops, rings, thrust films, harmonic loads,
+forces, mesh elements with dead zones, spline stops, rings, thrust films, axial stops, harmonic loads,
 journals (for eccentricities), the step and the transient/window plan. The 26-DOF gear model
 (``plan.model_system``) and the one-DOF Kahraman-Singh oscillator (``oscillator``) are both
 Systems, so they run through the same kernel and the same backlash function.
@@ -41,6 +41,7 @@ class System:
     runout: list = field(default_factory=list)      # (amp m, w, phase): separation added to every mesh
     ext_mean: list = field(default_factory=list)    # (dof, mean)
     journals: list = field(default_factory=list)    # (ix, iy, off_x, off_y, clearance)
+    axial_stops: list = field(default_factory=list)  # (dof, k, clearance)
     C_diss: np.ndarray | None = None
     K_skew: np.ndarray | None = None
     y0: np.ndarray | None = None
@@ -97,10 +98,11 @@ _FLOAT_BLOCKS = (("O_MINV", None, "n"), ("O_PHI", None, "n"), ("O_F0", None, "n"
                  ("O_THH0", "thrust", 1), ("O_THHS", "thrust", 1), ("O_THD0", "thrust", 1), ("O_HL", "harmonic", 3),
                  ("O_EXTM", "ext_mean", 1), ("O_JOFF", "journals", 2), ("O_JC", "journals", 1),
                  ("O_HROW", "meshes", "2n"), ("O_CV", None, "nc"), ("O_KSV", None, "nk"), ("O_KTAB", "meshes", "tab"),
-                 ("O_ETAB", "meshes", "tab"), ("O_RO", "runout", 3))
+                 ("O_ETAB", "meshes", "tab"), ("O_RO", "runout", 3), ("O_AXK", "axial_stops", 1),
+                 ("O_AXW", "axial_stops", 1))
 _INT_BLOCKS = (("O_MIDX", "meshes", K.MAXNNZ), ("O_MNNZ", "meshes", 1), ("O_SPIJ", "splines", 2), ("O_RIJ", "rings", 2),
                ("O_THDOF", "thrust", 1), ("O_HLD", "harmonic", 1), ("O_EXTD", "ext_mean", 1), ("O_JXY", "journals", 2),
-               ("O_CIJ", None, "2nc"), ("O_KSIJ", None, "2nk"))
+               ("O_CIJ", None, "2nc"), ("O_KSIJ", None, "2nk"), ("O_AXD", "axial_stops", 1))
 
 
 def _layout(nmax: int, Nmax: int, nc: int, nk: int) -> tuple[dict, int, dict, int]:
@@ -207,6 +209,10 @@ def pack(systems: list[System]) -> Packed:
         for i, (d, amp, w, ph) in enumerate(s.harmonic):
             I[io["O_HLD"] + i] = d
             F[fo["O_HL"] + 3 * i: fo["O_HL"] + 3 * i + 3] = (amp, w, ph)
+        I[K.I_NAX] = len(s.axial_stops)
+        for i, (d, k, c) in enumerate(s.axial_stops):
+            I[io["O_AXD"] + i] = d
+            F[fo["O_AXK"] + i], F[fo["O_AXW"] + i] = k, c
         I[K.I_NRO] = len(s.runout)
         for i, (amp, w, ph) in enumerate(s.runout):
             F[fo["O_RO"] + 3 * i: fo["O_RO"] + 3 * i + 3] = (amp, w, ph)
