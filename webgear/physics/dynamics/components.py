@@ -51,7 +51,7 @@ def mesh_halves(design: Design, options: ModelOptions, geometry: HelicalGeometry
         raise InputError(Problem("options.mesh", choice, "must be 'ltca', 'contact_line' or 'constant'"))
     from ..mesh.stiffness import mesh_excitation
     hm = mesh_excitation(design, n_harmonics=options.n_harmonics, positions=options.mesh_positions,
-                         load_N=options.mesh_load_N, reuse=options.mesh_reuse)
+                         load_N=options.mesh_load_N, reuse=options.mesh_reuse, geometry=geometry)
     return tuple(MeshHalf(float(h.km_N_per_m), h.stiffness, h.unloaded_te, float(h.unloaded_te_mean_m), "ltca")
                  for h in hm.halves)
 

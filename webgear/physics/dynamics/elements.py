@@ -21,8 +21,8 @@ its one definition:
 Generalised forces follow ``dofs``: an element's force on DOF i enters M q'' + ... = G with G_i.
 
 Kinds: ``Spring`` (a linear spring-damper between two DOFs or to ground: relief grooves, rings,
-shafts, axial supports), ``SplineStop``, ``AxialStop`` (the located pinion's end play), ``MeshLine``, ``ThrustPlate``, ``Journal`` and
-``ExternalLoad`` (a torque with its harmonic). The kernel keeps one loop per nonlinear kind over
+shafts, axial supports), ``SplineStop``, ``AxialStop`` (the located pinion's end play),
+``MeshLine``, ``ThrustPlate``, ``Journal`` and ``ExternalLoad`` (a torque with its harmonic). The kernel keeps one loop per nonlinear kind over
 these blocks (``kernel``); ``KERNEL_LIMITS`` gives each block's capacity there.
 """
 

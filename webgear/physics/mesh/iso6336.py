@@ -32,6 +32,7 @@ from .geometry import helical_geometry
 
 if TYPE_CHECKING:
     from ..design import GearPair
+    from .geometry import HelicalGeometry
 
 
 @dataclass(frozen=True)
@@ -59,7 +60,7 @@ def q_prime(zn1: float, zn2: float, x1: float, x2: float) -> float:
 
 
 def iso6336_stiffness(pair: GearPair, line_load_N_per_mm: float | None = None, C_M: float = 0.8,
-                      C_R: float = 1.0) -> IsoStiffness:
+                      C_R: float = 1.0, geometry: HelicalGeometry | None = None) -> IsoStiffness:
     """ISO 6336-1 method B single and mesh stiffness of one half of ``pair`` (a ``GearPair``).
 
     Parameters
@@ -74,7 +75,7 @@ def iso6336_stiffness(pair: GearPair, line_load_N_per_mm: float | None = None, C
     """
     if line_load_N_per_mm is not None and not (math.isfinite(line_load_N_per_mm) and line_load_N_per_mm > 0):
         raise InputError(Problem("line_load_N_per_mm", line_load_N_per_mm, "must be a finite number > 0", "N/mm"))
-    g = helical_geometry(pair)
+    g = helical_geometry(pair) if geometry is None else geometry  # the pair's, when the caller has it
     cb = math.cos(g.base_helix_angle_rad)
     zfac = cb ** 2 * math.cos(g.helix_angle_rad)
     zn1, zn2 = g.teeth_pinion / zfac, g.teeth_gear / zfac

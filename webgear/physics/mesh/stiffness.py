@@ -123,10 +123,11 @@ def stagger_phase(stagger_deg: float, teeth_pinion: int) -> float:
     return float((stagger_deg * teeth_pinion / 360.0) % 1.0)
 
 
-def nominal_normal_load_N(design: Design) -> float:
-    """T_half / (r_b1 cos(beta_b)): the design's normal mesh force per half, N."""
+def nominal_normal_load_N(design: Design, geometry: HelicalGeometry | None = None) -> float:
+    """T_half / (r_b1 cos(beta_b)): the design's normal mesh force per half, N (``geometry``: the
+    pair's ``helical_geometry``, when the caller has it)."""
     from ..summary import design_torques
-    g = helical_geometry(design.gear_pair)
+    g = helical_geometry(design.gear_pair) if geometry is None else geometry
     torque = design_torques(design)["pinion_half_torque_Nm"]
     return torque / (g.base_radius_pinion_m * math.cos(g.base_helix_angle_rad))
 
@@ -137,11 +138,12 @@ def line_load_N_per_mm(pair: GearPair, load_N: float) -> float:
     return ft / (pair.face_width_m * 1e3)
 
 
-def body_radii_m(design: Design) -> tuple[float, float]:
+def body_radii_m(design: Design, geometry: HelicalGeometry | None = None) -> tuple[float, float]:
     """Clamp radii of the fillet-foundation model: the pinion half's journal radius (its shaft
     seat) and the gear rim's bore, which sits on the elastic ring (the ring's big-end outer
-    radius). The ring and shafts are separate springs of the dynamics."""
-    g = helical_geometry(design.gear_pair)
+    radius). The ring and shafts are separate springs of the dynamics. ``geometry`` as for
+    ``nominal_normal_load_N``."""
+    g = helical_geometry(design.gear_pair) if geometry is None else geometry
     r1, r2 = 0.5 * design.bearing.journal.diameter_m, 0.5 * design.ring.outer_diameter_m
     problems = [Problem(key, value, f"must be < the {name} root diameter {root * 1e3:.4f} mm: the mesh model "
                         f"clamps the {name} body there (fillet foundation)", "m")
@@ -243,7 +245,8 @@ def mesh_stiffness(pair: GearPair, material: Material, load_N: float, body_radii
 
 
 def mesh_excitation(design: Design, n_harmonics: int = 50, positions: int = 64, load_N: float | None = None,
-                    settings: MeshSettings = MeshSettings(), reuse: bool = False) -> HerringboneMesh:
+                    settings: MeshSettings = MeshSettings(), reuse: bool = False,
+                    geometry: HelicalGeometry | None = None) -> HerringboneMesh:
     """Mesh stiffness and transmission error of both halves of ``design`` (cached).
 
     Parameters
@@ -259,11 +262,14 @@ def mesh_excitation(design: Design, n_harmonics: int = 50, positions: int = 64, 
     reuse : bool
         Keep the bore- and load-independent parts of the LTCA per process (``webgear.physics.mesh.reuse``):
         for many designs that differ in rim bore and load; the same result to round-off.
+    geometry : HelicalGeometry, optional
+        ``helical_geometry(design.gear_pair)`` when the caller has it (a model build does).
     """
-    load = nominal_normal_load_N(design) if load_N is None else load_N
     pair = design.gear_pair
-    halves = mesh_stiffness(pair, design.gear_material, load, body_radii_m(design), n_harmonics, positions, settings,
+    g = helical_geometry(pair) if geometry is None else geometry
+    load = nominal_normal_load_N(design, g) if load_N is None else load_N
+    halves = mesh_stiffness(pair, design.gear_material, load, body_radii_m(design, g), n_harmonics, positions, settings,
                             reuse)
     w_m = 2.0 * math.pi * design.operating.speed_rpm * pair.teeth_pinion / 60.0
-    return HerringboneMesh(halves=halves, mesh_frequency_rad_per_s=w_m, geometry=helical_geometry(pair),
-                           iso6336=iso6336_stiffness(pair, line_load_N_per_mm(pair, load)), settings=settings)
+    iso = iso6336_stiffness(pair, line_load_N_per_mm(pair, load), geometry=g)
+    return HerringboneMesh(halves=halves, mesh_frequency_rad_per_s=w_m, geometry=g, iso6336=iso, settings=settings)
