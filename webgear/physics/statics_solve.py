@@ -1,9 +1,11 @@
 """The contact / spline state iteration of ``webgear.physics.statics_batch``, compiled (numba), one row at a time.
 
-The same piecewise-linear iteration as ``webgear.physics.dynamics.statics.solve_statics``: every row starts
-from drive contact on both meshes and open splines, is solved, its states read off the solution
-(mesh i: x = h_i u - e_i against +-b; spline i: wind-up against +-clearance) and solved again with
-the new states until they no longer change (at most ``max_iter`` solves, as ``solve_statics``). A
+The same piecewise-linear iteration as ``webgear.physics.dynamics.statics.solve_statics``, over the
+same switching elements (the base model's meshes and spline stops, ``iterate_states``): every row
+starts from drive contact on both meshes and open splines, is solved, its states read off the
+solution (each element: x = a_j u - e_j against +-c_j; a mesh's direction h_i, separation e_i and
+half backlash, a spline stop's wind-up and clearance) and solved again with the new states until
+they no longer change (at most ``max_iter`` solves, as ``solve_statics``). A
 row left with no mesh in drive contact, or with both meshes open (the system is singular, where
 ``solve_statics`` fails too), gets status 3; one not settled, 4.
 
@@ -73,10 +75,16 @@ def _lu_apply(K, piv, f):
 
 
 @njit(cache=True, parallel=True)
-def _iterate(Kf, pj, pr, pc, pv, f_fixed, f_tq, h, spline_vec, windup, k_spring, km, e, t_in, clearance,
-             b, ks, spline, max_iter, u, contact, engaged, status):
+def _iterate(Kf, pj, pr, pc, pv, f_fixed, f_tq, t_in, k_spring, sw_a, sw_k, sw_e, sw_c, n_mesh, max_iter, u, states,
+             status):
+    """The rows' piecewise-linear iteration over the switching elements j (meshes first, then the
+    spline stops): direction a_j (m,) in the unknowns, stiffness k_j, separation e_j and clearance
+    c_j per row (n, J). In state s_j != 0 an element adds k_j P_j to K (its pattern, coefficient
+    index n_spring + j) and k_j (e_j + s_j c_j) a_j to f; its state is that of x = a_j . u - e_j
+    against +-c_j."""
     n, m = u.shape
     nsp = k_spring.shape[1]
+    nsw = sw_a.shape[0]
     for row in prange(n):
         K = np.empty((m, m))
         A = np.empty((m, m))
@@ -84,36 +92,37 @@ def _iterate(Kf, pj, pr, pc, pv, f_fixed, f_tq, h, spline_vec, windup, k_spring,
         f0 = np.empty(m)
         r = np.empty(m)
         d = np.empty(m)
+        g = np.empty(nsw)
         piv = np.empty(m, np.int64)
-        params = np.empty(nsp + 4)
-        c0, c1 = 1, 1
-        s0, s1 = 0, 0
+        params = np.empty(nsp + nsw)
+        st = np.empty(nsw, np.int64)
+        for j in range(nsw):
+            st[j] = 1 if j < n_mesh else 0  # drive contact, stops open
         settled = False
         for _ in range(max_iter):
-            if c0 == 0 and c1 == 0:  # both meshes open: singular (solve_statics fails too)
+            closed = False
+            for j in range(n_mesh):
+                closed = closed or st[j] != 0
+            if not closed:  # every mesh open: singular (solve_statics fails too)
                 status[row] = 3
                 settled = True
                 break
             for j in range(nsp):
                 params[j] = k_spring[row, j]
-            params[nsp] = km[row, 0] * (c0 != 0)
-            params[nsp + 1] = km[row, 1] * (c1 != 0)
-            params[nsp + 2] = ks * (s0 != 0)
-            params[nsp + 3] = ks * (s1 != 0)
+            for j in range(nsw):
+                params[nsp + j] = sw_k[row, j] * (st[j] != 0)
+                g[j] = sw_k[row, j] * (st[j] != 0) * (sw_e[row, j] + st[j] * sw_c[row, j])
             for i in range(m):
                 for j in range(m):
                     K[i, j] = Kf[i, j]
             for q in range(pj.shape[0]):
                 K[pr[q], pc[q]] += params[pj[q]] * pv[q]
-            g0 = km[row, 0] * (c0 != 0) * (e[row, 0] + c0 * b)
-            g1 = km[row, 1] * (c1 != 0) * (e[row, 1] + c1 * b)
-            w0 = s0 * ks * clearance[row]
-            w1 = s1 * ks * clearance[row]
             for i in range(m):
                 d[i] = 1.0 / np.sqrt(K[i, i])
             for i in range(m):
-                fi = f_fixed[i] + t_in[row] * f_tq[i] + g0 * h[0, i] + g1 * h[1, i] + w0 * spline_vec[0, i] \
-                    + w1 * spline_vec[1, i]
+                fi = f_fixed[i] + t_in[row] * f_tq[i]
+                for j in range(nsw):
+                    fi += g[j] * sw_a[j, i]
                 f[i] = fi * d[i]
                 for j in range(m):
                     K[i, j] *= d[i] * d[j]
@@ -140,29 +149,22 @@ def _iterate(Kf, pj, pr, pc, pv, f_fixed, f_tq, h, spline_vec, windup, k_spring,
             _lu_apply(K, piv, r)
             for i in range(m):
                 u[row, i] = d[i] * (f[i] + r[i])
-            n0, n1, e0, e1 = 0, 0, 0, 0
-            x0 = -e[row, 0]
-            x1 = -e[row, 1]
-            for i in range(m):
-                x0 += h[0, i] * u[row, i]
-                x1 += h[1, i] * u[row, i]
-            n0 = 1 if x0 > b else (-1 if x0 < -b else 0)
-            n1 = 1 if x1 > b else (-1 if x1 < -b else 0)
-            if spline:
-                cl = clearance[row]
-                wa = u[row, windup[0, 0]] - u[row, windup[0, 1]]
-                wb = u[row, windup[1, 0]] - u[row, windup[1, 1]]
-                e0 = 1 if wa > cl else (-1 if wa < -cl else 0)
-                e1 = 1 if wb > cl else (-1 if wb < -cl else 0)
-            changed = n0 != c0 or n1 != c1 or e0 != s0 or e1 != s1
-            c0, c1, s0, s1 = n0, n1, e0, e1
+            changed = False
+            for j in range(nsw):
+                x = -sw_e[row, j]
+                for i in range(m):
+                    x += sw_a[j, i] * u[row, i]
+                c = sw_c[row, j]
+                new = 1 if x > c else (-1 if x < -c else 0)
+                changed = changed or new != st[j]
+                st[j] = new
             if not changed:
                 settled = True
                 break
         if not settled:
             status[row] = 4
-        contact[row, 0], contact[row, 1] = c0, c1
-        engaged[row, 0], engaged[row, 1] = s0, s1
+        for j in range(nsw):
+            states[row, j] = st[j]
 
 
 def iterate_states(a: Any, k_spring: np.ndarray, km: np.ndarray, e: np.ndarray, t_in: np.ndarray,
@@ -170,21 +172,34 @@ def iterate_states(a: Any, k_spring: np.ndarray, km: np.ndarray, e: np.ndarray, 
     """The static solution of n rows: ring / groove springs ``k_spring`` (n, 9; N/m, N m/rad in the
     assembly's pattern order), mesh stiffness ``km`` (n, 2; N/m), unloaded separations ``e`` (n, 2;
     m), input torque ``t_in`` (n,; N m), spline clearance (n,; rad). Returns the outputs (n,) and the
-    status (0 ok, 3 no drive contact, 4 not settled; ``webgear.physics.statics_batch.STATUS``)."""
+    status (0 ok, 3 no drive contact, 4 not settled; ``webgear.physics.statics_batch.STATUS``).
+
+    The switching elements are the assembly's meshes (direction h, k_m, e, half backlash) and,
+    with ``spline``, its spline stops (the wind-up, the stop stiffness, no separation, the
+    clearance): each element's parameters per row, its wiring (direction and pattern) the base's."""
     n, b, ks = len(t_in), a.half_backlash_m, a.spline_k_Nm_per_rad
     m = a.K_fixed.shape[0]
-    pj, pr, pc = np.nonzero(a.patterns)
-    pv = a.patterns[pj, pr, pc]
+    n_mesh = a.h.shape[0]
+    n_stop = a.spline_vec.shape[0] if spline else 0
+    patterns = a.patterns[:a.patterns.shape[0] - (a.spline_vec.shape[0] - n_stop)]  # the used elements' patterns
+    pj, pr, pc = np.nonzero(patterns)
+    pv = patterns[pj, pr, pc]
+    sw_a = np.concatenate([a.h, a.spline_vec[:n_stop]])
+    sw_k = np.concatenate([km, np.full((n, n_stop), ks)], axis=1)
+    sw_e = np.concatenate([e, np.zeros((n, n_stop))], axis=1)
+    sw_c = np.concatenate([np.full((n, n_mesh), b), np.broadcast_to(np.asarray(clearance, float)[:, None], (n, n_stop))],
+                          axis=1)
     u = np.zeros((n, m))
-    contact = np.ones((n, 2), np.int8)
-    engaged = np.zeros((n, 2), np.int8)
+    states = np.zeros((n, n_mesh + n_stop), np.int8)
     status = np.zeros(n, np.int8)
     f64 = lambda v: np.ascontiguousarray(v, dtype=float)  # noqa: E731
     if n:
         _iterate(f64(a.K_fixed), pj.astype(np.int64), pr.astype(np.int64), pc.astype(np.int64), f64(pv),
-                 f64(a.f_fixed), f64(a.f_per_torque), f64(a.h), f64(a.spline_vec), np.ascontiguousarray(a.windup, np.int64),
-                 f64(k_spring), f64(km), f64(e), f64(t_in), f64(clearance), float(b), float(ks), bool(spline),
-                 int(max_iter), u, contact, engaged, status)
+                 f64(a.f_fixed), f64(a.f_per_torque), f64(t_in), f64(k_spring), f64(sw_a), f64(sw_k), f64(sw_e),
+                 f64(sw_c), int(n_mesh), int(max_iter), u, states, status)
+    contact = states[:, :n_mesh]
+    engaged = np.zeros((n, a.spline_vec.shape[0]), np.int8)
+    engaged[:, :n_stop] = states[:, n_mesh:]
     return _outputs(a, u, contact, engaged, status, km, e)
 
 
