@@ -54,6 +54,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, replace
+from functools import cached_property
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -112,47 +113,47 @@ class Model:
     static: StaticState | None
     bearings: dict[str, BearingState]
 
-    @property
+    @cached_property
     def meshes(self) -> tuple[MeshLine, ...]:
         return of_kind(self.elements, MeshLine)
 
-    @property
+    @cached_property
     def splines(self) -> tuple[SplineStop, ...]:
         return of_kind(self.elements, SplineStop)
 
-    @property
+    @cached_property
     def axial_stops(self) -> tuple[AxialStop, ...]:
         return of_kind(self.elements, AxialStop)
 
-    @property
+    @cached_property
     def switching(self) -> tuple:
         """The piecewise-linear elements, in the order the statics iterate them: the meshes, the
         spline stops, the axial stops."""
         return self.meshes + self.splines + self.axial_stops
 
-    @property
+    @cached_property
     def springs(self) -> tuple[Spring, ...]:
         return of_kind(self.elements, Spring)
 
-    @property
+    @cached_property
     def thrust_plates(self) -> tuple[ThrustPlate, ...]:
         return of_kind(self.elements, ThrustPlate)
 
-    @property
+    @cached_property
     def journals(self) -> tuple[Journal, ...]:
         return of_kind(self.elements, Journal)
 
-    @property
+    @cached_property
     def loads(self) -> tuple[ExternalLoad, ...]:
         return of_kind(self.elements, ExternalLoad)
 
-    @property
+    @cached_property
     def thrust(self) -> ThrustFilm | None:
         """The thrust plates' film model (None: a located pinion)."""
         plates = self.thrust_plates
         return plates[0].film if plates else None
 
-    @property
+    @cached_property
     def ring_springs(self) -> tuple[Spring, ...]:
         """The rings' torsion springs g_i-eg_i (none for a rigid ring), whose torque the kernel reads."""
         return tuple(e for e in self.springs if e.name.startswith("ring.") and e.name.endswith(".theta"))
