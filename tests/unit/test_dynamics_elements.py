@@ -103,12 +103,19 @@ def test_linear_stamp_is_the_linearisation(model):
         else:
             e.stamp(K, C)
             assert_allclose(K, e.linearised(0)[0], rtol=0, atol=0)
-    # the model's K0 is the sum of its linear elements' stamps (the journals' at their static loads)
-    K, C = np.zeros((n, n)), np.zeros((n, n))
-    for e in model.springs + model.journals:
+    # the model's K0, C0 and f0 are exactly its linear elements' stamps, in the assembly's order:
+    # the springs, then the journals at their static loads (added last)
+    K, C, f = np.zeros((n, n)), np.zeros((n, n)), np.zeros(n)
+    for e in model.springs:
         e.stamp(K, C)
-    assert_allclose(K, model.K0, rtol=1e-15, atol=1e-9)
-    assert_allclose(C, model.C0, rtol=1e-15, atol=1e-9)
+    for p in model.thrust_plates:
+        f[p.dof] += p.force(f)[p.dof]
+    Kb, Cb, fb = np.zeros((n, n)), np.zeros((n, n)), np.zeros(n)
+    for e in model.journals:
+        e.stamp(Kb, Cb)
+        e.stamp_force(fb)
+    assert np.array_equal(K + Kb, model.K0) and np.array_equal(C + Cb, model.C0)
+    assert np.array_equal(f + fb, model.f0)
 
 
 def test_kernel_blocks_give_the_static_law(model):
