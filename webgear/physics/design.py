@@ -341,8 +341,9 @@ class Bearings(_Section):
     def __post_init__(self) -> None:
         schema.validate(self)
         if self.pinion_endplay is not None and self.pinion_axial is None:
-            raise DesignError(Problem("pinion_endplay", "given", "needs [bearing.pinion_axial]: the end-play stop "
-                                      "acts on a located pinion (a floating pinion rides on its thrust films)"))
+            raise DesignError(Problem("pinion_endplay", "set on a floating pinion", "needs [bearing.pinion_axial]: the "
+                                      "end-play stop acts on a located pinion (a floating one rides on its thrust "
+                                      "films)"))
 
 
 @dataclass(frozen=True)
