@@ -20,7 +20,6 @@ from fractions import Fraction
 
 import numpy as np
 
-from . import dofs
 
 
 def _lcm_fractions(values: list[Fraction]) -> Fraction:
