@@ -218,7 +218,7 @@ def test_rank_pool_verifies_the_harmonic_tiers_best(tmp_path):
     p = SearchProblem.from_spec(spec, s.space, s.base)
     study = r.search_stage(0, p, s)
     table = r.verify_stage(0, p, s, study)
-    rank = table["ranking"]
+    rank = table.ranking
     assert rank["tier"] == "harmonic" and rank["pool"] == 6 and rank["top_k"] == 2
     # the ranking tier's own quality record travels with the ranking (the report shows it)
     from webgear.surrogates.response_quality import TARGETS
@@ -231,8 +231,8 @@ def test_rank_pool_verifies_the_harmonic_tiers_best(tmp_path):
     assert len(good) >= 2, rows   # the quick search's best are designs the harmonic tier trusts
     assert [c["params"] for c in chosen] == [c["params"] for c in good[:2]]
     # the verified candidates are the chosen ones, in that order
-    assert [c["params"] for c in table["candidates"]] == [c["params"] for c in chosen]
-    assert all(c["objective_verified"] is not None for c in table["candidates"])
+    assert [c.params for c in table.candidates] == [c["params"] for c in chosen]
+    assert all(c.objective_verified is not None for c in table.candidates)
 
 
 def test_rank_pool_is_checked_with_the_budget(tmp_path):

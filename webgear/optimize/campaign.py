@@ -35,16 +35,27 @@ import hashlib
 import json
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from webgear.physics.datagen.store import write_json_atomic as write_json
 from webgear.physics.errors import InputError, Problem
 from webgear.physics.fileio import read_json
 
-from .campaign_parts import (_Bar, _EpochBar, _best_trial, _better, _complete, _feasible, _quality_head,
-                             _search_of, _shown, _space_spec, _table_of, warn_missed_targets)
+from .campaign_parts import (EpochBar, TrialBar, best_trial, complete_trials, feasible_mask, quality_head, search_of,
+                             shown_storage, space_spec_of, verification_table, warn_missed_targets)
+from .campaign_points import add_verified_points, write_verification_csv
 from .config import constrained
 from .runfolder import RunFolder
+from .specs import CampaignSpec
+from .stage_records import (BaselineRecord, Incumbent, RecommendationRecord, SearchRecord, SurrogateRecord,
+                            VerificationRecord, better)
+
+if TYPE_CHECKING:
+    from optuna import Study
+
+    from webgear.surrogates.response import ResponseSurrogate
+
+    from .problem import SearchProblem
 from .storage import StorageNotUsedWarning, warn_unused_env  # noqa: F401 (the CLI's)
 
 SHIPPED = {"located": "webgear/optimize/campaigns/located.toml"}
@@ -79,7 +90,7 @@ def resolve_config(config: Any) -> Path:
     return p
 
 
-def campaign_digest(spec: Any, quick: bool, from_scratch: bool) -> str:
+def campaign_digest(spec: CampaignSpec, quick: bool, from_scratch: bool) -> str:
     d = spec.to_dict()
     d.pop("source", None)
     d.pop("storage", None)   # where the trials live is not what the campaign is
@@ -87,7 +98,7 @@ def campaign_digest(spec: Any, quick: bool, from_scratch: bool) -> str:
     return hashlib.sha256(text.encode()).hexdigest()[:16]
 
 
-def load(config: Any, quick: bool = False) -> Any:
+def load(config: Any, quick: bool = False) -> CampaignSpec:
     """The checked campaign of ``config`` (a path or a shipped name), shrunk by ``--quick``."""
     from .config import load_campaign
     return load_campaign(resolve_config(config), quick=quick)
@@ -105,13 +116,13 @@ def run_campaign(config: Any, out: Any = None, *, resume: bool = False, quick: b
     (default ``runs/NAME``); see the module docstring. Every input is checked before any work.
     ``storage``: a database URL without its password (``postgresql+psycopg://user@host/db``) in
     place of the file's ``[storage]``; the password comes from the environment."""
-    if not hasattr(config, "budget"):
+    if isinstance(config, CampaignSpec):
+        from .config import quick as quick_spec
+        spec = quick_spec(config) if quick else config
+    else:
         from webgear.physics.arguments import path as _path
         _path(config, "config", "a campaign file's path, a shipped campaign's name or a CampaignSpec")
-    spec = config if hasattr(config, "budget") else load(config, quick)
-    if hasattr(config, "budget") and quick:
-        from .config import quick as quick_spec
-        spec = quick_spec(spec)
+        spec = load(config, quick)
     if storage is not None:
         from dataclasses import replace
 
@@ -128,19 +139,19 @@ def run_campaign(config: Any, out: Any = None, *, resume: bool = False, quick: b
 class Runner:
     """One campaign run (``run_campaign``); each method is a stage, resumable from the manifest."""
 
-    def __init__(self, spec: Any, out: Path, *, resume: bool, quick: bool, from_scratch: bool, progress: bool):
+    def __init__(self, spec: CampaignSpec, out: Path, *, resume: bool, quick: bool, from_scratch: bool, progress: bool):
         from webgear.physics.design import load_design
         from .storage import check_url
         self.spec, self.quick, self.from_scratch, self.progress = spec, quick, from_scratch, progress
         self.base = load_design(spec.base_design)
-        self.space_spec = _space_spec(spec, self.base)
+        self.space_spec = space_spec_of(spec, self.base)
         if spec.storage.kind == "rdb":
             check_url(spec.storage.url)   # an unreachable server is refused before any work
         self.folder = RunFolder(out, campaign_digest(spec, quick, from_scratch), resume=resume)
         self.stage: str | None = None
         self.t0: float | None = None
         self._storage: Any = None
-        self._harmonic: Any = None
+        self._harmonic: ResponseSurrogate | None = None
         if spec.budget.rank_pool:
             self.harmonic_tier()  # refused before any work when the shipped harmonic tier does not serve
         # every check has passed: only now is anything written
@@ -205,21 +216,21 @@ class Runner:
         spec_r = self.spec
         problem = SearchProblem.from_spec(spec_r, surrogate.space, surrogate.base)
         self.baseline_stage(problem, surrogate)
-        best = None
-        frames_note = []
+        best: Incumbent | None = None
+        frames_note: list[dict[str, Any]] = []
         for r in range(self.spec.budget.refine_rounds + 1):
             study = self.search_stage(r, problem, surrogate)
             table = self.verify_stage(r, problem, surrogate, study)
             prev = best
-            best = _better(best, table)
-            improved = prev is None or (best is not None and prev["objective"] - best["objective"]
+            best = better(best, table)
+            improved = prev is None or (best is not None and prev.objective - best.objective
                                         >= self.spec.budget.tolerance)
-            need = any(row["disagrees"] or not row["verified_feasible"] for row in table["candidates"])
+            need = table.needs_refinement
             if r == self.spec.budget.refine_rounds or not need or (r > 0 and not improved):
                 frames_note.append({"round": r, "stopped": "rounds used" if r == self.spec.budget.refine_rounds else
                                     ("verification agrees" if not need else "no improvement")})
                 break
-            centre = best["params"] if best is not None else table["candidates"][0]["params"]
+            centre = dict(best.params) if best is not None else dict(table.candidates[0].params)
             from .data import trust_region
             spec_r = trust_region(self.spec, problem, centre, self.spec.budget.trust_radius)
             surrogate = self.refine_stage(r + 1, spec_r, surrogate)
@@ -227,7 +238,7 @@ class Runner:
         return self.finish_stage(best, frames_note)
 
     # --- stage 1: the surrogate ----------------------------------------------------------------
-    def shipped_match(self, tier: str = "fast") -> tuple[Any, str]:
+    def shipped_match(self, tier: str = "fast") -> tuple[ResponseSurrogate | None, str]:
         """The shipped surrogate (``tier``: "fast", or "harmonic" for the ranking) if it serves this
         campaign, else None, and why."""
         from webgear.physics.datagen.response import design_digest
@@ -242,21 +253,21 @@ class Runner:
             return None, "the campaign's base design differs from the shipped surrogate's"
         return s, "the campaign's space and base design are the shipped surrogate's"
 
-    def surrogate_stage(self) -> Any:
+    def surrogate_stage(self) -> ResponseSurrogate:
         from webgear.surrogates.response_io import load_response
         if self.folder.done("surrogate"):
-            info = self.folder.info("surrogate")
-            if info["source"] == "shipped":
+            info = SurrogateRecord.from_dict(self.folder.info("surrogate"))
+            if info.source == "shipped":
                 model, name = self.shipped_match()[0], "bundled (the shipped response surrogate)"
             else:
-                model, name = load_response(self.folder.file(info["file"])), info["file"]
+                model, name = load_response(self.folder.file(info.file)), info.file
             warn_missed_targets(model, name, self.progress)
             return model
         self._begin("surrogate")
         shipped, why = (None, "--from-scratch") if self.from_scratch else self.shipped_match()
         if shipped is not None:
             warn_missed_targets(shipped, "bundled (the shipped response surrogate)", self.progress)
-            self._end({"source": "shipped", "why": why, "quality": _quality_head(shipped)})
+            self._end(SurrogateRecord("shipped", why, quality_head(shipped)).to_dict())
             return shipped
         from .problem import SearchProblem
         from .data import sample_params
@@ -272,12 +283,11 @@ class Runner:
             active.append(len(self.generate(f"active-{a + 1}", problem, picked)))
             model = self.train(self.frames(), 0)
         warn_missed_targets(model, "surrogate-r0.pt (trained for this campaign)", self.progress)
-        self._end({"source": "trained", "why": why, "file": "surrogate-r0.pt", "points": len(frame),
-                   "candidates": n_cand, "active_points": active, "quality": _quality_head(model)},
-                  files=("surrogate-r0.pt",))
+        self._end(SurrogateRecord("trained", why, quality_head(model), "surrogate-r0.pt", len(frame), n_cand,
+                                  tuple(active)).to_dict(), files=("surrogate-r0.pt",))
         return model
 
-    def active_candidates(self, problem: Any, model: Any, a: int) -> list[dict[str, Any]]:
+    def active_candidates(self, problem: SearchProblem, model: ResponseSurrogate, a: int) -> list[dict[str, Any]]:
         """Active learning inside the search region: of 16 x ``active_batch`` Sobol' candidates, the
         buildable ones where the surrogate is least sure of the objective (largest predicted std),
         kept ``min_distance`` apart (``webgear.surrogates.active.greedy_diverse``); each is evaluated at every
@@ -293,7 +303,7 @@ class Runner:
         U = np.array([[problem.unit_params(c).get(n, 0.0) for n in problem.distributions()] for c in cands])
         return [cands[i] for i in greedy_diverse(score, U, k, b.min_distance)]
 
-    def generate(self, name: str, problem: Any, params: list[dict[str, Any]]) -> Any:
+    def generate(self, name: str, problem: SearchProblem, params: list[dict[str, Any]]) -> Any:
         """The full model (dynamics.full, learned bearings) at every scenario of ``params``."""
         from .data import generate_points, points_of
         spec = self.space_spec.with_points(points_of(problem, params), name=f"{self.spec.name}-{name}")
@@ -314,11 +324,11 @@ class Runner:
             out.append(read_parquet(ver, "--out", "delete it and run the campaign again with --resume"))
         return out
 
-    def train(self, frames: list[Any], r: int) -> Any:
+    def train(self, frames: list[Any], r: int) -> ResponseSurrogate:
         from webgear.physics.datagen.store import load_dataset
         from .data import train
         _, manifest = load_dataset(self.folder.file("data/initial" if r == 0 else f"data/refine-{r}"))
-        bar = _EpochBar(self.progress, f"training surrogate r{r}")
+        bar = EpochBar(self.progress, f"training surrogate r{r}")
         try:
             model = train(frames, manifest, _seed(self.spec.seed, "train", r), self.quick, on_epoch=bar)
         finally:
@@ -330,7 +340,7 @@ class Runner:
     def study_name(self, r: int) -> str:
         return f"{self.spec.name}-r{r}"
 
-    def search_stage(self, r: int, problem: Any, surrogate: Any) -> Any:
+    def search_stage(self, r: int, problem: SearchProblem, surrogate: ResponseSurrogate) -> Study:
         import optuna
         from .samplers import make_sampler
         from .search import create_study, make_batch_evaluator
@@ -345,16 +355,16 @@ class Runner:
         b = self.spec.budget
         multi = problem.spec.objective.multi
         is_constrained = constrained(self.spec.constraints)
-        self.folder.manifest["current_search"] = {"round": r, "study": name, "storage": _shown(self.spec.storage,
+        self.folder.manifest["current_search"] = {"round": r, "study": name, "storage": shown_storage(self.spec.storage,
                                                                                               self.folder.path),
                                                   "surrogate": self.folder.info("surrogate").get("file")
                                                   if r == 0 else f"surrogate-r{r}.pt",
-                                                  "search": _search_of(problem.spec), "budget": b.trials}
+                                                  "search": search_of(problem.spec), "budget": b.trials}
         self.folder.save()
-        bar = _Bar(self.progress, b.trials, f"search r{r}")
+        bar = TrialBar(self.progress, b.trials, f"search r{r}")
         try:
             while True:
-                done = _complete(study)
+                done = complete_trials(study)
                 bar.to(done)
                 if done >= b.trials:
                     break
@@ -368,16 +378,16 @@ class Runner:
             from .storage import journal_path
             path = journal_path(self.spec.storage, self.folder.path)
             journal = (str(path.relative_to(self.folder.path)),) if self.folder.path in path.parents else ()
-        self._end({"study": name, "trials": _complete(study), "best": _best_trial(study)}, kept=journal)
+        self._end(SearchRecord(name, complete_trials(study), best_trial(study)).to_dict(), kept=journal)
         return study
 
 
     # --- stage 2: the baseline ---------------------------------------------------------------
-    def baseline_params(self, problem: Any) -> dict[str, Any]:
+    def baseline_params(self, problem: SearchProblem) -> dict[str, Any]:
         """The base design as a candidate of ``problem`` (its own values of the searched variables)."""
         return {name: problem.value(name, {}) for name in problem.distributions()}
 
-    def best_material_params(self, problem: Any, surrogate: Any) -> dict[str, Any] | None:
+    def best_material_params(self, problem: SearchProblem, surrogate: ResponseSurrogate) -> dict[str, Any] | None:
         """The catalogue material with the best predicted objective at the base geometry."""
         import optuna.distributions as od
         d = problem.distributions().get("ring.material")
@@ -387,28 +397,28 @@ class Runner:
         cands = [{**base, "ring.material": m} for m in d.choices]
         ev = problem.evaluate_surrogate(surrogate, cands)
         score = ev.objectives[:, 0].copy()
-        score[~_feasible(ev)] = float("inf")
+        score[~feasible_mask(ev)] = float("inf")
         i = int(score.argmin())
         return cands[i] if score[i] < float("inf") else None
 
-    def baseline_stage(self, problem: Any, surrogate: Any) -> dict[str, Any]:
+    def baseline_stage(self, problem: SearchProblem, surrogate: ResponseSurrogate) -> BaselineRecord:
         if not self._begin("baseline"):
-            return self.folder.info("baseline")
+            return BaselineRecord.from_dict(self.folder.info("baseline"))
         from .verify import bearing_effect
         base = self.baseline_params(problem)
         mat = self.best_material_params(problem, surrogate)
         cands = [base] + ([mat] if mat is not None and mat != base else [])
         table = self.verify_candidates("baseline", problem, surrogate, cands, -1)
         effect = bearing_effect(problem, problem.design(base), executor_spec=self.spec.executor)
-        info = {"baseline": table["candidates"][0], "best_material": table["candidates"][1] if mat is not None
-                and mat != base else None, "bearing_effect": effect}
-        write_json(self.folder.file("baseline.json"), info)
-        self._end(info, files=("baseline.json", "verification/baseline.csv"))
-        return info
+        rec = BaselineRecord(table.candidates[0], table.candidates[1] if mat is not None and mat != base else None,
+                             effect)
+        write_json(self.folder.file("baseline.json"), rec.to_dict())
+        self._end(rec.to_dict(), files=("baseline.json", "verification/baseline.csv"))
+        return rec
 
     # --- stage 4: verification -------------------------------------------------------------------
-    def verify_candidates(self, tag: str, problem: Any, surrogate: Any, cands: list[dict[str, Any]],
-                          r: int, study: Any = None) -> dict[str, Any]:
+    def verify_candidates(self, tag: str, problem: SearchProblem, surrogate: ResponseSurrogate, cands: list[dict[str, Any]],
+                          r: int, study: Study | None = None) -> VerificationRecord:
         from .results import write_verification_csv
         from .verify import verify
         effect = self.folder.info("baseline").get("bearing_effect") if r >= 0 else None
@@ -418,12 +428,12 @@ class Runner:
         path.parent.mkdir(parents=True, exist_ok=True)
         write_verification_csv(path, res, overwrite=True)
         self.add_verified_points(tag, res, problem)
-        return _table_of(res, r, problem, surrogate, study)
+        return verification_table(res, r, problem, surrogate, study)
 
-    def verify_stage(self, r: int, problem: Any, surrogate: Any, study: Any) -> dict[str, Any]:
+    def verify_stage(self, r: int, problem: SearchProblem, surrogate: ResponseSurrogate, study: Study) -> VerificationRecord:
         path = self.folder.file(f"verification/r{r}.json")
         if self.folder.done(f"verify-r{r}"):
-            return read_json(path, "--out")
+            return VerificationRecord.from_dict(read_json(path, "--out"))
         self._begin(f"verify-r{r}")
         from .select import select_candidates
         b = self.spec.budget
@@ -436,15 +446,16 @@ class Runner:
             cands = select_candidates(study, problem, b.top_k, b.min_distance)
         table = self.verify_candidates(f"r{r}", problem, surrogate, cands, r, study)
         if ranking is not None:
-            table["ranking"] = ranking
-        write_json(path, table)
+            from dataclasses import replace
+            table = replace(table, ranking=ranking)
+        write_json(path, table.to_dict())
         self.write_back(study, table)
-        self._end({"candidates": len(cands), "disagree": sum(c["disagrees"] for c in table["candidates"]),
-                   "verified_feasible": sum(c["verified_feasible"] for c in table["candidates"])},
+        self._end({"candidates": len(cands), "disagree": sum(c.disagrees for c in table.candidates),
+                   "verified_feasible": sum(c.verified_feasible for c in table.candidates)},
                   files=(f"verification/r{r}.json", f"verification/r{r}.csv"))
         return table
 
-    def harmonic_tier(self) -> Any:
+    def harmonic_tier(self) -> ResponseSurrogate:
         """The shipped harmonic tier of the response surrogate, when it serves this campaign;
         an ``InputError`` naming ``budget.rank_pool`` otherwise."""
         if self._harmonic is None:
@@ -455,55 +466,36 @@ class Runner:
             self._harmonic = h
         return self._harmonic
 
-    def write_back(self, study: Any, table: dict[str, Any]) -> None:
+    def write_back(self, study: Study, table: VerificationRecord) -> None:
         """Verified values into the search study (a study user attribute per trial) and into the
         campaign's second study ``NAME-verified`` (one trial per verified candidate)."""
         import optuna
         verified = dict(study.user_attrs.get("verified", {}))
-        for c in table["candidates"]:
-            if c.get("trial") is not None:
-                verified[str(c["trial"])] = {k: c[k] for k in ("objective_verified", "verified_feasible", "disagrees")}
+        for c in table.candidates:
+            if c.trial is not None:
+                verified[str(c.trial)] = {"objective_verified": c.objective_verified,
+                                          "verified_feasible": c.verified_feasible, "disagrees": c.disagrees}
         study.set_user_attr("verified", verified)
         vs = optuna.create_study(study_name=f"{self.spec.name}-verified", storage=self.storage(),
                                  load_if_exists=True, direction="minimize")
         seen = {(t.user_attrs.get("round"), t.user_attrs.get("trial")) for t in vs.get_trials(deepcopy=False)}
         dists = study.trials[0].distributions if study.trials else {}
-        for c in table["candidates"]:
-            if (table["round"], c.get("trial")) in seen or c.get("objective_verified") is None:
+        for c in table.candidates:
+            if (table.round, c.trial) in seen or c.objective_verified is None:
                 continue
-            params = {k: v for k, v in c["params"].items() if k in dists}
+            params = {k: v for k, v in c.params.items() if k in dists}
             vs.add_trial(optuna.trial.create_trial(
-                params=params, distributions={k: dists[k] for k in params}, value=c["objective_verified"],
-                user_attrs={"round": table["round"], "trial": c.get("trial"), "verified_feasible": c["verified_feasible"],
-                            "objective_predicted": c["objective_predicted"], "objective_std": c["objective_std"],
+                params=params, distributions={k: dists[k] for k in params}, value=c.objective_verified,
+                user_attrs={"round": table.round, "trial": c.trial, "verified_feasible": c.verified_feasible,
+                            "objective_predicted": c.objective_predicted, "objective_std": c.objective_std,
                             "bearing": self.spec.verification.bearing}))
 
-    def add_verified_points(self, tag: str, res: Any, problem: Any) -> None:
-        """The verified (candidate, scenario) rows as dataset rows (the space's columns and the
-        full model's outputs, as ``dynamics.full`` stores them), marked with the bearing model
-        that made them, appended to RUN_DIR/verified_points.parquet: the campaign's data."""
-        import numpy as np
-        import pandas as pd
-        from webgear.physics.fileio import atomic_output, read_parquet
-        cols = problem.columns(res.candidates)
-        n, sc = res.run.status.shape
-        df = pd.DataFrame({k: np.asarray(v) for k, v in cols.items()})
-        for k, v in res.run.columns.items():
-            df[k] = np.asarray(v, dtype=float).reshape(n * sc)
-        for k in ("status", "motion", "error"):
-            df[k] = np.asarray(getattr(res.run, k), dtype=object).reshape(n * sc)
-        df["motion"] = df["motion"].where(df["motion"].notna(), "")
-        df["error"] = df["error"].where(df["error"].notna(), "")
-        df = df.assign(bearing=res.run.bearing, source=f"verification {tag}")
-        path = self.folder.file("verified_points.parquet")
-        if path.exists():
-            old = read_parquet(path, "--out", "delete it and run the campaign again with --resume")
-            df = pd.concat([old[old["source"] != f"verification {tag}"], df], ignore_index=True)
-        with atomic_output(path, overwrite=True) as tmp:
-            df.to_parquet(tmp)
+    def add_verified_points(self, tag: str, res: Any, problem: SearchProblem) -> None:
+        """The verified rows into RUN_DIR/verified_points.parquet (``campaign_parts.add_verified_points``)."""
+        add_verified_points(self.folder.file("verified_points.parquet"), tag, res, problem)
 
     # --- stage 5: refinement ------------------------------------------------------------------
-    def refine_stage(self, r: int, spec_r: Any, surrogate: Any) -> Any:
+    def refine_stage(self, r: int, spec_r: CampaignSpec, surrogate: ResponseSurrogate) -> ResponseSurrogate:
         from webgear.surrogates.response_io import load_response
         from .data import sample_params
         from .problem import SearchProblem
@@ -513,56 +505,41 @@ class Runner:
             problem = SearchProblem.from_spec(spec_r, self.space_spec.space, self.base)
             n = max(1, -(-self.spec.budget.refine_points // len(problem.scenarios)))
             frame = self.generate(f"refine-{r}", problem, sample_params(problem, n, _seed(self.spec.seed, "refine", r)))
-            self._end({"points": len(frame), "search": _search_of(spec_r)})
+            self._end({"points": len(frame), "search": search_of(spec_r)})
         self._begin(f"train-r{r}")
         model = self.train(self.frames(), r)
-        self._end({"file": f"surrogate-r{r}.pt", "quality": _quality_head(model)}, files=(f"surrogate-r{r}.pt",))
+        self._end({"file": f"surrogate-r{r}.pt", "quality": quality_head(model)}, files=(f"surrogate-r{r}.pt",))
         return model
 
-    def write_verification_csv(self) -> None:
-        """RUN_DIR/verification.csv: every verified (candidate, scenario) row of the campaign, the
-        baseline's and each round's (``verification/*.csv``), with the stage that made it."""
-        import pandas as pd
-        from webgear.physics.fileio import atomic_output, read_csv
-        parts = []
-        for tag in ["baseline"] + [f"r{r}" for r in range(self.spec.budget.refine_rounds + 1)]:
-            f = self.folder.file(f"verification/{tag}.csv")
-            if f.exists():
-                table = read_csv(f, "--out", "delete it and run the campaign again with --resume")
-                parts.append(table.assign(stage=tag))
-        if parts:
-            with atomic_output(self.folder.file("verification.csv"), overwrite=True) as tmp:
-                pd.concat(parts, ignore_index=True).to_csv(tmp, index=False)
-
     # --- stage 6: the recommendation -----------------------------------------------------------
-    def finish_stage(self, best: dict[str, Any] | None, rounds: list[dict[str, Any]]) -> CampaignResult:
+    def finish_stage(self, best: Incumbent | None, rounds: list[dict[str, Any]]) -> CampaignResult:
         from .results import DesignReport, simulate_dict, summary, write_recommended, write_summary
         from .problem import SearchProblem
         if not self._begin("finish"):
             data = read_json(self.folder.file("summary.json"), "--out")
             status = self.folder.info("finish")["status"]
             return CampaignResult(self.folder.path, data, status, self.folder.timings())
-        base_info = self.folder.info("baseline")
+        base_info = BaselineRecord.from_dict(self.folder.info("baseline"))
         problem = SearchProblem.from_spec(self.spec, self.space_spec.space, self.base)
         reports = {}
-        for who, row in (("baseline", base_info["baseline"]), ("best_material", base_info.get("best_material")),
-                         ("recommended", best["row"] if best else None)):
+        for who, row in (("baseline", base_info.baseline), ("best_material", base_info.best_material),
+                         ("recommended", best.row if best else None)):
             if row is None:
                 continue
-            design = problem.design(row["params"])
+            design = problem.design(dict(row.params))
             path = None
             if who == "recommended":
                 path = self.folder.file("recommended.toml")
-                write_recommended(path, design, made_by=f"webgear campaign {self.spec.name} (round {best['round']})",
+                write_recommended(path, design, made_by=f"webgear campaign {self.spec.name} (round {best.round})",
                                   base=self.base, overwrite=True)   # the stage's own file, when it runs again
-            reports[who] = DesignReport(name=who, predicted=row.get("predicted_nominal", {}),
-                                        predicted_std=row.get("predicted_nominal_std"), verified=simulate_dict(design),
-                                        objective={"predicted": row["objective_predicted"],
-                                                   "predicted_std": row["objective_std"],
-                                                   "verified": row["objective_verified"]},
-                                        constraints=row.get("constraints_verified", []), exact=row.get("exact"),
+            reports[who] = DesignReport(name=who, predicted=dict(row.predicted_nominal),
+                                        predicted_std=dict(row.predicted_nominal_std), verified=simulate_dict(design),
+                                        objective={"predicted": row.objective_predicted,
+                                                   "predicted_std": row.objective_std,
+                                                   "verified": row.objective_verified},
+                                        constraints=[dict(c) for c in row.constraints_verified], exact=dict(row.exact),
                                         path=str(path) if path else None,
-                                        extra={"label": row["params"].get("ring.material", ""), "params": row["params"]})
+                                        extra={"label": row.label, "params": dict(row.params)})
         from webgear.physics.dynamics.settings import SolverSettings
         data = summary(reports["baseline"], reports.get("recommended", reports["baseline"]), SolverSettings(),
                        extra={"campaign": self.spec.name, "seed": self.spec.seed, "objective_name": self.spec.objective.output
@@ -573,12 +550,13 @@ class Runner:
         if "best_material" in reports:
             data["best_material"] = reports["best_material"].to_dict()
         write_summary(self.folder.file("summary.json"), data, overwrite=True)
-        self.write_verification_csv()
-        status = "complete" if best is not None else "no feasible design"
-        made = ("summary.json", "recommended.toml" if best else None,
+        write_verification_csv(self.folder, ["baseline"] + [f"r{r}" for r in range(self.spec.budget.refine_rounds + 1)])
+        rec = RecommendationRecord("complete" if best is not None else "no feasible design",
+                                   "recommended.toml" if best else None, data)
+        status = rec.status
+        made = ("summary.json", rec.recommended,
                 "verification.csv" if self.folder.file("verification.csv").exists() else None)
-        self._end({"status": status, "recommended": "recommended.toml" if best else None},
-                  files=tuple(f for f in made if f))
+        self._end(rec.info(), files=tuple(f for f in made if f))
         data["timings_s"] = self.folder.timings()
         return CampaignResult(self.folder.path, data, status, self.folder.timings())
 

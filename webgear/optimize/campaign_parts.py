@@ -4,13 +4,17 @@ verification table it keeps per candidate, and its progress bars (``webgear.opti
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-from .results import _num as _f
-from .results import _plain
+from .results import plain, plain_number
+from .stage_records import VerificationRecord
+
+if TYPE_CHECKING:
+    from .problem import SearchProblem
+    from .specs import CampaignSpec
 
 
-def _space_spec(spec: Any, base: Any) -> Any:
+def space_spec_of(spec: CampaignSpec, base: Any) -> Any:
     """The campaign's space as a ``dynamics.full`` dataset spec: the named spec file's settings
     (learned bearings, the solver settings of its data) with the campaign's base design."""
     from webgear.physics.datagen.spec import DatasetSpec
@@ -40,7 +44,7 @@ def _spec_file(space: str) -> Path | None:
     return root if root.is_file() else None
 
 
-def _quality_head(model: Any) -> dict[str, Any]:
+def quality_head(model: Any) -> dict[str, Any]:
     from webgear.surrogates.response_io import missed_targets
     q = getattr(model, "quality_", None) or {}
     return {"headline": q.get("headline"), "test_data": q.get("test_data"), "missed_targets": missed_targets(model)}
@@ -56,12 +60,12 @@ def warn_missed_targets(model: Any, name: str, progress: bool) -> None:
         print(f"webgear: warning: {line}", file=sys.stderr, flush=True)
 
 
-def _complete(study: Any) -> int:
+def complete_trials(study: Any) -> int:
     import optuna
     return len(study.get_trials(deepcopy=False, states=(optuna.trial.TrialState.COMPLETE,)))
 
 
-def _best_trial(study: Any) -> dict[str, Any] | None:
+def best_trial(study: Any) -> dict[str, Any] | None:
     import optuna
     trials = [t for t in study.get_trials(deepcopy=False, states=(optuna.trial.TrialState.COMPLETE,))
               if t.user_attrs.get("feasible", True) and all(c <= 0 for c in t.user_attrs.get("constraints", []))]
@@ -71,7 +75,7 @@ def _best_trial(study: Any) -> dict[str, Any] | None:
     return {"number": t.number, "value": t.value, "params": t.params}
 
 
-def _shown(storage: Any, run_dir: Path) -> str:
+def shown_storage(storage: Any, run_dir: Path) -> str:
     """The storage as a URL a user can give optuna-dashboard, without any password."""
     from .storage import journal_path, redact
     if storage.kind == "journal":
@@ -79,22 +83,12 @@ def _shown(storage: Any, run_dir: Path) -> str:
     return redact(storage.url)
 
 
-def _search_of(spec: Any) -> dict[str, Any]:
+def search_of(spec: CampaignSpec) -> dict[str, Any]:
     s = spec.search
     return {"bounds": {k: list(v) for k, v in s.bounds.items()}, "fixed": dict(s.fixed), "materials": list(s.materials)}
 
 
-def _better(best: dict[str, Any] | None, table: dict[str, Any]) -> dict[str, Any] | None:
-    """The better of the incumbent and this round's best verified feasible candidate."""
-    rows = [r for r in table["candidates"] if r["verified_feasible"] and r.get("objective_verified") is not None]
-    if not rows:
-        return best
-    top = min(rows, key=lambda r: r["objective_verified"])
-    cand = {"objective": top["objective_verified"], "params": top["params"], "round": table["round"], "row": top}
-    return cand if best is None or cand["objective"] < best["objective"] else best
-
-
-class _Bar:
+class TrialBar:
     """A tqdm bar (stderr) that can jump to a count; nothing when progress is off."""
 
     def __init__(self, on: bool, total: int, desc: str):
@@ -112,7 +106,7 @@ class _Bar:
             self.bar.close()
 
 
-class _EpochBar:
+class EpochBar:
     def __init__(self, on: bool, desc: str):
         self.bar = None
         if on:
@@ -129,8 +123,9 @@ class _EpochBar:
             self.bar.close()
 
 
-def _table_of(res: Any, r: int, problem: Any, surrogate: Any, study: Any = None) -> dict[str, Any]:
-    """A verification as the campaign keeps it: one dict per candidate (its params and trial
+def verification_table(res: Any, r: int, problem: SearchProblem, surrogate: Any,
+                       study: Any = None) -> VerificationRecord:
+    """A verification as the campaign keeps it: one ``Candidate`` each (its params and trial
     number, the objective predicted +/- std and verified, feasibility, disagreement, every
     constraint verified, the surrogate's outputs at the design's nominal point)."""
     import numpy as np
@@ -139,26 +134,26 @@ def _table_of(res: Any, r: int, problem: Any, surrogate: Any, study: Any = None)
     numbers = _trial_numbers(study, cands) if study is not None else [None] * len(cands)
     out = []
     for i, params in enumerate(cands):
-        cons = [{"name": name, "value": _f(cv.value[i]), "limit": _f(cv.limit), "sense": cv.sense,
+        cons = [{"name": name, "value": plain_number(cv.value[i]), "limit": plain_number(cv.limit), "sense": cv.sense,
                  "satisfied": bool(cv.satisfied[i]), "exact": bool(cv.exact)}
                 for name, cv in res.verified.constraints.items()]
         out.append({
             # the round's held values too (a trust region holds the material and the load path), so that
             # the params say the whole design whichever round's problem reads them
-            "candidate": i, "trial": numbers[i], "params": _plain({**problem.fixed, **params}),
-            "objective_predicted": _f(res.predicted.objectives[i, 0]) if res.predicted is not None else None,
-            "objective_std": _f(res.predicted.objectives_std[i, 0]) if res.predicted is not None else None,
-            "objective_verified": _f(res.verified.objectives[i, 0]),
-            "objectives_verified": [_f(x) for x in res.verified.objectives[i]],
+            "candidate": i, "trial": numbers[i], "params": plain({**problem.fixed, **params}),
+            "objective_predicted": plain_number(res.predicted.objectives[i, 0]) if res.predicted is not None else None,
+            "objective_std": plain_number(res.predicted.objectives_std[i, 0]) if res.predicted is not None else None,
+            "objective_verified": plain_number(res.verified.objectives[i, 0]),
+            "objectives_verified": [plain_number(x) for x in res.verified.objectives[i]],
             "verified_feasible": bool(res.verified_feasible[i]), "disagrees": bool(res.disagrees[i]),
             "status": [str(x) for x in res.run.status[i]], "motion": [str(x) for x in res.run.motion[i]],
             "constraints_verified": cons,
-            "predicted_nominal": {k: _f(pred.mean[i, j]) for j, k in enumerate(pred.outputs)},
-            "predicted_nominal_std": {k: _f(pred.std[i, j]) for j, k in enumerate(pred.outputs)},
-            "exact": {k: _f(np.asarray(v)[i]) for k, v in pred.exact.items()},
+            "predicted_nominal": {k: plain_number(pred.mean[i, j]) for j, k in enumerate(pred.outputs)},
+            "predicted_nominal_std": {k: plain_number(pred.std[i, j]) for j, k in enumerate(pred.outputs)},
+            "exact": {k: plain_number(np.asarray(v)[i]) for k, v in pred.exact.items()},
             "quantities": [q for q in res.table if q["candidate"] == i]})
-    return {"round": r, "bearing": res.run.bearing, "settings": res.run.settings, "seconds": res.seconds,
-            "effect": res.effect, "candidates": out}
+    return VerificationRecord.from_dict({"round": r, "bearing": res.run.bearing, "settings": res.run.settings,
+                                         "seconds": res.seconds, "effect": res.effect, "candidates": out})
 
 
 def _trial_numbers(study: Any, cands: list[dict[str, Any]]) -> list[int | None]:
@@ -171,6 +166,6 @@ def _trial_numbers(study: Any, cands: list[dict[str, Any]]) -> list[int | None]:
     return found
 
 
-def _feasible(ev: Any) -> Any:
+def feasible_mask(ev: Any) -> Any:
     import numpy as np
     return np.asarray(ev.feasible, dtype=bool) & np.all(np.asarray(ev.violations) <= 0, axis=1)

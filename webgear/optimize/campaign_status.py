@@ -10,7 +10,8 @@ from typing import Any
 from webgear.physics.errors import InputError, Problem
 from webgear.physics.fileio import folder_manifest, read_json
 
-from .campaign_parts import _better, _complete, _shown
+from .campaign_parts import complete_trials, shown_storage
+from .stage_records import VerificationRecord, better
 
 def spec_from_saved(d: dict[str, Any]) -> Any:
     """A ``CampaignSpec`` from its ``to_dict`` form (RUN_DIR/campaign.json)."""
@@ -58,7 +59,7 @@ def campaign_status(run_dir: Any) -> dict[str, Any]:
     best = None
     for f in sorted((path / "verification").glob("r*.json")):
         if not any(f"verification/{f.name}" in d for ds in damage.values() for d in ds):
-            best = _better(best, read_json(f, "run_dir"))
+            best = better(best, VerificationRecord.from_dict(read_json(f, "run_dir")))
     rec = path / "recommended.toml"
     problems = [f"{d} (stage {k})" for k, ds in damage.items() for d in ds]
     return {"name": spec.name, "run_dir": str(path), "state": state,
@@ -67,11 +68,10 @@ def campaign_status(run_dir: Any) -> dict[str, Any]:
             "stages": {k: {"status": "damaged" if k in damage else v.get("status"), "wall_s": v.get("wall_s")}
                        for k, v in manifest.get("stages", {}).items()},
             "objective": {"kind": spec.objective.kind, "output": spec.objective.output},
-            "best_verified": None if best is None else {"objective": best["objective"], "round": best["round"],
-                                                        "params": best["params"],
-                                                        "label": str(best["params"].get("ring.material", "")),
+            "best_verified": None if best is None else {"objective": best.objective, "round": best.round,
+                                                        "params": dict(best.params), "label": best.row.label,
                                                         "file": str(rec) if rec.exists() else None},
-            "storage": _shown(spec.storage, path), "current_search": manifest.get("current_search")}
+            "storage": shown_storage(spec.storage, path), "current_search": manifest.get("current_search")}
 
 
 def join_worker(run_dir: Any, storage: str | None = None, study: str | None = None,
@@ -104,7 +104,7 @@ def join_worker(run_dir: Any, storage: str | None = None, study: str | None = No
         from .storage import close_storage
         names = sorted(x.study_name for x in optuna.get_all_study_summaries(st, include_best_trial=False))
         close_storage(st)
-        raise InputError(Problem("--study" if study else "--storage", name if study else _shown(spec.storage, path),
+        raise InputError(Problem("--study" if study else "--storage", name if study else shown_storage(spec.storage, path),
                                  f"{'is not a study' if study else f'holds no study {name!r}'} on that storage "
                                  f"(its studies: {', '.join(names) or 'none'})")) from None
     surrogate = bundled_response() if cur["surrogate"] in (None, "shipped") else load_response(path / cur["surrogate"])
@@ -112,11 +112,11 @@ def join_worker(run_dir: Any, storage: str | None = None, study: str | None = No
     spec_r = replace(spec, search=replace(spec.search, bounds={k: tuple(v) for k, v in sr["bounds"].items()},
                                           fixed=sr["fixed"], materials=tuple(sr["materials"])))
     problem = SearchProblem.from_spec(spec_r, surrogate.space, surrogate.base)
-    before = _complete(s)
+    before = complete_trials(s)
     evaluate_batch = make_batch_evaluator(problem, surrogate)
     try:
         run_trials(s, cur["budget"], evaluate_batch, spec.budget.batch_size, progress=progress)
-        complete = _complete(s)
+        complete = complete_trials(s)
     finally:
         from .storage import close_storage
         close_storage(st)

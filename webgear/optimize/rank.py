@@ -11,8 +11,7 @@ from typing import Any
 import numpy as np
 
 from .evaluation import from_prediction
-from .results import _num as _f
-from .results import _plain
+from .results import plain, plain_number
 
 
 def rank_candidates(problem: Any, surrogate: Any, harmonic: Any, pool: list[dict[str, Any]], k: int,
@@ -32,13 +31,13 @@ def rank_candidates(problem: Any, surrogate: Any, harmonic: Any, pool: list[dict
     if ev.objectives.shape[1] == 1:
         ranked = idx[np.argsort(ev.objectives[good, 0], kind="stable")]
     else:  # several objectives: the harmonic tier's Pareto front first, spread along it (as select)
-        from .select import _pareto_order
-        ranked = idx[_pareto_order(ev.objectives[good])] if idx.size else idx
+        from .select import pareto_order
+        ranked = idx[pareto_order(ev.objectives[good])] if idx.size else idx
     order = [int(i) for i in ranked] + [i for i in range(n) if not good[i]]
     chosen = order[:k]
-    rows = [{"params": _plain({**problem.fixed, **pool[i]}), "search_rank": i,
-             "objective_search": _f(fast.objectives[i, 0]), "objective_harmonic": _f(ev.objectives[i, 0]),
-             "objective_harmonic_std": _f(ev.objectives_std[i, 0]), "trusted": bool(trusted[i]),
+    rows = [{"params": plain({**problem.fixed, **pool[i]}), "search_rank": i,
+             "objective_search": plain_number(fast.objectives[i, 0]), "objective_harmonic": plain_number(ev.objectives[i, 0]),
+             "objective_harmonic_std": plain_number(ev.objectives_std[i, 0]), "trusted": bool(trusted[i]),
              "feasible_harmonic": bool(ev.feasible[i]), "chosen": i in chosen} for i in range(n)]
     # what the tier is worth where it is trusted, from its own held-out quality record: kept with the
     # ranking, so a report shows the record of the model that ranked, not of one installed later
@@ -47,4 +46,4 @@ def rank_candidates(problem: Any, surrogate: Any, harmonic: Any, pool: list[dict
              "n_period_1_test": gate.get("n_period_1"),
              "gate_confusion": (gate.get("gate_confusion") or {}).get("counts")}
     return [pool[i] for i in chosen], {"tier": "harmonic", "pool": n, "top_k": k, "seconds": time.perf_counter() - t0,
-                                       "trusted": int(trusted.sum()), "candidates": rows, "model": _plain(model)}
+                                       "trusted": int(trusted.sum()), "candidates": rows, "model": plain(model)}

@@ -38,7 +38,7 @@ EXACT_PAIRS = {"static_mesh_share": ("static_mesh_share_1", "static_mesh_share_2
 """simulate --json keys filled from the prediction's exact static quantities."""
 
 
-def _num(x: Any) -> float | None:
+def plain_number(x: Any) -> float | None:
     """A plain float, None for NaN / missing (the JSON convention of ``Response.item_dict``)."""
     if x is None:
         return None
@@ -87,13 +87,13 @@ def predicted_dict(outputs: Mapping[str, Any], exact: Mapping[str, Any] | None =
     out: dict[str, Any] = {}
     for key, (a, b) in PAIRS.items():
         if a in outputs and b in outputs:
-            out[key] = [_num(outputs[a]), _num(outputs[b])]
+            out[key] = [plain_number(outputs[a]), plain_number(outputs[b])]
     for key in SINGLE:
         if key in outputs:
-            out[key] = _num(outputs[key])
+            out[key] = plain_number(outputs[key])
     for key, (a, b) in EXACT_PAIRS.items():
         if exact is not None and a in exact and b in exact:
-            out[key] = [_num(exact[a]), _num(exact[b])]
+            out[key] = [plain_number(exact[a]), plain_number(exact[b])]
     return out
 
 
@@ -122,8 +122,8 @@ class DesignReport:
              "predicted": predicted_dict(self.predicted, self.exact),
              "predicted_std": predicted_dict(self.predicted_std) if self.predicted_std is not None else None,
              "verified": dict(self.verified),
-             "objective": {k: _num(self.objective.get(k)) for k in ("predicted", "predicted_std", "verified")},
-             "constraints": [{"name": str(c["name"]), "value": _num(c["value"]), "limit": _num(c["limit"]),
+             "objective": {k: plain_number(self.objective.get(k)) for k in ("predicted", "predicted_std", "verified")},
+             "constraints": [{"name": str(c["name"]), "value": plain_number(c["value"]), "limit": plain_number(c["limit"]),
                               "satisfied": bool(c["satisfied"])} for c in self.constraints]}
         return {**d, **self.extra}
 
@@ -134,28 +134,28 @@ def summary(baseline: DesignReport, recommended: DesignReport, settings: Any,
     ``settings`` (the solver settings and bearing of the verification: a dataclass or a dict)
     and anything in ``extra`` (campaign name, seed, round)."""
     s = asdict(settings) if is_dataclass(settings) else dict(settings)
-    return {"baseline": baseline.to_dict(), "recommended": recommended.to_dict(), "settings": _plain(s),
-            **_plain(dict(extra or {}))}
+    return {"baseline": baseline.to_dict(), "recommended": recommended.to_dict(), "settings": plain(s),
+            **plain(dict(extra or {}))}
 
 
-def _plain(obj: Any) -> Any:
+def plain(obj: Any) -> Any:
     """JSON types: NumPy scalars and arrays to Python, NaN to None."""
     if isinstance(obj, Mapping):
-        return {str(k): _plain(v) for k, v in obj.items()}
+        return {str(k): plain(v) for k, v in obj.items()}
     if isinstance(obj, (list, tuple, np.ndarray)):
-        return [_plain(v) for v in obj]
+        return [plain(v) for v in obj]
     if isinstance(obj, (bool, np.bool_)):
         return bool(obj)
     if isinstance(obj, (int, np.integer)):
         return int(obj)
     if isinstance(obj, (float, np.floating)):
-        return _num(obj)
+        return plain_number(obj)
     return obj
 
 
 def write_summary(path: str | Path, data: Mapping[str, Any], overwrite: bool = False) -> Path:
     """``summary.json`` (strict JSON: NaN is written as null)."""
-    return write_atomic(path, json.dumps(_plain(data), indent=2, allow_nan=False) + "\n", overwrite=overwrite)
+    return write_atomic(path, json.dumps(plain(data), indent=2, allow_nan=False) + "\n", overwrite=overwrite)
 
 
 def write_verification_csv(path: str | Path, result: Any, overwrite: bool = False) -> Path:
@@ -169,5 +169,5 @@ def write_verification_csv(path: str | Path, result: Any, overwrite: bool = Fals
     w.writeheader()
     for r in rows:
         w.writerow({k: ("" if v is None or (isinstance(v, float) and not math.isfinite(v)) else v)
-                    for k, v in _plain(r).items()})
+                    for k, v in plain(r).items()})
     return write_atomic(path, buf.getvalue(), overwrite=overwrite)

@@ -40,7 +40,7 @@ from webgear.physics.fileio import folder_manifest, git_revision, output_problem
 FORMAT = "webgear-campaign/1"
 
 
-def _now() -> str:
+def now() -> str:
     return datetime.now(timezone.utc).isoformat(timespec="seconds")
 
 
@@ -93,11 +93,11 @@ class RunFolder:
             if self.path.exists() and any(self.path.iterdir()):
                 raise InputError(Problem("--out", str(self.path), "exists and is not empty, and holds no campaign run; "
                                          "choose another folder"))
-            self.manifest = {"format": FORMAT, "campaign_digest": digest, "created": _now(),
+            self.manifest = {"format": FORMAT, "campaign_digest": digest, "created": now(),
                              "versions": versions(), "machine": {"host": platform.node(), "cpus": os.cpu_count(),
                                                                  "platform": platform.platform()},
                              "stages": {}, "runs": []}
-        self._run = {"started": _now(), "pid": os.getpid(), "host": platform.node(), "argv": sys.argv[1:],
+        self._run = {"started": now(), "pid": os.getpid(), "host": platform.node(), "argv": sys.argv[1:],
                      "status": "running"}
         self.manifest.setdefault("runs", []).append(self._run)
 
@@ -139,7 +139,7 @@ class RunFolder:
 
     def start(self, stage: str) -> float:
         st = self.manifest["stages"].setdefault(stage, {"status": "running", "wall_s": 0.0, "attempts": 0})
-        st["status"], st["attempts"], st["started"] = "running", st.get("attempts", 0) + 1, _now()
+        st["status"], st["attempts"], st["started"] = "running", st.get("attempts", 0) + 1, now()
         self.save()
         return time.perf_counter()
 
@@ -148,8 +148,8 @@ class RunFolder:
         """Mark ``stage`` done, recording the size and SHA-256 of the ``files`` it made, and the
         files ``kept`` that later work adds to (the optuna journal): those must only be there."""
         st = self.manifest["stages"][stage]
-        st["files"] = {**{name: _stamp(self.path / name) for name in files}, **{name: {"kept": True} for name in kept}}
-        st["status"], st["finished"] = "done", _now()
+        st["files"] = {**{name: stamp(self.path / name) for name in files}, **{name: {"kept": True} for name in kept}}
+        st["status"], st["finished"] = "done", now()
         st["wall_s"] = round(st.get("wall_s", 0.0) + time.perf_counter() - t0, 3)
         st["info"] = info or {}
         self.save()
@@ -159,18 +159,18 @@ class RunFolder:
             st = self.manifest["stages"][stage]
             st["status"] = "interrupted"
             st["wall_s"] = round(st.get("wall_s", 0.0) + time.perf_counter() - t0, 3)
-        self._run["status"], self._run["ended"], self._run["why"] = "interrupted", _now(), why
+        self._run["status"], self._run["ended"], self._run["why"] = "interrupted", now(), why
         self.save()
 
     def close(self, status: str = "complete") -> None:
-        self._run["status"], self._run["ended"] = status, _now()
+        self._run["status"], self._run["ended"] = status, now()
         self.save()
 
     def timings(self) -> dict[str, float]:
         return {k: v.get("wall_s", 0.0) for k, v in self.manifest["stages"].items()}
 
 
-def _stamp(path: Path) -> dict[str, Any]:
+def stamp(path: Path) -> dict[str, Any]:
     return {"bytes": path.stat().st_size, "sha256": hashlib.sha256(path.read_bytes()).hexdigest()}
 
 
@@ -189,7 +189,7 @@ def stage_damage(run_dir: Path, name: str, stage: dict[str, Any]) -> list[str]:
             out.append(f"{file} is missing")
         elif want.get("kept"):
             continue
-        elif f.stat().st_size != want.get("bytes") or _stamp(f)["sha256"] != want.get("sha256"):
+        elif f.stat().st_size != want.get("bytes") or stamp(f)["sha256"] != want.get("sha256"):
             out.append(f"{file} has changed since the stage wrote it ({f.stat().st_size} bytes, not "
                        f"{want.get('bytes')})")
     return out

@@ -54,7 +54,7 @@ def create_study(spec: CampaignSpec, storage: Any, name: str, problem: SearchPro
     return study
 
 
-def _plain(x: float) -> float | None:
+def plain(x: float) -> float | None:
     return float(x) if math.isfinite(x) else None
 
 
@@ -90,8 +90,8 @@ def make_batch_evaluator(problem: SearchProblem, surrogate: Any) -> Callable[[li
             t.set_user_attr("feasible", bool(ev.feasible[i]))
             t.set_user_attr("buildable", bool(ev.buildable[i]))
             t.set_user_attr("reason", str(ev.reason[i]))
-            t.set_user_attr("objective_std", [_plain(v) for v in ev.objectives_std[i]])
-            t.set_user_attr("predicted", {c.name: _plain(c.value[i]) for c in ev.constraints.values()})
+            t.set_user_attr("objective_std", [plain(v) for v in ev.objectives_std[i]])
+            t.set_user_attr("predicted", {c.name: plain(c.value[i]) for c in ev.constraints.values()})
             if not good[i]:
                 t.set_user_attr("penalised", True)
             out.append([float(v) for v in values] if multi else float(values[0]))

@@ -64,7 +64,7 @@ def select_candidates(study_or_table: optuna.Study | Sequence[Mapping[str, Any]]
     vals = np.array([np.atleast_1d(np.asarray(r["values"], float)) for r in rows]).reshape(len(rows), -1)
     keep = np.all(np.isfinite(vals), axis=1)
     rows, vals = [r for r, ok in zip(rows, keep) if ok], vals[keep]
-    order = list(np.argsort(vals[:, 0], kind="stable")) if vals.shape[1] == 1 else _pareto_order(vals)
+    order = list(np.argsort(vals[:, 0], kind="stable")) if vals.shape[1] == 1 else pareto_order(vals)
     chosen: list[dict[str, Any]] = []
     for i in order:
         if len(chosen) >= k:
@@ -87,7 +87,7 @@ def _fronts(vals: np.ndarray) -> list[list[int]]:
     return fronts
 
 
-def _pareto_order(vals: np.ndarray) -> list[int]:
+def pareto_order(vals: np.ndarray) -> list[int]:
     """Trials in the order they are offered: each front spread out, then the next."""
     out: list[int] = []
     for front in _fronts(vals):
