@@ -2,7 +2,7 @@
 and tables, seed numbers from webgear.reports.paper_claims, webgear numbers from the CSVs.
 
 tests/data/paper_demo/ holds the CSVs of one `make demo` run (the demo's sweep commands, see
-webgear.reports.paper_data.DEMO_SWEEPS); regenerate with `make demo && cp demo/*.csv tests/data/paper_demo/`.
+webgear.physics.studies.DEMO_SWEEPS); regenerate with `make demo && cp demo/*.csv tests/data/paper_demo/`.
 The tests check the report against whatever CSVs are there, so a regenerated set passes unchanged.
 """
 
@@ -20,7 +20,8 @@ from webgear.physics.dynamics.sweep import SEED_TABLE3
 from webgear.reports import paper_claims as pc
 from webgear.reports.document import Figure, Section, Table
 from webgear.reports.paper import paper_report
-from webgear.reports.paper_data import BEARING_SWEEP, DEMO_SWEEPS, make_csv, read_csv
+from webgear.physics.studies import BEARING_SWEEP, DEMO_SWEEPS, make_csv, make_missing
+from webgear.reports.paper_data import read_csv
 
 ROOT = Path(__file__).resolve().parents[2]
 DEMO = ROOT / "tests" / "data" / "paper_demo"
@@ -173,7 +174,7 @@ def test_missing_csvs_are_named_with_their_command(tmp_path):
     for s in DEMO_SWEEPS.values():
         assert s.command in text
     assert not any(isinstance(b, Figure) for s in d.sections for b in s.blocks)
-    assert list(tmp_path.iterdir()) == []  # nothing computed or written without run_missing
+    assert list(tmp_path.iterdir()) == []  # the report computes and writes nothing
 
 
 def test_make_csv_writes_what_the_cli_writes(tmp_path):
@@ -197,7 +198,9 @@ def test_make_csv_writes_what_the_cli_writes(tmp_path):
 
 @pytest.mark.slow
 def test_run_missing_computes_every_demo_csv(tmp_path):
-    d = paper_report(tmp_path, run_missing=True)
+    computed = make_missing(tmp_path)
+    assert set(computed) == set(DEMO_SWEEPS) and make_missing(tmp_path) == []   # once
+    d = paper_report(tmp_path, computed=computed)
     assert d.provenance["missing_csvs"] == "none"
     assert set(d.provenance["computed_csvs"].split(", ")) == set(DEMO_SWEEPS)
     assert all(any(isinstance(b, Figure) for b in _section(d, s).blocks) for s in pc.STUDIES)

@@ -1,17 +1,18 @@
 """The paper report: the seed paper's studies re-run with webgear (the sweeps of ``make demo``)
 and set beside what the seed states.
 
-``paper_report(demo_dir)`` reads the demo's CSVs (``webgear.reports.paper_data.DEMO_SWEEPS``) and builds
+``paper_report(demo_dir)`` reads the demo's CSVs (``webgear.physics.studies.DEMO_SWEEPS``) and builds
 a ``Document`` with one ``Section`` per seed study (``webgear.reports.paper_claims.STUDIES``): the seed's
 statements as a table, webgear's figure(s) re-plotted from the CSVs, a table of the key numbers
-side by side, and what agrees and why the rest differs. A missing CSV is computed with the same
-sweep (``run_missing=True``) or named with the command that makes it.
+side by side, and what agrees and why the rest differs. The report computes nothing: a missing
+CSV is named with the command that makes it (``make demo``, or ``webgear report paper
+--run-missing``, which runs ``webgear.physics.studies.make_missing`` before it renders).
 """
 
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Callable
+from typing import Callable, Sequence
 
 import numpy as np
 
@@ -149,18 +150,18 @@ def _study_section(study: pc.Study, build: Callable[[Inputs], list], inp: Inputs
     return Section(study.id, f"{study.title} (seed {study.refs})", [claims_table(study)] + build(inp))
 
 
-def paper_report(demo_dir: str | Path = "demo", run_missing: bool = False) -> Document:
-    """The paper report built from the demo CSVs in ``demo_dir``.
+def paper_report(demo_dir: str | Path = "demo", computed: Sequence[str] = ()) -> Document:
+    """The paper report built from the demo CSVs in ``demo_dir`` (read only: a missing CSV is
+    named with the command that makes it; ``webgear.physics.studies.make_missing`` computes them).
 
     Parameters
     ----------
     demo_dir : str or Path
         Folder of the CSVs ``make demo`` writes (demo/*.csv).
-    run_missing : bool
-        Compute a missing CSV with the same sweep (written into ``demo_dir``; the long speed sweep
-        takes minutes) instead of naming the command that makes it.
+    computed : sequence of str
+        The CSVs computed just before for this report (recorded in its provenance).
     """
-    inp = Inputs(Path(demo_dir), run_missing)
+    inp = Inputs(Path(demo_dir))
     builders = {pc.BEARING.id: _bearing_blocks, pc.MATERIALS.id: _materials_blocks,
                 pc.SPEED_POWER.id: speed_power_blocks, pc.FLUCTUATION.id: fluctuation_blocks,
                 pc.GROOVES.id: groove_blocks, pc.WEB_MASS.id: web_mass_blocks}
@@ -175,6 +176,6 @@ def paper_report(demo_dir: str | Path = "demo", run_missing: bool = False) -> Do
         "the demo has it. The seed's parameter tables (Table 1, 2) and Table 3 are lost, so only trends "
         "and the few numbers its text states can be compared."])
     sections = [intro] + [_study_section(s, builders[s.id], inp) for s in pc.STUDIES]
-    prov = {"demo_dir": str(inp.demo_dir), "computed_csvs": ", ".join(inp.computed) or "none",
+    prov = {"demo_dir": str(inp.demo_dir), "computed_csvs": ", ".join(computed) or "none",
             "missing_csvs": ", ".join(dict.fromkeys(inp.missing)) or "none"}
     return Document("webgear and the seed paper", "the seed's studies re-run with webgear", sections, prov)
