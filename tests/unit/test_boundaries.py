@@ -97,3 +97,58 @@ def test_the_bundled_bearing_surrogate_is_registered_in_one_place():
     from webgear.optimize.verify_full import BEARINGS
     from webgear.physics.plugins import bearing_target
     assert BEARINGS["surrogate"] == bearing_target("surrogate") == "webgear.surrogates.bearing:bundled"
+
+
+# reports/ render records: nothing there builds or solves a model, makes a search problem or samples
+NO_SOLVER_IN_REPORTS = {
+    "webgear.physics.dynamics", "webgear.physics.evaluate", "webgear.physics.bearing", "webgear.physics.mesh",
+    "webgear.physics.ring", "webgear.physics.ring_batch", "webgear.physics.statics_solve",
+    "webgear.physics.statics_batch", "webgear.physics.summary", "webgear.physics.datagen",
+    "webgear.physics.studies.make_csv", "webgear.physics.studies.make_missing",
+    "webgear.optimize.problem", "webgear.optimize.search", "webgear.optimize.evaluation", "webgear.optimize.verify",
+    "webgear.optimize.verify_full", "webgear.optimize.report_data", "webgear.optimize.sensitivity",
+    "webgear.optimize.campaign", "webgear.optimize.data", "webgear.surrogates.response_io", "SALib", "optuna",
+}
+"""What webgear/reports/ may not import, a module or one name of it (its data records and plain
+helpers, such as webgear.physics.errors, fileio and units, webgear.optimize.report_records or the
+demo's sweep definitions in webgear.physics.studies, stay allowed)."""
+
+
+def _imported(path: Path) -> set[str]:
+    """``_imports`` and, for each ``from M import x``, ``M.x`` too (a forbidden function of an
+    allowed module)."""
+    out = _imports(path)
+    for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+        if isinstance(node, ast.ImportFrom) and node.level == 0 and node.module:
+            out |= {f"{node.module}.{a.name}" for a in node.names}
+    return out
+
+
+def _solver_hits(names: set[str]) -> list[str]:
+    return sorted({f for f in NO_SOLVER_IN_REPORTS for n in names if n == f or n.startswith(f + ".")})
+
+
+def test_reports_call_no_solver():
+    files = list((PKG / "reports").rglob("*.py"))
+    assert len(files) > 10
+    bad = {str(f.relative_to(ROOT)): hits for f in files if (hits := _solver_hits(_imported(f)))}
+    assert not bad, f"webgear/reports/ must only read records and render, but imports: {bad}"
+
+
+def test_the_solver_rule_sees_a_counter_example(tmp_path):
+    """The check fails on a module that does what reports/ may not: each kind of forbidden import
+    (plain, from-import, a submodule, a function-level one) is seen; allowed helpers are not."""
+    bad = tmp_path / "bad.py"
+    bad.write_text("import numpy\nimport SALib.sample.sobol\nfrom webgear.physics.errors import InputError\n"
+                   "from webgear.optimize.report_records import SobolRecord\n"
+                   "def f():\n    from webgear.physics.dynamics.sweep import sweep\n"
+                   "    import optuna.visualization\n    from webgear.physics.evaluate import evaluate\n"
+                   "    from webgear.optimize.problem import SearchProblem\n"
+                   "    from webgear.physics.studies import DEMO_SWEEPS, make_csv\n", encoding="utf-8")
+    assert _solver_hits(_imported(bad)) == ["SALib", "optuna", "webgear.optimize.problem", "webgear.physics.dynamics",
+                                            "webgear.physics.evaluate", "webgear.physics.studies.make_csv"]
+    ok = tmp_path / "ok.py"
+    ok.write_text("from webgear.physics.fileio import read_json\nfrom webgear.physics.units import deg\n"
+                  "from webgear.optimize.report_records import stored\nimport webgear.physics.errors\n"
+                  "from webgear.physics.studies import DEMO_SWEEPS\n", encoding="utf-8")
+    assert _solver_hits(_imported(ok)) == []

@@ -20,7 +20,7 @@ from contextlib import redirect_stdout
 import numpy as np
 import pytest
 
-SECTIONS = {"problem": "The problem", "data": "The data", "surrogate": "The surrogate", "search": "The search",
+SECTIONS = {"answer": "The answer", "problem": "The problem", "data": "The data", "surrogate": "The surrogate", "search": "The search",
             "verification": "Verification", "recommended": "The recommended design", "provenance": "Provenance"}
 
 
@@ -43,8 +43,8 @@ def report(campaign_run, tmp_path_factory):
     from webgear.reports.render import find_chromium
     from webgear.cli.main import main
     out = tmp_path_factory.mktemp("report")
-    args = ["report", "campaign", str(campaign_run.run_dir), "--out", str(out / "report.html"), "--json",
-            "--no-full-model"]
+    run = shutil.copytree(campaign_run.run_dir, out / "run")   # the report stores its records there
+    args = ["report", "campaign", str(run), "--out", str(out / "report.html"), "--json", "--no-full-model"]
     if find_chromium() is not None:
         args += ["--pdf", str(out / "report.pdf")]
     buf = io.StringIO()
@@ -160,11 +160,14 @@ def test_number_format_and_svg_embedding():
 
 
 @pytest.mark.slow
-def test_recommended_section_runs_the_full_model(campaign_run):
+def test_recommended_section_shows_the_full_model(campaign_run, tmp_path):
     """The full-model part (histories, spectra, speed sweep of the baseline and the recommended
-    design): about a minute or two on two cores, so slow."""
+    design), computed by webgear.optimize.report_data and drawn from its stored record."""
+    from webgear.optimize.report_data import report_data
     from webgear.reports.campaign import campaign_report
-    doc = campaign_report(campaign_run.run_dir, sobol=False)
+    run = shutil.copytree(campaign_run.run_dir, tmp_path / "run")
+    report_data(run, sobol=False)
+    doc = campaign_report(run, sobol=False)
     rec = next(s for s in doc.sections if s.id == "recommended")
     figs = [b for b in rec.blocks if type(b).__name__ == "Figure"]
     assert len(figs) == 3

@@ -15,11 +15,17 @@ _CAMPAIGN = """\
 Write the report of a campaign run folder (webgear campaign run): the problem, the data, the
 surrogate, the search (optuna's views, Sobol' indices on the surrogate), verification, the
 recommended design beside the baseline (full-model histories, spectra, a speed sweep) and
-provenance. One self-contained HTML file (default RUN_DIR/report.html), readable offline and
+provenance, after the answer (the recommended design against the baseline and the best
+material, the objective predicted and verified, the limits' margins). What the report needs
+beyond the run's own files (the search problem's tables, the Sobol' indices, the full-model
+runs) is computed once and stored in RUN_DIR/report/; --force then only renders again, in
+seconds. One self-contained HTML file (default RUN_DIR/report.html), readable offline and
 printable on A4; --pdf also prints it to PDF with headless Chromium (apt-get install chromium)."""
 
 _PAPER = """\
-Write the report of the seed paper's studies re-run with webgear, beside what the paper reports."""
+Write the report of the seed paper's studies re-run with webgear, beside what the paper reports,
+from the CSVs of `make demo` (--demo-dir); --run-missing computes the ones that are missing
+first."""
 
 
 def _write(doc: Any, out: Path, pdf: str | None, as_json: bool, t0: float) -> int:
@@ -63,9 +69,12 @@ def _campaign(args: argparse.Namespace) -> int:
     out = Path(args.out) if args.out else run / "report.html"
     check_outputs(args.force, Output("--out", str(out)), Output("--pdf", args.pdf))
     _browser(args.pdf)
-    if not args.no_full_model:
+    from webgear.optimize.report_data import needs_full_model, report_data
+    if not args.no_full_model and needs_full_model(run):
         note_cold_kernels()
     stage = Stages()
+    # what the report shows beyond the run's own files: computed once, stored in the run folder
+    report_data(run, full_model=not args.no_full_model, progress=stage)
     doc = campaign_report(run, full_model=not args.no_full_model, progress=stage)
     stage("writing the HTML" + (" and printing the PDF" if args.pdf else ""))
     return _write(doc, out, args.pdf, args.json, t0)
@@ -81,7 +90,12 @@ def _paper(args: argparse.Namespace) -> int:
     out = Path(args.out or "paper_report.html")
     check_outputs(args.force, Output("--out", str(out)), Output("--pdf", args.pdf))
     _browser(args.pdf)
-    return _write(paper_report(), out, args.pdf, args.json, t0)
+    computed: list[str] = []
+    if args.run_missing:
+        from webgear.physics.studies import make_missing
+        note_cold_kernels()
+        computed = make_missing(args.demo_dir, progress=Stages())
+    return _write(paper_report(args.demo_dir, computed=computed), out, args.pdf, args.json, t0)
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -93,13 +107,16 @@ def register(sub: argparse._SubParsersAction) -> None:
     c.add_argument("--out", metavar="FILE.html", help="the HTML file (default RUN_DIR/report.html)")
     c.add_argument("--pdf", metavar="FILE.pdf", help="also print the report to this PDF (headless Chromium)")
     c.add_argument("--no-full-model", action="store_true",
-                   help="leave out the full-model histories, spectra and speed sweep (a minute less)")
+                   help="leave out the full-model histories, spectra and speed sweep (a minute less when they are not stored yet)")
     c.add_argument("--json", action="store_true", help="print the paths written, the page count and the sections")
     add_force_arg(c, "an existing --out or --pdf file")
     c.set_defaults(func=_campaign)
     q = s.add_parser("paper", help="the seed paper's studies re-run, beside the paper", description=_PAPER)
     q.add_argument("--out", metavar="FILE.html", help="the HTML file (default paper_report.html)")
     q.add_argument("--pdf", metavar="FILE.pdf", help="also print the report to this PDF (headless Chromium)")
+    q.add_argument("--demo-dir", default="demo", metavar="DIR", help="the folder of the demo's CSVs (default demo)")
+    q.add_argument("--run-missing", action="store_true",
+                   help="compute the CSVs DIR lacks first (the demo's sweeps; the long speed sweep takes minutes)")
     q.add_argument("--json", action="store_true", help="print the paths written, the page count and the sections")
     add_force_arg(q, "an existing --out or --pdf file")
     q.set_defaults(func=_paper)

@@ -1,12 +1,17 @@
 """The campaign report: ``campaign_report(run_dir) -> Document`` from a campaign run folder
 (``webgear campaign run``), rendered by ``webgear.reports.render``; ``webgear report campaign RUN_DIR``.
 
-Sections: the problem, the data, the surrogate, the search, verification, the
-recommended design, provenance. Everything is read from the run folder (``webgear.reports.campaign_data``)
-except what the report computes itself, each said in its section: the Sobol' indices of the
-objective on the surrogate (``webgear.reports.campaign_search``), and the recommended and baseline designs'
-full-model histories, spectra and speed sweep (``webgear.reports.campaign_design``). Numbers carry units
-in the table headers (SI, degrees and rpm where people read them).
+Sections: the answer (the recommended design against the baseline and the best material, the
+objective predicted and verified, the limits and their margins, one comparison figure), the
+problem, the data, the surrogate, the search, verification, the recommended design, provenance.
+
+Everything is read from the run folder (``webgear.reports.campaign_data``): the campaign's own
+files, and the records ``webgear.optimize.report_data`` computed from them and stored there (the
+search problem's tables, the Sobol' indices of the objective on the surrogate, the baseline and
+recommended designs' full-model series and speed sweep). Nothing here builds or solves a model,
+makes a search problem or samples: a record that is not stored is named in its section, and
+``webgear report campaign`` computes the missing ones before it renders. Numbers carry units in
+the table headers (SI, degrees and rpm where people read them).
 """
 
 from __future__ import annotations
@@ -18,24 +23,28 @@ from typing import Any, Callable
 
 import numpy as np
 
+from webgear.optimize.report_records import ProblemTables
+
 from . import campaign_figs as F
-from .campaign_data import RunRecords, load_run
+from .campaign_answer import answer_section
+from .campaign_data import MAKE_IT, RunRecords, load_run
 from .campaign_tables import provenance_section, recommended_section, verification_section
 from .document import Document, Figure, Section, Table
 
 
 def campaign_report(run_dir: str | Path, *, sobol: bool = True, full_model: bool = True,
                     progress: Callable[[str], None] | None = None) -> Document:
-    """The report of the campaign run in ``run_dir`` (see the module docstring).
+    """The report of the campaign run in ``run_dir`` (see the module docstring), from its files
+    and stored records alone.
 
     Parameters
     ----------
     run_dir : str or Path
         A campaign run folder (manifest.json, campaign.json, baseline.json, ...).
     sobol : bool
-        Compute the Sobol' indices on the surrogate (a few seconds).
+        Show the stored Sobol' indices.
     full_model : bool
-        Run the full model for the recommended design's histories and speed sweep (20-40 s).
+        Show the stored full-model histories, spectra and speed sweep of the designs.
     progress : callable or None
         Called with the name of each section as its building starts (the CLI prints it).
     """
@@ -47,12 +56,12 @@ def campaign_report(run_dir: str | Path, *, sobol: bool = True, full_model: bool
     doc = Document(title=f"Design campaign '{spec.name}'",
                    subtitle=f"{spec.description} -- run folder {R.path.name}, status: {R.status}")
     builders: list[tuple[str, Callable[[], Section]]] = [
+        ("the answer", lambda: answer_section(R)),
         ("the problem", lambda: problem_section(R)), ("the data", lambda: data_section(R)),
         ("the surrogate's quality", lambda: surrogate_section(R)),
         ("the search" + (" and its Sobol' indices" if sobol else ""), lambda: search_section(R, sobol)),
         ("the verification", lambda: verification_section(R)),
-        ("the recommended design" + (" (full-model runs, the longest part)" if full_model else ""),
-         lambda: recommended_section(R, full_model)),
+        ("the recommended design", lambda: recommended_section(R, full_model)),
         ("the provenance", lambda: provenance_section(R))]
     doc.sections = []
     for what, build in builders:
@@ -76,15 +85,9 @@ def _provenance(R: RunRecords, build_s: float) -> dict[str, Any]:
 # --- 1. the problem -------------------------------------------------------------------------
 
 def _bound_rows(R: RunRecords) -> list[list[Any]]:
-    units = {k: v.get("unit", "-") for k, v in (R.spec.space_table or {}).items()}
-    rows = []
-    for name, d in R.problem.distributions().items():
-        if hasattr(d, "choices"):
-            rows.append([name, "categorical", ", ".join(map(str, d.choices)), None, None, "-"])
-        else:
-            rows.append([name, "log" if getattr(d, "log", False) else "linear", "", float(d.low), float(d.high),
-                         units.get(name, "-")])
-    return rows
+    if R.tables is None:
+        return []
+    return [[b.name, b.scale, b.levels, b.low, b.high, b.unit] for b in R.tables.bounds]
 
 
 _LIMIT_UNITS = {"shear_safety_factor": "-", "max_windup_deg": "deg", "ring_fits": "-", "spline_free": "-"}
@@ -100,6 +103,10 @@ def problem_section(R: RunRecords) -> Section:
     cons += [[c.name, f"learned (prediction {'-' if c.sense == '<=' else '+'} {spec.constraints.k_std:g} std)", c.sense,
               c.limit, "-"] for c in spec.constraints.learned]
     budget = [[k, v] for k, v in vars(b).items()]
+    box: Any = (Table(["variable", "scale", "levels", "low", "high", "unit"], _bound_rows(R),
+                      "Design space of the last search (its bounds; a refinement round narrows them to a trust "
+                      "region).") if R.tables is not None else
+                f"The design space of the last search is not stored in the run folder: {MAKE_IT}.")
     return Section("problem", "The problem", [
         f"Campaign '{spec.name}': {spec.description}. Base design '{spec.base_design}', design space "
         f"'{spec.space}'. Objective: {o.kind} {o.output} (minimised); bands: {bands}"
@@ -107,8 +114,7 @@ def problem_section(R: RunRecords) -> Section:
         f"Sampler {spec.sampler.name}, seed {spec.seed}; candidates verified with the full model and "
         f"{spec.verification.bearing} bearings (disagreement beyond {spec.verification.z:g} std). "
         + ("The run used the --quick budgets (a smoke run, not a design decision). " if R.saved.get("quick") else ""),
-        Table(["variable", "scale", "levels", "low", "high", "unit"], _bound_rows(R),
-              "Design space of the last search (its bounds; a refinement round narrows them to a trust region)."),
+        box,
         Table(["constraint", "kind", "sense", "limit", "unit"], cons,
               "Constraints: exact ones are computed from the design (ring formulas), learned ones from the surrogate "
               "with its uncertainty margin."),
@@ -118,36 +124,11 @@ def problem_section(R: RunRecords) -> Section:
 
 # --- 2. the data ----------------------------------------------------------------------------
 
-def _unit(R: RunRecords, params_list: list[dict[str, Any]]) -> np.ndarray:
-    """Points in the unit cube of the search box; a categorical variable by its level index."""
-    dists = R.problem.distributions()
-    out = np.full((len(params_list), len(dists)), np.nan)
-    for i, p in enumerate(params_list):
-        u = R.problem.unit_params(p)
-        for j, (n, d) in enumerate(dists.items()):
-            if hasattr(d, "choices"):
-                v = p.get(n)
-                out[i, j] = d.choices.index(v) / max(len(d.choices) - 1, 1) if v in d.choices else np.nan
-            else:
-                out[i, j] = u.get(n, np.nan)
-    return out
-
-
-def _frame_params(R: RunRecords, df: Any) -> list[dict[str, Any]]:
-    names = [n for n in R.problem.distributions() if n in df.columns]
-    return [dict(zip(names, row)) for row in df[names].itertuples(index=False, name=None)]
-
-
-def _reason_kind(reason: str) -> str:
-    """'dlc_max = 1.7 (must be <= 1.6); ...' -> 'dlc_max; ...' (the broken rules, without values)."""
-    parts = [p.strip().split(" = ")[0].split(":")[0] for p in str(reason).split(";") if p.strip()]
-    return "; ".join(dict.fromkeys(parts)) or "feasible"
-
-
 def data_section(R: RunRecords) -> Section:
     blocks: list[Any] = []
-    q = getattr(R.surrogate, "quality_", None) or {}
-    info = getattr(R.surrogate, "train_info_", None) or {}
+    T = R.tables
+    sur = T.surrogate if T is not None else {}
+    q, info = sur.get("quality") or {}, sur.get("train_info") or {}
     if R.surrogate_source == "shipped":
         blocks.append("The campaign searched on the shipped response surrogate, so it made no full-model data set of "
                       "its own: the shipped model's training data is not in the run folder. Its counts, from the "
@@ -158,10 +139,9 @@ def data_section(R: RunRecords) -> Section:
         rows += [["held-out test points", q.get("n_test")], ["held-out ok period-1", (q.get("period_1") or {}).get("n")]]
         blocks.append(Table(["shipped surrogate's data", "count (points)"], rows,
                             f"Training and test data of the shipped surrogate (data set "
-                            f"'{(R.surrogate.manifest_ or {}).get('name', '?')}', test '{q.get('test_data', '?')}')."))
-    for name, df in R.datasets:
-        counts = Counter(df["status"].astype(str))
-        blocks.append(Table(["data set", "status", "points"], [[name, k, v] for k, v in sorted(counts.items())],
+                            f"'{sur.get('data_name', '?')}', test '{q.get('test_data', '?')}')."))
+    for name, counts in (T.datasets.items() if T is not None else ()):
+        blocks.append(Table(["data set", "status", "points"], [[name, k, v] for k, v in counts.items()],
                             f"Full-model points of the campaign's data set {name} by status."))
     if R.verified_points is not None and len(R.verified_points):
         vp = R.verified_points
@@ -175,35 +155,28 @@ def data_section(R: RunRecords) -> Section:
             blocks.append(Table(["source", "error", "points"], [[s, e, int(n)] for (s, e), n in
                                                                 errs.groupby(["source", "error"]).size().items()],
                                 "Failed full-model points and their reasons."))
-    blocks += _trial_reasons(R)
-    sets = {}
-    for name, st in R.studies.items():
-        if name.endswith("-verified") or isinstance(st, str):
-            continue
-        sets[f"trials {name}"] = _unit(R, [t.params for t in st.get_trials(deepcopy=False) if t.params])
-    for name, df in R.datasets:
-        sets[f"data {name}"] = _unit(R, _frame_params(R, df))
-    if R.verified_points is not None:
-        sets["verified points"] = _unit(R, _frame_params(R, R.verified_points))
+    if T is None:
+        blocks.append(f"The data sets' counts, the search trials and the coverage of the search box are not stored "
+                      f"in the run folder: {MAKE_IT}.")
+        return Section("data", "The data", blocks)
+    blocks += _trial_reasons(T)
+    sets = {k: np.array([[np.nan if x is None else x for x in p] for p in v], float).reshape(len(v), len(T.variables))
+            for k, v in T.coverage.items()}
     if sets:
-        blocks.append(Figure(F.coverage(sets, list(R.problem.distributions())),
+        blocks.append(Figure(F.coverage(sets, list(T.variables)),
                              "Coverage of the search box: every searched variable's range (0 = low bound, 1 = high "
                              "bound; a categorical variable by its level index) with the position of each trial, data "
                              "point and verified point."))
     return Section("data", "The data", blocks)
 
 
-def _trial_reasons(R: RunRecords) -> list[Any]:
+def _trial_reasons(T: ProblemTables) -> list[Any]:
     rows = []
-    for name, st in R.studies.items():
-        if name.endswith("-verified") or isinstance(st, str):
-            continue
-        trials = st.get_trials(deepcopy=False)
-        states = Counter(t.state.name.lower() for t in trials)
-        kinds = Counter(_reason_kind(t.user_attrs.get("reason", "")) for t in trials
-                        if t.state.name == "COMPLETE")
-        rows += [[name, f"state {k}", v] for k, v in sorted(states.items())]
-        rows += [[name, k, v] for k, v in kinds.most_common()]
+    for st in T.studies:
+        states = Counter(t.state for t in st.trials)
+        kinds = Counter(t.outcome for t in st.trials if t.state == "complete")
+        rows += [[st.name, f"state {k}", v] for k, v in sorted(states.items())]
+        rows += [[st.name, k, v] for k, v in kinds.most_common()]
     if not rows:
         return []
     return [Table(["study", "outcome (predicted; broken rules)", "trials"], rows,
@@ -214,8 +187,11 @@ def _trial_reasons(R: RunRecords) -> list[Any]:
 # --- 3. the surrogate -----------------------------------------------------------------------
 
 def surrogate_section(R: RunRecords) -> Section:
-    q = getattr(R.surrogate, "quality_", None) or {}
+    sur = R.tables.surrogate if R.tables is not None else {}
+    q = sur.get("quality") or {}
     blocks: list[Any] = []
+    if R.tables is None:
+        blocks.append(f"The surrogate's quality record is not stored in the run folder: {MAKE_IT}.")
     if R.surrogate_source == "shipped":
         blocks.append("The campaign used the shipped response surrogate (its space and base design are the "
                       "campaign's). The parity, residual, calibration, learning-curve and confusion figures are from "
@@ -250,7 +226,7 @@ def surrogate_section(R: RunRecords) -> Section:
                                              f"{_fmt(c.get('balanced_accuracy'))})."))
     rows = _verified_rows(R)
     if rows:
-        outs = [o for o in R.surrogate.outputs_ if any(r.get(f"verified.{o}") is not None for r in rows)]
+        outs = [o for o in sur.get("outputs") or [] if any(r.get(f"verified.{o}") is not None for r in rows)]
         blocks.append(Figure(F.verified_parity(rows, outs),
                              "The campaign's own verified points: surrogate prediction (+- 2 std) against the full model "
                              f"with {R.spec.verification.bearing} bearings, per output, per verification."))
@@ -274,26 +250,28 @@ def _verified_rows(R: RunRecords) -> list[dict[str, Any]]:
 # --- 4. the search --------------------------------------------------------------------------
 
 def search_section(R: RunRecords, sobol: bool) -> Section:
-    from .campaign_search import sobol_figure, sobol_indices, study_figures
+    from .campaign_search import sobol_figure, study_figures
     label = f"{R.spec.objective.output} ({R.spec.objective.kind})"
     blocks: list[Any] = []
-    if "error" in R.studies:
-        blocks.append(f"The optuna storage could not be read: {R.studies['error']}.")
-    for name, st in R.studies.items():
-        if name == "error" or name.endswith("-verified"):
-            continue
-        n = len(st.get_trials(deepcopy=False))
-        blocks.append(f"Study {name}: {n} trials on the surrogate.")
+    T = R.tables
+    if T is None:
+        blocks.append(f"The search studies' trials are not stored in the run folder: {MAKE_IT}.")
+    elif T.storage_error:
+        blocks.append(f"The optuna storage could not be read: {T.storage_error}.")
+    for st in T.studies if T is not None else ():
+        blocks.append(f"Study {st.name}: {len(st.trials)} trials on the surrogate.")
         for caption, fig in study_figures(st, label):
             blocks.append(Figure(fig, caption) if fig is not None else caption)
-    if sobol:
-        s = sobol_indices(R.problem, R.surrogate, seed=R.spec.seed)
+    if sobol and R.sobol is None:
+        blocks.append(f"The Sobol' indices of the objective are not stored in the run folder: {MAKE_IT}.")
+    elif sobol:
+        s = R.sobol
         blocks.append(Figure(sobol_figure(s, label),
                              f"Sobol' indices of the predicted {label} over the search box (SALib, Saltelli sample of "
-                             f"{s['n_candidates']} candidates x {s['n_scenarios']} scenarios on the surrogate; bars: "
+                             f"{s.n_candidates} candidates x {s.n_scenarios} scenarios on the surrogate; bars: "
                              "95 % bootstrap half-widths)."))
-        blocks.append(f"Sensitivity sample: {s['buildable_fraction']:.1%} of the candidates buildable, "
-                      f"{s['feasible_fraction']:.1%} feasible as predicted; the {s['non_finite']} unbuildable ones "
+        blocks.append(f"Sensitivity sample: {s.buildable_fraction:.1%} of the candidates buildable, "
+                      f"{s.feasible_fraction:.1%} feasible as predicted; the {s.non_finite} unbuildable ones "
                       "count as the worst buildable prediction (the search rejects them), so the indices include "
                       "what decides buildability. S_T - S_1 is the share a variable has through interactions.")
     return Section("search", "The search", blocks)

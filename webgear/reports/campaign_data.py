@@ -1,45 +1,58 @@
 """A campaign run folder read back for its report: ``load_run(run_dir) -> RunRecords``.
 
-Everything comes from the folder's own files (manifest.json, campaign.json, baseline.json,
-verification/rK.json, summary.json, recommended.toml, the optuna journal, data/,
-verified_points.parquet) and from the surrogate that served the last search: the shipped one
-(``webgear.surrogates.response_io.bundled_response``) when the manifest says so, else the folder's
-surrogate-rK.pt. Nothing in the folder is written.
+Everything comes from the folder's own files: the campaign's (manifest.json, campaign.json,
+baseline.json, verification/rK.json and .csv, summary.json, recommended.toml,
+verified_points.parquet) and the report's records that ``webgear.optimize.report_data`` computed
+from them and stored beside them (report/problem.json, report/sobol.json, report/design.json;
+``webgear.optimize.report_records``). Nothing here builds or solves a model, makes a search
+problem or samples; nothing in the folder is written. A record that is not stored (or was
+computed from another state of the run) is None, and its section says how to make it.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from webgear.optimize.report_records import DesignRecord, ProblemTables, SobolRecord, stored
+from webgear.optimize.specs import CampaignSpec
 from webgear.physics.errors import InputError, Problem
 from webgear.physics.fileio import read_json, read_parquet
 
+MAKE_IT = "'webgear report campaign RUN_DIR' computes it and stores it in the run folder"
+"""What a section without its stored record tells the reader."""
 
-@dataclass
+
+@dataclass(frozen=True)
 class RunRecords:
     """The records of one campaign run (see the module docstring)."""
 
     path: Path
     manifest: dict[str, Any]
     saved: dict[str, Any]          # campaign.json: {"spec" (the CampaignSpec), "quick", "from_scratch"}
-    spec: Any                      # CampaignSpec
+    spec: CampaignSpec
     baseline: dict[str, Any]
     rounds: list[dict[str, Any]]   # verification/rK.json, in round order
     summary: dict[str, Any] | None
-    surrogate: Any
-    surrogate_source: str          # "shipped" or the file name
-    problem: Any                   # SearchProblem of the last search (its bounds)
-    studies: dict[str, Any] = field(default_factory=dict)   # name -> optuna Study
-    datasets: list[Any] = field(default_factory=list)       # (name, DataFrame) of data/*
-    verified_points: Any = None                            # DataFrame or None
+    tables: ProblemTables | None
+    sobol: SobolRecord | None
+    design: DesignRecord | None
+    verified_points: Any = None    # DataFrame of verified_points.parquet, or None
 
     @property
     def status(self) -> str:
         """The run's state from its stages' files and its last run (``runfolder.run_state``)."""
         from webgear.optimize.runfolder import run_state
         return run_state(self.path, self.manifest)[0]
+
+    @property
+    def surrogate_source(self) -> str:
+        """"shipped" or the file of the surrogate that served the last search."""
+        cur = (self.manifest.get("current_search") or {}).get("surrogate")
+        if cur is None:
+            cur = (self.manifest.get("stages", {}).get("surrogate", {}).get("info") or {}).get("file")
+        return "shipped" if cur in (None, "shipped") else str(cur)
 
 
 def _json(path: Path) -> Any:
@@ -50,69 +63,22 @@ def load_run(run_dir: Any) -> RunRecords:
     """Read a campaign run folder (an ``InputError`` when it is not one, or when a done stage's
     files are missing or changed: the report of a damaged run would show what is not there)."""
     from webgear.optimize.campaign_status import read_run
+    from webgear.optimize.report_records import REPORT_STAGES
     from webgear.optimize.runfolder import recover_hint, run_state
     path, manifest, saved = read_run(run_dir)
-    spec = saved["spec"]
     _, damage = run_state(path, manifest)
     if damage:
         what = "; ".join(d for ds in damage.values() for d in ds)
-        raise InputError(Problem("run_dir", str(path), f"is damaged: {what}; {recover_hint(path, manifest)}"))
+        fix = (f"make them again: {MAKE_IT}" if set(damage) <= set(REPORT_STAGES) else recover_hint(path, manifest))
+        raise InputError(Problem("run_dir", str(path), f"is damaged: {what}; {fix}"))
     if not (path / "baseline.json").is_file():
         raise InputError(Problem("run_dir", str(path), "holds a campaign that has not passed its baseline stage: "
                                  "finish it with 'webgear campaign run --resume'"))
     rounds = [_json(f) for f in sorted((path / "verification").glob("r*.json"), key=lambda f: int(f.stem[1:]))]
     summary = _json(path / "summary.json") if (path / "summary.json").is_file() else None
-    surrogate, source = _surrogate(path, manifest)
-    problem = _problem(spec, manifest, surrogate)
-    return RunRecords(path=path, manifest=manifest, saved=saved, spec=spec, baseline=_json(path / "baseline.json"),
-                      rounds=rounds, summary=summary, surrogate=surrogate, surrogate_source=source, problem=problem,
-                      studies=_studies(path, spec), datasets=_datasets(path), verified_points=_verified(path))
-
-
-def _surrogate(path: Path, manifest: dict[str, Any]) -> tuple[Any, str]:
-    """The surrogate of the last search: the shipped one or the folder's surrogate-rK.pt."""
-    from webgear.surrogates.response_io import bundled_response, load_response
-    cur = manifest.get("current_search") or {}
-    name = cur.get("surrogate")
-    if name is None:
-        name = (manifest.get("stages", {}).get("surrogate", {}).get("info") or {}).get("file")
-    if name in (None, "shipped"):
-        return bundled_response(), "shipped"
-    return load_response(path / name), str(name)
-
-
-def _problem(spec: Any, manifest: dict[str, Any], surrogate: Any) -> Any:
-    """The SearchProblem of the last search (a refinement round's trust region included)."""
-    from webgear.optimize.problem import SearchProblem
-    sr = (manifest.get("current_search") or {}).get("search")
-    if sr:
-        spec = replace(spec, search=replace(spec.search, bounds={k: tuple(v) for k, v in sr["bounds"].items()},
-                                            fixed=sr["fixed"], materials=tuple(sr["materials"]) or spec.search.materials))
-    return SearchProblem.from_spec(spec, surrogate.space, surrogate.base)
-
-
-def _studies(path: Path, spec: Any) -> dict[str, Any]:
-    """The campaign's optuna studies (rK searches and NAME-verified), from its storage."""
-    import optuna
-    from webgear.optimize.storage import open_storage
-    try:
-        storage = open_storage(spec.storage, path)
-        names = [s.study_name for s in optuna.get_all_study_summaries(storage, include_best_trial=False)]
-    except Exception as err:  # an unreachable database: the report says so instead of failing
-        return {"error": f"{type(err).__name__}: {err}"}
-    return {n: optuna.load_study(study_name=n, storage=storage) for n in sorted(names)}
-
-
-def _datasets(path: Path) -> list[Any]:
-    from webgear.physics.datagen.store import load_dataset
-    root = path / "data"
-    out = []
-    for d in sorted(root.iterdir()) if root.is_dir() else []:
-        if (d / "manifest.json").is_file():
-            out.append((d.name, load_dataset(d)[0]))
-    return out
-
-
-def _verified(path: Path) -> Any:
-    f = path / "verified_points.parquet"
-    return read_parquet(f, "run_dir") if f.is_file() else None
+    vp = path / "verified_points.parquet"
+    return RunRecords(path=path, manifest=manifest, saved=saved, spec=saved["spec"],
+                      baseline=_json(path / "baseline.json"), rounds=rounds, summary=summary,
+                      tables=stored(path, manifest, "report-problem"), sobol=stored(path, manifest, "report-sobol"),
+                      design=stored(path, manifest, "report-design"),
+                      verified_points=read_parquet(vp, "run_dir") if vp.is_file() else None)

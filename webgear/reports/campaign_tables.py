@@ -5,7 +5,7 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
-from .campaign_data import RunRecords
+from .campaign_data import MAKE_IT, RunRecords
 from .document import Code, Figure, Section, Table
 
 QUANTITY_UNITS = {"max_windup_deg": "deg", "shear_safety_factor": "-", "ring_fits": "-",
@@ -107,19 +107,18 @@ def verification_section(R: RunRecords) -> Section:
 
 
 def recommended_section(R: RunRecords, full_model: bool) -> Section:
-    from webgear.physics.design import load_design
     from . import campaign_design as D
     rec_file = R.path / "recommended.toml"
     if not rec_file.is_file():
         return Section("recommended", "The recommended design",
                        ["No design verified feasible: the campaign made no recommendation (recommended.toml is "
                         "missing)."])
-    designs = {"baseline": load_design(R.spec.base_design), "recommended": load_design(str(rec_file))}
     s = R.summary or {}
     blocks: list[Any] = [Code(rec_file.read_text(encoding="utf-8"), "recommended.toml (webgear simulate --design "
                                                                      "recommended.toml reproduces its verified values)")]
-    blocks.append(Table(["ring quantity", "unit", "baseline", "recommended"], D.ring_table(designs),
-                        "Derived ring quantities at the design torque (webgear.physics.summary.ring_summary)."))
+    if R.design is not None:
+        blocks.append(Table(["ring quantity", "unit", *R.design.names], [list(r) for r in R.design.ring_rows],
+                            "Derived ring quantities at the design torque (webgear.physics.summary.ring_summary)."))
     rows = []
     for key, unit in (("imbalance", "fraction"), ("dlc", "-"), ("lsc", "-"),
                       ("rms_acceleration_m_per_s2", "m/s^2"), ("contact_loss_fraction", "-"),
@@ -132,18 +131,21 @@ def recommended_section(R: RunRecords, full_model: bool) -> Section:
     blocks.append(Table(["full model at the nominal point", "unit", "baseline", "recommended"], rows,
                         "The full model (default settings, Reynolds bearings) at the design file's operating point "
                         "and nominal errors (summary.json; per half where two values)."))
-    if full_model:
-        names = list(designs)
-        r = D.full_runs(designs)
-        blocks.append(Figure(D.histories(r, names), "DLC time histories of both halves (mesh force over the static "
-                                                    "mesh force), baseline and recommended, full model."))
-        blocks.append(Figure(D.spectra(r, names), "Mesh-force amplitude spectra of both halves."))
-        n0 = designs["baseline"].operating.speed_rpm
-        speeds, sweeps = D.speed_sweeps(designs)
-        blocks.append(Figure(D.sweep_figure(speeds, sweeps, n0),
-                             f"Speed sweep around the operating point ({speeds[0]:.0f}-{speeds[-1]:.0f} rpm, "
-                             f"{len(speeds)} runs per design, full model, Reynolds bearings): DLC, imbalance and the "
-                             "motion label of each run."))
+    if not full_model:
+        return Section("recommended", "The recommended design", blocks)
+    if R.design is None or not R.design.series:
+        blocks.append(f"The designs' full-model histories, spectra and speed sweep are not stored in the run folder: "
+                      f"{MAKE_IT}.")
+        return Section("recommended", "The recommended design", blocks)
+    d = R.design
+    blocks.append(Figure(D.histories(d.series), "DLC time histories of both halves (mesh force over the static "
+                                                "mesh force), baseline and recommended, full model."))
+    blocks.append(Figure(D.spectra(d.series), "Mesh-force amplitude spectra of both halves."))
+    speeds = d.sweeps[0].speeds_rpm
+    blocks.append(Figure(D.sweep_figure(d.sweeps, d.operating_rpm),
+                         f"Speed sweep around the operating point ({speeds[0]:.0f}-{speeds[-1]:.0f} rpm, "
+                         f"{len(speeds)} runs per design, full model, Reynolds bearings): DLC, imbalance and the "
+                         "motion label of each run."))
     return Section("recommended", "The recommended design", blocks)
 
 
