@@ -20,7 +20,8 @@ from contextlib import redirect_stdout
 import numpy as np
 import pytest
 
-SECTIONS = {"answer": "The answer", "problem": "The problem", "data": "The data", "surrogate": "The surrogate", "search": "The search",
+SECTIONS = {"answer": "The answer",
+            "problem": "The problem", "data": "The data", "surrogate": "The surrogate", "search": "The search",
             "verification": "Verification", "recommended": "The recommended design", "provenance": "Provenance"}
 
 

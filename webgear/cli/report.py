@@ -107,7 +107,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     c.add_argument("--out", metavar="FILE.html", help="the HTML file (default RUN_DIR/report.html)")
     c.add_argument("--pdf", metavar="FILE.pdf", help="also print the report to this PDF (headless Chromium)")
     c.add_argument("--no-full-model", action="store_true",
-                   help="leave out the full-model histories, spectra and speed sweep (a minute less when they are not stored yet)")
+                   help="leave out the full-model histories, spectra and speed sweep (not computed when they are "
+                        "not stored yet)")
     c.add_argument("--json", action="store_true", help="print the paths written, the page count and the sections")
     add_force_arg(c, "an existing --out or --pdf file")
     c.set_defaults(func=_campaign)

@@ -33,6 +33,7 @@ from __future__ import annotations
 
 import hashlib
 import json
+import os
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -56,6 +57,7 @@ if TYPE_CHECKING:
     from webgear.surrogates.response import ResponseSurrogate
 
     from .problem import SearchProblem
+    from .verify import VerificationResult
 from .storage import StorageNotUsedWarning, warn_unused_env  # noqa: F401 (the CLI's)
 
 SHIPPED = {"located": "webgear/optimize/campaigns/located.toml"}
@@ -76,7 +78,7 @@ class CampaignResult:
                 "summary": self.summary}
 
 
-def resolve_config(config: Any) -> Path:
+def resolve_config(config: str | os.PathLike[str]) -> Path:
     """A campaign file path, or a shipped campaign's name."""
     from importlib import resources
     text = str(config)
@@ -98,7 +100,7 @@ def campaign_digest(spec: CampaignSpec, quick: bool, from_scratch: bool) -> str:
     return hashlib.sha256(text.encode()).hexdigest()[:16]
 
 
-def load(config: Any, quick: bool = False) -> CampaignSpec:
+def load(config: str | os.PathLike[str], quick: bool = False) -> CampaignSpec:
     """The checked campaign of ``config`` (a path or a shipped name), shrunk by ``--quick``."""
     from .config import load_campaign
     return load_campaign(resolve_config(config), quick=quick)
@@ -110,8 +112,9 @@ def _seed(*parts: Any) -> int:
     return int.from_bytes(h[:4], "little") & 0x7FFFFFFF
 
 
-def run_campaign(config: Any, out: Any = None, *, resume: bool = False, quick: bool = False,
-                 from_scratch: bool = False, progress: bool = True, storage: str | None = None) -> CampaignResult:
+def run_campaign(config: CampaignSpec | str | os.PathLike[str], out: str | os.PathLike[str] | None = None, *,
+                 resume: bool = False, quick: bool = False, from_scratch: bool = False, progress: bool = True,
+                 storage: str | None = None) -> CampaignResult:
     """Run (or with ``resume`` continue) the campaign ``config`` into the run folder ``out``
     (default ``runs/NAME``); see the module docstring. Every input is checked before any work.
     ``storage``: a database URL without its password (``postgresql+psycopg://user@host/db``) in
@@ -417,8 +420,8 @@ class Runner:
         return rec
 
     # --- stage 4: verification -------------------------------------------------------------------
-    def verify_candidates(self, tag: str, problem: SearchProblem, surrogate: ResponseSurrogate, cands: list[dict[str, Any]],
-                          r: int, study: Study | None = None) -> VerificationRecord:
+    def verify_candidates(self, tag: str, problem: SearchProblem, surrogate: ResponseSurrogate,
+                          cands: list[dict[str, Any]], r: int, study: Study | None = None) -> VerificationRecord:
         from .results import write_verification_csv
         from .verify import verify
         effect = self.folder.info("baseline").get("bearing_effect") if r >= 0 else None
@@ -430,7 +433,8 @@ class Runner:
         self.add_verified_points(tag, res, problem)
         return verification_table(res, r, problem, surrogate, study)
 
-    def verify_stage(self, r: int, problem: SearchProblem, surrogate: ResponseSurrogate, study: Study) -> VerificationRecord:
+    def verify_stage(self, r: int, problem: SearchProblem, surrogate: ResponseSurrogate,
+                     study: Study) -> VerificationRecord:
         path = self.folder.file(f"verification/r{r}.json")
         if self.folder.done(f"verify-r{r}"):
             return VerificationRecord.from_dict(read_json(path, "--out"))
@@ -490,7 +494,7 @@ class Runner:
                             "objective_predicted": c.objective_predicted, "objective_std": c.objective_std,
                             "bearing": self.spec.verification.bearing}))
 
-    def add_verified_points(self, tag: str, res: Any, problem: SearchProblem) -> None:
+    def add_verified_points(self, tag: str, res: VerificationResult, problem: SearchProblem) -> None:
         """The verified rows into RUN_DIR/verified_points.parquet (``campaign_parts.add_verified_points``)."""
         add_verified_points(self.folder.file("verified_points.parquet"), tag, res, problem)
 
@@ -562,13 +566,13 @@ class Runner:
 
 
 
-def campaign_status(run_dir: Any) -> dict[str, Any]:
+def campaign_status(run_dir: str | os.PathLike[str]) -> dict[str, Any]:
     """See ``webgear.optimize.campaign_status.campaign_status``."""
     from .campaign_status import campaign_status as _status
     return _status(run_dir)
 
 
-def join_worker(run_dir: Any, **kw: Any) -> dict[str, Any]:
+def join_worker(run_dir: str | os.PathLike[str], **kw: Any) -> dict[str, Any]:
     """See ``webgear.optimize.campaign_status.join_worker``."""
     from .campaign_status import join_worker as _join
     return _join(run_dir, **kw)

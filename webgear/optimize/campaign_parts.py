@@ -12,6 +12,7 @@ from .stage_records import VerificationRecord
 if TYPE_CHECKING:
     from .problem import SearchProblem
     from .specs import CampaignSpec
+    from .verify import VerificationResult
 
 
 def space_spec_of(spec: CampaignSpec, base: Any) -> Any:
@@ -123,7 +124,7 @@ class EpochBar:
             self.bar.close()
 
 
-def verification_table(res: Any, r: int, problem: SearchProblem, surrogate: Any,
+def verification_table(res: VerificationResult, r: int, problem: SearchProblem, surrogate: Any,
                        study: Any = None) -> VerificationRecord:
     """A verification as the campaign keeps it: one ``Candidate`` each (its params and trial
     number, the objective predicted +/- std and verified, feasibility, disagreement, every

@@ -4,14 +4,15 @@ rows the next surrogate trains on) and ``verification.csv`` (every verified row 
 from __future__ import annotations
 
 from pathlib import Path
-from typing import TYPE_CHECKING, Any, Sequence
+from typing import TYPE_CHECKING, Sequence
 
 if TYPE_CHECKING:
     from .problem import SearchProblem
     from .runfolder import RunFolder
+    from .verify import VerificationResult
 
 
-def add_verified_points(path: Path, tag: str, res: Any, problem: SearchProblem) -> None:
+def add_verified_points(path: Path, tag: str, res: VerificationResult, problem: SearchProblem) -> None:
     """The verified (candidate, scenario) rows of ``res`` (a verification) as dataset rows (the
     space's columns and the full model's outputs, as ``dynamics.full`` stores them), marked with
     the bearing model that made them, appended to ``path`` (RUN_DIR/verified_points.parquet: the

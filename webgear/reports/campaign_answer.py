@@ -19,8 +19,7 @@ LIMIT_UNITS = {"max_windup_deg": "deg"}
 
 
 def _senses(R: RunRecords) -> dict[str, str]:
-    rows = (R.baseline.get("baseline") or {}).get("constraints_verified") or []
-    return {c["name"]: c.get("sense", "<=") for c in rows}
+    return {c["name"]: c.get("sense", "<=") for c in R.baseline.baseline.constraints_verified}
 
 
 def margin(value: float | None, limit: float | None, sense: str) -> float | None:
@@ -46,8 +45,9 @@ def answer_section(R: RunRecords) -> Section:
     else:
         v = (rec.get("objective") or {}).get("verified")
         change = f" ({(v / base_v - 1):+.0%} against the baseline's {base_v:.4g})" if v is not None and base_v else ""
+        met = "yes" if all(c["satisfied"] for c in rec["constraints"]) else "NO"
         blocks.append(f"Recommended: ring {rec.get('label') or '-'}, from round {_round(s)}; verified {obj_name} "
-                      f"{v:.4g}{change}; every limit met: {'yes' if all(c['satisfied'] for c in rec['constraints']) else 'NO'}. "
+                      f"{v:.4g}{change}; every limit met: {met}. "
                       f"The design file is {R.path.name}/recommended.toml.")
     rows = []
     for key, label in WHO:
@@ -105,7 +105,8 @@ def comparison_figure(designs: dict[str, Any], senses: dict[str, str], obj_name:
         a1.bar(i, o.get("verified") or np.nan, color=colours[k], alpha=0.85)
         if o.get("predicted") is not None:
             a1.errorbar(i, o["predicted"], yerr=2 * (o.get("predicted_std") or 0.0), fmt="o", color="k", ms=3, lw=0.8)
-    a1.set_xticks(range(len(keys)), [labels[k].split(" (")[0] for k in keys], fontsize=6.5, rotation=15)
+    short = {"baseline": "baseline", "best_material": "best material", "recommended": "recommended"}
+    a1.set_xticks(range(len(keys)), [short[k] for k in keys], fontsize=6.5)
     a1.set_ylabel(f"{obj_name} (-)", fontsize=7)
     names = [c["name"] for c in designs[keys[0]]["constraints"] if c["name"] != "buildable"]
     w = 0.8 / len(keys)

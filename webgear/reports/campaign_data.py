@@ -17,6 +17,7 @@ from typing import Any
 
 from webgear.optimize.report_records import DesignRecord, ProblemTables, SobolRecord, stored
 from webgear.optimize.specs import CampaignSpec
+from webgear.optimize.stage_records import BaselineRecord, VerificationRecord
 from webgear.physics.errors import InputError, Problem
 from webgear.physics.fileio import read_json, read_parquet
 
@@ -32,8 +33,8 @@ class RunRecords:
     manifest: dict[str, Any]
     saved: dict[str, Any]          # campaign.json: {"spec" (the CampaignSpec), "quick", "from_scratch"}
     spec: CampaignSpec
-    baseline: dict[str, Any]
-    rounds: list[dict[str, Any]]   # verification/rK.json, in round order
+    baseline: BaselineRecord       # baseline.json
+    rounds: list[VerificationRecord]   # verification/rK.json, in round order
     summary: dict[str, Any] | None
     tables: ProblemTables | None
     sobol: SobolRecord | None
@@ -74,11 +75,12 @@ def load_run(run_dir: Any) -> RunRecords:
     if not (path / "baseline.json").is_file():
         raise InputError(Problem("run_dir", str(path), "holds a campaign that has not passed its baseline stage: "
                                  "finish it with 'webgear campaign run --resume'"))
-    rounds = [_json(f) for f in sorted((path / "verification").glob("r*.json"), key=lambda f: int(f.stem[1:]))]
+    rounds = [VerificationRecord.from_dict(_json(f))
+              for f in sorted((path / "verification").glob("r*.json"), key=lambda f: int(f.stem[1:]))]
     summary = _json(path / "summary.json") if (path / "summary.json").is_file() else None
     vp = path / "verified_points.parquet"
     return RunRecords(path=path, manifest=manifest, saved=saved, spec=saved["spec"],
-                      baseline=_json(path / "baseline.json"), rounds=rounds, summary=summary,
+                      baseline=BaselineRecord.from_dict(_json(path / "baseline.json")), rounds=rounds, summary=summary,
                       tables=stored(path, manifest, "report-problem"), sobol=stored(path, manifest, "report-sobol"),
                       design=stored(path, manifest, "report-design"),
                       verified_points=read_parquet(vp, "run_dir") if vp.is_file() else None)

@@ -5,6 +5,8 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
+from webgear.optimize.stage_records import Candidate, VerificationRecord
+
 from .campaign_data import MAKE_IT, RunRecords
 from .document import Code, Figure, Section, Table
 
@@ -18,11 +20,11 @@ def _pm(mean: Any, std: Any) -> str:
     return f"{mean:.4g}" + (f" +- {std:.2g}" if std is not None else "")
 
 
-def _quantity_rows(label: str, cand: dict[str, Any]) -> list[list[Any]]:
+def _quantity_rows(label: str, cand: Candidate) -> list[list[Any]]:
     rows = []
-    for q in cand.get("quantities", []):
+    for q in cand.quantities:
         unit = QUANTITY_UNITS.get(q["quantity"], "-")
-        rows.append([label, cand.get("trial"), cand["params"].get("ring.material", ""), f"{q['quantity']} ({unit})",
+        rows.append([label, cand.trial, cand.label, f"{q['quantity']} ({unit})",
                      q["kind"], _pm(q.get("predicted"), q.get("predicted_std")), q.get("verified"),
                      (f"{q['sense']} {q['limit']:g}" if q.get("limit") is not None else "minimise"),
                      q.get("satisfied_verified"), q.get("disagrees")])
@@ -33,18 +35,18 @@ HEAD = ["candidate", "trial", "ring", "quantity (unit)", "kind", "predicted +- s
         "met (verified)", "disagrees"]
 
 
-def _ranking_table(rnd: dict[str, Any]) -> Table:
+def _ranking_table(rnd: VerificationRecord) -> Table:
     """The round's ranking on the harmonic tier (``[budget] rank_pool``): the pool in search order,
     with each candidate's objective on both tiers and, for the chosen, the verified one."""
-    rk = rnd["ranking"]
-    verified = {repr(sorted(c["params"].items())): c.get("objective_verified") for c in rnd["candidates"]}
+    rk = rnd.ranking or {}
+    verified = {repr(sorted(c.params.items())): c.objective_verified for c in rnd.candidates}
     rows = [[c["search_rank"], c["params"].get("ring.material", ""), c["objective_search"],
              _pm(c["objective_harmonic"], c.get("objective_harmonic_std")), c["trusted"], c["feasible_harmonic"],
              c["chosen"], verified.get(repr(sorted(c["params"].items()))) if c["chosen"] else None]
             for c in rk["candidates"]]
     return Table(["search rank (-)", "ring (-)", "objective, search (-)", "objective, harmonic tier +- std (-)",
                   "trusted (-)", "feasible (-)", "verified next (-)", "objective, verified (-)"], rows,
-                 f"Round {rnd['round']}: the {rk['pool']} best distinct candidates of the search re-ranked on the "
+                 f"Round {rnd.round}: the {rk['pool']} best distinct candidates of the search re-ranked on the "
                  f"response surrogate's harmonic tier ({rk['trusted']} trusted in every scenario; "
                  f"{rk.get('seconds', 0):.1f} s); its best {rk['top_k']} trusted and feasible ones were verified.",
                  digits=4)
@@ -77,22 +79,22 @@ def verification_section(R: RunRecords) -> Section:
         f"value lies outside the prediction +- {R.spec.verification.z:g} std (plus the learned bearing's measured "
         "effect)."]
     base = R.baseline
-    rows = _quantity_rows("baseline", base["baseline"])
-    if base.get("best_material"):
-        rows += _quantity_rows("base geometry, best material", base["best_material"])
+    rows = _quantity_rows("baseline", base.baseline)
+    if base.best_material is not None:
+        rows += _quantity_rows("base geometry, best material", base.best_material)
     blocks.append(Table(HEAD, rows, "The baseline: the base design, and the base geometry with the catalogue material "
                                     "the surrogate predicts best.", digits=4))
     for rnd in R.rounds:
-        if rnd.get("ranking"):
+        if rnd.ranking:
             blocks.append(_ranking_table(rnd))
-            quality = _ranking_quality(rnd["ranking"])
+            quality = _ranking_quality(rnd.ranking)
             if quality is not None:
                 blocks.append(quality)
         rows = []
-        for c in rnd["candidates"]:
-            rows += _quantity_rows(f"r{rnd['round']} #{c['candidate']}", c)
-        blocks.append(Table(HEAD, rows, f"Round {rnd['round']}: {len(rnd['candidates'])} candidates, verified in "
-                                        f"{rnd.get('seconds', 0):.1f} s.", digits=4))
+        for c in rnd.candidates:
+            rows += _quantity_rows(f"r{rnd.round} #{c.candidate}", c)
+        blocks.append(Table(HEAD, rows, f"Round {rnd.round}: {len(rnd.candidates)} candidates, verified in "
+                                        f"{rnd.seconds:.1f} s.", digits=4))
     rounds = (R.summary or {}).get("rounds", [])
     stages = R.manifest.get("stages", {})
     ref = [[f"r{r['round']}", r.get("stopped", "")] for r in rounds]

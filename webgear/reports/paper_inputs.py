@@ -30,4 +30,5 @@ def missing_paragraph(names: list[str]) -> str:
     cmds = "; ".join(DEMO_SWEEPS[n].command for n in names)
     what = ", ".join(f"demo/{n}.csv" for n in names)
     return (f"Not shown: {what} {'is' if len(names) == 1 else 'are'} missing. `make demo` writes "
-            f"{'it' if len(names) == 1 else 'them'}, or run: {cmds} (or build this report with 'webgear report paper --run-missing').")
+            f"{'it' if len(names) == 1 else 'them'}, or run: {cmds} (or build this report with "
+            "'webgear report paper --run-missing').")
