@@ -72,6 +72,14 @@ def test_a_runs_files_read_back_to_records_that_write_the_same_json(campaign_run
     assert json.dumps(S.SearchRecord.from_dict(m["search-r0"]["info"]).to_dict()) == json.dumps(m["search-r0"]["info"])
     fin = S.RecommendationRecord.from_dict({**m["finish"]["info"], "summary": campaign_run.summary})
     assert fin.info() == m["finish"]["info"] and fin.status == campaign_run.status
+    # each stage's record loads from the folder alone
+    assert S.BaselineRecord.load(run) == rec == S.BaselineRecord.from_dict(m["baseline"]["info"])
+    assert S.SurrogateRecord.load(run).source == "shipped" and S.SearchRecord.load(run, 0).trials == 256
+    assert [t.round for t in S.VerificationRecord.load_all(run)] == [0]
+    assert S.VerificationRecord.load(run, 0) == S.VerificationRecord.load_all(run)[0]
+    loaded = S.RecommendationRecord.load(run)
+    assert loaded.status == "complete" and loaded.recommended == "recommended.toml"
+    assert loaded.summary["recommended"]["objective"] == campaign_run.summary["recommended"]["objective"]
     # the recommendation is the best verified feasible candidate of the rounds
     best = None
     for f in sorted((run / "verification").glob("r*.json")):

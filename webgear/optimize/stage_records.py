@@ -19,10 +19,25 @@ and a new run's files are the same bytes as before.
 
 from __future__ import annotations
 
+import os
 from dataclasses import dataclass, field, fields
+from pathlib import Path
 from typing import Any, Mapping
 
 Json = dict[str, Any]
+Folder = str | os.PathLike[str]
+
+FIX = "delete it and run the campaign again with --resume"
+"""How a run's own damaged file is made again."""
+
+
+def _read(run_dir: Folder, name: str) -> Any:
+    from webgear.physics.fileio import read_json
+    return read_json(Path(run_dir) / name, "run_dir", FIX)
+
+
+def _stage_info(run_dir: Folder, stage: str) -> Json:
+    return ((_read(run_dir, "manifest.json").get("stages") or {}).get(stage) or {}).get("info") or {}
 
 
 def _opt(x: Any) -> float | None:
@@ -53,6 +68,11 @@ class SurrogateRecord:
     def from_dict(cls, d: Mapping[str, Any]) -> SurrogateRecord:
         return cls(str(d["source"]), str(d.get("why", "")), dict(d.get("quality") or {}), d.get("file"),
                    d.get("points"), d.get("candidates"), tuple(d.get("active_points") or ()))
+
+    @classmethod
+    def load(cls, run_dir: Folder) -> SurrogateRecord:
+        """The surrogate stage of the run in ``run_dir`` (its manifest)."""
+        return cls.from_dict(_stage_info(run_dir, "surrogate"))
 
 
 @dataclass(frozen=True)
@@ -127,6 +147,17 @@ class VerificationRecord:
         return cls(int(d["round"]), str(d.get("bearing", "")), d.get("settings") or {}, float(d.get("seconds", 0.0)),
                    d.get("effect"), tuple(Candidate.from_dict(c) for c in d["candidates"]), d.get("ranking"))
 
+    @classmethod
+    def load(cls, run_dir: Folder, r: int) -> VerificationRecord:
+        """Round ``r``'s verification of the run in ``run_dir`` (verification/rK.json)."""
+        return cls.from_dict(_read(run_dir, f"verification/r{r}.json"))
+
+    @classmethod
+    def load_all(cls, run_dir: Folder) -> list[VerificationRecord]:
+        """Every round's verification of the run in ``run_dir``, in round order."""
+        files = sorted((Path(run_dir) / "verification").glob("r*.json"), key=lambda f: int(f.stem[1:]))
+        return [cls.load(run_dir, int(f.stem[1:])) for f in files]
+
     @property
     def needs_refinement(self) -> bool:
         """A candidate disagreed with its prediction, or verified infeasible."""
@@ -152,6 +183,11 @@ class BaselineRecord:
         return cls(Candidate.from_dict(d["baseline"]), None if bm is None else Candidate.from_dict(bm),
                    d.get("bearing_effect"))
 
+    @classmethod
+    def load(cls, run_dir: Folder) -> BaselineRecord:
+        """The baseline stage of the run in ``run_dir`` (baseline.json)."""
+        return cls.from_dict(_read(run_dir, "baseline.json"))
+
 
 @dataclass(frozen=True)
 class SearchRecord:
@@ -168,6 +204,11 @@ class SearchRecord:
     @classmethod
     def from_dict(cls, d: Mapping[str, Any]) -> SearchRecord:
         return cls(str(d["study"]), int(d["trials"]), d.get("best"))
+
+    @classmethod
+    def load(cls, run_dir: Folder, r: int) -> SearchRecord:
+        """Round ``r``'s search stage of the run in ``run_dir`` (its manifest)."""
+        return cls.from_dict(_stage_info(run_dir, f"search-r{r}"))
 
 
 @dataclass(frozen=True)
@@ -213,6 +254,11 @@ class RecommendationRecord:
     @classmethod
     def from_dict(cls, d: Mapping[str, Any]) -> RecommendationRecord:
         return cls(str(d["status"]), d.get("recommended"), dict(d.get("summary") or {}))
+
+    @classmethod
+    def load(cls, run_dir: Folder) -> RecommendationRecord:
+        """The finish stage of the run in ``run_dir`` (its manifest and summary.json)."""
+        return cls.from_dict({**_stage_info(run_dir, "finish"), "summary": _read(run_dir, "summary.json")})
 
     def info(self) -> Json:
         """The finish stage's manifest info."""

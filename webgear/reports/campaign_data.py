@@ -75,12 +75,11 @@ def load_run(run_dir: Any) -> RunRecords:
     if not (path / "baseline.json").is_file():
         raise InputError(Problem("run_dir", str(path), "holds a campaign that has not passed its baseline stage: "
                                  "finish it with 'webgear campaign run --resume'"))
-    rounds = [VerificationRecord.from_dict(_json(f))
-              for f in sorted((path / "verification").glob("r*.json"), key=lambda f: int(f.stem[1:]))]
+    rounds = VerificationRecord.load_all(path)
     summary = _json(path / "summary.json") if (path / "summary.json").is_file() else None
     vp = path / "verified_points.parquet"
     return RunRecords(path=path, manifest=manifest, saved=saved, spec=saved["spec"],
-                      baseline=BaselineRecord.from_dict(_json(path / "baseline.json")), rounds=rounds, summary=summary,
+                      baseline=BaselineRecord.load(path), rounds=rounds, summary=summary,
                       tables=stored(path, manifest, "report-problem"), sobol=stored(path, manifest, "report-sobol"),
                       design=stored(path, manifest, "report-design"),
                       verified_points=read_parquet(vp, "run_dir") if vp.is_file() else None)
