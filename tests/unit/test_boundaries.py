@@ -152,3 +152,25 @@ def test_the_solver_rule_sees_a_counter_example(tmp_path):
                   "from webgear.optimize.report_records import stored\nimport webgear.physics.errors\n"
                   "from webgear.physics.studies import DEMO_SWEEPS\n", encoding="utf-8")
     assert _solver_hits(_imported(ok)) == []
+
+
+def _private_imports(path: Path) -> list[str]:
+    """``from M import _x`` of a webgear module (relative or absolute): a private name used
+    outside the module that owns it."""
+    out = []
+    for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+        if isinstance(node, ast.ImportFrom) and (node.level > 0 or (node.module or "").startswith("webgear")):
+            out += [f"{'.' * node.level}{node.module or ''}.{a.name}" for a in node.names
+                    if a.name.startswith("_") and not a.name.startswith("__")]
+    return out
+
+
+@pytest.mark.parametrize("package", ["optimize", "reports"])
+def test_no_private_name_is_imported_across_modules(package, tmp_path):
+    files = list((PKG / package).rglob("*.py"))
+    bad = {str(f.relative_to(ROOT)): hits for f in files if (hits := _private_imports(f))}
+    assert not bad, f"private names imported from another module (make them public where shared): {bad}"
+    example = tmp_path / "x.py"
+    example.write_text("from .results import _plain\nfrom webgear.optimize.select import pareto_order\n"
+                       "from __future__ import annotations\n", encoding="utf-8")
+    assert _private_imports(example) == [".results._plain"]

@@ -9,6 +9,7 @@ The tests check the report against whatever CSVs are there, so a regenerated set
 from __future__ import annotations
 
 import io
+import re
 import shlex
 from pathlib import Path
 
@@ -19,8 +20,8 @@ from numpy.testing import assert_allclose
 from webgear.physics.dynamics.sweep import SEED_TABLE3
 from webgear.reports import paper_claims as pc
 from webgear.reports.document import Figure, Section, Table
-from webgear.reports.paper import paper_report
 from webgear.physics.studies import BEARING_SWEEP, DEMO_SWEEPS, make_csv, make_missing
+from webgear.reports.paper import paper_report
 from webgear.reports.paper_data import read_csv
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -204,3 +205,34 @@ def test_run_missing_computes_every_demo_csv(tmp_path):
     assert d.provenance["missing_csvs"] == "none"
     assert set(d.provenance["computed_csvs"].split(", ")) == set(DEMO_SWEEPS)
     assert all(any(isinstance(b, Figure) for b in _section(d, s).blocks) for s in pc.STUDIES)
+
+
+def test_cli_run_missing_computes_only_the_missing_csv_then_renders(tmp_path):
+    """``webgear report paper --demo-dir DIR --run-missing``: the study (webgear.physics.studies)
+    makes the one CSV DIR lacks, the stored demo's values (to 1e-9: the Reynolds solver's last
+    digits differ between machines), and the report names it as computed; without the flag nothing
+    is computed."""
+    import shutil
+    from contextlib import redirect_stdout
+
+    from webgear.cli.main import main
+    demo = tmp_path / "demo"
+    shutil.copytree(DEMO, demo)
+    (demo / "bearing_sweep.csv").unlink()
+    with redirect_stdout(io.StringIO()):
+        assert main(["report", "paper", "--demo-dir", str(demo), "--out", str(tmp_path / "a.html")]) == 0
+    assert not (demo / "bearing_sweep.csv").exists()
+    assert "demo/bearing_sweep.csv is missing" in (tmp_path / "a.html").read_text(encoding="utf-8")
+    with redirect_stdout(io.StringIO()):
+        assert main(["report", "paper", "--demo-dir", str(demo), "--run-missing",
+                     "--out", str(tmp_path / "b.html")]) == 0
+    got, want = read_csv(demo / "bearing_sweep.csv"), read_csv(DEMO / "bearing_sweep.csv")
+    assert list(got) == list(want)
+    for k in got:
+        if isinstance(want[k][0], str):
+            assert got[k] == want[k], k
+        else:
+            assert_allclose(got[k], want[k], rtol=1e-9, equal_nan=True, err_msg=k)
+    html = (tmp_path / "b.html").read_text(encoding="utf-8")
+    assert "is missing" not in html
+    assert re.search(r"computed_csvs</td>\s*<td>bearing_sweep<", html)

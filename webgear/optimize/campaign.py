@@ -23,6 +23,13 @@ Stages (each recorded in the run folder's manifest, resumed where it stopped; se
 6. ``finish``: the best verified feasible design as ``recommended.toml`` (with the base design's
    nominal errors) and ``summary.json``.
 
+What the stages hand each other are frozen, typed records (``webgear.optimize.stage_records``:
+``SurrogateRecord``, ``BaselineRecord``, ``SearchRecord``, ``VerificationRecord`` of ``Candidate``s,
+``Incumbent``, ``RecommendationRecord``), written to and read back from the run folder with
+``to_dict`` / ``from_dict`` in the files' existing JSON. What a report needs beyond these (the
+problem's tables, Sobol' indices, full-model series) is not computed here: ``webgear report
+campaign`` computes it (``webgear.optimize.report_data``).
+
 Determinism: the sampler is re-created before every batch with a seed derived from the campaign
 seed, the round and the number of complete trials, so a run interrupted at any point and resumed
 asks the same trials as an uninterrupted one (trials left RUNNING by the interrupted process are
