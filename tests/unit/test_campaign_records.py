@@ -86,3 +86,22 @@ def test_a_runs_files_read_back_to_records_that_write_the_same_json(campaign_run
         best = S.better(best, S.VerificationRecord.from_dict(json.loads(f.read_text())))
     assert best.objective == campaign_run.summary["recommended"]["objective"]["verified"]
     assert dict(best.params) == campaign_run.summary["recommended"]["params"]
+
+
+def test_a_round_is_a_list_of_stages_each_read_back_from_the_folder(campaign_run):
+    """``campaign_stages``: a round is its search then its verification; a done stage's record
+    loads from the run folder alone (what ``Runner.run_or_load`` returns on --resume), and reading
+    writes nothing."""
+    from webgear.optimize.campaign_stages import SearchStage, VerifyStage, round_stages
+    from webgear.optimize.runfolder import RunFolder
+    run = campaign_run.run_dir
+    assert round_stages(1) == (SearchStage(1), VerifyStage(1))
+    assert [s.name for s in round_stages(1)] == ["search-r1", "verify-r1"]
+    before = (run / "manifest.json").read_bytes()
+    folder = RunFolder(run, json.loads(before)["campaign_digest"], resume=True)
+    search, verify = round_stages(0)
+    assert folder.done(search.name) and folder.done(verify.name)
+    assert search.load(folder) == S.SearchRecord.load(run, 0)
+    assert search.load(folder).study == "located-r0"
+    assert verify.load(folder) == S.VerificationRecord.load(run, 0)
+    assert (run / "manifest.json").read_bytes() == before

@@ -23,12 +23,9 @@ Stages (each recorded in the run folder's manifest, resumed where it stopped; se
 6. ``finish``: the best verified feasible design as ``recommended.toml`` (with the base design's
    nominal errors) and ``summary.json``.
 
-What the stages hand each other are frozen, typed records (``webgear.optimize.stage_records``:
-``SurrogateRecord``, ``BaselineRecord``, ``SearchRecord``, ``VerificationRecord`` of ``Candidate``s,
-``Incumbent``, ``RecommendationRecord``), written to and read back from the run folder with
-``to_dict`` / ``from_dict`` in the files' existing JSON. What a report needs beyond these (the
-problem's tables, Sobol' indices, full-model series) is not computed here: ``webgear report
-campaign`` computes it (``webgear.optimize.report_data``).
+The stages hand each other frozen, typed records (``webgear.optimize.stage_records``); a round is
+a list of stages, each run or read back (``webgear.optimize.campaign_stages``). What a report
+needs beyond them is ``webgear report campaign``'s (``webgear.optimize.report_data``).
 
 Determinism: the sampler is re-created before every batch with a seed derived from the campaign
 seed, the round and the number of complete trials, so a run interrupted at any point and resumed
@@ -52,6 +49,7 @@ from webgear.physics.fileio import read_json
 from .campaign_parts import (EpochBar, TrialBar, best_trial, complete_trials, feasible_mask, quality_head, search_of,
                              shown_storage, space_spec_of, verification_table, warn_missed_targets)
 from .campaign_points import add_verified_points, write_verification_csv
+from .campaign_stages import RoundContext, SearchStage, Stage, VerifyStage, round_stages
 from .config import constrained
 from .runfolder import RunFolder
 from .specs import CampaignSpec
@@ -229,8 +227,8 @@ class Runner:
         best: Incumbent | None = None
         frames_note: list[dict[str, Any]] = []
         for r in range(self.spec.budget.refine_rounds + 1):
-            study = self.search_stage(r, problem, surrogate)
-            table = self.verify_stage(r, problem, surrogate, study)
+            ctx = RoundContext(r, problem, surrogate)
+            table = [self.run_or_load(st, ctx) for st in round_stages(r)][-1]   # search-rK, then verify-rK
             prev = best
             best = better(best, table)
             improved = prev is None or (best is not None and prev.objective - best.objective
@@ -350,15 +348,27 @@ class Runner:
     def study_name(self, r: int) -> str:
         return f"{self.spec.name}-r{r}"
 
-    def search_stage(self, r: int, problem: SearchProblem, surrogate: ResponseSurrogate) -> Study:
+    def run_or_load(self, st: Stage, ctx: RoundContext) -> Any:
+        """The stage's record: read back when it is done, else made (``campaign_stages``)."""
+        return st.load(self.folder) if self.folder.done(st.name) else st.run(self, ctx)
+
+    def open_study(self, r: int) -> Study:
+        """Round ``r``'s search study, from the campaign's storage."""
         import optuna
+        return optuna.load_study(study_name=self.study_name(r), storage=self.storage())
+
+    def search_stage(self, r: int, problem: SearchProblem, surrogate: ResponseSurrogate) -> Study:
+        """Round ``r``'s search (``SearchStage``), run or read back; its study."""
+        ctx = RoundContext(r, problem, surrogate)
+        self.run_or_load(SearchStage(r), ctx)
+        return ctx.study if ctx.study is not None else self.open_study(r)
+
+    def run_search(self, r: int, problem: SearchProblem, surrogate: ResponseSurrogate) -> tuple[Study, SearchRecord]:
         from .samplers import make_sampler
         from .search import create_study, make_batch_evaluator
         from .workers import run_trials
         storage = self.storage()
         name = self.study_name(r)
-        if self.folder.done(f"search-r{r}"):
-            return optuna.load_study(study_name=name, storage=storage)
         self._begin(f"search-r{r}")
         study = create_study(self.spec, storage, name, problem)
         evaluate_batch = make_batch_evaluator(problem, surrogate)
@@ -388,9 +398,9 @@ class Runner:
             from .storage import journal_path
             path = journal_path(self.spec.storage, self.folder.path)
             journal = (str(path.relative_to(self.folder.path)),) if self.folder.path in path.parents else ()
-        self._end(SearchRecord(name, complete_trials(study), best_trial(study)).to_dict(), kept=journal)
-        return study
-
+        record = SearchRecord(name, complete_trials(study), best_trial(study))
+        self._end(record.to_dict(), kept=journal)
+        return study, record
 
     # --- stage 2: the baseline ---------------------------------------------------------------
     def baseline_params(self, problem: SearchProblem) -> dict[str, Any]:
@@ -442,9 +452,12 @@ class Runner:
 
     def verify_stage(self, r: int, problem: SearchProblem, surrogate: ResponseSurrogate,
                      study: Study) -> VerificationRecord:
+        """Round ``r``'s verification (``VerifyStage``), run or read back."""
+        return self.run_or_load(VerifyStage(r), RoundContext(r, problem, surrogate, study))
+
+    def run_verify(self, r: int, problem: SearchProblem, surrogate: ResponseSurrogate,
+                   study: Study) -> VerificationRecord:
         path = self.folder.file(f"verification/r{r}.json")
-        if self.folder.done(f"verify-r{r}"):
-            return VerificationRecord.from_dict(read_json(path, "--out"))
         self._begin(f"verify-r{r}")
         from .select import select_candidates
         b = self.spec.budget

@@ -203,7 +203,7 @@ class SearchRecord:
 
     @classmethod
     def from_dict(cls, d: Mapping[str, Any]) -> SearchRecord:
-        return cls(str(d["study"]), int(d["trials"]), d.get("best"))
+        return cls(str(d.get("study", "")), int(d.get("trials", 0)), d.get("best"))
 
     @classmethod
     def load(cls, run_dir: Folder, r: int) -> SearchRecord:

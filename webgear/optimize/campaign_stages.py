@@ -1,0 +1,85 @@
+"""A campaign round as a list of stages: each ``run(runner, ctx) -> Record`` (the work, when the
+stage is not done) and ``load(folder) -> Record`` (the stage's record read back from the run
+folder, when it is). ``Runner.run_or_load`` picks one of the two; the refinement loop of
+``webgear.optimize.campaign`` is a loop over ``round_stages(r)``."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Protocol
+
+from .stage_records import SearchRecord, VerificationRecord
+
+if TYPE_CHECKING:
+    from optuna import Study
+
+    from webgear.surrogates.response import ResponseSurrogate
+
+    from .campaign import Runner
+    from .problem import SearchProblem
+    from .runfolder import RunFolder
+
+
+@dataclass
+class RoundContext:
+    """What the stages of one round share: the round, its search problem (a trust region after
+    round 0), its surrogate, and the round's study once the search has opened it."""
+
+    r: int
+    problem: SearchProblem
+    surrogate: ResponseSurrogate
+    study: Study | None = None
+
+
+class Stage(Protocol):
+    """One stage of a round (see the module docstring)."""
+
+    @property
+    def name(self) -> str: ...
+
+    def run(self, runner: Runner, ctx: RoundContext) -> SearchRecord | VerificationRecord: ...
+
+    def load(self, folder: RunFolder) -> SearchRecord | VerificationRecord: ...
+
+
+@dataclass(frozen=True)
+class SearchStage:
+    """``search-rK``: the optuna study on the surrogate (``Runner.run_search``)."""
+
+    r: int
+
+    @property
+    def name(self) -> str:
+        return f"search-r{self.r}"
+
+    def run(self, runner: Runner, ctx: RoundContext) -> SearchRecord:
+        ctx.study, record = runner.run_search(self.r, ctx.problem, ctx.surrogate)
+        return record
+
+    def load(self, folder: RunFolder) -> SearchRecord:
+        return SearchRecord.from_dict(folder.info(self.name))
+
+
+@dataclass(frozen=True)
+class VerifyStage:
+    """``verify-rK``: the round's best candidates on the full model (``Runner.run_verify``)."""
+
+    r: int
+
+    @property
+    def name(self) -> str:
+        return f"verify-r{self.r}"
+
+    def run(self, runner: Runner, ctx: RoundContext) -> VerificationRecord:
+        if ctx.study is None:
+            ctx.study = runner.open_study(self.r)
+        return runner.run_verify(self.r, ctx.problem, ctx.surrogate, ctx.study)
+
+    def load(self, folder: RunFolder) -> VerificationRecord:
+        from webgear.physics.fileio import read_json
+        return VerificationRecord.from_dict(read_json(folder.file(f"verification/r{self.r}.json"), "--out"))
+
+
+def round_stages(r: int) -> tuple[SearchStage, VerifyStage]:
+    """The stages of round ``r``, in order."""
+    return SearchStage(r), VerifyStage(r)
