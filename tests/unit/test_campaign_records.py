@@ -105,3 +105,12 @@ def test_a_round_is_a_list_of_stages_each_read_back_from_the_folder(campaign_run
     assert search.load(folder).study == "located-r0"
     assert verify.load(folder) == S.VerificationRecord.load(run, 0)
     assert (run / "manifest.json").read_bytes() == before
+
+
+def test_the_baseline_stage_loads_the_record_the_folder_holds(campaign_run):
+    from webgear.optimize.campaign_stages import BaselineStage
+    from webgear.optimize.runfolder import RunFolder
+    run = campaign_run.run_dir
+    folder = RunFolder(run, json.loads((run / "manifest.json").read_text())["campaign_digest"], resume=True)
+    assert BaselineStage().name == "baseline" and folder.done("baseline")
+    assert BaselineStage().load(folder) == S.BaselineRecord.load(run)

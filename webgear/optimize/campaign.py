@@ -49,7 +49,7 @@ from webgear.physics.fileio import read_json
 from .campaign_parts import (EpochBar, TrialBar, best_trial, complete_trials, feasible_mask, quality_head, search_of,
                              shown_storage, space_spec_of, verification_table, warn_missed_targets)
 from .campaign_points import add_verified_points, write_verification_csv
-from .campaign_stages import RoundContext, SearchStage, Stage, VerifyStage, round_stages
+from .campaign_stages import BaselineStage, RoundContext, SearchStage, Stage, VerifyStage, round_stages
 from .config import constrained
 from .runfolder import RunFolder
 from .specs import CampaignSpec
@@ -422,16 +422,17 @@ class Runner:
         return cands[i] if score[i] < float("inf") else None
 
     def baseline_stage(self, problem: SearchProblem, surrogate: ResponseSurrogate) -> BaselineRecord:
-        if not self._begin("baseline"):
-            return BaselineRecord.from_dict(self.folder.info("baseline"))
+        return self.run_or_load(BaselineStage(), RoundContext(-1, problem, surrogate))   # run or read back
+
+    def run_baseline(self, problem: SearchProblem, surrogate: ResponseSurrogate) -> BaselineRecord:
+        self._begin("baseline")
         from .verify import bearing_effect
         base = self.baseline_params(problem)
         mat = self.best_material_params(problem, surrogate)
         cands = [base] + ([mat] if mat is not None and mat != base else [])
         table = self.verify_candidates("baseline", problem, surrogate, cands, -1)
         effect = bearing_effect(problem, problem.design(base), executor_spec=self.spec.executor)
-        rec = BaselineRecord(table.candidates[0], table.candidates[1] if mat is not None and mat != base else None,
-                             effect)
+        rec = BaselineRecord(table.candidates[0], table.candidates[1] if len(table.candidates) > 1 else None, effect)
         write_json(self.folder.file("baseline.json"), rec.to_dict())
         self._end(rec.to_dict(), files=("baseline.json", "verification/baseline.csv"))
         return rec

@@ -1,14 +1,15 @@
-"""A campaign round as a list of stages: each ``run(runner, ctx) -> Record`` (the work, when the
-stage is not done) and ``load(folder) -> Record`` (the stage's record read back from the run
-folder, when it is). ``Runner.run_or_load`` picks one of the two; the refinement loop of
-``webgear.optimize.campaign`` is a loop over ``round_stages(r)``."""
+"""A campaign's stages as objects: each ``run(runner, ctx) -> Record`` (the work, when the stage
+is not done) and ``load(folder) -> Record`` (the stage's record read back from the run folder,
+when it is); ``Runner.run_or_load`` picks one of the two. The baseline is one, and each round is
+the list ``round_stages(r)`` (search, then verification): the refinement loop of
+``webgear.optimize.campaign`` is a loop over them."""
 
 from __future__ import annotations
 
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Protocol
 
-from .stage_records import SearchRecord, VerificationRecord
+from .stage_records import BaselineRecord, SearchRecord, VerificationRecord
 
 if TYPE_CHECKING:
     from optuna import Study
@@ -37,9 +38,25 @@ class Stage(Protocol):
     @property
     def name(self) -> str: ...
 
-    def run(self, runner: Runner, ctx: RoundContext) -> SearchRecord | VerificationRecord: ...
+    def run(self, runner: Runner, ctx: RoundContext) -> BaselineRecord | SearchRecord | VerificationRecord: ...
 
-    def load(self, folder: RunFolder) -> SearchRecord | VerificationRecord: ...
+    def load(self, folder: RunFolder) -> BaselineRecord | SearchRecord | VerificationRecord: ...
+
+
+@dataclass(frozen=True)
+class BaselineStage:
+    """``baseline``: the base design and the best catalogue material on the full model, and the
+    learned bearing's effect (``Runner.run_baseline``); ``ctx.r`` is -1."""
+
+    @property
+    def name(self) -> str:
+        return "baseline"
+
+    def run(self, runner: Runner, ctx: RoundContext) -> BaselineRecord:
+        return runner.run_baseline(ctx.problem, ctx.surrogate)
+
+    def load(self, folder: RunFolder) -> BaselineRecord:
+        return BaselineRecord.from_dict(folder.info(self.name))
 
 
 @dataclass(frozen=True)

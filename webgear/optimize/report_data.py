@@ -304,10 +304,11 @@ def full_series(designs: dict[str, Any]) -> tuple[DesignSeries, ...]:
         f, amp = r.item_spectrum(i)
         keep = f / 1e3 <= SPECTRUM_KHZ
         fk, ak = spectrum_peaks(f[keep] / 1e3, np.asarray(amp)[:, keep])
+        # plain: a value the run could not give is None (JSON null), never NaN
         out.append(DesignSeries(
-            name, str(r.motion[i]), tuple(float(x) for x in r.dlc[i]), tuple(((t[:n] - t[0]) * 1e3).tolist()),
-            tuple(tuple((s[f"mesh_force_{k + 1}_N"][:n] / fs).tolist()) for k in range(2)),
-            tuple(fk.tolist()), tuple(tuple(a.tolist()) for a in ak)))
+            name, str(r.motion[i]), tuple(plain(list(r.dlc[i]))), tuple(plain(list((t[:n] - t[0]) * 1e3))),
+            tuple(tuple(plain(list(s[f"mesh_force_{k + 1}_N"][:n] / fs))) for k in range(2)),
+            tuple(plain(list(fk))), tuple(tuple(plain(list(a))) for a in ak)))
     return tuple(out)
 
 

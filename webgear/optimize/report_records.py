@@ -131,10 +131,10 @@ class SobolRecord:
     (``webgear.optimize.sensitivity.sobol_indices``)."""
 
     names: tuple[str, ...]
-    S1: tuple[float, ...]
-    S1_conf: tuple[float, ...]
-    ST: tuple[float, ...]
-    ST_conf: tuple[float, ...]
+    S1: tuple[float | None, ...]
+    S1_conf: tuple[float | None, ...]
+    ST: tuple[float | None, ...]
+    ST_conf: tuple[float | None, ...]
     n_candidates: int
     n_scenarios: int
     buildable_fraction: float
@@ -163,11 +163,11 @@ class DesignSeries:
 
     name: str
     motion: str
-    dlc: tuple[float, ...]
-    time_ms: tuple[float, ...]
-    force_ratio: tuple[tuple[float, ...], ...]
-    frequency_kHz: tuple[float, ...]
-    amplitude_N: tuple[tuple[float, ...], ...]
+    dlc: tuple[float | None, ...]
+    time_ms: tuple[float | None, ...]
+    force_ratio: tuple[tuple[float | None, ...], ...]
+    frequency_kHz: tuple[float | None, ...]
+    amplitude_N: tuple[tuple[float | None, ...], ...]
 
     def to_dict(self) -> Json:
         return {"name": self.name, "motion": self.motion, "dlc": list(self.dlc), "time_ms": list(self.time_ms),

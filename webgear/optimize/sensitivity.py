@@ -21,6 +21,7 @@ import numpy as np
 
 from .problem import SearchProblem
 from .report_records import SobolRecord
+from .results import plain_number
 
 SOBOL_BASE_POINTS = 256
 """Saltelli base sample N (a power of two): N (D + 2) candidates, each at every band scenario."""
@@ -65,7 +66,8 @@ def sobol_indices(problem: SearchProblem, surrogate: Any, n_base: int = SOBOL_BA
     # the bootstrap's seed: SALib takes 0 for "no seed" (the global generator, another interval
     # each run), so the campaign seed is shifted by one: the same run gives the same intervals
     res = analyze.analyze(salib, y, calc_second_order=False, print_to_console=False, seed=seed + 1)
-    arr = {k: tuple(float(x) for x in np.asarray(res[k])) for k in ("S1", "S1_conf", "ST", "ST_conf")}
+    # an index SALib cannot estimate (a constant objective) is None, never NaN
+    arr = {k: tuple(plain_number(x) for x in np.asarray(res[k])) for k in ("S1", "S1_conf", "ST", "ST_conf")}
     return SobolRecord(names=tuple(names), **arr, n_candidates=len(cands), n_scenarios=len(problem.scenarios),
                        buildable_fraction=float(np.mean(ev.buildable)), feasible_fraction=float(np.mean(ev.feasible)),
                        non_finite=int((~finite).sum()), mean=float(np.mean(y)), std=float(np.std(y)))

@@ -25,7 +25,8 @@ def histories(series: Sequence[DesignSeries]) -> Figure:
     axes = np.atleast_1d(fig.subplots(1, len(series), sharey=True))
     for ax, s in zip(axes, series):
         for k, c in enumerate(_C):
-            ax.plot(_a(s.time_ms), _a(s.force_ratio[k]), color=c, lw=0.6, label=f"half {k + 1}: DLC {s.dlc[k]:.3f}")
+            dlc = "-" if s.dlc[k] is None else f"{s.dlc[k]:.3f}"
+            ax.plot(_a(s.time_ms), _a(s.force_ratio[k]), color=c, lw=0.6, label=f"half {k + 1}: DLC {dlc}")
         ax.set_title(f"{s.name} ({s.motion})", fontsize=8)
         ax.set_xlabel("time in the window (ms)", fontsize=7)
         ax.tick_params(labelsize=6)
