@@ -106,7 +106,7 @@ def comparison_figure(designs: dict[str, Any], senses: dict[str, str], obj_name:
         if o.get("predicted") is not None:
             a1.errorbar(i, o["predicted"], yerr=2 * (o.get("predicted_std") or 0.0), fmt="o", color="k", ms=3, lw=0.8)
     short = {"baseline": "baseline", "best_material": "best material", "recommended": "recommended"}
-    a1.set_xticks(range(len(keys)), [short[k] for k in keys], fontsize=6.5)
+    a1.set_xticks(range(len(keys)), [short[k] for k in keys], fontsize=6.5, rotation=20, ha="right")
     a1.set_ylabel(f"{obj_name} (-)", fontsize=7)
     names = [c["name"] for c in designs[keys[0]]["constraints"] if c["name"] != "buildable"]
     w = 0.8 / len(keys)
