@@ -134,7 +134,7 @@ def test_campaign_report_names_each_section_before_building_it(monkeypatch):
                                 status="complete")
     monkeypatch.setattr(rc, "load_run", lambda d: said.append("read") or run)
     monkeypatch.setattr(rc, "_provenance", lambda R, s: {})
-    names = ["problem_section", "data_section", "surrogate_section", "search_section", "verification_section",
+    names = ["answer_section", "problem_section", "data_section", "surrogate_section", "search_section", "verification_section",
              "recommended_section", "provenance_section"]
     for name in names:
         monkeypatch.setattr(rc, name, lambda *a, _n=name: built.append((_n, len(said))) or _n)
@@ -144,7 +144,7 @@ def test_campaign_report_names_each_section_before_building_it(monkeypatch):
     # each section is announced just before it is built: section i is built after i + 1 lines (and the read)
     assert [n for n, _ in built] == names
     assert [k for _, k in built] == list(range(3, 3 + len(names)))
-    assert "full-model runs" in said[-2] and said[-1] == "the provenance"
+    assert said[2] == "the answer" and said[-2] == "the recommended design" and said[-1] == "the provenance"
 
 
 def test_stage_lines_go_to_stderr_with_the_seconds_since_the_first(capsys, monkeypatch):

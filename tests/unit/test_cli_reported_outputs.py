@@ -125,8 +125,11 @@ def test_lyapunov_is_rounded_or_not_computed(estimated, capsys):
 # --- files written ---------------------------------------------------------------------------------
 
 def _fake_report(monkeypatch):
+    import webgear.optimize.report_data as rd
     import webgear.reports.campaign as rc
     from webgear.reports.document import Document, Section
+    monkeypatch.setattr(rd, "needs_full_model", lambda run: False)
+    monkeypatch.setattr(rd, "report_data", lambda run, **kw: {})   # its files are named in test_report_records
     monkeypatch.setattr(rc, "campaign_report", lambda run, full_model=True, progress=None: Document(
         "campaign", "a report", [Section("s", "section", ["text"])]))
 

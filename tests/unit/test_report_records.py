@@ -9,7 +9,7 @@ from __future__ import annotations
 import io
 import json
 import shutil
-from contextlib import redirect_stdout
+from contextlib import redirect_stderr, redirect_stdout
 
 import pytest
 
@@ -57,15 +57,18 @@ def stored_run(campaign_run, tmp_path_factory):
     from webgear.cli.main import main
     out = tmp_path_factory.mktemp("stored")
     run = shutil.copytree(campaign_run.run_dir, out / "run")
-    buf = io.StringIO()
-    with redirect_stdout(buf):
+    buf, err = io.StringIO(), io.StringIO()
+    with redirect_stdout(buf), redirect_stderr(err):
         assert main(["report", "campaign", str(run), "--json"]) == 0
-    return run, json.loads(buf.getvalue())
+    return run, json.loads(buf.getvalue()), err.getvalue()
 
 
 def test_the_report_stores_its_records_as_stages(stored_run):
     from webgear.optimize.campaign_status import campaign_status
-    run, result = stored_run
+    run, result, err = stored_run
+    # every file the report wrote is named (the records, the manifest, the report)
+    for name in ["report/problem.json", "report/sobol.json", "report/design.json", "manifest.json", "report.html"]:
+        assert f"webgear: wrote {run / name} (" in err, name
     m = json.loads((run / "manifest.json").read_text())
     for stage, (name, record) in RR.REPORT_STAGES.items():
         st = m["stages"][stage]
@@ -99,7 +102,7 @@ def test_a_report_is_rebuilt_from_stored_records_without_any_solver(stored_run, 
     def boom(*a, **k):
         raise AssertionError("a solver was called while rebuilding the report")
 
-    run, first = stored_run
+    run, first, _ = stored_run
     monkeypatch.setattr(webgear.physics.evaluate, "evaluate", boom)
     monkeypatch.setattr(webgear.physics.dynamics.sweep, "sweep", boom)
     monkeypatch.setattr(webgear.optimize.problem.SearchProblem, "from_spec", boom)
@@ -107,10 +110,11 @@ def test_a_report_is_rebuilt_from_stored_records_without_any_solver(stored_run, 
     monkeypatch.setattr(webgear.surrogates.response_io, "load_response", boom)
     monkeypatch.setattr(SALib.analyze.sobol, "analyze", boom)
     before = (run / "manifest.json").read_bytes()
-    buf = io.StringIO()
-    with redirect_stdout(buf):
+    buf, err = io.StringIO(), io.StringIO()
+    with redirect_stdout(buf), redirect_stderr(err):
         assert main(["report", "campaign", str(run), "--json", "--force", "--out", str(tmp_path / "r.html")]) == 0
     again = json.loads(buf.getvalue())
+    assert "(report record)" not in err.getvalue() and "computing" not in err.getvalue()
     assert again["sections"] == first["sections"]
     assert (run / "manifest.json").read_bytes() == before
     html = (tmp_path / "r.html").read_text(encoding="utf-8")

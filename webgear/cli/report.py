@@ -74,7 +74,7 @@ def _campaign(args: argparse.Namespace) -> int:
         note_cold_kernels()
     stage = Stages()
     # what the report shows beyond the run's own files: computed once, stored in the run folder
-    report_data(run, full_model=not args.no_full_model, progress=stage)
+    report_data(run, full_model=not args.no_full_model, progress=stage, on_write=lambda f: wrote(f, "report record"))
     doc = campaign_report(run, full_model=not args.no_full_model, progress=stage)
     stage("writing the HTML" + (" and printing the PDF" if args.pdf else ""))
     return _write(doc, out, args.pdf, args.json, t0)

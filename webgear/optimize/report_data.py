@@ -58,10 +58,13 @@ RING_ROWS = (("torsional stiffness", "torsional_stiffness_Nm_per_rad", 1.0, "N m
 
 
 def report_data(run_dir: str | Path, *, sobol: bool = True, full_model: bool = True,
-                progress: Callable[[str], None] | None = None) -> dict[str, Any]:
+                progress: Callable[[str], None] | None = None,
+                on_write: Callable[[Path], None] | None = None) -> dict[str, Any]:
     """Compute and store in ``run_dir`` the report's records that are missing (see the module
-    docstring); returns stage name -> record of those now stored. ``sobol`` / ``full_model``:
-    False leaves that record out (a later call with True adds it)."""
+    docstring); returns stage name -> record of every record the report can now read (those
+    stored before included). ``sobol`` / ``full_model``: False leaves that record out (a later
+    call with True adds it). ``on_write`` is called with each file written (the record, then
+    the manifest)."""
     from .campaign_status import read_run
     from .runfolder import recover_hint
     say = progress or (lambda what: None)
@@ -81,6 +84,7 @@ def report_data(run_dir: str | Path, *, sobol: bool = True, full_model: bool = T
     wanted = {"report-problem": True, "report-sobol": sobol, "report-design": (path / "recommended.toml").is_file()}
     out: dict[str, Any] = {}
     ctx: dict[str, Any] = {}
+    made: list[Path] = []
     for stage, want in wanted.items():
         if not want:
             continue
@@ -105,7 +109,11 @@ def report_data(run_dir: str | Path, *, sobol: bool = True, full_model: bool = T
         else:
             record = design_record(path, spec, full_model)
         _store(path, manifest, stage, record, t0, started)
+        made.append(path / REPORT_STAGES[stage][0])
         out[stage] = record
+    if on_write is not None and made:
+        for f in made + [path / "manifest.json"]:
+            on_write(f)
     return out
 
 
