@@ -55,6 +55,7 @@ from .runfolder import RunFolder
 from .specs import CampaignSpec
 from .stage_records import (BaselineRecord, Incumbent, RecommendationRecord, SearchRecord, SurrogateRecord,
                             VerificationRecord, better)
+from .storage import StorageNotUsedWarning, warn_unused_env  # noqa: F401 (the CLI's)
 
 if TYPE_CHECKING:
     from optuna import Study
@@ -63,7 +64,6 @@ if TYPE_CHECKING:
 
     from .problem import SearchProblem
     from .verify import VerificationResult
-from .storage import StorageNotUsedWarning, warn_unused_env  # noqa: F401 (the CLI's)
 
 SHIPPED = {"located": "webgear/optimize/campaigns/located.toml"}
 
