@@ -5,7 +5,9 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
-from .campaign_data import RunRecords
+from webgear.optimize.stage_records import Candidate, VerificationRecord
+
+from .campaign_data import MAKE_IT, RunRecords
 from .document import Code, Figure, Section, Table
 
 QUANTITY_UNITS = {"max_windup_deg": "deg", "shear_safety_factor": "-", "ring_fits": "-",
@@ -18,11 +20,11 @@ def _pm(mean: Any, std: Any) -> str:
     return f"{mean:.4g}" + (f" +- {std:.2g}" if std is not None else "")
 
 
-def _quantity_rows(label: str, cand: dict[str, Any]) -> list[list[Any]]:
+def _quantity_rows(label: str, cand: Candidate) -> list[list[Any]]:
     rows = []
-    for q in cand.get("quantities", []):
+    for q in cand.quantities:
         unit = QUANTITY_UNITS.get(q["quantity"], "-")
-        rows.append([label, cand.get("trial"), cand["params"].get("ring.material", ""), f"{q['quantity']} ({unit})",
+        rows.append([label, cand.trial, cand.label, f"{q['quantity']} ({unit})",
                      q["kind"], _pm(q.get("predicted"), q.get("predicted_std")), q.get("verified"),
                      (f"{q['sense']} {q['limit']:g}" if q.get("limit") is not None else "minimise"),
                      q.get("satisfied_verified"), q.get("disagrees")])
@@ -33,18 +35,18 @@ HEAD = ["candidate", "trial", "ring", "quantity (unit)", "kind", "predicted +- s
         "met (verified)", "disagrees"]
 
 
-def _ranking_table(rnd: dict[str, Any]) -> Table:
+def _ranking_table(rnd: VerificationRecord) -> Table:
     """The round's ranking on the harmonic tier (``[budget] rank_pool``): the pool in search order,
     with each candidate's objective on both tiers and, for the chosen, the verified one."""
-    rk = rnd["ranking"]
-    verified = {repr(sorted(c["params"].items())): c.get("objective_verified") for c in rnd["candidates"]}
+    rk = rnd.ranking or {}
+    verified = {repr(sorted(c.params.items())): c.objective_verified for c in rnd.candidates}
     rows = [[c["search_rank"], c["params"].get("ring.material", ""), c["objective_search"],
              _pm(c["objective_harmonic"], c.get("objective_harmonic_std")), c["trusted"], c["feasible_harmonic"],
              c["chosen"], verified.get(repr(sorted(c["params"].items()))) if c["chosen"] else None]
             for c in rk["candidates"]]
     return Table(["search rank (-)", "ring (-)", "objective, search (-)", "objective, harmonic tier +- std (-)",
                   "trusted (-)", "feasible (-)", "verified next (-)", "objective, verified (-)"], rows,
-                 f"Round {rnd['round']}: the {rk['pool']} best distinct candidates of the search re-ranked on the "
+                 f"Round {rnd.round}: the {rk['pool']} best distinct candidates of the search re-ranked on the "
                  f"response surrogate's harmonic tier ({rk['trusted']} trusted in every scenario; "
                  f"{rk.get('seconds', 0):.1f} s); its best {rk['top_k']} trusted and feasible ones were verified.",
                  digits=4)
@@ -77,22 +79,22 @@ def verification_section(R: RunRecords) -> Section:
         f"value lies outside the prediction +- {R.spec.verification.z:g} std (plus the learned bearing's measured "
         "effect)."]
     base = R.baseline
-    rows = _quantity_rows("baseline", base["baseline"])
-    if base.get("best_material"):
-        rows += _quantity_rows("base geometry, best material", base["best_material"])
+    rows = _quantity_rows("baseline", base.baseline)
+    if base.best_material is not None:
+        rows += _quantity_rows("base geometry, best material", base.best_material)
     blocks.append(Table(HEAD, rows, "The baseline: the base design, and the base geometry with the catalogue material "
                                     "the surrogate predicts best.", digits=4))
     for rnd in R.rounds:
-        if rnd.get("ranking"):
+        if rnd.ranking:
             blocks.append(_ranking_table(rnd))
-            quality = _ranking_quality(rnd["ranking"])
+            quality = _ranking_quality(rnd.ranking)
             if quality is not None:
                 blocks.append(quality)
         rows = []
-        for c in rnd["candidates"]:
-            rows += _quantity_rows(f"r{rnd['round']} #{c['candidate']}", c)
-        blocks.append(Table(HEAD, rows, f"Round {rnd['round']}: {len(rnd['candidates'])} candidates, verified in "
-                                        f"{rnd.get('seconds', 0):.1f} s.", digits=4))
+        for c in rnd.candidates:
+            rows += _quantity_rows(f"r{rnd.round} #{c.candidate}", c)
+        blocks.append(Table(HEAD, rows, f"Round {rnd.round}: {len(rnd.candidates)} candidates, verified in "
+                                        f"{rnd.seconds:.1f} s.", digits=4))
     rounds = (R.summary or {}).get("rounds", [])
     stages = R.manifest.get("stages", {})
     ref = [[f"r{r['round']}", r.get("stopped", "")] for r in rounds]
@@ -107,19 +109,18 @@ def verification_section(R: RunRecords) -> Section:
 
 
 def recommended_section(R: RunRecords, full_model: bool) -> Section:
-    from webgear.physics.design import load_design
     from . import campaign_design as D
     rec_file = R.path / "recommended.toml"
     if not rec_file.is_file():
         return Section("recommended", "The recommended design",
                        ["No design verified feasible: the campaign made no recommendation (recommended.toml is "
                         "missing)."])
-    designs = {"baseline": load_design(R.spec.base_design), "recommended": load_design(str(rec_file))}
     s = R.summary or {}
     blocks: list[Any] = [Code(rec_file.read_text(encoding="utf-8"), "recommended.toml (webgear simulate --design "
                                                                      "recommended.toml reproduces its verified values)")]
-    blocks.append(Table(["ring quantity", "unit", "baseline", "recommended"], D.ring_table(designs),
-                        "Derived ring quantities at the design torque (webgear.physics.summary.ring_summary)."))
+    if R.design is not None:
+        blocks.append(Table(["ring quantity", "unit", *R.design.names], [list(r) for r in R.design.ring_rows],
+                            "Derived ring quantities at the design torque (webgear.physics.summary.ring_summary)."))
     rows = []
     for key, unit in (("imbalance", "fraction"), ("dlc", "-"), ("lsc", "-"),
                       ("rms_acceleration_m_per_s2", "m/s^2"), ("contact_loss_fraction", "-"),
@@ -132,18 +133,21 @@ def recommended_section(R: RunRecords, full_model: bool) -> Section:
     blocks.append(Table(["full model at the nominal point", "unit", "baseline", "recommended"], rows,
                         "The full model (default settings, Reynolds bearings) at the design file's operating point "
                         "and nominal errors (summary.json; per half where two values)."))
-    if full_model:
-        names = list(designs)
-        r = D.full_runs(designs)
-        blocks.append(Figure(D.histories(r, names), "DLC time histories of both halves (mesh force over the static "
-                                                    "mesh force), baseline and recommended, full model."))
-        blocks.append(Figure(D.spectra(r, names), "Mesh-force amplitude spectra of both halves."))
-        n0 = designs["baseline"].operating.speed_rpm
-        speeds, sweeps = D.speed_sweeps(designs)
-        blocks.append(Figure(D.sweep_figure(speeds, sweeps, n0),
-                             f"Speed sweep around the operating point ({speeds[0]:.0f}-{speeds[-1]:.0f} rpm, "
-                             f"{len(speeds)} runs per design, full model, Reynolds bearings): DLC, imbalance and the "
-                             "motion label of each run."))
+    if not full_model:
+        return Section("recommended", "The recommended design", blocks)
+    if R.design is None or not R.design.series:
+        blocks.append(f"The designs' full-model histories, spectra and speed sweep are not stored in the run folder: "
+                      f"{MAKE_IT}.")
+        return Section("recommended", "The recommended design", blocks)
+    d = R.design
+    blocks.append(Figure(D.histories(d.series), "DLC time histories of both halves (mesh force over the static "
+                                                "mesh force), baseline and recommended, full model."))
+    blocks.append(Figure(D.spectra(d.series), "Mesh-force amplitude spectra of both halves."))
+    speeds = d.sweeps[0].speeds_rpm
+    blocks.append(Figure(D.sweep_figure(d.sweeps, d.operating_rpm),
+                         f"Speed sweep around the operating point ({speeds[0]:.0f}-{speeds[-1]:.0f} rpm, "
+                         f"{len(speeds)} runs per design, full model, Reynolds bearings): DLC, imbalance and the "
+                         "motion label of each run."))
     return Section("recommended", "The recommended design", blocks)
 
 

@@ -1,0 +1,116 @@
+"""A campaign's stages as objects: each ``run(runner, ctx) -> Record`` (the work, when the stage
+is not done) and ``load(folder) -> Record`` (the stage's record read back from the run folder,
+when it is); ``Runner.run_or_load`` picks one of the two. The baseline is one, and each round is
+the list ``round_stages(r)`` (search, then verification): the refinement loop of
+``webgear.optimize.campaign`` is a loop over them."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Protocol
+
+from .stage_records import BaselineRecord, SearchRecord, VerificationRecord
+
+if TYPE_CHECKING:
+    from optuna import Study
+
+    from webgear.surrogates.response import ResponseSurrogate
+
+    from .problem import SearchProblem
+    from .runfolder import RunFolder
+
+
+class StageRunner(Protocol):
+    """What a stage asks of the campaign's runner (``webgear.optimize.campaign.Runner``): the stages
+    name the runner's work by this protocol, so they do not import the runner that imports them."""
+
+    def run_baseline(self, problem: SearchProblem, surrogate: ResponseSurrogate) -> BaselineRecord: ...
+
+    def run_search(self, r: int, problem: SearchProblem, surrogate: ResponseSurrogate
+                   ) -> tuple[Study, SearchRecord]: ...
+
+    def open_study(self, r: int) -> Study: ...
+
+    def run_verify(self, r: int, problem: SearchProblem, surrogate: ResponseSurrogate,
+                   study: Study) -> VerificationRecord: ...
+
+
+@dataclass
+class RoundContext:
+    """What the stages of one round share: the round, its search problem (a trust region after
+    round 0), its surrogate, and the round's study once the search has opened it."""
+
+    r: int
+    problem: SearchProblem
+    surrogate: ResponseSurrogate
+    study: Study | None = None
+
+
+class Stage(Protocol):
+    """One stage of a round (see the module docstring)."""
+
+    @property
+    def name(self) -> str: ...
+
+    def run(self, runner: StageRunner, ctx: RoundContext) -> BaselineRecord | SearchRecord | VerificationRecord: ...
+
+    def load(self, folder: RunFolder) -> BaselineRecord | SearchRecord | VerificationRecord: ...
+
+
+@dataclass(frozen=True)
+class BaselineStage:
+    """``baseline``: the base design and the best catalogue material on the full model, and the
+    learned bearing's effect (``Runner.run_baseline``); ``ctx.r`` is -1."""
+
+    @property
+    def name(self) -> str:
+        return "baseline"
+
+    def run(self, runner: StageRunner, ctx: RoundContext) -> BaselineRecord:
+        return runner.run_baseline(ctx.problem, ctx.surrogate)
+
+    def load(self, folder: RunFolder) -> BaselineRecord:
+        return BaselineRecord.from_dict(folder.info(self.name))
+
+
+@dataclass(frozen=True)
+class SearchStage:
+    """``search-rK``: the optuna study on the surrogate (``Runner.run_search``)."""
+
+    r: int
+
+    @property
+    def name(self) -> str:
+        return f"search-r{self.r}"
+
+    def run(self, runner: StageRunner, ctx: RoundContext) -> SearchRecord:
+        ctx.study, record = runner.run_search(self.r, ctx.problem, ctx.surrogate)
+        return record
+
+    def load(self, folder: RunFolder) -> SearchRecord:
+        return SearchRecord.from_dict(folder.info(self.name))
+
+
+@dataclass(frozen=True)
+class VerifyStage:
+    """``verify-rK``: the round's best candidates on the full model (``Runner.run_verify``)."""
+
+    r: int
+
+    @property
+    def name(self) -> str:
+        return f"verify-r{self.r}"
+
+    def run(self, runner: StageRunner, ctx: RoundContext) -> VerificationRecord:
+        if ctx.study is None:
+            ctx.study = runner.open_study(self.r)
+        return runner.run_verify(self.r, ctx.problem, ctx.surrogate, ctx.study)
+
+    def load(self, folder: RunFolder) -> VerificationRecord:
+        from webgear.physics.fileio import read_json
+        return VerificationRecord.from_dict(read_json(folder.file(f"verification/r{self.r}.json"), "--out"))
+
+
+def round_stages(r: int) -> tuple[SearchStage, VerifyStage]:
+    """The stages of round ``r``, in order."""
+    return SearchStage(r), VerifyStage(r)
