@@ -458,8 +458,7 @@ def _section_class(cls: type | None, name: str) -> type | None:
     import typing
     if cls is None or not dataclasses.is_dataclass(cls) or name not in {f.name for f in dataclasses.fields(cls)}:
         return None
-    from .schema import _hints
-    tp = _hints(cls)[name]
+    tp = schema.type_hints(cls)[name]
     args = [a for a in typing.get_args(tp) if a is not type(None)] or [tp]
     return args[0] if len(args) == 1 and dataclasses.is_dataclass(args[0]) else None
 

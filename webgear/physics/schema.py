@@ -89,7 +89,7 @@ def nonempty(v: str) -> str | None:
 # --- types ---------------------------------------------------------------------------------
 
 @functools.lru_cache(maxsize=None)
-def _hints(cls: type) -> types.MappingProxyType:
+def type_hints(cls: type) -> types.MappingProxyType:
     """The resolved annotations of a dataclass, read-only and cached: resolving them
     (``typing.get_type_hints``) was a third of the time of building a Design."""
     return types.MappingProxyType(typing.get_type_hints(cls))
@@ -129,7 +129,7 @@ def _type_problem(name: str, value: Any, tp: Any, unit: str) -> tuple[Any, Probl
 def validate(obj: Any) -> None:
     """Type-check and range-check every field of a dataclass instance (from ``__post_init__``)."""
     problems: list[Problem] = []
-    hints = _hints(type(obj))
+    hints = type_hints(type(obj))
     for f in dataclasses.fields(obj):
         value = getattr(obj, f.name)
         tp, optional = _unwrap_optional(hints[f.name])
@@ -180,7 +180,7 @@ def from_dict(cls: type, data: Any, path: str, problems: list[Problem], construc
     if not isinstance(data, dict):
         problems.append(Problem(path or "design", data, f"must be a table [{path}]" if path else "must be a table"))
         return None
-    hints = _hints(cls)
+    hints = type_hints(cls)
     fields = {f.name: f for f in dataclasses.fields(cls)}
     n_before = len(problems)
     for key in data:
