@@ -64,12 +64,15 @@ class BaselineStage:
 
     @property
     def name(self) -> str:
+        """The stage's name in the run folder's manifest."""
         return "baseline"
 
     def run(self, runner: StageRunner, ctx: RoundContext) -> BaselineRecord:
+        """Do the stage's work; its record."""
         return runner.run_baseline(ctx.problem, ctx.surrogate)
 
     def load(self, folder: RunFolder) -> BaselineRecord:
+        """The stage's record read back from the run folder (the stage is done)."""
         return BaselineRecord.from_dict(folder.info(self.name))
 
 
@@ -81,13 +84,16 @@ class SearchStage:
 
     @property
     def name(self) -> str:
+        """The stage's name in the run folder's manifest."""
         return f"search-r{self.r}"
 
     def run(self, runner: StageRunner, ctx: RoundContext) -> SearchRecord:
+        """Do the stage's work; its record."""
         ctx.study, record = runner.run_search(self.r, ctx.problem, ctx.surrogate)
         return record
 
     def load(self, folder: RunFolder) -> SearchRecord:
+        """The stage's record read back from the run folder (the stage is done)."""
         return SearchRecord.from_dict(folder.info(self.name))
 
 
@@ -99,14 +105,17 @@ class VerifyStage:
 
     @property
     def name(self) -> str:
+        """The stage's name in the run folder's manifest."""
         return f"verify-r{self.r}"
 
     def run(self, runner: StageRunner, ctx: RoundContext) -> VerificationRecord:
+        """Do the stage's work; its record."""
         if ctx.study is None:
             ctx.study = runner.open_study(self.r)
         return runner.run_verify(self.r, ctx.problem, ctx.surrogate, ctx.study)
 
     def load(self, folder: RunFolder) -> VerificationRecord:
+        """The stage's record read back from the run folder (the stage is done)."""
         from webgear.physics.fileio import read_json
         return VerificationRecord.from_dict(read_json(folder.file(f"verification/r{self.r}.json"), "--out"))
 

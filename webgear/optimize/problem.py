@@ -33,7 +33,7 @@ import numpy as np
 import optuna
 
 from webgear.physics.errors import InputError, Problem
-from webgear.physics.space import Categorical, Continuous, DesignSpace
+from webgear.physics.space import Categorical, DesignSpace
 
 from .catalogue import MATERIAL_PREFIX, MATERIAL_VAR, build_catalogue, material_columns, material_table, user_materials
 from .config_space import is_uncertain

@@ -40,10 +40,12 @@ class BoundRow:
     unit: str = "-"
 
     def to_dict(self) -> Json:
+        """The record's JSON form (its file in the run folder's report/)."""
         return {f.name: getattr(self, f.name) for f in fields(self)}
 
     @classmethod
     def from_dict(cls, d: Mapping[str, Any]) -> BoundRow:
+        """The record read back from its ``to_dict`` form."""
         return cls(**{f.name: d[f.name] for f in fields(cls) if f.name in d})
 
 
@@ -59,12 +61,14 @@ class TrialRow:
     outcome: str = ""
 
     def to_dict(self) -> Json:
+        """The record's JSON form (its file in the run folder's report/)."""
         return {"number": self.number, "state": self.state,
                 "values": None if self.values is None else list(self.values), "params": dict(self.params),
                 "outcome": self.outcome}
 
     @classmethod
     def from_dict(cls, d: Mapping[str, Any]) -> TrialRow:
+        """The record read back from its ``to_dict`` form."""
         v = d.get("values")
         return cls(int(d["number"]), str(d["state"]), None if v is None else _floats(v), dict(d["params"]),
                    str(d.get("outcome", "")))
@@ -82,12 +86,14 @@ class StudyTable:
     importances_note: str = ""
 
     def to_dict(self) -> Json:
+        """The record's JSON form (its file in the run folder's report/)."""
         return {"name": self.name, "n_objectives": self.n_objectives, "trials": [t.to_dict() for t in self.trials],
                 "importances": None if self.importances is None else dict(self.importances),
                 "importances_note": self.importances_note}
 
     @classmethod
     def from_dict(cls, d: Mapping[str, Any]) -> StudyTable:
+        """The record read back from its ``to_dict`` form."""
         imp = d.get("importances")
         return cls(str(d["name"]), int(d["n_objectives"]), tuple(TrialRow.from_dict(t) for t in d["trials"]),
                    None if imp is None else {str(k): float(v) for k, v in imp.items()},
@@ -109,6 +115,7 @@ class ProblemTables:
     storage_error: str | None = None
 
     def to_dict(self) -> Json:
+        """The record's JSON form (its file in the run folder's report/)."""
         return {"bounds": [b.to_dict() for b in self.bounds], "variables": list(self.variables),
                 "coverage": {k: [list(p) for p in v] for k, v in self.coverage.items()},
                 "datasets": {k: dict(v) for k, v in self.datasets.items()},
@@ -117,6 +124,7 @@ class ProblemTables:
 
     @classmethod
     def from_dict(cls, d: Mapping[str, Any]) -> ProblemTables:
+        """The record read back from its ``to_dict`` form."""
         return cls(tuple(BoundRow.from_dict(b) for b in d["bounds"]), tuple(d["variables"]),
                    {k: tuple(_floats(p) for p in v) for k, v in d["coverage"].items()},
                    {k: {s: int(n) for s, n in v.items()} for k, v in d["datasets"].items()},
@@ -144,11 +152,13 @@ class SobolRecord:
     std: float
 
     def to_dict(self) -> Json:
+        """The record's JSON form (its file in the run folder's report/)."""
         return {f.name: (list(getattr(self, f.name)) if isinstance(getattr(self, f.name), tuple)
                          else getattr(self, f.name)) for f in fields(self)}
 
     @classmethod
     def from_dict(cls, d: Mapping[str, Any]) -> SobolRecord:
+        """The record read back from its ``to_dict`` form."""
         arrays = ("S1", "S1_conf", "ST", "ST_conf")
         return cls(names=tuple(d["names"]), **{k: _floats(d[k]) for k in arrays},
                    **{k: d[k] for k in ("n_candidates", "n_scenarios", "buildable_fraction", "feasible_fraction",
@@ -170,12 +180,14 @@ class DesignSeries:
     amplitude_N: tuple[tuple[float | None, ...], ...]
 
     def to_dict(self) -> Json:
+        """The record's JSON form (its file in the run folder's report/)."""
         return {"name": self.name, "motion": self.motion, "dlc": list(self.dlc), "time_ms": list(self.time_ms),
                 "force_ratio": [list(x) for x in self.force_ratio], "frequency_kHz": list(self.frequency_kHz),
                 "amplitude_N": [list(x) for x in self.amplitude_N]}
 
     @classmethod
     def from_dict(cls, d: Mapping[str, Any]) -> DesignSeries:
+        """The record read back from its ``to_dict`` form."""
         return cls(str(d["name"]), str(d["motion"]), _floats(d["dlc"]), _floats(d["time_ms"]),
                    tuple(_floats(x) for x in d["force_ratio"]), _floats(d["frequency_kHz"]),
                    tuple(_floats(x) for x in d["amplitude_N"]))
@@ -194,12 +206,14 @@ class SpeedSweep:
     failed: tuple[tuple[float, str], ...] = ()
 
     def to_dict(self) -> Json:
+        """The record's JSON form (its file in the run folder's report/)."""
         return {"name": self.name, "speeds_rpm": list(self.speeds_rpm), "dlc": [list(x) for x in self.dlc],
                 "imbalance": list(self.imbalance), "motion": list(self.motion),
                 "failed": [[v, why] for v, why in self.failed]}
 
     @classmethod
     def from_dict(cls, d: Mapping[str, Any]) -> SpeedSweep:
+        """The record read back from its ``to_dict`` form."""
         return cls(str(d["name"]), _floats(d["speeds_rpm"]), tuple(_floats(x) for x in d["dlc"]),
                    _floats(d["imbalance"]), tuple(str(m) for m in d["motion"]),
                    tuple((float(v), str(why)) for v, why in d.get("failed", [])))
@@ -219,12 +233,14 @@ class DesignRecord:
     sweeps: tuple[SpeedSweep, ...] = ()
 
     def to_dict(self) -> Json:
+        """The record's JSON form (its file in the run folder's report/)."""
         return {"names": list(self.names), "ring_rows": [list(r) for r in self.ring_rows],
                 "operating_rpm": self.operating_rpm, "series": [s.to_dict() for s in self.series],
                 "sweeps": [s.to_dict() for s in self.sweeps]}
 
     @classmethod
     def from_dict(cls, d: Mapping[str, Any]) -> DesignRecord:
+        """The record read back from its ``to_dict`` form."""
         return cls(tuple(d["names"]), tuple(tuple(r) for r in d["ring_rows"]), float(d["operating_rpm"]),
                    tuple(DesignSeries.from_dict(s) for s in d.get("series", [])),
                    tuple(SpeedSweep.from_dict(s) for s in d.get("sweeps", [])))

@@ -35,6 +35,7 @@ class Band:
     points: int = 3
 
     def values(self) -> np.ndarray:
+        """The band's ``points`` values from ``low`` to ``high``, evenly spaced."""
         return np.linspace(self.low, self.high, self.points)
 
 
@@ -54,6 +55,7 @@ class ObjectiveSpec:
 
     @property
     def multi(self) -> bool:
+        """Whether the search has two objectives (a secondary one)."""
         return self.secondary is not None
 
 
@@ -79,6 +81,9 @@ class LearnedLimit:
 
 @dataclass(frozen=True)
 class ConstraintsSpec:
+    """The limits a candidate must meet: exact ones (ring stress and wind-up, fit, free spline) at the
+    design torque, learned ones on the surrogate's outputs worst over the bands, and ``k_std`` standard
+    deviations of margin on the learned ones."""
     exact: ExactLimits = field(default_factory=ExactLimits)
     learned: tuple[LearnedLimit, ...] = ()
     k_std: float = 2.0
@@ -100,6 +105,8 @@ class SearchSpec:
 
 @dataclass(frozen=True)
 class Budget:
+    """How much a campaign spends: its full-model points (dataset, active learning, refinement), the
+    surrogate trials per round, the candidates verified, and when the rounds stop."""
     dataset_points: int = 512        # from-scratch dataset size (full-model points)
     active_rounds: int = 0
     active_batch: int = 64
@@ -117,6 +124,7 @@ class Budget:
 
 @dataclass(frozen=True)
 class SamplerSpec:
+    """The optuna sampler (``tpe``, ``gp``, ``nsga2``, ``random``, ``cmaes``) and its options."""
     name: str = "tpe"
     options: dict[str, Any] = field(default_factory=dict)
 
@@ -133,6 +141,7 @@ class StorageSpec:
 
 @dataclass(frozen=True)
 class ExecutorSpec:
+    """Where the full-model points run: in process, a local pool or Dask."""
     kind: str = "process"
     workers: int | None = None
     address: str | None = None       # a Dask scheduler
@@ -140,12 +149,17 @@ class ExecutorSpec:
 
 @dataclass(frozen=True)
 class VerificationSpec:
+    """How the candidates are verified on the full model: the bearing model and the z of the predicted-
+    against-verified check."""
     bearing: str = "reynolds"        # the full model's bearings for verification
     z: float = 2.0                   # disagreement: |verified - predicted| > z std + bearing effect
 
 
 @dataclass(frozen=True)
 class CampaignSpec:
+    """A checked campaign file: the base design, the design space, the objective, constraints and budgets,
+    the sampler, storage, executor and verification (``load_campaign`` makes one; ``to_dict`` is
+    RUN_DIR/campaign.json)."""
     name: str
     base_design: str                 # a shipped design name or a path (resolved against the file)
     space: str                       # a spec name in datasets/specs/ or a path; or "inline"
@@ -164,4 +178,6 @@ class CampaignSpec:
     source: str | None = None        # the campaign file's path
 
     def to_dict(self) -> dict[str, Any]:
+        """The spec as plain data (RUN_DIR/campaign.json; ``campaign_status.spec_from_saved`` reads it
+        back)."""
         return asdict(self)

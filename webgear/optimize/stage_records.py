@@ -58,6 +58,7 @@ class SurrogateRecord:
     active_points: tuple[int, ...] = ()
 
     def to_dict(self) -> Json:
+        """The record's JSON form (what its file in the run folder holds)."""
         if self.source == "shipped":
             return {"source": self.source, "why": self.why, "quality": dict(self.quality)}
         return {"source": self.source, "why": self.why, "file": self.file, "points": self.points,
@@ -66,6 +67,7 @@ class SurrogateRecord:
 
     @classmethod
     def from_dict(cls, d: Mapping[str, Any]) -> SurrogateRecord:
+        """The record read back from its ``to_dict`` form."""
         return cls(str(d["source"]), str(d.get("why", "")), dict(d.get("quality") or {}), d.get("file"),
                    d.get("points"), d.get("candidates"), tuple(d.get("active_points") or ()))
 
@@ -98,6 +100,7 @@ class Candidate:
     quantities: tuple[Mapping[str, Any], ...]
 
     def to_dict(self) -> Json:
+        """The record's JSON form (what its file in the run folder holds)."""
         d = {f.name: getattr(self, f.name) for f in fields(self)}
         for k in ("objectives_verified", "status", "motion"):
             d[k] = list(d[k])
@@ -109,6 +112,7 @@ class Candidate:
 
     @classmethod
     def from_dict(cls, d: Mapping[str, Any]) -> Candidate:
+        """The record read back from its ``to_dict`` form."""
         return cls(int(d["candidate"]), d.get("trial"), dict(d["params"]), _opt(d.get("objective_predicted")),
                    _opt(d.get("objective_std")), _opt(d.get("objective_verified")),
                    tuple(_opt(x) for x in d.get("objectives_verified", [])), bool(d["verified_feasible"]),
@@ -136,6 +140,7 @@ class VerificationRecord:
     ranking: Mapping[str, Any] | None = None
 
     def to_dict(self) -> Json:
+        """The record's JSON form (what its file in the run folder holds)."""
         d = {"round": self.round, "bearing": self.bearing, "settings": self.settings, "seconds": self.seconds,
              "effect": self.effect, "candidates": [c.to_dict() for c in self.candidates]}
         if self.ranking is not None:
@@ -144,6 +149,7 @@ class VerificationRecord:
 
     @classmethod
     def from_dict(cls, d: Mapping[str, Any]) -> VerificationRecord:
+        """The record read back from its ``to_dict`` form."""
         return cls(int(d["round"]), str(d.get("bearing", "")), d.get("settings") or {}, float(d.get("seconds", 0.0)),
                    d.get("effect"), tuple(Candidate.from_dict(c) for c in d["candidates"]), d.get("ranking"))
 
@@ -173,12 +179,14 @@ class BaselineRecord:
     bearing_effect: Mapping[str, Any] | None
 
     def to_dict(self) -> Json:
+        """The record's JSON form (what its file in the run folder holds)."""
         return {"baseline": self.baseline.to_dict(),
                 "best_material": None if self.best_material is None else self.best_material.to_dict(),
                 "bearing_effect": self.bearing_effect}
 
     @classmethod
     def from_dict(cls, d: Mapping[str, Any]) -> BaselineRecord:
+        """The record read back from its ``to_dict`` form."""
         bm = d.get("best_material")
         return cls(Candidate.from_dict(d["baseline"]), None if bm is None else Candidate.from_dict(bm),
                    d.get("bearing_effect"))
@@ -199,10 +207,12 @@ class SearchRecord:
     best: Mapping[str, Any] | None
 
     def to_dict(self) -> Json:
+        """The record's JSON form (what its file in the run folder holds)."""
         return {"study": self.study, "trials": self.trials, "best": None if self.best is None else dict(self.best)}
 
     @classmethod
     def from_dict(cls, d: Mapping[str, Any]) -> SearchRecord:
+        """The record read back from its ``to_dict`` form."""
         return cls(str(d.get("study", "")), int(d.get("trials", 0)), d.get("best"))
 
     @classmethod
@@ -221,11 +231,13 @@ class Incumbent:
     row: Candidate
 
     def to_dict(self) -> Json:
+        """The record's JSON form (what its file in the run folder holds)."""
         return {"objective": self.objective, "params": dict(self.params), "round": self.round,
                 "row": self.row.to_dict()}
 
     @classmethod
     def from_dict(cls, d: Mapping[str, Any]) -> Incumbent:
+        """The record read back from its ``to_dict`` form."""
         return cls(float(d["objective"]), dict(d["params"]), int(d["round"]), Candidate.from_dict(d["row"]))
 
 
@@ -249,10 +261,12 @@ class RecommendationRecord:
     summary: Mapping[str, Any] = field(default_factory=dict)
 
     def to_dict(self) -> Json:
+        """The record's JSON form (what its file in the run folder holds)."""
         return {"status": self.status, "recommended": self.recommended, "summary": dict(self.summary)}
 
     @classmethod
     def from_dict(cls, d: Mapping[str, Any]) -> RecommendationRecord:
+        """The record read back from its ``to_dict`` form."""
         return cls(str(d["status"]), d.get("recommended"), dict(d.get("summary") or {}))
 
     @classmethod
