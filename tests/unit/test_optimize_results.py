@@ -64,6 +64,11 @@ def test_recommended_file_reproduces_through_the_cli(tmp_path, capsys):
     assert main(["simulate", "--design", str(path), "--json"]) == 0
     printed = json.loads(capsys.readouterr().out)
     assert printed.pop("design") == design.meta.name
+    from dataclasses import asdict
+
+    from webgear.physics.dynamics.settings import SolverSettings
+    # the settings the command used: the defaults, with the series it records for itself
+    assert printed.pop("solver_settings") == asdict(SolverSettings(record_series=True))
     _same(printed, json.loads(json.dumps(verified)), rtol=1e-6)
     assert verified["status"] == "ok" and verified["lyapunov_per_s"] is not None  # the default: Lyapunov on
 
