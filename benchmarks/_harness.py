@@ -51,3 +51,13 @@ def write(name: str, payload: dict[str, Any], echo: bool = True) -> Path:
     if echo:
         print(json.dumps(payload, indent=2))
     return path
+
+
+def random_points(space: Any, n: int, seed: int = 0) -> dict[str, Any]:
+    """``n`` uniform points of a design space (its continuous variables from the unit cube on their
+    scales, a uniform level for each categorical one), the same for a seed: the batches the
+    surrogate benchmarks time."""
+    import numpy as np
+    rng = np.random.default_rng(seed)
+    return space.from_unit(rng.random((n, len(space.continuous))),
+                           {v.name: rng.integers(0, len(v.levels), n) for v in space.categorical})

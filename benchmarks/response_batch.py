@@ -25,7 +25,7 @@ import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
-from benchmarks._harness import write  # noqa: E402
+from benchmarks._harness import random_points, write  # noqa: E402
 
 
 def _lapack_solve(a: Any, params: np.ndarray, force: np.ndarray, block: int = 4096) -> np.ndarray:
@@ -107,9 +107,7 @@ def main() -> int:
 
     model = webgear.bundled_response()
     space = model.space
-    rng = np.random.default_rng(0)
-    X = space.from_unit(rng.random((args.n, len(space.continuous))),
-                        {v.name: rng.integers(0, len(v.levels), args.n) for v in space.categorical})
+    X = random_points(space, args.n)
     model.predict_all({k: v[:1000] for k, v in X.items()})  # warm-up: numba's cache, the pools
     load_before = os.getloadavg()
     wall, cpu, p = _timed(lambda: model.predict_all(X), args.repeat)

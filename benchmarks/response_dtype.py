@@ -23,7 +23,7 @@ import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
-from benchmarks._harness import write  # noqa: E402
+from benchmarks._harness import random_points, write  # noqa: E402
 
 
 class Float32Ensemble:
@@ -99,9 +99,7 @@ def main() -> int:
     import webgear
     model = webgear.bundled_response()
     space = model.space
-    rng = np.random.default_rng(0)
-    X = space.from_unit(rng.random((args.n, len(space.continuous))),
-                        {v.name: rng.integers(0, len(v.levels), args.n) for v in space.categorical})
+    X = random_points(space, args.n)
     one = {k: v[:1] for k, v in X.items()}
     nets = {"float64": (model.reg_, model.cls_), "float32": (Float32Ensemble(model.reg_), Float32Ensemble(model.cls_))}
     best = {k: {"batch_s": np.inf, "one_design_s": np.inf} for k in nets}

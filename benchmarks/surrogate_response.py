@@ -30,11 +30,11 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
+from benchmarks._harness import random_points  # noqa: E402
+
 
 def _speed(model, space, n: int = 100_000, repeats: int = 3) -> dict:
-    rng = np.random.default_rng(0)
-    X = space.from_unit(rng.random((n, len(space.continuous))),
-                        {v.name: rng.integers(0, len(v.levels), n) for v in space.categorical})
+    X = random_points(space, n)
     model.predict_all({k: v[:1000] for k, v in X.items()})  # warm-up
     best_wall, best_cpu = np.inf, np.inf
     for _ in range(repeats):
