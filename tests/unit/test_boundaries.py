@@ -244,7 +244,7 @@ def _private_imports(path: Path) -> list[str]:
     return out
 
 
-@pytest.mark.parametrize("package", ["optimize", "reports"])
+@pytest.mark.parametrize("package", ["physics", "surrogates", "optimize", "reports", "cli"])
 def test_no_private_name_is_imported_across_modules(package, tmp_path):
     files = list((PKG / package).rglob("*.py"))
     bad = {str(f.relative_to(ROOT)): hits for f in files if (hits := _private_imports(f))}

@@ -152,11 +152,11 @@ def _mesh_checks(d: Any, outer_diameter_m: np.ndarray | float) -> list[tuple[str
 def _fillet_ok(d: Any, which: str, h_fi: np.ndarray) -> np.ndarray:
     """Sainsot's form [[L, M/2, 0], [M/2, P, 0], [0, 0, P Q]] positive definite at h_fi = r_f / r_clamp
     (``VirtualTooth``'s check, by its eigenvalues in closed form)."""
-    from .mesh.tooth import _SAINSOT
+    from .mesh.tooth import SAINSOT
     theta = _theta_f(d.gear_pair, d.gear_material.E, d.gear_material.nu, which)
     basis = np.stack([np.full_like(h_fi, 1 / theta ** 2), h_fi ** 2, h_fi / theta, np.full_like(h_fi, 1 / theta),
                       h_fi, np.ones_like(h_fi)])
-    Ls, Ms, Ps, Qs = _SAINSOT @ basis
+    Ls, Ms, Ps, Qs = SAINSOT @ basis
     lam_2x2 = 0.5 * (Ls + Ps) - np.hypot(0.5 * (Ls - Ps), 0.5 * Ms)
     return (h_fi > 1.0) & (lam_2x2 > 0) & (Ps * Qs > 0)
 

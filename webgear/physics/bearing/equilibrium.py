@@ -42,7 +42,7 @@ class LightLoad(InputError):
         self.eccentricity, self.sommerfeld = eccentricity, sommerfeld
 
 
-def _scalar(dc: DimensionlessCoefficients) -> DimensionlessCoefficients:
+def scalar_coefficients(dc: DimensionlessCoefficients) -> DimensionlessCoefficients:
     """One point of a (possibly batched) result: scalars and 2 x 2 matrices."""
     return DimensionlessCoefficients(
         ld=np.asarray(dc.ld).reshape(-1)[0], eccentricity=np.asarray(dc.eccentricity).reshape(-1)[0],
@@ -51,7 +51,9 @@ def _scalar(dc: DimensionlessCoefficients) -> DimensionlessCoefficients:
         from_solver=None if dc.from_solver is None else np.asarray(dc.from_solver).reshape(-1)[0])
 
 
-def _slope(dc: DimensionlessCoefficients) -> float:
+def sommerfeld_slope(dc: DimensionlessCoefficients) -> float:
+    """The slope of the Sommerfeld number with the eccentricity ratio that the equilibrium search's
+    Newton steps use, estimated from the dimensionless stiffness at the point (NaN where undefined)."""
     k = np.asarray(dc.K).reshape(2, 2)
     phi = float(dc.attitude_rad)
     r = -k[1, 0] / k[1, 1] if abs(k[1, 1]) > 1e-9 else 0.0
@@ -128,8 +130,8 @@ def equilibrium_eccentricity(model: BearingModel, ld: float, sommerfeld: float, 
     lo, hi = getattr(model, "eccentricity_range", DEFAULT_RANGE)
 
     def evaluate(e: float):
-        dc = _scalar(model.dimensionless(ld, e, cavitation))
-        return float(dc.sommerfeld), _slope(dc), dc
+        dc = scalar_coefficients(model.dimensionless(ld, e, cavitation))
+        return float(dc.sommerfeld), sommerfeld_slope(dc), dc
 
     _, dc = solve_sommerfeld(evaluate, sommerfeld, lo, hi, initial_guess(ld, sommerfeld, lo, hi), rtol)
     return dc

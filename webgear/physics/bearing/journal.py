@@ -26,7 +26,7 @@ from numpy.typing import ArrayLike
 
 from ..design import JournalBearing
 from ..errors import InputError, Problem, SolverError
-from .equilibrium import LightLoad, _scalar, equilibrium_eccentricity, initial_guess, solve_sommerfeld
+from .equilibrium import LightLoad, scalar_coefficients, equilibrium_eccentricity, initial_guess, solve_sommerfeld
 from .film import FilmSolution, check_cavitation, solve_film
 from .frames import check_rotation, load_frame_matrix, to_global
 from .light import concentric, film_scaled, light_equilibrium
@@ -203,7 +203,7 @@ class ReynoldsBearing:
             e = self._grooved_position(w, key, ld, sommerfeld, cavitation, guess)
             if e is None:
                 return equilibrium_eccentricity(_Bound(self, w), ld, sommerfeld, cavitation)
-        return _scalar(self.dimensionless(ld, e, cavitation, w))
+        return scalar_coefficients(self.dimensionless(ld, e, cavitation, w))
 
     def _plain_eccentricity(self, w: WarmStarts, key: tuple, ld: float, sommerfeld: float, cavitation: str,
                             guess: float) -> float:
@@ -560,5 +560,5 @@ def coefficients_at_eccentricity(bearing: JournalBearing, eccentricity: float, s
     """
     _check_operating(None, speed_rpm, load_angle_rad, rotation, bearing)
     model = _model(bearing, model, warm)
-    dc = _scalar(model.dimensionless(bearing.length_m / bearing.diameter_m, eccentricity, bearing.cavitation))
+    dc = scalar_coefficients(model.dimensionless(bearing.length_m / bearing.diameter_m, eccentricity, bearing.cavitation))
     return _dimensional(bearing, dc, speed_rpm, load_angle_rad, rotation, model.name)

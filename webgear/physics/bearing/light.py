@@ -30,7 +30,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .equilibrium import LightLoad, _scalar, _slope, solve_sommerfeld
+from .equilibrium import LightLoad, scalar_coefficients, sommerfeld_slope, solve_sommerfeld
 from .protocol import BearingModel, DimensionlessCoefficients
 
 E_FLOOR = 1e-7
@@ -52,8 +52,8 @@ def light_equilibrium(model: BearingModel, ld: float, sommerfeld: float, cavitat
     e_b, s_b = float(light.eccentricity), float(light.sommerfeld)
 
     def evaluate(e: float):
-        dc = _scalar(model.dimensionless(ld, e, cavitation))
-        return float(dc.sommerfeld), _slope(dc), dc
+        dc = scalar_coefficients(model.dimensionless(ld, e, cavitation))
+        return float(dc.sommerfeld), sommerfeld_slope(dc), dc
 
     guess = e_b * s_b / sommerfeld  # S e = const + O(e^2): within ~e_b^2 of the root
     if guess > E_FLOOR:
@@ -62,7 +62,7 @@ def light_equilibrium(model: BearingModel, ld: float, sommerfeld: float, cavitat
             return dc, e
         except LightLoad:
             pass
-    floor = _scalar(model.dimensionless(ld, E_FLOOR, cavitation))
+    floor = scalar_coefficients(model.dimensionless(ld, E_FLOOR, cavitation))
     return floor, E_FLOOR * float(floor.sommerfeld) / sommerfeld
 
 
@@ -70,7 +70,7 @@ def concentric(model: BearingModel, ld: float, cavitation: str
                ) -> tuple[np.ndarray, np.ndarray, DimensionlessCoefficients]:
     """Film-scaled (Kf, Cf) of the concentric plain bearing (rotation-invariant part of the
     e -> 0 limit, module docstring) and the model's solution at ``E_FLOOR`` they come from."""
-    dc = _scalar(model.dimensionless(ld, E_FLOOR, cavitation))
+    dc = scalar_coefficients(model.dimensionless(ld, E_FLOOR, cavitation))
     return (*(_isotropic(m) for m in film_scaled(dc)), dc)
 
 

@@ -54,7 +54,7 @@ from ..errors import InputError, Problem
 from .geometry import involute
 
 # Sainsot et al. (2004), Table 1: X* = A/theta_f^2 + B h_fi^2 + C h_fi/theta_f + D/theta_f + E h_fi + F
-_SAINSOT = np.array([
+SAINSOT = np.array([
     [-5.574e-5, -1.9986e-3, -2.3015e-4, 4.7702e-3, 0.0271, 6.8045],     # L*
     [60.111e-5, 28.100e-3, -83.431e-4, -9.9256e-3, 0.1624, 0.9086],     # M*
     [-50.952e-5, 185.50e-3, 0.0538e-4, 53.300e-3, 0.2895, 0.9236],      # P*
@@ -64,7 +64,7 @@ _SAINSOT = np.array([
 
 def sainsot_coefficients(h_fi: float, theta_f: float) -> np.ndarray:
     """(L*, M*, P*, Q*) of the fillet-foundation formula."""
-    return _SAINSOT @ np.array([1 / theta_f ** 2, h_fi ** 2, h_fi / theta_f, 1 / theta_f, h_fi, 1.0])
+    return SAINSOT @ np.array([1 / theta_f ** 2, h_fi ** 2, h_fi / theta_f, 1 / theta_f, h_fi, 1.0])
 
 
 def hertz_compliance(E: float, nu: float) -> float:
