@@ -76,6 +76,7 @@ class Spring:
     c: float
 
     def dofs(self) -> tuple[int, ...]:
+        """The DOFs it acts on: (i,) to the ground, else (i, j)."""
         return (self.i,) if self.j is None else (self.i, self.j)
 
     def stamp_K(self, K: np.ndarray, k: float | None = None) -> None:
@@ -91,6 +92,7 @@ class Spring:
         K[j, i] -= k
 
     def stamp(self, K: np.ndarray, C: np.ndarray) -> None:
+        """Add the spring's stiffness to K and its damping to C, in place."""
         self.stamp_K(K)
         self.stamp_K(C, self.c)
 
@@ -101,18 +103,23 @@ class Spring:
         return P
 
     def stretch(self, q: np.ndarray) -> float:
+        """The stretch q_i - q_j (q_i to the ground) at q, in the DOF's unit (m or rad)."""
         return float(q[self.i] - (0.0 if self.j is None else q[self.j]))
 
     def state(self, q: np.ndarray) -> int:
+        """Always 0: a linear spring has one state."""
         return 0
 
     def force(self, q: np.ndarray) -> np.ndarray:
+        """The spring's static force -k (q_i - q_j) on its DOFs (26,)."""
         return -self.k * self.stretch(q) * _unit(self.i, self.j)
 
     def linearised(self, s: int = 0) -> tuple[np.ndarray, np.ndarray]:
+        """The linear law (K_s, f_s): the spring's stiffness pattern times k, and no constant force."""
         return self.pattern() * self.k, np.zeros(dofs.NDOF)
 
     def surfaces(self) -> tuple:
+        """None: a linear spring does not switch."""
         return ()
 
     def block(self, alias: np.ndarray) -> tuple[int, int, float, float]:
@@ -131,6 +138,7 @@ class SplineStop:
     clearance_rad: float
 
     def dofs(self) -> tuple[int, int]:
+        """The DOFs (i, j) of the two sides of the spline."""
         return (self.i, self.j)
 
     def stamp(self, K: np.ndarray, C: np.ndarray | None = None, s: int = 0) -> None:
@@ -156,6 +164,7 @@ class SplineStop:
         f[self.j] -= s * self.k_Nm_per_rad * self.clearance_rad
 
     def windup(self, q: np.ndarray) -> float:
+        """The wind-up w = q_i - q_j at q, rad."""
         return float(q[self.i] - q[self.j])
 
     def torque(self, w: float) -> float:
@@ -163,18 +172,22 @@ class SplineStop:
         return self.k_Nm_per_rad * dead_zone(w, self.clearance_rad)
 
     def state(self, q: np.ndarray) -> int:
+        """The stop's state at q: 1 or -1 engaged beyond the clearance, 0 within it."""
         return zone(self.windup(q), self.clearance_rad)
 
     def force(self, q: np.ndarray) -> np.ndarray:
+        """The stop's static torque on its DOFs (26,), N m."""
         return -self.torque(self.windup(q)) * _unit(self.i, self.j)
 
     def linearised(self, s: int) -> tuple[np.ndarray, np.ndarray]:
+        """The linear law (K_s, f_s) of state s."""
         K, f = np.zeros((dofs.NDOF, dofs.NDOF)), np.zeros(dofs.NDOF)
         self.stamp(K, None, s)
         self.stamp_force(f, s)
         return K, f
 
     def surfaces(self) -> tuple[tuple[np.ndarray, float], ...]:
+        """The switching surfaces w = +clearance and w = -clearance."""
         a = _unit(self.i, self.j)
         return ((a, self.clearance_rad), (a, -self.clearance_rad))
 
@@ -194,13 +207,16 @@ class AxialStop:
     clearance_m: float
 
     def dofs(self) -> tuple[int]:
+        """The one DOF ``dof`` of the stop."""
         return (self.dof,)
 
     def stamp(self, K: np.ndarray, C: np.ndarray | None = None, s: int = 0) -> None:
+        """The stop in state s (0 free: nothing; +-1 engaged: its stiffness on the DOF)."""
         if s != 0:
             K[self.dof, self.dof] += self.k_N_per_m
 
     def stamp_state(self, K: np.ndarray, f: np.ndarray, s: int) -> None:
+        """Add state s's linear law (stiffness to K, the clearance's offset force to f), in place."""
         if s != 0:
             K[self.dof, self.dof] += self.k_N_per_m
             f[self.dof] += s * self.k_N_per_m * self.clearance_m
@@ -210,17 +226,21 @@ class AxialStop:
         return self.k_N_per_m * dead_zone(z, self.clearance_m)
 
     def state(self, q: np.ndarray) -> int:
+        """The stop's state at q: 1 or -1 engaged beyond the clearance, 0 within it."""
         return zone(float(q[self.dof]), self.clearance_m)
 
     def force(self, q: np.ndarray) -> np.ndarray:
+        """The stop's static force on its DOF (26,), N."""
         return -self.load(float(q[self.dof])) * _unit(self.dof, None)
 
     def linearised(self, s: int) -> tuple[np.ndarray, np.ndarray]:
+        """The linear law (K_s, f_s) of state s."""
         K, f = np.zeros((dofs.NDOF, dofs.NDOF)), np.zeros(dofs.NDOF)
         self.stamp_state(K, f, s)
         return K, f
 
     def surfaces(self) -> tuple[tuple[np.ndarray, float], ...]:
+        """The switching surfaces z = +clearance and z = -clearance."""
         a = _unit(self.dof, None)
         return ((a, self.clearance_m), (a, -self.clearance_m))
 
@@ -247,6 +267,8 @@ class MeshLine:
     error_m: float = 0.0   # constant separation of this half from the design's errors (timing), m
 
     def stiffness(self, phi: np.ndarray) -> np.ndarray:
+        """The mesh stiffness at the mesh phases phi, N/m: the half's varying stiffness, or the mean if the
+        setting switches the variation off."""
         phi = np.asarray(phi, float)
         return self.half.stiffness(phi) if self.stiffness_variation else np.full_like(phi, self.km_N_per_m)
 
@@ -259,9 +281,11 @@ class MeshLine:
 
     @property
     def te_mean_m(self) -> float:
+        """The mean separation e_m of the unloaded flanks, m: the mean TE (if on) plus the constant error."""
         return (self.half.te_mean_m if self.transmission_error else 0.0) + self.error_m
 
     def dofs(self) -> tuple[int, ...]:
+        """The DOFs the mesh direction h touches (its nonzero entries)."""
         return tuple(int(i) for i in np.flatnonzero(self.h))
 
     def stamp(self, K: np.ndarray, C: np.ndarray | None = None) -> None:
@@ -283,6 +307,7 @@ class MeshLine:
         return float(self.h @ q) - self.te_mean_m
 
     def state(self, q: np.ndarray) -> int:
+        """The mesh's state at q: 1 drive contact, -1 back-side contact, 0 separated within the backlash."""
         return zone(self.separation(q), self.half_backlash_m)
 
     def static_force(self, q: np.ndarray, s: int | None = None) -> float:
@@ -291,14 +316,17 @@ class MeshLine:
         return self.km_N_per_m * (float(self.h @ q) - self.te_mean_m - s * self.half_backlash_m) if s else 0.0
 
     def force(self, q: np.ndarray) -> np.ndarray:
+        """The mesh's static force -k_m f(delta - e_m) h on the DOFs (26,), f the backlash's dead zone."""
         return -self.km_N_per_m * dead_zone(self.separation(q), self.half_backlash_m) * self.h
 
     def linearised(self, s: int) -> tuple[np.ndarray, np.ndarray]:
+        """The linear law (K_s, f_s) of state s."""
         K, f = np.zeros((dofs.NDOF, dofs.NDOF)), np.zeros(dofs.NDOF)
         self.stamp_state(K, f, s)
         return K, f
 
     def surfaces(self) -> tuple[tuple[np.ndarray, float], ...]:
+        """The switching surfaces h . q = e_m + b and h . q = e_m - b (b the half backlash)."""
         e, b = self.te_mean_m, self.half_backlash_m
         return ((self.h, e + b), (self.h, e - b))
 
@@ -322,9 +350,11 @@ class ThrustPlate:
     film: ThrustFilm
 
     def dofs(self) -> tuple[int]:
+        """The one DOF ``dof`` of the plate."""
         return (self.dof,)
 
     def thickness(self, q: np.ndarray) -> float:
+        """The film thickness h = h0 + sign q_dof at q, m."""
         return self.film.h0_m + self.sign * float(q[self.dof])
 
     def damping(self, h: float) -> float:
@@ -336,14 +366,17 @@ class ThrustPlate:
         C[self.dof, self.dof] += abs(self.damping(self.film.h0_m if h is None else h))
 
     def state(self, q: np.ndarray) -> int:
+        """The plate's state at q: 0 with an open film, 1 closed (thickness <= 0)."""
         return 0 if self.thickness(q) > 0 else 1
 
     def force(self, q: np.ndarray) -> np.ndarray:
+        """The plate's static force: its supply force W_p on the DOF, with its sign (26,), N."""
         g = np.zeros(dofs.NDOF)
         g[self.dof] = self.sign * self.film.supply_force_N
         return g
 
     def linearised(self, s: int = 0) -> tuple[np.ndarray, np.ndarray]:
+        """The linear law: no stiffness, and the supply force as the constant force."""
         return np.zeros((dofs.NDOF, dofs.NDOF)), self.force(np.zeros(dofs.NDOF))
 
     def surfaces(self, ratio: float = 0.0) -> tuple[tuple[np.ndarray, float], ...]:
@@ -370,28 +403,35 @@ class Journal:
 
     @property
     def ix(self) -> int:
+        """The index of the node's x DOF."""
         return dofs.dof(self.node, "x")
 
     @property
     def iy(self) -> int:
+        """The index of the node's y DOF."""
         return dofs.dof(self.node, "y")
 
     def dofs(self) -> tuple[int, int]:
+        """The DOFs (x, y) of the journal's node."""
         return (self.ix, self.iy)
 
     def stamp(self, K: np.ndarray, C: np.ndarray) -> None:
+        """Add the bearing's 2x2 stiffness to K and damping to C at (x, y), in place."""
         ix, iy = self.ix, self.iy
         K[np.ix_([ix, iy], [ix, iy])] += self.bearing.K
         C[np.ix_([ix, iy], [ix, iy])] += self.bearing.C
 
     def stamp_force(self, f: np.ndarray) -> None:
+        """Add the static reaction (N) on (x, y) to f, in place."""
         f[self.ix] += self.reaction_N[0]
         f[self.iy] += self.reaction_N[1]
 
     def state(self, q: np.ndarray) -> int:
+        """Always 0: the linearised journal has one state."""
         return 0
 
     def force(self, q: np.ndarray) -> np.ndarray:
+        """The journal's static force: the reaction minus K q on (x, y) (26,), N."""
         g = np.zeros(dofs.NDOF)
         self.stamp_force(g)
         K = np.zeros((dofs.NDOF, dofs.NDOF))
@@ -399,6 +439,7 @@ class Journal:
         return g - K @ q
 
     def linearised(self, s: int = 0) -> tuple[np.ndarray, np.ndarray]:
+        """The linear law (K_s, f_s): the bearing's stiffness and its static reaction."""
         K = np.zeros((dofs.NDOF, dofs.NDOF))
         self.stamp(K, np.zeros_like(K))
         g = np.zeros(dofs.NDOF)
@@ -406,6 +447,7 @@ class Journal:
         return K, g
 
     def surfaces(self) -> tuple:
+        """None: the journal does not switch."""
         return ()
 
     def block(self, alias: np.ndarray) -> tuple[int, int, float, float, float]:
@@ -426,23 +468,29 @@ class ExternalLoad:
     phase_rad: float = 0.0
 
     def dofs(self) -> tuple[int]:
+        """The one DOF ``dof`` the torque acts on."""
         return (self.dof,)
 
     def stamp(self, K: np.ndarray, C: np.ndarray) -> None:
+        """Nothing: a load has no stiffness or damping."""
         return
 
     def state(self, q: np.ndarray) -> int:
+        """Always 0: a load has one state."""
         return 0
 
     def force(self, q: np.ndarray) -> np.ndarray:
+        """The mean torque on its DOF (26,), N m."""
         g = np.zeros(dofs.NDOF)
         g[self.dof] = self.mean
         return g
 
     def linearised(self, s: int = 0) -> tuple[np.ndarray, np.ndarray]:
+        """The linear law: no stiffness, and the mean torque as the constant force."""
         return np.zeros((dofs.NDOF, dofs.NDOF)), self.force(np.zeros(dofs.NDOF))
 
     def surfaces(self) -> tuple:
+        """None: a load does not switch."""
         return ()
 
     def block(self, alias: np.ndarray) -> tuple[int, float, float, float] | None:
