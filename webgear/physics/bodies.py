@@ -89,6 +89,8 @@ def gear_rim(design: Design, geometry: HelicalGeometry | None = None) -> Body:
 
 
 def web_node(design: Design) -> Body:
+    """The mass and polar inertia of one gear web node: the web and plate (times ``mass_factor``), one
+    elastic ring and half the gear's relief-groove section."""
     w = design.web
     gr = design.groove.gear
     shaft = annulus(design.gear_material.rho, gr.diameter_m / 2, gr.bore_m / 2, gr.length_m / 2)

@@ -44,6 +44,8 @@ class _Section:
 
 @dataclass(frozen=True)
 class Meta(_Section):
+    """The design's name and a free-text description."""
+
     name: str = spec(check=nonempty, doc="design name")
     description: str = spec(default="", doc="free text")
 
@@ -61,10 +63,12 @@ class Operating(_Section):
 
     @property
     def power_W(self) -> float:
+        """Input power, W."""
         return self.power_kW * 1e3
 
     @property
     def speed_rad_per_s(self) -> float:
+        """Input (pinion) speed, rad/s."""
         return self.speed_rpm * 2.0 * math.pi / 60.0
 
     @property
@@ -133,14 +137,17 @@ class Errors(_Section):
 
     @property
     def runout_pinion_phase_rad(self) -> float:
+        """Phase of the pinion runout at t = 0, rad."""
         return math.radians(self.runout_pinion_phase_deg)
 
     @property
     def runout_gear_phase_rad(self) -> float:
+        """Phase of the gear runout at t = 0, rad."""
         return math.radians(self.runout_gear_phase_deg)
 
     @property
     def has_runout(self) -> bool:
+        """Whether the pinion or the gear has a runout (amplitude > 0)."""
         return self.runout_pinion_m > 0 or self.runout_gear_m > 0
 
     def contact_part(self) -> "Errors":
@@ -194,10 +201,12 @@ class GearPair(_Section):
 
     @property
     def helix_angle_rad(self) -> float:
+        """Helix angle beta of half 1, rad."""
         return math.radians(self.helix_angle_deg)
 
     @property
     def normal_pressure_angle_rad(self) -> float:
+        """Normal pressure angle alpha_n, rad."""
         return math.radians(self.normal_pressure_angle_deg)
 
     @property
@@ -222,6 +231,8 @@ class ReliefGroove(_Section):
 
 @dataclass(frozen=True)
 class Grooves(_Section):
+    """The relief grooves between the pinion halves and between the web halves."""
+
     pinion: ReliefGroove = spec(doc="relief groove between the pinion halves")
     gear: ReliefGroove = spec(doc="relief groove between the web halves")
 
@@ -249,10 +260,12 @@ class ElasticRing(_Section):
 
     @property
     def cone_angle_rad(self) -> float:
+        """Cone angle alpha of the bore wall, rad."""
         return math.radians(self.cone_angle_deg)
 
     @property
     def small_inner_radius_m(self) -> float:
+        """Bore radius at the small end, d0/2, m."""
         return 0.5 * self.min_aperture_m
 
     @property
@@ -268,6 +281,8 @@ class ElasticRing(_Section):
 
 @dataclass(frozen=True)
 class Web(_Section):
+    """The web (with its isolation plate) of one gear half: mass, polar inertia and a factor scaling both."""
+
     mass_kg: float = spec("kg", within(0, 1e5, _HEAVY, lo_open=True), "web + isolation plate, per half")
     inertia_kgm2: float = spec("kg m^2", within(0, 1e5, _HEAVY, lo_open=True), "polar inertia of web + plate, per half")
     mass_factor: float = spec("-", between(1e-3, 1e3), "scales web mass and inertia (seed Fig. 20)")
@@ -316,6 +331,8 @@ class ThrustPlate(_Section):
 
 @dataclass(frozen=True)
 class AxialSupport(_Section):
+    """A linear axial locating support: stiffness, N/m, and damping ratio."""
+
     stiffness_N_per_m: float = spec("N/m", within(0, 1e13, _STIFF, lo_open=True), "axial locating stiffness")
     damping_ratio: float = spec("-", between(0, 1, hi_open=True), "damping ratio of the support", default=0.02)
 
@@ -332,6 +349,9 @@ class EndPlay(_Section):
 
 @dataclass(frozen=True)
 class Bearings(_Section):
+    """The bearings: the four journal bearings, the pinion's thrust plates, the webs' axial supports, and
+    the pinion's optional axial location and end-play stop."""
+
     journal: JournalBearing = spec(doc="the four sliding bearings")
     thrust: ThrustPlate = spec(doc="squeeze-film thrust plates of the pinion")
     web_axial: AxialSupport = spec(doc="axial location of the gear webs")
@@ -349,6 +369,8 @@ class Bearings(_Section):
 
 @dataclass(frozen=True)
 class Shafts(_Section):
+    """The input and output shafts: their disks' polar inertias, torsional stiffnesses and damping ratio."""
+
     input_inertia_kgm2: float = spec("kg m^2", within(0, 1e6, _HEAVY, lo_open=True), "input disk")
     output_inertia_kgm2: float = spec("kg m^2", within(0, 1e6, _HEAVY, lo_open=True), "output disk")
     input_stiffness_Nm_per_rad: float = spec("N m/rad", within(0, 1e12, _STIFF, lo_open=True), "input shaft torsion")
@@ -380,10 +402,12 @@ class Design(_Section):
     # -- materials --------------------------------------------------------------------------
     @property
     def library(self) -> dict[str, Material]:
+        """The material library of the design: the built-in materials plus its own ``[materials.NAME]``."""
         return library(self.materials)
 
     @property
     def gear_material(self) -> Material:
+        """The material of the gear bodies (``gear_pair.material``)."""
         return self.library[self.gear_pair.material]
 
     @property
@@ -394,6 +418,8 @@ class Design(_Section):
     # -- I/O --------------------------------------------------------------------------------
     @classmethod
     def from_dict(cls, data: dict[str, Any], source: str = "design") -> "Design":
+        """The design of a parsed TOML table; every problem (moved keys, materials, sections) is gathered
+        and raised at once as a ``DesignError`` naming ``source``."""
         problems: list[Problem] = []
         data = _moved_keys(dict(data), source, problems)
         mats_raw = data.pop("materials", {})
@@ -416,9 +442,11 @@ class Design(_Section):
 
     @classmethod
     def from_toml(cls, path: str | Path) -> "Design":
+        """The design read from the TOML file at ``path``."""
         return cls.from_dict(read_toml(path), source=str(path))
 
     def to_dict(self) -> dict[str, Any]:
+        """The design's table form: one table per section, and the user materials when there are any."""
         out = {k: getattr(self, k).to_dict() for k in _SECTIONS}
         if self.materials:
             out["materials"] = {k: m.to_dict() for k, m in self.materials.items()}

@@ -39,6 +39,7 @@ class DemoSweep:
 
     @property
     def command(self) -> str:
+        """The shell command that writes this CSV (``webgear ARGS --csv demo/NAME.csv --force``)."""
         return f"webgear {self.args} --csv demo/{self.name}.csv --force"
 
     def values(self) -> list[Any]:

@@ -889,5 +889,7 @@ def run_batch(ip, fp, mat, y0, ydir, met, poin, series, yend, res):
 
 @njit(cache=True)
 def run_batch_serial(ip, fp, mat, y0, ydir, met, poin, series, yend, res):
+    """``run_item`` for every item of a packed batch, one after the other (``run_batch`` without
+    ``prange``)."""
     for b in range(y0.shape[0]):
         run_item(ip[b], fp[b], mat[b], y0[b], ydir[b], met[b], poin[b], series[b], yend[b], res[b])

@@ -96,6 +96,7 @@ def linearise(model, spline_engaged: bool = False) -> Linearised:
 
 
 def rk4_amplification(z: np.ndarray) -> np.ndarray:
+    """|R(z)| of the classical RK4 step, R(z) = 1 + z + z^2/2 + z^3/6 + z^4/24, at z = lambda h."""
     return np.abs(1 + z + z ** 2 / 2 + z ** 3 / 6 + z ** 4 / 24)
 
 

@@ -115,14 +115,17 @@ class Model:
 
     @cached_property
     def meshes(self) -> tuple[MeshLine, ...]:
+        """The two mesh lines (``MeshLine``), in assembly order."""
         return of_kind(self.elements, MeshLine)
 
     @cached_property
     def splines(self) -> tuple[SplineStop, ...]:
+        """The rings' spline stops (``SplineStop``; none for a rigid ring)."""
         return of_kind(self.elements, SplineStop)
 
     @cached_property
     def axial_stops(self) -> tuple[AxialStop, ...]:
+        """The located pinion's end-play stops (``AxialStop``; none without ``bearing.pinion_endplay``)."""
         return of_kind(self.elements, AxialStop)
 
     @cached_property
@@ -133,18 +136,22 @@ class Model:
 
     @cached_property
     def springs(self) -> tuple[Spring, ...]:
+        """The linear spring-dampers (``Spring``): grooves, rings, shafts, axial supports."""
         return of_kind(self.elements, Spring)
 
     @cached_property
     def thrust_plates(self) -> tuple[ThrustPlate, ...]:
+        """The floating pinion's squeeze-film thrust plates (``ThrustPlate``; none for a located pinion)."""
         return of_kind(self.elements, ThrustPlate)
 
     @cached_property
     def journals(self) -> tuple[Journal, ...]:
+        """The journal bearings (``Journal``) at their static operating points."""
         return of_kind(self.elements, Journal)
 
     @cached_property
     def loads(self) -> tuple[ExternalLoad, ...]:
+        """The external torques (``ExternalLoad``) with their harmonics."""
         return of_kind(self.elements, ExternalLoad)
 
     @cached_property
@@ -160,10 +167,12 @@ class Model:
 
     @property
     def mesh_period_s(self) -> float:
+        """The mesh period 2 pi / omega_mesh, s."""
         return 2 * math.pi / self.omega_mesh_rad_per_s
 
     @property
     def rigid_ring(self) -> bool:
+        """Whether the rim and web are joined rigidly (the ring's material is ``rigid``)."""
         return self.design.ring_material is None
 
     def common_period_mesh_cycles(self, max_cycles: int = 1000) -> int | None:

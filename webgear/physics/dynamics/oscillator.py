@@ -25,6 +25,10 @@ from .system import System, pack, run_packed
 
 @dataclass(frozen=True)
 class KSParameters:
+    """The dimensionless parameters of the Kahraman-Singh oscillator: damping ratio ``zeta``, mean force
+    ``Fm``, the harmonics' force amplitudes ``F`` and stiffness amplitudes ``a`` (j = 1, 2, ...), and whether
+    the backlash's dead zone is on."""
+
     zeta: float = 0.05
     Fm: float = 0.1
     F: tuple[float, ...] = (0.01, 0.0, 0.0)

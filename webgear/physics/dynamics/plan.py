@@ -50,6 +50,9 @@ that thins it more stops, status film, and ``solve`` repeats it with 4 times the
 
 
 def linear_part(model: Model) -> dict:
+    """The integrator's linear part in slot space, splines open: aliasing matrix ``T``, slot masses ``m``,
+    rigid-body mode ``phi`` and its mass ``m_r``, the projector ``Pa`` (inverse mass without the free
+    rotation), the reduced ``K`` and ``C``, and the first-order matrix ``L`` (2n x 2n) of y = (u, v)."""
     T, m_slot, phi = reduce(model)
     K, C = linear_matrices(model, spline_engaged=False)
     Ks, Cs = T.T @ K @ T, T.T @ C @ T

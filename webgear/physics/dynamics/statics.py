@@ -52,6 +52,7 @@ class StaticState:
     endplay_engaged: list[int] | None = None
 
     def keys(self) -> list[str]:
+        """The names of the fields that are set (not None), as a mapping's keys."""
         return [f.name for f in fields(self) if getattr(self, f.name) is not None]
 
     def __contains__(self, key: str) -> bool:
@@ -63,6 +64,7 @@ class StaticState:
         return getattr(self, key)
 
     def get(self, key: str, default=None):
+        """The field ``key``, or ``default`` when it is not set or no such field exists."""
         return getattr(self, key) if key in self.keys() else default
 
 
@@ -83,6 +85,7 @@ def reduce(model) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
 
 
 def used_slots(model) -> np.ndarray:
+    """The slots that some DOF maps to (``model.alias``), sorted."""
     return np.unique(model.alias)
 
 

@@ -21,6 +21,10 @@ from .etd import etd_matrices
 
 @dataclass(kw_only=True)
 class System:
+    """One item of the compiled kernel: the linear part ``L`` (first-order, y = (u, v)), the inverse masses,
+    the step ``h`` (s) and the steps per forcing period, the blocks of every element kind (the kernel's laws),
+    and the integration plan (transient, window, Poincare samples, Lyapunov, tolerances, scales)."""
+
     n: int
     L: np.ndarray
     minv: np.ndarray
@@ -69,11 +73,16 @@ class System:
     mats: tuple | None = None
 
     def build_mats(self) -> None:
+        """Compute the ETDRK4 matrices of ``L`` for the step ``h`` into ``mats``."""
         self.mats = etd_matrices(self.L, self.h)
 
 
 @dataclass
 class Packed:
+    """The flat arrays of a batch of ``System``s for ``kernel.run_batch`` (``pack``): integer and float
+    parameters, the step matrices, the initial states and Lyapunov directions (one row per item), and the
+    number of recorded series."""
+
     ip: np.ndarray      # (B, n_int)
     fp: np.ndarray      # (B, n_float)
     mat: np.ndarray     # (B, 4 n_max + 4 n_max, 2 n_max): E^T, E2^T, Q^T, F1^T, F2^T, F3^T

@@ -50,6 +50,7 @@ class IsoStiffness:
     mesh_normal_N_per_m: float              # the same spring along the normal line of action
 
     def as_dict(self) -> dict[str, float | None]:
+        """The record as a dict of its fields."""
         return {k: getattr(self, k) for k in self.__dataclass_fields__}
 
 

@@ -79,6 +79,7 @@ class MeshStiffness:
 
     @property
     def n_harmonics(self) -> int:
+        """The number of harmonics of the stiffness's Fourier series."""
         return int(self.A_N_per_m.size)
 
     @property
