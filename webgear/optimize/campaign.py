@@ -79,6 +79,7 @@ class CampaignResult:
     timings_s: dict[str, float] = field(default_factory=dict)
 
     def to_dict(self) -> dict[str, Any]:
+        """The result's JSON form: the run folder, status, stage timings (s) and summary."""
         return {"run_dir": str(self.run_dir), "status": self.status, "timings_s": self.timings_s,
                 "summary": self.summary}
 
@@ -98,6 +99,8 @@ def resolve_config(config: str | os.PathLike[str]) -> Path:
 
 
 def campaign_digest(spec: CampaignSpec, quick: bool, from_scratch: bool) -> str:
+    """A 16-hex-digit digest of what the campaign is: its spec (without its source and storage), ``quick`` and
+    ``from_scratch``; a resumed run must match the folder's."""
     d = spec.to_dict()
     d.pop("source", None)
     d.pop("storage", None)   # where the trials live is not what the campaign is
@@ -194,6 +197,8 @@ class Runner:
         self.stage = self.t0 = None
 
     def executor(self) -> Any:
+        """The executor of the campaign's ``[executor]``: in process (serial), a dask cluster, or a local
+        pool."""
         from webgear.physics.datagen import DaskExecutor, InProcessExecutor, LocalPoolExecutor
         e = self.spec.executor
         if e.kind == "serial":
@@ -203,6 +208,8 @@ class Runner:
         return LocalPoolExecutor(e.workers)
 
     def run(self) -> CampaignResult:
+        """Run every stage not done yet and return the result; an interrupted or failed run records why in the
+        folder (resumable with ``--resume``) and the storage is released either way."""
         try:
             result = self._run()
         except KeyboardInterrupt:
@@ -262,6 +269,8 @@ class Runner:
         return s, "the campaign's space and base design are the shipped surrogate's"
 
     def surrogate_stage(self) -> ResponseSurrogate:
+        """Stage 1, run or read back: the response surrogate of the campaign, the shipped one when it serves
+        (unless ``--from-scratch``), else one trained on a fresh dataset and its active-learning rounds."""
         from webgear.surrogates.response_io import load_response
         if self.folder.done("surrogate"):
             info = SurrogateRecord.from_dict(self.folder.info("surrogate"))
@@ -333,6 +342,8 @@ class Runner:
         return out
 
     def train(self, frames: list[Any], r: int) -> ResponseSurrogate:
+        """Train the response surrogate of round ``r`` on ``frames`` and save it as
+        RUN_DIR/surrogate-rR.pt."""
         from webgear.physics.datagen.store import load_dataset
         from .data import train
         _, manifest = load_dataset(self.folder.file("data/initial" if r == 0 else f"data/refine-{r}"))
@@ -346,6 +357,7 @@ class Runner:
 
     # --- stage 3: the search ---------------------------------------------------------------------
     def study_name(self, r: int) -> str:
+        """The name of round ``r``'s search study: ``NAME-rR``."""
         return f"{self.spec.name}-r{r}"
 
     def run_or_load(self, st: Stage, ctx: RoundContext) -> Any:
@@ -364,6 +376,8 @@ class Runner:
         return ctx.study if ctx.study is not None else self.open_study(r)
 
     def run_search(self, r: int, problem: SearchProblem, surrogate: ResponseSurrogate) -> tuple[Study, SearchRecord]:
+        """Run round ``r``'s search on the surrogate in batches (a sampler per batch, seeded so a resumed run
+        asks the same trials) until the budget's trials are complete; the study and its record."""
         from .samplers import make_sampler
         from .search import create_study, make_batch_evaluator
         from .workers import run_trials
@@ -422,9 +436,13 @@ class Runner:
         return cands[i] if score[i] < float("inf") else None
 
     def baseline_stage(self, problem: SearchProblem, surrogate: ResponseSurrogate) -> BaselineRecord:
+        """Stage 2 (``BaselineStage``), run or read back: the verified base design and best catalogue
+        material."""
         return self.run_or_load(BaselineStage(), RoundContext(-1, problem, surrogate))   # run or read back
 
     def run_baseline(self, problem: SearchProblem, surrogate: ResponseSurrogate) -> BaselineRecord:
+        """Verify the base design and the catalogue material predicted best at its geometry, measure the
+        bearing model's effect, and write RUN_DIR/baseline.json; the record."""
         self._begin("baseline")
         from .verify import bearing_effect
         base = self.baseline_params(problem)
@@ -440,6 +458,8 @@ class Runner:
     # --- stage 4: verification -------------------------------------------------------------------
     def verify_candidates(self, tag: str, problem: SearchProblem, surrogate: ResponseSurrogate,
                           cands: list[dict[str, Any]], r: int, study: Study | None = None) -> VerificationRecord:
+        """Verify ``cands`` with the full model, write RUN_DIR/verification/TAG.csv, add the rows to the
+        verified points, and return the verification record of round ``r`` (-1: the baseline)."""
         from .results import write_verification_csv
         from .verify import verify
         effect = self.folder.info("baseline").get("bearing_effect") if r >= 0 else None
@@ -458,6 +478,9 @@ class Runner:
 
     def run_verify(self, r: int, problem: SearchProblem, surrogate: ResponseSurrogate,
                    study: Study) -> VerificationRecord:
+        """Pick round ``r``'s candidates from the study (ranked by the harmonic tier when ``budget.rank_pool``
+        is set), verify them, write RUN_DIR/verification/rR.json and the verified values back into the
+        studies; the record."""
         path = self.folder.file(f"verification/r{r}.json")
         self._begin(f"verify-r{r}")
         from .select import select_candidates
@@ -521,6 +544,8 @@ class Runner:
 
     # --- stage 5: refinement ------------------------------------------------------------------
     def refine_stage(self, r: int, spec_r: CampaignSpec, surrogate: ResponseSurrogate) -> ResponseSurrogate:
+        """Refinement round ``r``, run or read back: a fresh dataset in the trust region of ``spec_r`` and the
+        surrogate retrained on every point so far (RUN_DIR/surrogate-rR.pt); the surrogate."""
         from webgear.surrogates.response_io import load_response
         from .data import sample_params
         from .problem import SearchProblem
@@ -538,6 +563,8 @@ class Runner:
 
     # --- stage 6: the recommendation -----------------------------------------------------------
     def finish_stage(self, best: Incumbent | None, rounds: list[dict[str, Any]]) -> CampaignResult:
+        """Stage 6, run or read back: write the recommended design (RUN_DIR/recommended.toml, when one
+        verified feasible), summary.json and verification.csv; the campaign's result."""
         from .results import DesignReport, simulate_dict, summary, write_recommended, write_summary
         from .problem import SearchProblem
         if not self._begin("finish"):

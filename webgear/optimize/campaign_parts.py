@@ -46,6 +46,8 @@ def _spec_file(space: str) -> Path | None:
 
 
 def quality_head(model: Any) -> dict[str, Any]:
+    """A surrogate's quality in brief: the ``headline`` and ``test_data`` of its ``quality_``, and the targets it
+    missed."""
     from webgear.surrogates.response_io import missed_targets
     q = getattr(model, "quality_", None) or {}
     return {"headline": q.get("headline"), "test_data": q.get("test_data"), "missed_targets": missed_targets(model)}
@@ -62,11 +64,14 @@ def warn_missed_targets(model: Any, name: str, progress: bool) -> None:
 
 
 def complete_trials(study: Any) -> int:
+    """The number of complete trials of ``study``."""
     import optuna
     return len(study.get_trials(deepcopy=False, states=(optuna.trial.TrialState.COMPLETE,)))
 
 
 def best_trial(study: Any) -> dict[str, Any] | None:
+    """The feasible complete trial of least value (its number, value and params), None when there is none
+    or the study has several objectives."""
     import optuna
     trials = [t for t in study.get_trials(deepcopy=False, states=(optuna.trial.TrialState.COMPLETE,))
               if t.user_attrs.get("feasible", True) and all(c <= 0 for c in t.user_attrs.get("constraints", []))]
@@ -85,6 +90,7 @@ def shown_storage(storage: Any, run_dir: Path) -> str:
 
 
 def search_of(spec: CampaignSpec) -> dict[str, Any]:
+    """The search region of ``spec``: the bounds, the fixed values and the materials."""
     s = spec.search
     return {"bounds": {k: list(v) for k, v in s.bounds.items()}, "fixed": dict(s.fixed), "materials": list(s.materials)}
 
@@ -99,15 +105,19 @@ class TrialBar:
             self.bar = tqdm(total=total, desc=desc, unit="trial")
 
     def to(self, n: int) -> None:
+        """Move the bar to ``n``."""
         if self.bar is not None:
             self.bar.update(n - self.bar.n)
 
     def close(self) -> None:
+        """Close the bar."""
         if self.bar is not None:
             self.bar.close()
 
 
 class EpochBar:
+    """A tqdm bar (stderr) counting training epochs, called once per epoch; nothing when progress is off."""
+
     def __init__(self, on: bool, desc: str):
         self.bar = None
         if on:
@@ -120,6 +130,7 @@ class EpochBar:
             self.bar.update(1)
 
     def close(self) -> None:
+        """Close the bar."""
         if self.bar is not None:
             self.bar.close()
 
@@ -168,5 +179,6 @@ def _trial_numbers(study: Any, cands: list[dict[str, Any]]) -> list[int | None]:
 
 
 def feasible_mask(ev: Any) -> Any:
+    """Which evaluated designs are feasible (``ev.feasible``) with no constraint violated (violation <= 0)."""
     import numpy as np
     return np.asarray(ev.feasible, dtype=bool) & np.all(np.asarray(ev.violations) <= 0, axis=1)

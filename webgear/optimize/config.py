@@ -194,6 +194,8 @@ def _halves(derived: str) -> set[str]:
 
 # --- [objective] ---------------------------------------------------------------------------
 def read_objective(t: Mapping[str, Any], space: Any, known: tuple[str, ...], R: Reader) -> ObjectiveSpec:
+    """The checked ``[objective]`` table: its kind (default robust), output (default imbalance), secondary,
+    bands and envelope; every problem goes to ``R``."""
     R.keys(t, "objective", ("kind", "output", "secondary", "bands", "envelope"))
     kind = R.choice(t.get("kind", "robust"), "objective.kind", OBJECTIVE_KINDS) or "robust"
     output = t.get("output", "imbalance")
@@ -260,6 +262,8 @@ _EXACT = ("shear_safety_factor", "max_windup_deg", "ring_fits", "spline_free")
 
 
 def read_constraints(t: Mapping[str, Any], known: tuple[str, ...], R: Reader) -> ConstraintsSpec:
+    """The checked ``[constraints]`` table: the exact limits (each ``false`` to switch it off), the learned
+    limits on surrogate outputs and ``k_std`` (default 2); every problem goes to ``R``."""
     R.keys(t, "constraints", _EXACT + ("k_std", "learned"))
     d = ExactLimits()
     sf = _limit(t, "shear_safety_factor", d.shear_safety_factor, "-", R, ge=1.0,

@@ -64,9 +64,12 @@ class Reader:
         self.problems: list[Problem] = []
 
     def add(self, field: str, value: Any, allowed: str, unit: str = "", hint: str = "") -> None:
+        """Record a problem: the key ``field``, the value (a table as ``<table>``), what is allowed, unit,
+        hint."""
         self.problems.append(Problem(field, shown(value), allowed, unit, hint))
 
     def extend(self, problems: Iterable[Problem], prefix: str = "") -> None:
+        """Record ``problems``, their fields prefixed with ``prefix`` (unless they already start with it)."""
         for p in problems:
             name = f"{prefix}.{p.field}" if prefix and not p.field.startswith(prefix) else p.field
             self.problems.append(Problem(name, p.value, p.allowed, p.unit, p.hint))
@@ -91,6 +94,7 @@ class Reader:
 
     # --- values ---------------------------------------------------------------------------
     def integer(self, v: Any, path: str, minimum: int = 1) -> int | None:
+        """An integer (not a bool) >= ``minimum``."""
         if isinstance(v, bool) or not isinstance(v, int) or v < minimum:
             what = "a positive integer" if minimum == 1 else f"an integer >= {minimum}"
             self.add(path, v, f"must be {what}")
@@ -114,18 +118,21 @@ class Reader:
         return float(v)
 
     def string(self, v: Any, path: str, empty: bool = False) -> str | None:
+        """A string, non-empty (not only blanks) unless ``empty``."""
         if not isinstance(v, str) or (not empty and not v.strip()):
             self.add(path, v, "must be a non-empty string" if not empty else "must be a string")
             return None
         return v
 
     def boolean(self, v: Any, path: str) -> bool | None:
+        """``true`` or ``false``."""
         if not isinstance(v, bool):
             self.add(path, v, "must be true or false")
             return None
         return v
 
     def choice(self, v: Any, path: str, options: Iterable[str], what: str = "") -> str | None:
+        """One of ``options`` (a did-you-mean hint if not; ``what`` says what they are)."""
         options = list(options)
         if not isinstance(v, str) or v not in options:
             hint = near(v, options) if isinstance(v, str) else ""

@@ -96,6 +96,8 @@ def quick_budget(t: Mapping[str, Any], budget: Budget, R: Reader) -> Budget:
 
 
 def read_sampler(t: Mapping[str, Any], R: Reader, *, multi: bool, constrained: bool) -> SamplerSpec:
+    """The checked ``[sampler]`` table: the name (default tpe), which must take the campaign's constraints and
+    objectives, and its optuna options (none that webgear sets itself); every problem goes to ``R``."""
     R.keys(t, "sampler", ("name", "options"))
     name = R.choice(t.get("name", "tpe"), "sampler.name", SAMPLERS) or "tpe"
     options = R.table(t, "options", "sampler.options")
@@ -143,6 +145,9 @@ _SCHEMES = ("postgresql", "mysql", "sqlite")
 
 def read_storage(t: Mapping[str, Any], R: Reader, check_url: Callable[[str], None] | None,
                  environ: Mapping[str, str] | None) -> StorageSpec:
+    """The checked ``[storage]`` table: a journal file (the default) or a database (``url``, or the
+    ``WEBGEAR_STORAGE_URL`` variable of ``environ``), the URL checked by ``check_url`` and never holding a
+    password from the file; every problem goes to ``R``, every URL in it redacted."""
     R.keys(t, "storage", ("kind", "url", "path"))
     environ = os.environ if environ is None else environ
     url = t.get("url")
@@ -188,6 +193,8 @@ def read_storage(t: Mapping[str, Any], R: Reader, check_url: Callable[[str], Non
 
 
 def read_executor(t: Mapping[str, Any], R: Reader) -> ExecutorSpec:
+    """The checked ``[executor]`` table: kind (default process), workers and a dask scheduler's address;
+    every problem goes to ``R``."""
     R.keys(t, "executor", ("kind", "workers", "address"))
     kind = R.choice(t.get("kind", "process"), "executor.kind", EXECUTOR_KINDS) or "process"
     workers = R.integer(t["workers"], "executor.workers") if "workers" in t else None
@@ -206,6 +213,8 @@ BEARINGS = ("surrogate", "reynolds", "short")
 
 
 def read_verification(t: Mapping[str, Any], R: Reader) -> VerificationSpec:
+    """The checked ``[verification]`` table: the bearing model of the full-model runs (default reynolds) and
+    the ``z`` of the predicted-against-verified check (default 2); every problem goes to ``R``."""
     R.keys(t, "verification", ("bearing", "z"))
     bearing = R.choice(t.get("bearing", "reynolds"), "verification.bearing", BEARINGS) or "reynolds"
     z = R.number(t.get("z", 2.0), "verification.z", "-", gt=0.0)

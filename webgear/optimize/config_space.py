@@ -31,6 +31,7 @@ VIRTUAL = "virtual"   # webgear.physics.datagen.response.MATERIAL: the name a po
 
 
 def is_uncertain(name: str) -> bool:
+    """Whether the variable ``name`` is an uncertain input (a manufacturing error or the operating point)."""
     return name.startswith(UNCERTAIN_PREFIXES)
 
 
@@ -104,6 +105,8 @@ def _space(table: Mapping[str, Any], path: str, R: Reader) -> DesignSpace | None
 
 # --- base design and materials -----------------------------------------------------------------
 def read_base(value: Any, base_dir: Path, R: Reader) -> Any:
+    """The base design ``campaign.base_design`` names (a shipped design, or a file relative to ``base_dir``),
+    None with its problems in ``R``."""
     from webgear.physics.design import load_design, shipped_designs
     if not isinstance(value, str) or not value:
         R.add("campaign.base_design", value, "must be a shipped design name or a path to a design file")
@@ -261,4 +264,5 @@ def _bounds(t: Mapping[str, Any], space: DesignSpace, moved: list[str], R: Reade
 
 
 def shown_bounds(b: Any) -> Any:
+    """A bounds table as a problem line shows it: ``[low, high]`` (anything else as it is)."""
     return [b.get("low"), b.get("high")] if isinstance(b, Mapping) else b

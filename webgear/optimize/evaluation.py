@@ -43,6 +43,7 @@ UNBUILDABLE_VIOLATION = 1.0
 
 
 def objective_names(obj: ObjectiveSpec) -> tuple[str, ...]:
+    """The objectives of ``obj``: its output, and its secondary when it has one."""
     return (obj.output,) + ((obj.secondary,) if obj.secondary else ())
 
 
@@ -59,6 +60,9 @@ class ConstraintValue:
     exact: bool
 
     def violation(self) -> np.ndarray:
+        """The relative violation (n,) of each candidate: (value - limit) / |limit| for "<=", the reverse for
+        ">=" (by 1 when the limit is 0); <= 0 is satisfied, and a non-finite value counts as
+        ``UNBUILDABLE_VIOLATION``."""
         scale = abs(self.limit) if self.limit != 0 else 1.0
         v = (self.value - self.limit if self.sense == "<=" else self.limit - self.value) / scale
         return np.where(np.isfinite(v), v, UNBUILDABLE_VIOLATION)
@@ -81,6 +85,7 @@ class Evaluation:
 
     @property
     def constraint_names(self) -> list[str]:
+        """The constraints' names, in the order of the columns of ``violations``."""
         return list(self.constraints)
 
     def __len__(self) -> int:

@@ -88,6 +88,7 @@ class SearchProblem:
 
     @classmethod
     def from_spec(cls, spec: CampaignSpec, surrogate_space: DesignSpace, base: Any, **kw: Any) -> "SearchProblem":
+        """The search problem of the campaign ``spec`` on the surrogate's space and the base design."""
         return cls(spec, surrogate_space, base, **kw)
 
     # --- the searched variables ----------------------------------------------------------

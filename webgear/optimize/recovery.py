@@ -81,6 +81,7 @@ class PgClaim:
             self._connection.execute(sqlalchemy.text("SELECT pg_advisory_unlock(hashtext(:k))"), key)
 
     def close(self) -> None:
+        """Close the lock's database connection (a new one opens at the next claim)."""
         if self._connection is not None:
             self._connection.close()
             self._connection = None
@@ -113,6 +114,8 @@ class RetryDead:
 
 @dataclass
 class Support:
+    """What ``open_storage`` registered for a storage: its claim lock (None: none) and its retry callback."""
+
     claim: Any
     retry: RetryDead
 
@@ -123,6 +126,8 @@ def register(storage: Any, claim: Any, retry: RetryDead) -> None:
 
 
 def support_of(storage: Any) -> Support:
+    """The claim lock and retry callback registered for ``storage`` (or the backend optuna wraps), else no
+    claim and a callback without a retry limit."""
     for candidate in (storage, getattr(storage, "_backend", None)):  # optuna wraps RDBStorage
         if candidate is not None and candidate in _REGISTRY:
             return _REGISTRY[candidate]
@@ -174,6 +179,7 @@ def owner_alive(owner: dict[str, Any], here: dict[str, Any]) -> bool | None:
 
 
 def heartbeats_enabled(storage: Any) -> bool:
+    """Whether the storage has optuna's trial heartbeats on."""
     return optuna.storages._heartbeat.is_heartbeat_enabled(storage)
 
 

@@ -118,6 +118,8 @@ class DesignReport:
     extra: dict[str, Any] = field(default_factory=dict)
 
     def to_dict(self) -> dict[str, Any]:
+        """The report's JSON form (``summary.json``): name, path, predicted (+ std), verified, objective and
+        constraints, plus ``extra``'s keys."""
         d = {"name": self.name, "path": self.path,
              "predicted": predicted_dict(self.predicted, self.exact),
              "predicted_std": predicted_dict(self.predicted_std) if self.predicted_std is not None else None,

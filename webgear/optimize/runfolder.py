@@ -41,6 +41,7 @@ FORMAT = "webgear-campaign/1"
 
 
 def now() -> str:
+    """The current UTC time, ISO 8601 to the second."""
     return datetime.now(timezone.utc).isoformat(timespec="seconds")
 
 
@@ -116,6 +117,7 @@ class RunFolder:
             self.path.rmdir()
 
     def save(self) -> None:
+        """Write the manifest (atomically)."""
         write_json_atomic(self.manifest_path, self.manifest)
 
     def file(self, name: str) -> Path:
@@ -135,9 +137,12 @@ class RunFolder:
         return stage_damage(self.path, stage, self.manifest["stages"].get(stage, {}))
 
     def info(self, stage: str) -> dict[str, Any]:
+        """The info a stage recorded when it finished ({} when it has none)."""
         return self.manifest["stages"].get(stage, {}).get("info", {})
 
     def start(self, stage: str) -> float:
+        """Mark ``stage`` running (one more attempt) and save the manifest; the start time for ``finish``
+        (``time.perf_counter``, s)."""
         st = self.manifest["stages"].setdefault(stage, {"status": "running", "wall_s": 0.0, "attempts": 0})
         st["status"], st["attempts"], st["started"] = "running", st.get("attempts", 0) + 1, now()
         self.save()
@@ -155,6 +160,8 @@ class RunFolder:
         self.save()
 
     def interrupted(self, stage: str | None, t0: float | None, why: str) -> None:
+        """Record that the run stopped (``why``), and ``stage``, when one was running, as interrupted with its
+        wall time so far."""
         if stage is not None and stage in self.manifest["stages"] and t0 is not None:
             st = self.manifest["stages"][stage]
             st["status"] = "interrupted"
@@ -163,14 +170,17 @@ class RunFolder:
         self.save()
 
     def close(self, status: str = "complete") -> None:
+        """Record that the run ended with ``status``."""
         self._run["status"], self._run["ended"] = status, now()
         self.save()
 
     def timings(self) -> dict[str, float]:
+        """The wall time of every stage so far, s."""
         return {k: v.get("wall_s", 0.0) for k, v in self.manifest["stages"].items()}
 
 
 def stamp(path: Path) -> dict[str, Any]:
+    """A file's size (bytes) and SHA-256, as a stage records its files."""
     return {"bytes": path.stat().st_size, "sha256": hashlib.sha256(path.read_bytes()).hexdigest()}
 
 

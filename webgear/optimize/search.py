@@ -55,6 +55,7 @@ def create_study(spec: CampaignSpec, storage: Any, name: str, problem: SearchPro
 
 
 def plain(x: float) -> float | None:
+    """``x`` as a float, None when it is not finite (a JSON user attribute)."""
     return float(x) if math.isfinite(x) else None
 
 
@@ -101,6 +102,7 @@ def make_batch_evaluator(problem: SearchProblem, surrogate: Any) -> Callable[[li
 
 
 def feasible_trials(study: optuna.Study) -> list[FrozenTrial]:
+    """The complete trials that are feasible and not penalised (every objective finite and buildable)."""
     return [t for t in study.get_trials(deepcopy=False, states=(TrialState.COMPLETE,))
             if t.user_attrs.get("feasible") and not t.user_attrs.get("penalised")]
 

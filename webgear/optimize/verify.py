@@ -97,6 +97,8 @@ class VerificationResult:
     seconds: float = 0.0
 
     def rows(self) -> list[dict[str, Any]]:
+        """One row per candidate and scenario: the params, the scenario, the run's bearing, status and motion,
+        the verified (and predicted, with std) values, and whether any check disagrees there."""
         out = []
         names = [k for k in self.verified_values if k in self.predicted_mean] or list(self.verified_values)
         for i, params in enumerate(self.candidates):

@@ -145,6 +145,7 @@ class FullRun:
 
     @property
     def ok(self) -> np.ndarray:
+        """Where the solve ended ok ((n, s) bool)."""
         return self.status == "ok"
 
     @property
