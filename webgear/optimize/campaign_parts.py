@@ -46,8 +46,8 @@ def _spec_file(space: str) -> Path | None:
 
 
 def quality_head(model: Any) -> dict[str, Any]:
-    """A surrogate's quality in brief: the ``headline`` and ``test_data`` of its ``quality_``, and the targets it
-    missed."""
+    """A surrogate's quality in brief: the ``headline`` and ``test_data`` of its ``quality_``, and the targets
+    it missed."""
     from webgear.surrogates.response_io import missed_targets
     q = getattr(model, "quality_", None) or {}
     return {"headline": q.get("headline"), "test_data": q.get("test_data"), "missed_targets": missed_targets(model)}

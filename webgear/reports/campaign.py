@@ -94,6 +94,8 @@ _LIMIT_UNITS = {"shear_safety_factor": "-", "max_windup_deg": "deg", "ring_fits"
 
 
 def problem_section(R: RunRecords) -> Section:
+    """Section 1 of the campaign report, "The problem": the campaign, objective, bands, sampler and
+    verification, and tables of the last search's design space, the constraints and the budgets."""
     spec, b = R.spec, R.spec.budget
     o = spec.objective
     bands = "; ".join(f"{x.variable} over [{x.low:g}, {x.high:g}] at {x.points} points" for x in o.bands) or "none"
@@ -125,6 +127,9 @@ def problem_section(R: RunRecords) -> Section:
 # --- 2. the data ----------------------------------------------------------------------------
 
 def data_section(R: RunRecords) -> Section:
+    """Section 2, "The data": the counts of the surrogate's training data (shipped) or of the campaign's data
+    sets, the verified points by status and motion with the failed ones, the search trials by outcome, and the
+    coverage of the search box."""
     blocks: list[Any] = []
     T = R.tables
     sur = T.surrogate if T is not None else {}
@@ -187,6 +192,9 @@ def _trial_reasons(T: ProblemTables) -> list[Any]:
 # --- 3. the surrogate -----------------------------------------------------------------------
 
 def surrogate_section(R: RunRecords) -> Section:
+    """Section 3, "The surrogate": where it came from, its held-out headline errors against their targets,
+    its parity, residual, calibration, learning-curve and confusion figures, and the parity of the campaign's
+    verified points."""
     sur = R.tables.surrogate if R.tables is not None else {}
     q = sur.get("quality") or {}
     blocks: list[Any] = []
@@ -250,6 +258,8 @@ def _verified_rows(R: RunRecords) -> list[dict[str, Any]]:
 # --- 4. the search --------------------------------------------------------------------------
 
 def search_section(R: RunRecords, sobol: bool) -> Section:
+    """Section 4, "The search": each study's trials and figures, and with ``sobol`` the Sobol' indices of the
+    predicted objective over the search box."""
     from .campaign_search import sobol_figure, study_figures
     label = f"{R.spec.objective.output} ({R.spec.objective.kind})"
     blocks: list[Any] = []

@@ -30,6 +30,9 @@ def margin(value: float | None, limit: float | None, sense: str) -> float | None
 
 
 def answer_section(R: RunRecords) -> Section:
+    """The report's answer: the recommended design (or why there is none), the objective predicted and
+    verified for the baseline, the best material and the recommendation, every verified limit with its margin,
+    and their comparison figure; a note to resume when summary.json is missing."""
     s = R.summary
     if not s:
         return Section("answer", "The answer", ["The campaign has not finished (summary.json is missing): there is no "
@@ -95,6 +98,8 @@ def _round(s: dict[str, Any]) -> str:
 
 
 def comparison_figure(designs: dict[str, Any], senses: dict[str, str], obj_name: str) -> MplFigure:
+    """Left, the verified objective of each design (bars) with its prediction +- 2 std; right, the use of
+    each limit (value over limit for an upper limit, limit over value for a lower one; 1 = at the limit)."""
     labels = dict(WHO)
     keys = list(designs)
     colours = {"baseline": "0.55", "best_material": "tab:blue", "recommended": "tab:red"}

@@ -72,6 +72,8 @@ def _ranking_quality(rk: dict[str, Any]) -> Table | None:
 
 
 def verification_section(R: RunRecords) -> Section:
+    """The report's verification section: how candidates are verified, the baseline's and each round's
+    verified quantities (with the ranking when the round had one), and the refinement rounds' outcomes."""
     blocks: list[Any] = [
         "Each candidate is verified with the full model and "
         f"{R.spec.verification.bearing} bearings at every scenario of the objective's band; the objective is reduced "
@@ -109,6 +111,9 @@ def verification_section(R: RunRecords) -> Section:
 
 
 def recommended_section(R: RunRecords, full_model: bool) -> Section:
+    """The report's section on the recommended design: its file, ring quantities and full-model values
+    against the baseline's, and with ``full_model`` its histories, spectra and speed sweep; a note when none
+    verified feasible."""
     from . import campaign_design as D
     rec_file = R.path / "recommended.toml"
     if not rec_file.is_file():
@@ -152,6 +157,8 @@ def recommended_section(R: RunRecords, full_model: bool) -> Section:
 
 
 def provenance_section(R: RunRecords) -> Section:
+    """The report's provenance: the stages (status, wall time in s, attempts, times), every run of the
+    campaign in the folder, and the folder's files (without the data sets' own)."""
     stages = [[k, v.get("status"), v.get("wall_s"), v.get("attempts"), v.get("started"), v.get("finished")]
               for k, v in R.manifest.get("stages", {}).items()]
     runs = [["webgear " + " ".join(r.get("argv", [])), r.get("pid"), r.get("status"), r.get("started"), r.get("ended")]

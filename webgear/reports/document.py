@@ -68,4 +68,5 @@ class Document:
     provenance: dict[str, Any] = field(default_factory=dict)
 
     def section_titles(self) -> list[str]:
+        """The titles of the sections, in order."""
         return [s.title for s in self.sections]

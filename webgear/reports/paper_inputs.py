@@ -27,6 +27,8 @@ class Inputs:
 
 
 def missing_paragraph(names: list[str]) -> str:
+    """The paragraph that stands in for missing demo CSVs: which are missing and the commands that write
+    them."""
     cmds = "; ".join(DEMO_SWEEPS[n].command for n in names)
     what = ", ".join(f"demo/{n}.csv" for n in names)
     return (f"Not shown: {what} {'is' if len(names) == 1 else 'are'} missing. `make demo` writes "

@@ -49,6 +49,9 @@ def _summary_table(series, param: str, unit: str, what: str, scale: float = 1.0)
 
 
 def speed_power_blocks(inp: Inputs) -> list:
+    """The paper report's blocks for seed Fig. 11-14: the speed and power sweeps' RMS acceleration and
+    motion figures, the motion at the seed's landmark speeds, the summary tables and what they show (a missing
+    paragraph for each absent CSV)."""
     speed, out = _have(inp, {"reference": "fig11_12_speed", "located": "located_speed"})
     power, miss = _have(inp, {"reference": "fig13_14_power", "located": "located_power"})
     out += miss
@@ -114,6 +117,9 @@ def _span(c: Cols, key: str) -> float:
 
 
 def fluctuation_blocks(inp: Inputs) -> list:
+    """The blocks for seed Fig. 15-16: DLC and LSC against the input and output torque fluctuation rates,
+    their tables, the key numbers beside the seed's and what they show (a missing paragraph for each absent
+    CSV)."""
     have, out = _have(inp, {"input bd1": "fig15_input_fluctuation", "output bd2": "fig16_output_fluctuation"})
     if not have:
         return out
@@ -150,6 +156,8 @@ _GROOVES = {"pinion groove diameter": ("fig17_pinion_groove", "pinion_groove_dia
 
 
 def groove_blocks(inp: Inputs) -> list:
+    """The blocks for seed Fig. 17-19: DLC and LSC against the relief groove dimensions, their table, the key
+    numbers beside the seed's and what they show (a missing paragraph for each absent CSV)."""
     have, out = _have(inp, {k: v[0] for k, v in _GROOVES.items()})
     if not have:
         return out
@@ -183,6 +191,8 @@ _GROOVE_SEED = {"pinion groove diameter": "unchanged", "gear groove diameter": "
 
 
 def web_mass_blocks(inp: Inputs) -> list:
+    """The blocks for seed Fig. 20: DLC and LSC against the web mass factor beside the seed's statements at
+    its factors, and what they show (a missing paragraph when the CSV is absent)."""
     have, out = _have(inp, {"reference": "fig20_web_mass"})
     if not have:
         return out
