@@ -115,12 +115,12 @@ class Model:
 
     @cached_property
     def meshes(self) -> tuple[MeshLine, ...]:
-        """The two mesh lines (``MeshLine``), in assembly order."""
+        """The mesh lines (``MeshLine``, one per helical half), in assembly order."""
         return of_kind(self.elements, MeshLine)
 
     @cached_property
     def splines(self) -> tuple[SplineStop, ...]:
-        """The rings' spline stops (``SplineStop``; none for a rigid ring)."""
+        """The rings' spline stops (``SplineStop``; none for a rigid ring or with the spline option off)."""
         return of_kind(self.elements, SplineStop)
 
     @cached_property
