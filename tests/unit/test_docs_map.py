@@ -33,3 +33,37 @@ def test_the_map_check_sees_a_missing_module():
     names = _named("x.py, config*.py")
     assert any(fnmatch.fnmatch("config_run.py", n) for n in names)
     assert not any(fnmatch.fnmatch("other.py", n) for n in names)
+
+
+def _undocumented(path: Path) -> list[str]:
+    """Public functions and classes of a module (and public methods of its public classes) without
+    a docstring; a Protocol's stub (a body of ``...``) is covered by its class's docstring."""
+    import ast
+    tree = ast.parse(path.read_text(encoding="utf-8"))
+
+    def stub(node) -> bool:
+        return (isinstance(node, ast.FunctionDef) and len(node.body) == 1 and isinstance(node.body[0], ast.Expr)
+                and isinstance(node.body[0].value, ast.Constant) and node.body[0].value.value is Ellipsis)
+
+    out = []
+    for node in tree.body:
+        if isinstance(node, (ast.FunctionDef, ast.ClassDef)) and not node.name.startswith("_"):
+            if not ast.get_docstring(node):
+                out.append(node.name)
+            if isinstance(node, ast.ClassDef):
+                out += [f"{node.name}.{m.name}" for m in node.body if isinstance(m, ast.FunctionDef)
+                        and not m.name.startswith("_") and not ast.get_docstring(m) and not stub(m)]
+    return out
+
+
+def test_every_public_function_and_class_has_a_docstring():
+    bad = {str(f.relative_to(ROOT)): names for f in sorted((ROOT / "webgear").rglob("*.py"))
+           if (names := _undocumented(f))}
+    assert not bad, f"public definitions without a docstring: {bad}"
+
+
+def test_the_docstring_check_sees_a_missing_one(tmp_path):
+    f = tmp_path / "m.py"
+    f.write_text('def a():\n    """A."""\n\n\ndef b():\n    pass\n\n\nclass C:\n    """C."""\n\n'
+                 '    def d(self): ...\n\n    def e(self):\n        return 1\n', encoding="utf-8")
+    assert _undocumented(f) == ["b", "C.e"]
