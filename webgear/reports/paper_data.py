@@ -11,7 +11,6 @@ from pathlib import Path
 from typing import Any
 
 from webgear.physics.errors import InputError, Problem
-from webgear.physics.studies import BEARING_SWEEP, DEMO_SWEEPS, DemoSweep  # noqa: F401 (the report's names)
 
 
 def _number(text: str) -> Any:

@@ -6,7 +6,9 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from .paper_data import DEMO_SWEEPS, read_csv
+from webgear.physics.studies import DEMO_SWEEPS
+
+from .paper_data import read_csv
 from .paper_figures import Cols
 
 
