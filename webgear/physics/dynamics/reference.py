@@ -157,7 +157,7 @@ def ks_lyapunov_reference(p, omega: float, periods: int, transient: int = 200, r
     for k in range(transient + periods):
         t, t_end = k * T, (k + 1) * T
         last = k == transient + periods - 1
-        start = y[2:].reshape(vectors, 2).T.copy()   # the tangent vectors (columns) at the period's start
+        start = y[2:].reshape(2, 2).T.copy() if vectors == 2 else None   # the tangent vectors at the period's start
         while t < t_end:
             edges = [lambda t, y, *_: y[0] - 1.0, lambda t, y, *_: y[0] + 1.0]
             for e in edges:
