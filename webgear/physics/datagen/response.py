@@ -53,15 +53,16 @@ _MAT_KEYS = ("material.youngs_modulus_Pa", "material.poisson_ratio", "material.d
              "material.damping_ratio", "material.allowable_shear_strain")
 
 # the domain the evaluator accepts: what the design validation and the models allow (a spec
-# narrows it; the reasons for its bounds are the spec's)
+# narrows it; the reasons for its bounds are the spec's). Lengths reach 1 m: the rings and grooves
+# of marine and industrial gears a metre across (the shipped marine design's ring is 257 mm).
 DOMAIN = [
-    Continuous("ring.length_m", 1e-4, 0.2, unit="m"), Continuous("ring.min_aperture_m", 1e-3, 0.2, unit="m"),
-    Continuous("ring.thickness_m", 1e-4, 0.05, unit="m"), Continuous("ring.cone_angle_deg", 0.0, 29.9, unit="deg"),
+    Continuous("ring.length_m", 1e-4, 1.0, unit="m"), Continuous("ring.min_aperture_m", 1e-3, 1.0, unit="m"),
+    Continuous("ring.thickness_m", 1e-4, 0.2, unit="m"), Continuous("ring.cone_angle_deg", 0.0, 29.9, unit="deg"),
     Categorical("ring.load_path", ("axial", "radial")),
     Continuous("ring.spline_engage_load_ratio", 1.0, 10.0),
-    Continuous("groove.pinion.diameter_m", 1e-3, 0.2, unit="m"), Continuous("groove.pinion.length_m", 1e-4, 0.2, unit="m"),
-    Continuous("groove.gear.diameter_m", 1e-3, 0.3, unit="m"), Continuous("groove.gear.length_m", 1e-4, 0.2, unit="m"),
-    Continuous("groove.gear.bore_m", 0.0, 0.2, unit="m"),
+    Continuous("groove.pinion.diameter_m", 1e-3, 1.0, unit="m"), Continuous("groove.pinion.length_m", 1e-4, 1.0, unit="m"),
+    Continuous("groove.gear.diameter_m", 1e-3, 1.0, unit="m"), Continuous("groove.gear.length_m", 1e-4, 1.0, unit="m"),
+    Continuous("groove.gear.bore_m", 0.0, 1.0, unit="m"),
     Continuous("web.mass_factor", 1e-3, 1e3),
     Continuous("gear_pair.errors.timing_error_m", -1e-4, 1e-4, unit="m"),
     Continuous("operating.speed_rpm", 100.0, 30000.0, unit="rpm"),
