@@ -42,9 +42,10 @@ def best_time(fn: Callable[[], Any], repeat: int = 5, number: int = 1) -> float:
     return best
 
 
-def write(name: str, payload: dict[str, Any], echo: bool = True) -> Path:
-    """Write ``payload`` (with the machine and the command) to ``results/<name>.json`` atomically."""
-    path = RESULTS / f"{name}.json"
+def write(name: str, payload: dict[str, Any], echo: bool = True, path: Path | None = None) -> Path:
+    """Write ``payload`` (with the machine and the command) to ``results/<name>.json`` (or ``path``)
+    atomically."""
+    path = RESULTS / f"{name}.json" if path is None else Path(path)
     payload = {"benchmark": name, "machine": machine(), "command": " ".join([sys.executable, *sys.argv]), **payload}
     with atomic_output(path, overwrite=True) as tmp:
         tmp.write_text(json.dumps(payload, indent=2) + "\n", encoding="utf-8")
