@@ -61,8 +61,7 @@ def test_unbuildable_point_raises_design_error():
 
 def test_infeasible_point_is_kept_with_its_reason():
     ev = make_full({"bearing": "short", "options": {"mesh": "contact_line"},
-                    "solver": {"max_transient_periods": 20, "min_transient_periods": 5, "window_periods": 8,
-                               "max_common_period": 8}})
+                    "solver": {"max_transient_periods": 20, "min_transient_periods": 5, "window_periods": 8}})
     pts = [_point(), _point(**{"ring.load_path": "axial", "ring.thickness_m": 0.012})]
     values = {k: np.array([p[k] for p in pts], dtype=object if isinstance(pts[0][k], str) else float)
               for k in pts[0]}

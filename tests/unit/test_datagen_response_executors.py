@@ -2,7 +2,8 @@
 resume after an interruption, and the bearing it uses by default.
 
 A tiny space (three variables) with cheap model and solver settings (contact-line mesh, short
-bearing, at most 40 transient periods, a 16-period window): these check the machinery -- every
+bearing, a 40-period transient cap raised to three forcing periods, a 16-period window): these
+check the machinery -- every
 point once, the same values bit for bit whichever executor ran them -- not the physics values.
 """
 
@@ -13,7 +14,7 @@ import pytest
 
 from webgear.physics.datagen import DatasetSpec, InProcessExecutor, LocalPoolExecutor, Store, generate, load_dataset
 
-SOLVER = {"max_transient_periods": 40, "min_transient_periods": 10, "window_periods": 16, "max_common_period": 16,
+SOLVER = {"max_transient_periods": 40, "min_transient_periods": 10, "window_periods": 16,
           "lyapunov": False, "record_series": False}
 
 

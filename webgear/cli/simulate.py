@@ -10,6 +10,7 @@ from typing import Any
 
 import numpy as np
 
+from webgear.physics.dynamics.excitation import forcing_period
 from webgear.physics.dynamics.settings import ModelOptions, SolverSettings
 from webgear.physics.dynamics.sweep import ALIASES, MATERIALS, SEED_TABLE3, sweep
 from webgear.physics.errors import InputError, Problem
@@ -28,7 +29,13 @@ grooves, journal bearings, squeeze-film thrust plates, torque fluctuations) from
 deflection to steady state, and report one window: DLC and LSC of each half, imbalance, RMS
 relative acceleration along each mesh line, contact loss, motion (period-n / quasi-periodic /
 chaotic, largest Lyapunov exponent) and the power balance. DLC_i = max F_i / F_static with
-F_static = T_in / (2 r_bp cos beta_b), the nominal normal force of one half."""
+F_static = T_in / (2 r_bp cos beta_b), the nominal normal force of one half. The steady-state
+test and the window use the forcing's whole period L0, in mesh cycles the lcm of the pinion
+revolution (z1: input fluctuation, pinion runout), z2 / (m b) (blade order m b of the output
+fluctuation) and the gear revolution (z2: gear runout), z1 z2 for coprime "hunting-tooth"
+counts with both runouts; a run costs about 2 L0 mesh periods, and a period above
+--solver max_common_period (default 20000) is refused before integrating. The JSON states the
+period and its parts (forcing_period)."""
 
 _SWEEP = """\
 Run the full model over a range of one parameter in one batch (progress bars on stderr: the
@@ -180,6 +187,7 @@ def _simulate(args: argparse.Namespace) -> int:
     check_outputs(args.force, ("--plot", args.plot))
     d = _design(args)
     settings = _settings(args).updated(record_series=True)
+    forcing = forcing_period(d)
     note_cold_kernels(batch=args.ics > 1)
     if args.ics > 1:  # several starts of one operating point: a one-value sweep with perturbed starts
         sr = sweep(d, "operating.speed_rpm", [d.operating.speed_rpm], options=_options(args), settings=settings,
@@ -198,7 +206,7 @@ def _simulate(args: argparse.Namespace) -> int:
     starts = [batch.item_dict(i, series=args.series) for i in range(len(batch))] if batch is not None else None
     if args.json:
         emit_json({"design": d.meta.name, **out, **({"initial_conditions": starts} if starts else {}),
-                   "solver_settings": asdict(settings)})
+                   "forcing_period": forcing.to_dict(), "solver_settings": asdict(settings)})
         return 0 if r.status[0] == "ok" else 1
     print(f"design '{d.meta.name}', ring {d.ring.material}, {d.operating.power_kW:g} kW at {d.operating.speed_rpm:g} rpm: "
           f"{out['status']}, motion {out['motion']}" + (", pinion located axially" if d.bearing.pinion_axial else ""))
@@ -213,6 +221,7 @@ def _simulate(args: argparse.Namespace) -> int:
                                  ("static load share", out["static_mesh_share"]),
                                  ("static pinion axial position m", out["static_pinion_axial_m"]))]
     print_table(["quantity", "half 1", "half 2"], rows)
+    print(f"  forcing period {forcing.text()}")
     p = out["power_W"]
     print(f"  imbalance {imbalance_text(out['imbalance'])}; Lyapunov {lyapunov_text(out['lyapunov_per_s'])}; transient "
           f"{out['transient_periods']} + window {out['window_periods']} mesh periods at {out['steps_per_mesh']} steps")

@@ -13,6 +13,7 @@ from . import __version__
 from .axial import axial_compliance
 from .bodies import gear_rim, pinion_half, reduced, ring_body, web_node
 from .design import Design
+from .dynamics.excitation import forcing_period
 from .groove import groove_damping, groove_stiffness
 from .mesh.geometry import helical_geometry
 from .ring import max_shear_stress, ring_damping, ring_stiffness, torsional_stiffness_seed_eq29
@@ -130,7 +131,7 @@ def design_summary(d: Design) -> dict[str, Any]:
     return {"name": d.meta.name, "webgear_version": __version__, "loads": loads, "geometry": geo,
             "bodies": bodies, "ring": ring_summary(d),
             "groove": {"pinion": groove_summary(d, "pinion"), "gear": groove_summary(d, "gear")},
-            "axial": axial_summary(d)}
+            "axial": axial_summary(d), "forcing_period": forcing_period(d).to_dict()}
 
 
 def axial_summary(d: Design) -> dict[str, Any]:

@@ -16,10 +16,10 @@ sees every phase combination once.
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 from fractions import Fraction
 
 import numpy as np
-
 
 
 def _lcm_fractions(values: list[Fraction]) -> Fraction:
@@ -31,24 +31,82 @@ def _lcm_fractions(values: list[Fraction]) -> Fraction:
     return Fraction(num, den)
 
 
+_WHAT = {"input_torque_fluctuation": "one pinion revolution", "pinion_runout": "one pinion revolution",
+         "gear_runout": "one gear revolution"}
+
+
+@dataclass(frozen=True)
+class ForcingPeriod:
+    """The period of the combined forcing, L0 mesh cycles, and what makes it up.
+
+    ``parts``: (name, period in mesh cycles) of every periodic excitation besides the mesh cycle
+    itself (input_torque_fluctuation, output_torque_fluctuation, pinion_runout, gear_runout);
+    ``teeth``: (z1, z2); ``blade_order``: m b of the output fluctuation. L0 is always a whole
+    number of mesh cycles: every part is a fraction of whole mesh cycles and the mesh cycle (1)
+    is one of the periods, so the lcm's denominator is 1 (the forcing is never incommensurate)."""
+
+    mesh_cycles: int
+    parts: tuple[tuple[str, Fraction], ...]
+    teeth: tuple[int, int]
+    blade_order: int
+
+    def _what(self, name: str) -> str:
+        if name == "output_torque_fluctuation":
+            return f"blade order {self.blade_order} of one gear revolution"
+        return _WHAT[name]
+
+    def text(self) -> str:
+        """One line: the period and its parts, e.g. '850 mesh cycles = lcm(1, input torque
+        fluctuation 25 (one pinion revolution), ...)'."""
+        if not self.parts:
+            return "1 mesh cycle (no torque fluctuation or runout)"
+        terms = ", ".join(f"{name.replace('_', ' ')} {_fmt(v)} ({self._what(name)})" for name, v in self.parts)
+        return f"{self.mesh_cycles} mesh cycles = lcm(1, {terms})"
+
+    def to_dict(self) -> dict:
+        """Plain types: mesh_cycles, the teeth, and each part's period in mesh cycles
+        (``<part>_mesh_cycles``; a blade order that does not divide z2 gives a fraction)."""
+        out: dict = {"mesh_cycles": self.mesh_cycles, "teeth_pinion": self.teeth[0], "teeth_gear": self.teeth[1]}
+        for name, v in self.parts:
+            out[f"{name}_mesh_cycles"] = int(v) if v.denominator == 1 else float(v)
+        out["made_of"] = self.text()
+        return out
+
+
+def _fmt(v: Fraction) -> str:
+    return str(v.numerator) if v.denominator == 1 else f"{v.numerator}/{v.denominator}"
+
+
+def forcing_period(design, operating=None, fluctuations: bool = True) -> ForcingPeriod:
+    """L0 of ``design`` at ``operating`` (default: its own operating point; see module docstring):
+    the torque fluctuations count when ``fluctuations`` (the model option) and their amplitude is
+    not 0."""
+    gp = design.gear_pair
+    op = operating if operating is not None else design.operating
+    z1, z2 = gp.teeth_pinion, gp.teeth_gear
+    mb = op.blades * op.blade_harmonic
+    parts: list[tuple[str, Fraction]] = []
+    if fluctuations and op.input_fluctuation != 0:
+        parts.append(("input_torque_fluctuation", Fraction(z1)))
+    if fluctuations and op.output_fluctuation != 0:
+        parts.append(("output_torque_fluctuation", Fraction(z2, mb)))
+    if gp.errors.runout_pinion_m > 0:
+        parts.append(("pinion_runout", Fraction(z1)))
+    if gp.errors.runout_gear_m > 0:
+        parts.append(("gear_runout", Fraction(z2)))
+    L0 = _lcm_fractions([Fraction(1)] + [v for _, v in parts])
+    return ForcingPeriod(int(L0), tuple(parts), (z1, z2), mb)
+
+
+def model_forcing_period(model) -> ForcingPeriod:
+    """The ``ForcingPeriod`` of a built model (its torque fluctuations as the model has them)."""
+    return forcing_period(model.design, model.operating, model.input_fluctuation != 0 or model.output_fluctuation != 0)
+
+
 def common_period(model, max_cycles: int = 1000) -> int | None:
-    """L0 in mesh cycles (see module docstring), or None above ``max_cycles`` (the solver's
-    ``max_common_period``)."""
-    gp = model.design.gear_pair
-    op = model.operating
-    periods = [Fraction(1)]
-    if model.input_fluctuation != 0:
-        periods.append(Fraction(gp.teeth_pinion))
-    if model.output_fluctuation != 0:
-        periods.append(Fraction(gp.teeth_gear, op.blades * op.blade_harmonic))
-    if gp.errors.runout_pinion_m > 0:  # one pinion revolution
-        periods.append(Fraction(gp.teeth_pinion))
-    if gp.errors.runout_gear_m > 0:    # one gear revolution
-        periods.append(Fraction(gp.teeth_gear))
-    L0 = _lcm_fractions(periods)
-    if L0.denominator != 1 or L0.numerator > max_cycles:
-        return None
-    return int(L0.numerator)
+    """L0 in mesh cycles (``model_forcing_period``), or None above ``max_cycles``."""
+    L0 = model_forcing_period(model).mesh_cycles
+    return L0 if L0 <= max_cycles else None
 
 
 def mesh_tables(model, n_steps: int) -> tuple[np.ndarray, np.ndarray]:

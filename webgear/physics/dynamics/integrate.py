@@ -29,7 +29,7 @@ from .metrics import build_response
 from .model import Model, build_model
 from .plan import model_system
 from .response import Response
-from .kernel import ST_FILM
+from .kernel import NRES, ST_FILM
 from .settings import SolverSettings
 from .system import pack, run_packed
 
@@ -192,9 +192,10 @@ def _load_chunk(path: Path | None):
         return None
     try:
         with open(path, "rb") as fh, np.load(fh, allow_pickle=False) as z:   # closed also when np.load fails
-            return tuple(z[k] for k in _PARTS)
+            out = tuple(z[k] for k in _PARTS)
     except (OSError, ValueError, KeyError, EOFError, zipfile.BadZipFile):  # a damaged file is recomputed, not trusted
         return None
+    return out if out[4].ndim == 2 and out[4].shape[1] == NRES else None   # an older kernel's record: recomputed
 
 
 def _save_chunk(path: Path | None, out):

@@ -529,6 +529,7 @@ NROWS = 2  # rows of the state array W (the state and the next)
 
 
 ST_STEADY, ST_NOT_STEADY, ST_DIVERGED, ST_FILM = 0, 1, 2, 3
+NRES = 9  # run_item's res entries
 
 
 @njit(cache=True, error_model="numpy")
@@ -621,9 +622,10 @@ def _reset(met):
 
 
 @njit(cache=True, error_model="numpy")
-def _window(per, sring, k, nwin, N, rec, met, series):
+def _window(per, sring, k, nwin, nrec, N, rec, met, series):
     """Combine the per-period records of the last ``nwin`` periods (ring slots, period p in
-    slot p % nwin) into the window's metrics and series."""
+    slot p % nwin) into the window's metrics, and the series of its last ``nrec`` periods
+    (period p in slot p % nrec of ``sring``) into ``series``."""
     _reset(met)
     for i in range(nwin):
         row = (k - nwin + i) % nwin
@@ -635,7 +637,9 @@ def _window(per, sring, k, nwin, N, rec, met, series):
                 met[q] = max(met[q], v)
             else:
                 met[q] = min(met[q], v)
-        if rec:
+    if rec:
+        for i in range(nrec):
+            row = (k - nrec + i) % nrec
             for j in range(N):
                 for c in range(series.shape[1]):
                     series[i * N + j, c] = sring[row * N + j, c]
@@ -654,7 +658,9 @@ def _section(pring, k, nv, poin):
 @njit(cache=True, error_model="numpy")
 def run_item(ip, fp, mat, y0, ydir, met, poin, series, yend, res):
     """Integrate one item from time t0 = fp[S_T0]; res = [status, window start (periods),
-    lyapunov 1/s, lyapunov periods, end time s, lag in forcing periods]. The clock runs on
+    lyapunov 1/s, lyapunov periods, end time s, lag in forcing periods, the smallest residual
+    max |s_k - s_(k - lag)| the steady test reached, the lag (forcing periods) it was reached at,
+    the last residual at lag L0] (the residuals NaN when no test ran). The clock runs on
     through the whole run, so the harmonic loads keep their phase.
 
     Each period's metrics, Poincare sample and series go into ring buffers holding the last
@@ -666,13 +672,15 @@ def run_item(ip, fp, mat, y0, ydir, met, poin, series, yend, res):
     usual case. A run therefore costs about one window plus the decay of its start-up
     transient, not a transient of lag + n_c periods followed by a separate window. Without
     steady state by ``max_transient`` periods, the ``n_window`` periods that follow are the
-    window (status 1). The optional Lyapunov estimate runs afterwards over ip[I_LYAP] periods."""
+    window (status 1). The series (ip[I_REC] > 0) are kept for the window's last ip[I_REC]
+    periods. The optional Lyapunov estimate runs afterwards over ip[I_LYAP] periods."""
     n = ip[I_NDOF]
     m = 2 * n
     N = ip[I_N]
     h = fp[S_H]
     nmesh = ip[I_NMESH]
-    rec = ip[I_REC] == 1
+    rec = ip[I_REC] >= 1
+    nrec = ip[I_REC] if rec else 1
     W = np.zeros((NROWS, m))
     yr, ynr = 0, 1
     for k in range(m):
@@ -694,7 +702,10 @@ def run_item(ip, fp, mat, y0, ydir, met, poin, series, yend, res):
     cur = np.empty(met.shape[0])
     per = np.empty((nwin, met.shape[0]))
     pring = np.full((max(npoin, 1), poin.shape[1]), np.nan)
-    sring = np.zeros((nwin * N if rec else 1, series.shape[1]))
+    sring = np.zeros((nrec * N if rec else 1, series.shape[1]))
+    best = np.inf      # the smallest residual of the steady test, its lag and the last one at lag L0
+    best_p = 0
+    last1 = np.nan
     status = ST_NOT_STEADY
     t0 = fp[S_T0]
     res[4] = t0
@@ -713,7 +724,7 @@ def run_item(ip, fp, mat, y0, ydir, met, poin, series, yend, res):
         for j in range(N):
             t = t0 + (kp * N + j) * h
             etd_step(W, yr, ynr, t, 2 * j, h, ip, fp, lr, aux, aux_s, Z)
-            _metrics(W, yr, t, j, ip, fp, cur, aux, sring, slot * N + j, Z, lr)
+            _metrics(W, yr, t, j, ip, fp, cur, aux, sring, (kp % nrec) * N + j, Z, lr)
             yr, ynr = ynr, yr
         for q in range(met.shape[0]):
             per[slot, q] = cur[q]
@@ -743,13 +754,18 @@ def run_item(ip, fp, mat, y0, ydir, met, poin, series, yend, res):
                 for q in range(nchk):
                     diff = max(diff, abs(buf[k % lbuf, q] - buf[(k - lag) % lbuf, q]))
                 matches[p] = matches[p] + 1 if diff < tol else 0
+                if diff < best:
+                    best = diff
+                    best_p = p
+                if p == 1:
+                    last1 = diff
                 if matches[p] >= max(3, min(lag, 10)) and verified < 0:
                     status = ST_STEADY
                     res[5] = p
                     verified = k - matches[p] + 1 - lag
         if (verified >= 0 and k - nwin >= verified) or (closing >= 0 and k >= closing + nwin):
             win = k - nwin
-            _window(per, sring, k, nwin, N, rec, met, series)
+            _window(per, sring, k, nwin, nrec, N, rec, met, series)
             # the section: every sample of the verified periodic stretch (at least one period
             # of the motion), or of the whole run when it never repeated, up to npoin
             nv = min(npoin, k - verified) if verified >= 0 else min(npoin, k)
@@ -757,6 +773,9 @@ def run_item(ip, fp, mat, y0, ydir, met, poin, series, yend, res):
             break
     res[0] = status
     res[1] = win if win >= 0 else kp
+    res[6] = best if best_p > 0 else np.nan
+    res[7] = best_p
+    res[8] = last1
     t0 = t0 + kp * N * h
     res[4] = t0
     for k in range(m):
@@ -798,7 +817,7 @@ def _metrics(W, yr, t, j, ip, fp, met, aux, series, row, Z, lr):
     m = 2 * n
     nmesh = ip[I_NMESH]
     dz = ip[I_DEADZONE]
-    rec = ip[I_REC] == 1
+    rec = ip[I_REC] >= 1
     oa = m + 2 * _sizes(ip)[0]   # HROW_i y in the step's pass over y
     met[M_NS] += 1.0
     fsum = 0.0

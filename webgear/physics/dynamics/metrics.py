@@ -13,9 +13,20 @@ _CH = ("mesh_force_1_N", "mesh_force_2_N", "delta_1_m", "delta_2_m", "accelerati
        "acceleration_2_m_per_s2", "ring_torque_1_Nm", "ring_torque_2_Nm")
 
 
-def _status(code: int, motion: str, ntr: int, model, film_min: float) -> tuple[Status, str]:
+def residual_text(L0: int, tol: float, best: float, best_lag: int, last: float) -> str:
+    """What the steady test reached: the smallest residual max |s_k - s_(k - lag)| (in static
+    deflections) and its lag, the last one at lag L0, and the tolerance."""
+    if not np.isfinite(best):
+        return f"the test never compared samples L0 = {L0} mesh periods apart"
+    lag = f"{best_lag} L0" if best_lag > 1 else "L0"
+    return (f"the smallest residual max|s_k - s_(k - lag)| was {best:.3g} (lag {lag}, L0 = {L0} mesh cycles), the last "
+            f"at lag L0 {last:.3g}, against settings.steady_tol = {tol:g}")
+
+
+def _status(code: int, motion: str, ntr: int, model, film_min: float, residual: str = "") -> tuple[Status, str]:
     """Whether the solve reached a steady state, from the kernel's code alone; what the motion
-    is (periodic, chaotic, ...) is ``motion``'s business, never hidden in "ok"."""
+    is (periodic, chaotic, ...) is ``motion``'s business, never hidden in "ok". ``residual``:
+    what the steady test reached (``residual_text``), for a run that never repeated."""
     if code == ST_DIVERGED:
         return Status.DIVERGED, "the state ran away or became non-finite (unstable operating point?)"
     if code == ST_FILM:
@@ -26,10 +37,13 @@ def _status(code: int, motion: str, ntr: int, model, film_min: float) -> tuple[S
         if motion in ("chaotic", "quasi-periodic"):
             # the solve did its job: such an attractor never repeats, and the window's results
             # are its statistics; the motion field says what it is
-            return Status.OK, (f"no repetition of the Poincare samples in {ntr} mesh periods: the motion is "
-                               f"{motion}; results are those of the last window")
-        return Status.NOT_STEADY, (f"Poincare samples did not repeat within settings.max_transient_periods = {ntr}; "
-                              "results are those of the last window")
+            return Status.OK, (f"no repetition of the Poincare samples in {ntr} mesh periods ({residual}): the "
+                               f"motion is {motion}; results are those of the last window")
+        return Status.NOT_STEADY, (f"Poincare samples did not repeat within {ntr} mesh periods (the transient cap, "
+                                   f"max(settings.max_transient_periods, 3 L0)): {residual}; a last residual "
+                                   "falling towards the tolerance is a slow transient (raise "
+                                   "settings.max_transient_periods), one that stays far above it a motion that "
+                                   "does not repeat; results are those of the last window")
     return Status.OK, ""
 
 
@@ -47,7 +61,8 @@ def build_response(models, systems, met, poin, series, yend, res, labels=None) -
                                             "lyapunov_per_s", "speed_rad_per_s", "operating_power_W")}
     ints = {k: np.zeros(B, int) for k in ("distinct_poincare_points", "motion_period_forcing_periods",
                                           "forcing_period_mesh_cycles", "transient_periods", "window_periods",
-                                          "steps_per_mesh", "motion_period_mesh_cycles", "section_samples")}
+                                          "steps_per_mesh", "motion_period_mesh_cycles", "section_samples",
+                                          "series_periods")}
     peaks_Hz = np.full((B, N_PEAKS), np.nan)
     ecc_s, ecc_m = np.full((B, 4), np.nan), np.full((B, 4), np.nan)
     pw = {k: np.full(B, np.nan) for k in ("input", "output", "mesh_excitation", "circulatory", "dissipated",
@@ -64,6 +79,7 @@ def build_response(models, systems, met, poin, series, yend, res, labels=None) -
         ints["forcing_period_mesh_cycles"][b] = s.L0
         ints["transient_periods"][b] = ntr
         ints["window_periods"][b] = s.n_window
+        ints["series_periods"][b] = s.recorded_periods if s.record else 0
         ints["steps_per_mesh"][b] = s.n_steps
         ecc_s[b] = [m.bearings[j].eccentricity for j in ("p1", "p2", "eg1", "eg2")]
         r["static_ring_windup_rad"][b] = m.static["ring_windup_rad"]
@@ -78,7 +94,8 @@ def build_response(models, systems, met, poin, series, yend, res, labels=None) -
         peaks_Hz[b] = pk / m.mesh_period_s
         ints["motion_period_mesh_cycles"][b] = n_sec
         ints["section_samples"][b] = int(np.sum(np.all(np.isfinite(section), axis=1)))
-        st, msg = _status(code, mo, ntr, m, s.film_min)
+        rt = residual_text(s.L0, s.tol, res[b, 6], int(res[b, 7]), res[b, 8]) if res.shape[1] > 8 else ""
+        st, msg = _status(code, mo, ntr, m, s.film_min, rt)
         if code >= ST_DIVERGED:
             mo = "diverged"
         status.append(st)
@@ -135,7 +152,7 @@ def _series(systems, series: np.ndarray):
     if not all(s.record for s in systems):
         return None, None, step
     B = len(systems)
-    lens = [s.n_window * s.n_steps for s in systems]
+    lens = [s.recorded_periods * s.n_steps for s in systems]
     uniform = len(set(lens)) == 1 and len({round(s.h, 15) for s in systems}) == 1
     n_max = max(lens)
     nf_max = n_max // 2 + 1

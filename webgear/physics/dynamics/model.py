@@ -176,11 +176,16 @@ class Model:
         return self.design.ring_material is None
 
     def common_period_mesh_cycles(self, max_cycles: int = 1000) -> int | None:
-        """Period of the combined forcing in mesh cycles (1 without torque fluctuation), or None
-        when the fluctuation frequencies are not commensurate with the mesh frequency (or the
-        period exceeds ``max_cycles``, the solver's ``max_common_period``)."""
+        """Period of the combined forcing in mesh cycles (1 without torque fluctuation or runout),
+        or None when it exceeds ``max_cycles``."""
         from .excitation import common_period
         return common_period(self, max_cycles)
+
+    @property
+    def forcing_period(self):
+        """The period of the combined forcing and its parts (``excitation.ForcingPeriod``)."""
+        from .excitation import model_forcing_period
+        return model_forcing_period(self)
 
 
 def _masses(design, g) -> tuple[Body, Body, Body]:

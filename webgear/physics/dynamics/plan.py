@@ -25,10 +25,10 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from ..bearing.threads import blas_single
-from ..errors import SolverError
+from ..errors import InputError, Problem, SolverError
 from . import dofs
 from .etd import etd_matrices, spectral_radius, step_matrix
-from .excitation import mesh_tables, torque_loads
+from .excitation import ForcingPeriod, mesh_tables, model_forcing_period, torque_loads
 from .modal import linear_matrices, thrust_linear
 from .statics import reduce
 from .settings import SolverSettings
@@ -43,6 +43,16 @@ MAX_PHASE_PER_STEP = 0.5
 PERIOD_N_MAX = 4
 """The steady test looks for motion of period p L0 for p = 1 .. PERIOD_N_MAX (the kernel's p_max;
 the Poincare section keeps up to max(window, PERIOD_N_MAX L0) samples, ``SolverSettings.poincare_samples``)."""
+
+TRANSIENT_FORCING_PERIODS = 3
+"""The steady test runs for at least this many forcing periods: the transient cap is
+max(``max_transient_periods``, 3 L0), so a long forcing period keeps room for its own lag and
+confirmation after a start-up transient (a period-1 motion after up to 2 L0 - 10 periods of
+transient, a period-2 one after up to L0 - 10)."""
+
+MAX_SERIES_STEPS = 2 ** 19
+"""Steps of series kept per item when recording (8 channels: 32 MB, and as much again in the
+kernel's ring): a longer window keeps its last whole mesh periods that fit (``System.n_record``)."""
 
 MIN_FILM_MARGIN = 0.1
 """A step must stay stable while a thrust film thins by this fraction of its static thickness (a run
@@ -189,13 +199,14 @@ def model_system(model: Model, settings: SolverSettings | None = None, y0: np.nd
         y0 = np.concatenate([u0, np.zeros(n)])
         if st.initial == "linear":
             y0 = linear_periodic_start(model, lp, N, y0)
-    L0 = model.common_period_mesh_cycles(st.max_common_period)
+    forcing = model_forcing_period(model)
+    L0 = forcing.mesh_cycles
+    if L0 > st.max_common_period:
+        raise InputError(period_problem(forcing, st.max_common_period, N))
     win = st.window_periods
     if win is None:
-        base = L0 or 1
-        win = base * int(math.ceil(max(st.min_window_periods, st.poincare_samples) / base))
-        if L0 is None:
-            win = max(st.min_window_periods, st.poincare_samples)
+        win = L0 * int(math.ceil(max(st.min_window_periods, st.poincare_samples) / L0))
+    n_record = None if win * N <= MAX_SERIES_STEPS else max(1, MAX_SERIES_STEPS // N)
     F_s = model.F_static_N
     k_m = model.meshes[0].km_N_per_m
     d_ref = F_s / k_m
@@ -219,12 +230,36 @@ def model_system(model: Model, settings: SolverSettings | None = None, y0: np.nd
         meshes=meshes, ktab=ktab, etab=etab, deadzone=model.options.backlash, splines=splines,
         rings=rings, thrust=thrust, harmonic=harm, runout=list(model.runout), ext_mean=[], journals=journals, axial_stops=axial_stops,
         C_diss=lp["C"], K_skew=Kskew,
-        y0=y0, lyap_dir=dvec / norm, L0=L0 or 1, p_max=PERIOD_N_MAX, min_transient=st.min_transient_periods,
-        max_transient=st.max_transient_periods, n_window=win, n_poincare=min(st.poincare_samples, win),
+        y0=y0, lyap_dir=dvec / norm, L0=L0, p_max=PERIOD_N_MAX, min_transient=st.min_transient_periods,
+        max_transient=transient_cap(st.max_transient_periods, L0), n_window=win, n_record=n_record, n_poincare=min(st.poincare_samples, win),
         lyapunov=st.lyapunov, lyapunov_periods=st.lyapunov_periods, record=st.record_series, d_ref=d_ref, v_ref=w_m * d_ref, tol=st.steady_tol,
         f_ref=2 * F_s, w_ref=w_m, d0_lyap=1e-7 * scale, film_min=film, mats=mats,
         w_scale=max(abs(w) for w in model.static["ring_windup_rad"]) if rings else 1.0)
     return s
+
+
+def transient_cap(max_transient_periods: int, L0: int) -> int:
+    """Mesh periods after which the steady test gives up: max(``max_transient_periods``,
+    ``TRANSIENT_FORCING_PERIODS`` L0)."""
+    return max(max_transient_periods, TRANSIENT_FORCING_PERIODS * L0)
+
+
+_S_PER_STEP = 1.4e-6
+"""About one ETDRK4 step of one item on one core (s), for the cost a refusal quotes."""
+
+
+def period_problem(forcing: ForcingPeriod, limit: int, steps: int) -> Problem:
+    """The refusal of a forcing period above ``settings.max_common_period``: the tooth counts,
+    the period and its parts, the limit, what a run of that period costs and what to do."""
+    z1, z2 = forcing.teeth
+    L0 = forcing.mesh_cycles
+    cost = 2 * L0 * steps * _S_PER_STEP    # a steady run: about one window and the transient
+    return Problem(f"forcing period (gear_pair.teeth_pinion {z1}, gear_pair.teeth_gear {z2})", L0,
+                   f"must be <= settings.max_common_period = {limit} mesh cycles: the forcing repeats after "
+                   f"{forcing.text()}, and the steady-state test needs that period (a run of about {cost:.3g} s "
+                   f"at {steps} steps per mesh cycle); raise settings.max_common_period to at least {L0}, or "
+                   "shorten the period (tooth counts with a common factor, no runout on one member)",
+                   "mesh cycles")
 
 
 def linear_periodic_start(model, lp: dict, N: int, y_static: np.ndarray) -> np.ndarray:

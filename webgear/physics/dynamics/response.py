@@ -118,6 +118,7 @@ class Response:
     section_samples: np.ndarray | None = None
     section_peaks_Hz: np.ndarray | None = None
     series_step_s: np.ndarray | None = None
+    series_periods: np.ndarray | None = None
 
     def __len__(self) -> int:
         return len(self.status)
@@ -210,6 +211,8 @@ class Response:
             d["motion_period_mesh_cycles"] = int(self.motion_period_mesh_cycles[i])
             d["section_samples"] = int(self.section_samples[i])
             d["section_peaks_Hz"] = val(self.section_peaks_Hz[i])
+        if self.series_periods is not None:
+            d["series_periods"] = int(self.series_periods[i])
         if self.labels:
             d["label"] = self.labels[i]
         if not series:

@@ -132,11 +132,19 @@ class SolverSettings:
         Poincare samples repeat when they differ by less than this fraction of the static mesh
         deflection (and the matching velocity).
     min_transient_periods, max_transient_periods : int
-        Mesh periods integrated before the steady-state test starts, and at most.
+        Mesh periods integrated before the steady-state test starts, and at most before it gives
+        up (then one more window is integrated and analysed). The cap is raised to three forcing
+        periods where that is longer (``plan.transient_cap``: max(max_transient_periods, 3 L0)),
+        so the test at the true period L0 always has room for its lag, its confirmation and a
+        start-up transient.
     window_periods : int or None
-        Mesh periods in the analysis window (None: one full period of the combined forcing,
-        at least ``min_window_periods``; a forcing period longer than ``max_common_period``
-        mesh periods counts as incommensurate).
+        Mesh periods in the analysis window (None: whole periods of the combined forcing L0,
+        at least ``min_window_periods`` and ``poincare_samples``).
+    max_common_period : int
+        The longest forcing period L0 (mesh cycles) a solve accepts: a design whose forcing
+        repeats only after more (coprime "hunting-tooth" counts with both runouts repeat after
+        z1 z2) is refused before any integration, naming its tooth counts and the period. The
+        cost of a run grows linearly with L0 (about 2 L0 mesh periods for a steady one).
     poincare_samples : int
         Least number of Poincare samples (one per mesh period) the window must hold; the section
         keeps every sample of the verified periodic stretch, up to max(window, 4 L0).
@@ -145,7 +153,8 @@ class SolverSettings:
     lyapunov_periods : int
         Mesh periods of the Lyapunov estimate (each costs two periods of integration).
     record_series : bool
-        Keep the time series of the window (needed for spectra and plots).
+        Keep the time series of the window (needed for spectra and plots); a window of more
+        than ``plan.MAX_SERIES_STEPS`` steps keeps its last whole mesh periods that fit.
     initial : str
         'linear' (default): the static deflection plus the steady response of the linearised
         model to the first-order excitations; 'static': the static deflection alone (the seed).
@@ -157,7 +166,7 @@ class SolverSettings:
     max_transient_periods: int = 3000
     window_periods: int | None = None
     min_window_periods: int = 64
-    max_common_period: int = 1000
+    max_common_period: int = 20_000
     poincare_samples: int = 200
     lyapunov: bool = True
     lyapunov_periods: int = 100

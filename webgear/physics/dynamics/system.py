@@ -71,6 +71,12 @@ class System:
     t0: float = 0.0
     w_scale: float = 1.0
     mats: tuple | None = None
+    n_record: int | None = None    # periods of series kept when ``record`` (None: the whole window)
+
+    @property
+    def recorded_periods(self) -> int:
+        """Mesh periods of the window whose series are kept (its last ones)."""
+        return self.n_window if self.n_record is None else min(self.n_record, self.n_window)
 
     def build_mats(self) -> None:
         """Compute the ETDRK4 matrices of ``L`` for the step ``h`` into ``mats``."""
@@ -158,7 +164,7 @@ def pack(systems: list[System]) -> Packed:
     fp = np.zeros((B, nf))
     mat = np.zeros((B, 2 * mm + 4 * nmax, mm))
     y0, ydir = np.zeros((B, mm)), np.zeros((B, mm))
-    n_series = max((s.n_window * s.n_steps if s.record else 1) for s in systems)
+    n_series = max((s.recorded_periods * s.n_steps if s.record else 1) for s in systems)
     tw = 2 * Nmax + 1
     for b, s in enumerate(systems):
         if s.mats is None:
@@ -180,7 +186,7 @@ def pack(systems: list[System]) -> Packed:
         head = {K.I_N: s.n_steps, K.I_NDOF: ns, K.I_NMESH: len(s.meshes), K.I_NSP: len(s.splines),
                 K.I_NTH: len(s.thrust), K.I_NHL: len(s.harmonic), K.I_L0: s.L0, K.I_MINTR: s.min_transient,
                 K.I_MAXTR: s.max_transient, K.I_NWIN: s.n_window, K.I_NPOIN: s.n_poincare,
-                K.I_LYAP: int(s.lyapunov_periods) if s.lyapunov else 0, K.I_REC: int(s.record), K.I_DEADZONE: int(s.deadzone),
+                K.I_LYAP: int(s.lyapunov_periods) if s.lyapunov else 0, K.I_REC: s.recorded_periods if s.record else 0, K.I_DEADZONE: int(s.deadzone),
                 K.I_NJ: len(s.journals), K.I_NEXT: len(s.ext_mean), K.I_PMAX: s.p_max, K.I_NRING: len(s.rings),
                 K.I_NC: len(cv), K.I_NKS: len(kv), K.I_NMAX: nmax}
         for k, v in head.items():
@@ -252,7 +258,7 @@ def run_packed(pk: Packed, n_poin_max: int, parallel: bool | None = None, kernel
     poin = np.full((B, max(n_poin_max, 1), 4), np.nan)
     series = np.zeros((B, pk.n_series, kernel.NCH))
     yend = np.zeros((B, m))
-    res = np.zeros((B, 6))
+    res = np.zeros((B, getattr(kernel, "NRES", 6)))
     par = B > 1 if parallel is None else parallel
     (kernel.run_batch if par else kernel.run_batch_serial)(pk.ip, pk.fp, pk.mat, pk.y0, pk.ydir, met, poin, series,
                                                            yend, res)
