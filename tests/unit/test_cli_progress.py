@@ -83,14 +83,12 @@ def test_a_batch_asks_for_the_parallel_driver(capsys, monkeypatch, cmd):
 
 
 def _no_ok_spec(tmp_path):
-    """The test spec cut to one chunk, with the short-bearing closed forms (no torch) and a
-    steady-state tolerance of 1e-15 static deflections, which no run's samples reach: no point
-    settles (each gives up after three forcing periods, 2550 mesh periods)."""
+    """The test spec cut to one chunk, with the short-bearing closed forms (no torch): its 60
+    transient periods are fewer than the 850 of the runouts' common period, so no point settles."""
     text = (ROOT / "datasets/specs/web_design_test.toml").read_text()
-    assert "n_points = 24" in text and 'bearing = "surrogate"' in text and "min_transient_periods = 10\n" in text
+    assert "n_points = 24" in text and 'bearing = "surrogate"' in text
     path = tmp_path / "spec.toml"
-    path.write_text(text.replace("n_points = 24", "n_points = 6").replace('bearing = "surrogate"', 'bearing = "short"')
-                    .replace("min_transient_periods = 10\n", "min_transient_periods = 10\nsteady_tol = 1e-15\n"))
+    path.write_text(text.replace("n_points = 24", "n_points = 6").replace('bearing = "surrogate"', 'bearing = "short"'))
     return path
 
 

@@ -2,8 +2,7 @@
 resume after an interruption, and the bearing it uses by default.
 
 A tiny space (three variables) with cheap model and solver settings (contact-line mesh, short
-bearing, a 40-period transient cap raised to three forcing periods, a 16-period window): these
-check the machinery -- every
+bearing, at most 40 transient periods, a 16-period window): these check the machinery -- every
 point once, the same values bit for bit whichever executor ran them -- not the physics values.
 """
 

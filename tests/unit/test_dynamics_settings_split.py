@@ -101,8 +101,8 @@ def test_the_integration_plan_comes_from_the_settings_alone(ref):
                                                 lyapunov_periods=11, steady_tol=1e-3)):
         s = model_system(m, st)
         assert (s.lyapunov, s.record, s.lyapunov_periods) == (st.lyapunov, st.record_series, st.lyapunov_periods)
-        assert (s.min_transient, s.max_transient, s.tol) == (st.min_transient_periods, st.max_transient_periods,
-                                                             st.steady_tol)
+        cap = st.max_transient_periods if st.max_transient_periods is not None else max(3000, 3 * s.L0)
+        assert (s.min_transient, s.max_transient, s.tol) == (st.min_transient_periods, cap, st.steady_tol)
         assert s.p_max == PERIOD_N_MAX and s.n_poincare == min(st.poincare_samples, s.n_window)
         if st.window_periods is not None:
             assert s.n_window == st.window_periods

@@ -13,7 +13,6 @@ from . import __version__
 from .axial import axial_compliance
 from .bodies import gear_rim, pinion_half, reduced, ring_body, web_node
 from .design import Design
-from .dynamics.excitation import forcing_period
 from .groove import groove_damping, groove_stiffness
 from .mesh.geometry import helical_geometry
 from .ring import max_shear_stress, ring_damping, ring_stiffness, torsional_stiffness_seed_eq29
@@ -97,6 +96,7 @@ def groove_summary(d: Design, which: str) -> dict[str, Any]:
 def design_summary(d: Design) -> dict[str, Any]:
     """All derived quantities of ``d`` as a nested dict (SI, unit suffix on every key)."""
     from .arguments import design
+    from .dynamics.excitation import forcing_period   # the dynamics package imports this module
     design(d)
     g = helical_geometry(d.gear_pair)
     tq = design_torques(d)

@@ -40,7 +40,7 @@ def _status(code: int, motion: str, ntr: int, model, film_min: float, residual: 
             return Status.OK, (f"no repetition of the Poincare samples in {ntr} mesh periods ({residual}): the "
                                f"motion is {motion}; results are those of the last window")
         return Status.NOT_STEADY, (f"Poincare samples did not repeat within {ntr} mesh periods (the transient cap, "
-                                   f"max(settings.max_transient_periods, 3 L0)): {residual}; a last residual "
+                                   f"settings.max_transient_periods, by default max(3000, 3 L0)): {residual}; a last residual "
                                    "falling towards the tolerance is a slow transient (raise "
                                    "settings.max_transient_periods), one that stays far above it a motion that "
                                    "does not repeat; results are those of the last window")
@@ -95,6 +95,11 @@ def build_response(models, systems, met, poin, series, yend, res, labels=None) -
         ints["motion_period_mesh_cycles"][b] = n_sec
         ints["section_samples"][b] = int(np.sum(np.all(np.isfinite(section), axis=1)))
         rt = residual_text(s.L0, s.tol, res[b, 6], int(res[b, 7]), res[b, 8]) if res.shape[1] > 8 else ""
+        need = s.L0 + max(3, min(s.L0, 10)) - 1    # the lag and the kernel's confirming periods
+        if code == ST_NOT_STEADY and s.max_transient < need:
+            rt += (f"; the cap of {s.max_transient} mesh periods (settings.max_transient_periods) is shorter than the "
+                   f"forcing period and the test's confirming periods, {need}: it could not pass "
+                   "(leave the setting at its default, None: max(3000, 3 L0))")
         st, msg = _status(code, mo, ntr, m, s.film_min, rt)
         if code >= ST_DIVERGED:
             mo = "diverged"

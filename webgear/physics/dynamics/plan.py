@@ -44,10 +44,11 @@ PERIOD_N_MAX = 4
 """The steady test looks for motion of period p L0 for p = 1 .. PERIOD_N_MAX (the kernel's p_max;
 the Poincare section keeps up to max(window, PERIOD_N_MAX L0) samples, ``SolverSettings.poincare_samples``)."""
 
+TRANSIENT_PERIODS = 3000
 TRANSIENT_FORCING_PERIODS = 3
-"""The steady test runs for at least this many forcing periods: the transient cap is
-max(``max_transient_periods``, 3 L0), so a long forcing period keeps room for its own lag and
-confirmation after a start-up transient (a period-1 motion after up to 2 L0 - 10 periods of
+"""The default transient cap (``settings.max_transient_periods = None``) is
+max(``TRANSIENT_PERIODS``, 3 L0) mesh periods, so a long forcing period keeps room for its own lag
+and confirmation after a start-up transient (a period-1 motion after up to 2 L0 - 10 periods of
 transient, a period-2 one after up to L0 - 10)."""
 
 MAX_SERIES_STEPS = 2 ** 19
@@ -231,17 +232,21 @@ def model_system(model: Model, settings: SolverSettings | None = None, y0: np.nd
         rings=rings, thrust=thrust, harmonic=harm, runout=list(model.runout), ext_mean=[], journals=journals, axial_stops=axial_stops,
         C_diss=lp["C"], K_skew=Kskew,
         y0=y0, lyap_dir=dvec / norm, L0=L0, p_max=PERIOD_N_MAX, min_transient=st.min_transient_periods,
-        max_transient=transient_cap(st.max_transient_periods, L0), n_window=win, n_record=n_record, n_poincare=min(st.poincare_samples, win),
+        max_transient=transient_cap(st.max_transient_periods, L0, st.min_transient_periods), n_window=win,
+        n_record=n_record, n_poincare=min(st.poincare_samples, win),
         lyapunov=st.lyapunov, lyapunov_periods=st.lyapunov_periods, record=st.record_series, d_ref=d_ref, v_ref=w_m * d_ref, tol=st.steady_tol,
         f_ref=2 * F_s, w_ref=w_m, d0_lyap=1e-7 * scale, film_min=film, mats=mats,
         w_scale=max(abs(w) for w in model.static["ring_windup_rad"]) if rings else 1.0)
     return s
 
 
-def transient_cap(max_transient_periods: int, L0: int) -> int:
-    """Mesh periods after which the steady test gives up: max(``max_transient_periods``,
-    ``TRANSIENT_FORCING_PERIODS`` L0)."""
-    return max(max_transient_periods, TRANSIENT_FORCING_PERIODS * L0)
+def transient_cap(max_transient_periods: int | None, L0: int, min_transient_periods: int = 0) -> int:
+    """Mesh periods after which the steady test gives up: ``max_transient_periods`` as given, or
+    for None max(``TRANSIENT_PERIODS``, ``TRANSIENT_FORCING_PERIODS`` L0, min_transient_periods
+    + 2 L0) (the last where the test is asked to start late)."""
+    if max_transient_periods is not None:
+        return max_transient_periods
+    return max(TRANSIENT_PERIODS, TRANSIENT_FORCING_PERIODS * L0, min_transient_periods + 2 * L0)
 
 
 _S_PER_STEP = 1.4e-6

@@ -131,12 +131,13 @@ class SolverSettings:
     steady_tol : float
         Poincare samples repeat when they differ by less than this fraction of the static mesh
         deflection (and the matching velocity).
-    min_transient_periods, max_transient_periods : int
+    min_transient_periods, max_transient_periods : int, int or None
         Mesh periods integrated before the steady-state test starts, and at most before it gives
-        up (then one more window is integrated and analysed). The cap is raised to three forcing
-        periods where that is longer (``plan.transient_cap``: max(max_transient_periods, 3 L0)),
-        so the test at the true period L0 always has room for its lag, its confirmation and a
-        start-up transient.
+        up (then one more window is integrated and analysed). None (default): max(3000, 3 L0)
+        (``plan.transient_cap``), so the test at the true period L0 has room for its lag, its
+        confirmation and a start-up transient whatever the period (3000 up to L0 = 1000, the
+        shipped designs' 425 and 850 included). An integer is used as given; one below L0 + 10
+        leaves the test no room (a run then says so).
     window_periods : int or None
         Mesh periods in the analysis window (None: whole periods of the combined forcing L0,
         at least ``min_window_periods`` and ``poincare_samples``).
@@ -163,7 +164,7 @@ class SolverSettings:
     steps_per_mesh: int = 48
     steady_tol: float = 2e-4
     min_transient_periods: int = 50
-    max_transient_periods: int = 3000
+    max_transient_periods: int | None = None
     window_periods: int | None = None
     min_window_periods: int = 64
     max_common_period: int = 20_000
@@ -175,8 +176,10 @@ class SolverSettings:
 
     def __post_init__(self) -> None:
         p = _int_problems(self, "settings", {
-            "steps_per_mesh": 8, "min_transient_periods": 0, "max_transient_periods": 0, "min_window_periods": 1,
+            "steps_per_mesh": 8, "min_transient_periods": 0, "min_window_periods": 1,
             "max_common_period": 1, "poincare_samples": 1, "lyapunov_periods": 1})
+        if self.max_transient_periods is not None:
+            p += _int_problems(self, "settings", {"max_transient_periods": 0})
         p += _bool_problems(self, "settings", ("lyapunov", "record_series"))
         w = self.window_periods
         if w is not None and (isinstance(w, bool) or not isinstance(w, int) or not 1 <= w <= 100_000):
