@@ -13,8 +13,13 @@
 6. Errors (``[gear_pair.errors]``): the kernel's cost per step without errors, with a timing
    error and with runouts, against the kernel of a checkout without the errors code
    (``--baseline DIR``), and the whole solve with a gear runout (850-mesh-cycle forcing period).
+7. Long forcing periods: hunting-tooth pairs 25/34, 29/43, 31/67, 47/97 (the located design with
+   those tooth counts, both runouts: L0 = z1 z2 = 850, 1247, 2077, 4559 mesh cycles), solve time
+   and mesh periods integrated at the default settings, and what a shorter analysis window than
+   the whole forcing period would miss (each metric over every window of one pinion revolution,
+   one gear revolution and 256 mesh periods that tiles the full window, against the full one).
 Writes benchmarks/results/dynamics.json; ``--errors`` runs only section 6 (under a minute) and
-updates that section of the file.
+``--periods`` only section 7 (about a minute), each updating its section of the file.
 """
 
 from __future__ import annotations
@@ -298,13 +303,74 @@ def errors_speed(baseline: Path | None = None, rounds: int = 60, periods: int = 
     return out
 
 
+HUNTING_PAIRS = ((25, 34), (29, 43), (31, 67), (47, 97))
+
+
+def _window_metrics(F: np.ndarray, acc: np.ndarray, Fs: float) -> dict:
+    """DLC, LSC (max of the halves), imbalance and RMS acceleration (mean of the halves) of a
+    stretch of the recorded series, as the kernel forms them step by step (F, acc: (n, 2))."""
+    dlc = F.max(axis=0) / Fs
+    tot = F.sum(axis=1)
+    shared = tot > 0.01 * 2 * Fs
+    lsc = (2 * F[shared] / tot[shared, None]).max(axis=0)
+    rms = np.sqrt(np.maximum((acc ** 2).mean(axis=0) - acc.mean(axis=0) ** 2, 0))
+    return {"dlc": float(dlc.max()), "lsc": float(lsc.max()), "imbalance": float(abs(dlc[0] - dlc[1]) / dlc.mean()),
+            "rms_acceleration": float(rms.mean())}
+
+
+def long_periods() -> dict:
+    """Section 7 (module docstring): the located design, 100 kW, 8000 rpm, ISO 1328-1 class 5
+    errors (both runouts), Reynolds bearings, with each pair's tooth counts (valid as they are:
+    the design validator accepts the same module, ring and grooves for all four)."""
+    import os
+    from webgear.physics.design import shipped_design
+    base = shipped_design("located")
+    out: dict = {"design": "located (100 kW, 8000 rpm, class 5 errors, both runouts), teeth changed",
+                 "settings": "SolverSettings(lyapunov=False, record_series=False), defaults otherwise",
+                 "load_average_before": list(os.getloadavg()), "pairs": {}}
+    for z1, z2 in HUNTING_PAIRS:
+        d = base.updated({"gear_pair.teeth_pinion": z1, "gear_pair.teeth_gear": z2})
+        m = build_model(d)
+        r = solve(m, FAST)
+        t = best_time(lambda: solve(m, FAST), repeat=3)
+        L0 = int(r.forcing_period_mesh_cycles[0])
+        integrated = int(r.transient_periods[0] + r.window_periods[0])
+        rec = solve(m, FAST.updated(record_series=True))
+        N = int(rec.steps_per_mesh[0])
+        F = np.stack([rec.series["mesh_force_1_N"][0], rec.series["mesh_force_2_N"][0]], axis=1)
+        acc = np.stack([rec.series["acceleration_1_m_per_s2"][0], rec.series["acceleration_2_m_per_s2"][0]], axis=1)
+        Fs = float(rec.static_mesh_force_N[0])
+        full = _window_metrics(F, acc, Fs)
+        assert abs(full["dlc"] - float(np.max(rec.dlc[0]))) <= 1e-12 * full["dlc"]   # the kernel's own window
+        short = {}
+        for name, w in (("pinion_revolution", z1), ("gear_revolution", z2), ("256_mesh_periods", 256)):
+            tiles = [_window_metrics(F[a * N:(a + w) * N], acc[a * N:(a + w) * N], Fs) for a in range(0, L0 - w + 1, w)]
+            short[name] = {"window_periods": w, "windows": len(tiles),
+                           "worst_rel_error": {k: max(abs(tl[k] - full[k]) / abs(full[k]) for tl in tiles) for k in full}}
+        out["pairs"][f"{z1}/{z2}"] = {
+            "forcing_period_mesh_cycles": L0, "status": r.status[0], "motion": r.motion[0],
+            "mesh_periods_integrated": integrated, "transient_periods": int(r.transient_periods[0]),
+            "beyond_one_forcing_period": integrated - L0, "steps_per_mesh": N, "time_solve_s": t,
+            "time_per_mesh_period_us": 1e6 * t / integrated, "metrics_full_window": full, "shorter_windows": short}
+    out["load_average_after"] = list(os.getloadavg())
+    return out
+
+
 def main() -> None:
     import argparse
     import json
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--errors", action="store_true", help="run only section 6 (errors) and update it in the JSON")
     ap.add_argument("--baseline", type=Path, help="checkout without the errors code, for section 6's baseline")
+    ap.add_argument("--periods", action="store_true", help="run only section 7 (long forcing periods) and update it")
     args = ap.parse_args()
+    if args.periods:
+        from benchmarks._harness import RESULTS
+        path = RESULTS / "dynamics.json"
+        old = json.loads(path.read_text()) if path.exists() else {}
+        old = {k: v for k, v in old.items() if k not in ("benchmark", "machine", "command")}
+        write("dynamics", {**old, "long_periods": long_periods()})
+        return
     if args.errors:
         from benchmarks._harness import RESULTS
         path = RESULTS / "dynamics.json"
@@ -318,6 +384,7 @@ def main() -> None:
     out["throughput"] = throughput()
     out["throughput_without_torque_fluctuation"] = throughput(fluctuations=False)
     out["speed_sweep"] = speed_sweep()
+    out["long_periods"] = long_periods()
     write("dynamics", out)  # sections 1-5 are kept even if section 6 fails
     # section 6 against a baseline checkout loads a second compiled kernel; in the process that
     # ran sections 1-5 numba's cache can fail to load it, so run `--errors --baseline DIR` on its own
