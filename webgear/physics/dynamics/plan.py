@@ -249,8 +249,9 @@ def transient_cap(max_transient_periods: int | None, L0: int, min_transient_peri
     return max(TRANSIENT_PERIODS, TRANSIENT_FORCING_PERIODS * L0, min_transient_periods + 2 * L0)
 
 
-_S_PER_STEP = 1.4e-6
-"""About one ETDRK4 step of one item on one core (s), for the cost a refusal quotes."""
+_S_PER_STEP = 1.0e-6
+"""About one ETDRK4 step of one item on one core (s; 46 us a mesh period of 48 steps measured,
+``docs/dynamics.md``), for the cost a refusal quotes."""
 
 
 def period_problem(forcing: ForcingPeriod, limit: int, steps: int) -> Problem:
@@ -258,7 +259,7 @@ def period_problem(forcing: ForcingPeriod, limit: int, steps: int) -> Problem:
     the period and its parts, the limit, what a run of that period costs and what to do."""
     z1, z2 = forcing.teeth
     L0 = forcing.mesh_cycles
-    cost = 2 * L0 * steps * _S_PER_STEP    # a steady run: about one window and the transient
+    cost = L0 * steps * _S_PER_STEP    # a steady run: one window and a short transient
     return Problem(f"forcing period (gear_pair.teeth_pinion {z1}, gear_pair.teeth_gear {z2})", L0,
                    f"must be <= settings.max_common_period = {limit} mesh cycles: the forcing repeats after "
                    f"{forcing.text()}, and the steady-state test needs that period (a run of about {cost:.3g} s "

@@ -25,6 +25,10 @@ action):
   periodic), distinct_poincare_points (n for a periodic motion, else clusters of the section
   samples), section_samples (how many), section_peaks_Hz (strongest peaks of the section's
   spectrum, aliased into [0, f_m / 2]) and lyapunov_per_s;
+* forcing_period_mesh_cycles: L0, the period of the combined forcing the steady test and the
+  window use; window_periods: the analysis window (whole forcing periods by default);
+  series_periods: the window's last mesh periods whose series are kept (all of them unless the
+  window has more than ``plan.MAX_SERIES_STEPS`` steps; 0 when not recorded);
 * SI throughout: static_ring_windup_rad, speed_rad_per_s, operating_power_W; ``to_dict`` (the JSON of
   ``webgear simulate --json``) keeps its documented keys static_ring_windup_deg, speed_rpm and
   power_kW, converted there;
