@@ -56,6 +56,16 @@ def test_a_1247_cycle_pair_settles_at_its_true_period_by_default():
     assert r.transient_periods[0] < 200
 
 
+def test_a_pair_near_10000_cycles_solves_at_the_default_settings():
+    d = _pair(97, 103)                                   # 9991 mesh cycles, both runouts
+    r = integrate.solve(build_model(d, options=CHEAP), SolverSettings(lyapunov=False))
+    assert r.status[0] == "ok" and r.forcing_period_mesh_cycles[0] == 97 * 103, r.message[0]
+    assert r.window_periods[0] == 9991 and r.series_periods[0] == 9991     # the whole window's series kept
+    # its start-up transient (about 1900 mesh periods) fits in the default cap's room of 2 L0,
+    # where the old cap of 3000 periods could not even hold the lag
+    assert 3000 < r.transient_periods[0] + 9991 < 3 * 9991 and r.motion_period_forcing_periods[0] >= 1
+
+
 def test_the_default_transient_cap_leaves_room_for_the_true_period():
     assert FAST.max_transient_periods is None
     assert plan.transient_cap(None, 850, 50) == 3000          # the shipped 850-cycle design: unchanged
