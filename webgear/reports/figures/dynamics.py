@@ -23,7 +23,8 @@ from webgear.physics.fileio import atomic_output, output_problem
 _C = ("tab:blue", "tab:red")
 
 
-def _save(fig: Figure, path: str | Path, overwrite: bool) -> Path:
+def save_png(fig: Figure, path: str | Path, overwrite: bool) -> Path:
+    """Write ``fig`` to the PNG ``path`` atomically (refused if it exists, unless ``overwrite``)."""
     path = Path(path)
     problem = output_problem(path, force=overwrite)   # a missing parent folder is made when writing
     if problem:
@@ -70,7 +71,7 @@ def plot_simulation(r, path: str | Path, title: str = "", overwrite: bool = Fals
     a3.set_xlim(0, min(60.0, f[-1] / 1e3))
     a3.grid(alpha=0.3)
     a3.legend(fontsize=7)
-    return _save(fig, path, overwrite)
+    return save_png(fig, path, overwrite)
 
 
 def plot_materials(sr, path: str | Path, overwrite: bool = False) -> Path:
@@ -84,7 +85,7 @@ def plot_materials(sr, path: str | Path, overwrite: bool = False) -> Path:
     for i, (ax, v) in enumerate(zip(axes, sr.values)):
         _dlc_axes(ax, r, i, label=f"{v}: imbalance {r.imbalance[i]:.4f} (fraction), {r.motion[i]}")
     axes[-1].set_xlabel("time [ms]")
-    return _save(fig, path, overwrite)
+    return save_png(fig, path, overwrite)
 
 
 def plot_sweep(sr, path: str | Path, overwrite: bool = False) -> Path:
@@ -112,7 +113,7 @@ def plot_sweep(sr, path: str | Path, overwrite: bool = False) -> Path:
         ax.legend(fontsize=7)
     a4.grid(alpha=0.3)
     a1.set_title(f"sweep of {sr.key} ({len(x)} runs)", fontsize=9)
-    return _save(fig, path, overwrite)
+    return save_png(fig, path, overwrite)
 
 
 _MOTION_COLOURS = {"period-1": "k", "period": "tab:green", "quasi-periodic": "tab:blue", "chaotic": "tab:orange",
