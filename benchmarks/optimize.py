@@ -27,7 +27,7 @@ over ``--seeds`` seeds each, plus a reference optimum: a long direct TPE run of
 benchmark fits in an hour on 2 cores; the Reynolds solver's own effect is what a campaign's
 bearing-effect measurement reports (about 1e-6 in imbalance at the located design). The direct
 searches solve at the solver settings of the campaign's space file (``[settings.solver]``, those its
-data are made at: a forcing period above 1000 mesh cycles needs them).
+data are made at).
 
 Writes benchmarks/results/optimize.json (``--out NAME``: results/NAME.json; ``--out FILE.json``: that
 file, e.g. a smoke run's in a temporary folder): the campaign, per method, budget and seed the best

@@ -102,7 +102,7 @@ def test_the_ring_and_grooves_fit_with_margins(name):
 
 def test_hunting_pairs_and_their_forcing_periods():
     """Coprime tooth counts: with both runouts the forcing repeats after z_1 z_2 mesh cycles,
-    2077 for the marine pair (above the 1000 of the default max_common_period) and 840 for aero."""
+    2077 for the marine pair (2.4 x the located pair's 850) and 840 for aero."""
     from webgear.physics.dynamics.excitation import common_period
     from webgear.physics.dynamics.model import build_model
     for name, period in (("marine", 2077), ("aero", 840)):
@@ -126,10 +126,10 @@ def test_aero_solves_ok_at_the_default_settings():
     assert_allclose(r.imbalance[0], 0.026, atol=0.002)
 
 
-def test_marine_solves_ok_with_the_long_forcing_period():
-    """At raised period settings (those of datasets/specs/marine_design.toml): the default
-    max_common_period of 1000 takes the 2077-cycle forcing for incommensurate."""
-    r = _solve("marine", max_common_period=20000, max_transient_periods=12000)
+def test_marine_solves_ok_at_the_default_settings_with_its_long_forcing_period():
+    """The 2077-cycle forcing is inside the default max_common_period: the steady test and the
+    window use the true period."""
+    r = _solve("marine")
     assert r.status[0].value == "ok" and r.motion[0] == "period-1"
     assert r.forcing_period_mesh_cycles[0] == 2077 and r.window_periods[0] == 2077
     assert_allclose(r.imbalance[0], 0.052, atol=0.002)
