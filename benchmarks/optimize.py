@@ -221,6 +221,11 @@ def main() -> None:
     spec = load(args.campaign)
     budgets = [int(b) for b in args.budgets.split(",")]
     methods = args.methods.split(",")
+    # the campaign's first dataset gets what the fixed costs leave; a surrogate needs 16 points
+    small = [b for b in budgets if "campaign" in methods and campaign_spec(spec, 0, b).budget.dataset_points < 16]
+    if small:
+        ap.error(f"--budgets {','.join(map(str, small))}: leaves the campaign fewer than 16 full-model points to "
+                 f"train on (its baseline, verification and refinement take the rest); give a larger budget")
     t_all = time.perf_counter()
     runs: list[dict[str, Any]] = []
     load0 = os.getloadavg()
