@@ -26,8 +26,8 @@ over ``--seeds`` seeds each, plus a reference optimum: a long direct TPE run of
 (``verification.bearing = "surrogate"``), so that every method is judged by one model and the
 benchmark fits in an hour on 2 cores; the Reynolds solver's own effect is what a campaign's
 bearing-effect measurement reports (about 1e-6 in imbalance at the located design). The direct
-searches solve at the solver settings of the campaign's space file (``[settings.solver]``, those its
-data are made at).
+searches solve at the solver settings the campaign's data are made at (its space file's
+``[settings.solver]``, as ``space_spec_of`` resolves them for the campaign).
 
 Writes benchmarks/results/optimize.json (``--out NAME``: results/NAME.json; ``--out FILE.json``: that
 file, e.g. a smoke run's in a temporary folder): the campaign, per method, budget and seed the best
