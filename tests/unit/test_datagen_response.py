@@ -1,7 +1,9 @@
 """dynamics.full: points of the located design space -> Designs -> full model -> stored rows.
 
 Cheap settings (contact-line mesh, short bearing, 60 transient periods at most): these tests
-check the mapping, the statuses and the machinery, not the physics values.
+check the mapping, the statuses and the machinery, not the physics values. No point settles in 60
+periods (test_datagen_response's spec says why), so the datasets that must be whole are generated
+with ``check_first_chunk=False``; the default stops after the first chunk (tested).
 """
 
 import numpy as np
@@ -88,7 +90,7 @@ def test_spec_checks_material_groups_and_settings():
 
 def test_tiny_generate_end_to_end(tmp_path):
     spec = _spec()
-    res = generate(spec, tmp_path / "ds", InProcessExecutor(), progress=False)
+    res = generate(spec, tmp_path / "ds", InProcessExecutor(), progress=False, check_first_chunk=False)
     df, manifest = load_dataset(tmp_path / "ds")
     assert len(df) == 12 and list(df["point"]) == list(range(12))
     assert set(df["status"]) <= {"ok", "not_steady", "diverged", "infeasible", "failed"}
@@ -111,14 +113,35 @@ def test_resume_after_interruption_gives_the_same_dataset(tmp_path):
         raise KeyboardInterrupt
 
     with pytest.raises(KeyboardInterrupt):
-        generate(spec, tmp_path / "a", InProcessExecutor(), progress=False, on_chunk=stop)
-    r = generate(spec, tmp_path / "a", InProcessExecutor(), resume=True, progress=False)
+        generate(spec, tmp_path / "a", InProcessExecutor(), progress=False, check_first_chunk=False, on_chunk=stop)
+    r = generate(spec, tmp_path / "a", InProcessExecutor(), resume=True, progress=False, check_first_chunk=False)
     assert r.skipped_chunks == 1 and r.computed_chunks == 1
-    ref = generate(spec, tmp_path / "b", InProcessExecutor(), progress=False).data
+    ref = generate(spec, tmp_path / "b", InProcessExecutor(), progress=False, check_first_chunk=False).data
     a = load_dataset(tmp_path / "a")[0]
     assert list(a["status"]) == list(ref["status"])
     num = [c for c in a.columns if a[c].dtype.kind == "f"]
     assert_allclose(a[num].to_numpy(float), ref[num].to_numpy(float), rtol=0, atol=0, equal_nan=True)
+
+
+def test_a_first_chunk_without_an_ok_point_stops_the_dataset(tmp_path):
+    """Every buildable point of the first chunk not_steady (solver failures, not geometry): the
+    dataset stops there, naming the chunk's status counts and the first failure's message, with
+    the chunk kept and the run recorded as stopped; the second chunk is never evaluated."""
+    spec = _spec()
+    with pytest.raises(InputError) as e:
+        generate(spec, tmp_path / "ds", InProcessExecutor(), progress=False)
+    import json
+    m = json.loads((tmp_path / "ds" / "manifest.json").read_text())
+    assert m["status"] == "stopped" and m["runs"][-1]["chunks_computed"] == 1
+    from webgear.physics.datagen.store import Store
+    assert Store(tmp_path / "ds").done_chunks() == {0}
+    text = str(e.value)
+    p = e.value.problems[0]
+    assert p.field == "dataset web_design_test" and "has no ok point" in text and "first: not_steady:" in text
+    import re
+    counts = dict((k, int(v)) for v, k in re.findall(r"(\d+) (infeasible|not_steady|diverged|failed)", p.value))
+    assert sum(counts.values()) == 6 and counts.get("not_steady", 0) >= 1
+    assert "[settings.solver]" in text
 
 
 def test_base_design_may_be_a_file(tmp_path):

@@ -4,6 +4,7 @@ resume after an interruption, and the bearing it uses by default.
 A tiny space (three variables) with cheap model and solver settings (contact-line mesh, short
 bearing, at most 40 transient periods, a 16-period window): these check the machinery -- every
 point once, the same values bit for bit whichever executor ran them -- not the physics values.
+No point settles in 40 periods, so the datasets are generated with ``check_first_chunk=False``.
 """
 
 
@@ -29,7 +30,8 @@ def _spec(n=8, chunk=2, bearing="short", **options):
 
 @pytest.fixture(scope="module")
 def reference(tmp_path_factory):
-    return generate(_spec(), tmp_path_factory.mktemp("ref") / "d", InProcessExecutor(), progress=False).data
+    return generate(_spec(), tmp_path_factory.mktemp("ref") / "d", InProcessExecutor(), progress=False,
+                    check_first_chunk=False).data
 
 
 def _same(a: pd.DataFrame, b: pd.DataFrame) -> None:
@@ -42,7 +44,7 @@ def test_reference_is_solved(reference):
 
 
 def test_process_pool_gives_the_in_process_dataset(tmp_path, reference):
-    generate(_spec(), tmp_path / "d", LocalPoolExecutor(2), progress=False)
+    generate(_spec(), tmp_path / "d", LocalPoolExecutor(2), progress=False, check_first_chunk=False)
     df, m = load_dataset(tmp_path / "d")
     _same(df, reference)
     assert m["evaluator"]["settings"]["options"]["mesh_reuse"] is True   # the manifest says it
@@ -57,9 +59,10 @@ def test_interrupted_pool_run_resumes_to_the_same_dataset(tmp_path, reference):
         raise KeyboardInterrupt
 
     with pytest.raises(KeyboardInterrupt):
-        generate(_spec(), tmp_path / "d", LocalPoolExecutor(2), progress=False, on_chunk=stop_after_one)
+        generate(_spec(), tmp_path / "d", LocalPoolExecutor(2), progress=False, check_first_chunk=False,
+                 on_chunk=stop_after_one)
     assert Store(tmp_path / "d").done_chunks() == set(seen)
-    r = generate(_spec(), tmp_path / "d", LocalPoolExecutor(2), resume=True, progress=False)
+    r = generate(_spec(), tmp_path / "d", LocalPoolExecutor(2), resume=True, progress=False, check_first_chunk=False)
     assert r.skipped_chunks == 1 and r.computed_chunks == 4 - 1
     _same(load_dataset(tmp_path / "d")[0], reference)
 

@@ -46,10 +46,11 @@ from webgear.physics.errors import InputError, Problem
 from webgear.physics.fileio import read_json
 
 from .campaign_parts import (EpochBar, TrialBar, best_trial, complete_trials, feasible_mask, quality_head, search_of,
-                             shown_storage, space_spec_of, verification_table, warn_missed_targets)
+                             settings_note, shown_storage, space_spec_of, verification_table, warn_missed_targets)
 from .campaign_points import add_verified_points, write_verification_csv
 from .campaign_stages import BaselineStage, RoundContext, SearchStage, Stage, VerifyStage, round_stages
 from .config import constrained
+from .solver import data_settings, simulate_command, simulate_settings
 from .runfolder import RunFolder
 from .specs import CampaignSpec
 from .stage_records import (BaselineRecord, Incumbent, RecommendationRecord, SearchRecord, SurrogateRecord,
@@ -114,6 +115,7 @@ class Runner:
         self.t0: float | None = None
         self._storage: Any = None
         self._harmonic: ResponseSurrogate | None = None
+        self._preflight: Any = None   # the base design's full-model run (verify_full.FullRun)
         if spec.budget.rank_pool:
             self.harmonic_tier()  # refused before any work when the shipped harmonic tier does not serve
         # every check has passed: only now is anything written
@@ -178,6 +180,7 @@ class Runner:
 
     def _run(self) -> CampaignResult:
         from .problem import SearchProblem
+        self.preflight()   # before any stage spends full-model time
         surrogate = self.surrogate_stage()
         spec_r = self.spec
         problem = SearchProblem.from_spec(spec_r, surrogate.space, surrogate.base)
@@ -202,6 +205,16 @@ class Runner:
             surrogate = self.refine_stage(r + 1, spec_r, surrogate)
             problem = SearchProblem.from_spec(spec_r, surrogate.space, surrogate.base)
         return self.finish_stage(best, frames_note)
+
+    def preflight(self) -> None:
+        """The base design solved once at the campaign's settings (``webgear.optimize.preflight``), refused
+        when it does not solve ok; the baseline stage reuses the run. Skipped when the baseline is done."""
+        if self.folder.done("baseline"):
+            return
+        from .preflight import preflight
+        from .problem import SearchProblem
+        problem = SearchProblem.from_spec(self.spec, self.space_spec.space, self.base)
+        self._preflight = preflight(problem, self.baseline_params(problem), self.spec, self.progress)
 
     # --- stage 1: the surrogate ----------------------------------------------------------------
     def shipped_match(self, tier: str = "fast") -> tuple[ResponseSurrogate | None, str]:
@@ -235,7 +248,9 @@ class Runner:
         shipped, why = (None, "--from-scratch") if self.from_scratch else self.shipped_match()
         if shipped is not None:
             warn_missed_targets(shipped, "bundled (the shipped response surrogate)", self.progress)
-            self._end(SurrogateRecord("shipped", why, quality_head(shipped)).to_dict())
+            info = SurrogateRecord("shipped", why, quality_head(shipped)).to_dict()
+            differ = settings_note(shipped, self.spec.solver, self.progress)
+            self._end({**info, "solver_differs": differ} if differ else info)
             return shipped
         from .problem import SearchProblem
         from .data import sample_params
@@ -399,8 +414,9 @@ class Runner:
         base = self.baseline_params(problem)
         mat = self.best_material_params(problem, surrogate)
         cands = [base] + ([mat] if mat is not None and mat != base else [])
-        table = self.verify_candidates("baseline", problem, surrogate, cands, -1)
-        effect = bearing_effect(problem, problem.design(base), executor_spec=self.spec.executor)
+        table = self.verify_candidates("baseline", problem, surrogate, cands, -1, first=self._preflight)
+        effect = bearing_effect(problem, problem.design(base), settings=data_settings(self.spec.solver),
+                                executor_spec=self.spec.executor)
         rec = BaselineRecord(table.candidates[0], table.candidates[1] if len(table.candidates) > 1 else None, effect)
         write_json(self.folder.file("baseline.json"), rec.to_dict())
         self._end(rec.to_dict(), files=("baseline.json", "verification/baseline.csv"))
@@ -408,14 +424,16 @@ class Runner:
 
     # --- stage 4: verification -------------------------------------------------------------------
     def verify_candidates(self, tag: str, problem: SearchProblem, surrogate: ResponseSurrogate,
-                          cands: list[dict[str, Any]], r: int, study: Study | None = None) -> VerificationRecord:
-        """Verify ``cands`` with the full model, write RUN_DIR/verification/TAG.csv, add the rows to the
-        verified points, and return the verification record of round ``r`` (-1: the baseline)."""
+                          cands: list[dict[str, Any]], r: int, study: Study | None = None,
+                          first: Any = None) -> VerificationRecord:
+        """Verify ``cands`` with the full model at the campaign's solver settings, write
+        RUN_DIR/verification/TAG.csv, add the rows to the verified points, and return the verification
+        record of round ``r`` (-1: the baseline). ``first``: the first candidate's run, already made."""
         from .results import write_verification_csv
         from .verify import verify
         effect = self.folder.info("baseline").get("bearing_effect") if r >= 0 else None
-        res = verify(problem, cands, self.spec.executor, self.spec.verification, progress=self.progress,
-                     surrogate=surrogate, effect=effect)
+        res = verify(problem, cands, self.spec.executor, self.spec.verification, data_settings(self.spec.solver),
+                     progress=self.progress, surrogate=surrogate, effect=effect, first=first)
         path = self.folder.file(f"verification/{tag}.csv")
         path.parent.mkdir(parents=True, exist_ok=True)
         write_verification_csv(path, res, overwrite=True)
@@ -524,6 +542,8 @@ class Runner:
             return CampaignResult(self.folder.path, data, status, self.folder.timings())
         base_info = BaselineRecord.from_dict(self.folder.info("baseline"))
         problem = SearchProblem.from_spec(self.spec, self.space_spec.space, self.base)
+        bearing, solver = self.spec.verification.bearing, self.spec.solver
+        command = simulate_command(self.folder.file("recommended.toml"), bearing, solver)
         reports = {}
         for who, row in (("baseline", base_info.baseline), ("best_material", base_info.best_material),
                          ("recommended", best.row if best else None)):
@@ -533,21 +553,23 @@ class Runner:
             path = None
             if who == "recommended":
                 path = self.folder.file("recommended.toml")
-                write_recommended(path, design, made_by=f"webgear campaign {self.spec.name} (round {best.round})",
+                write_recommended(path, design, made_by=f"webgear campaign {self.spec.name} (round {best.round})\n"
+                                  f"verified values reproduced by: {command}",
                                   base=self.base, overwrite=True)   # the stage's own file, when it runs again
             reports[who] = DesignReport(name=who, predicted=dict(row.predicted_nominal),
-                                        predicted_std=dict(row.predicted_nominal_std), verified=simulate_dict(design),
+                                        predicted_std=dict(row.predicted_nominal_std),
+                                        verified=simulate_dict(design, simulate_settings(solver), bearing),
                                         objective={"predicted": row.objective_predicted,
                                                    "predicted_std": row.objective_std,
                                                    "verified": row.objective_verified},
                                         constraints=[dict(c) for c in row.constraints_verified], exact=dict(row.exact),
                                         path=str(path) if path else None,
                                         extra={"label": row.label, "params": dict(row.params)})
-        from webgear.physics.dynamics.settings import SolverSettings
-        data = summary(reports["baseline"], reports.get("recommended", reports["baseline"]), SolverSettings(),
+        data = summary(reports["baseline"], reports.get("recommended", reports["baseline"]), simulate_settings(solver),
                        extra={"campaign": self.spec.name, "seed": self.spec.seed, "objective_name": self.spec.objective.output
                               + f" ({self.spec.objective.kind})", "rounds": rounds,
-                              "timings_s": self.folder.timings()})
+                              "timings_s": self.folder.timings(), "bearing": bearing,
+                              "solver": dict(solver), "simulate_command": command if best is not None else None})
         if "recommended" not in reports:
             data["recommended"] = None
         if "best_material" in reports:

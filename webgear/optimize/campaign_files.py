@@ -54,6 +54,8 @@ def campaign_digest(spec: CampaignSpec, quick: bool, from_scratch: bool) -> str:
     d = spec.to_dict()
     d.pop("source", None)
     d.pop("storage", None)   # where the trials live is not what the campaign is
+    if not d.get("solver"):
+        d.pop("solver", None)    # default settings: the digest of a run saved before [solver] existed
     text = json.dumps({"spec": d, "quick": quick, "from_scratch": from_scratch}, sort_keys=True, default=str)
     return hashlib.sha256(text.encode()).hexdigest()[:16]
 

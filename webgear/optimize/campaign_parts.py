@@ -17,15 +17,18 @@ if TYPE_CHECKING:
 
 def space_spec_of(spec: CampaignSpec, base: Any) -> Any:
     """The campaign's space as a ``dynamics.full`` dataset spec: the named spec file's settings
-    (learned bearings, the solver settings of its data) with the campaign's base design."""
+    (learned bearings, the solver settings of its data) with the campaign's base design and the
+    campaign's solver settings (``spec.solver``) over its ``[settings.solver]``."""
     from webgear.physics.datagen.spec import DatasetSpec
     from webgear.physics.design import shipped_designs
     from webgear.physics.datagen.response import design_digest
+    from .config_space import space_file
     settings: dict[str, Any] = {"bearing": "surrogate", "solver": {"lyapunov": False, "record_series": False}}
-    src = _spec_file(spec.space)
+    src = space_file(spec.space)
     if src is not None:
         from webgear.physics.tomlio import read_toml
         settings = dict(read_toml(src).get("settings", settings))
+    settings["solver"] = {**dict(settings.get("solver") or {}), **spec.solver}
     name = spec.base_design if spec.base_design in shipped_designs() else str(Path(spec.base_design).resolve())
     settings["base_design"] = name
     settings["base_design_digest"] = design_digest(base)
@@ -34,23 +37,28 @@ def space_spec_of(spec: CampaignSpec, base: Any) -> Any:
     return DatasetSpec.from_dict(table, f"campaign {spec.name} space")
 
 
-def _spec_file(space: str) -> Path | None:
-    if space == "inline":
-        return None
-    p = Path(space)
-    if p.is_file():
-        return p
-    from .config_space import SPECS_DIR
-    root = SPECS_DIR / f"{space}.toml"
-    return root if root.is_file() else None
-
-
 def quality_head(model: Any) -> dict[str, Any]:
     """A surrogate's quality in brief: the ``headline`` and ``test_data`` of its ``quality_``, and the targets
     it missed."""
     from webgear.surrogates.response_io import missed_targets
     q = getattr(model, "quality_", None) or {}
     return {"headline": q.get("headline"), "test_data": q.get("test_data"), "missed_targets": missed_targets(model)}
+
+
+def settings_note(model: Any, solver: dict[str, Any], progress: bool) -> dict[str, Any]:
+    """The solver settings (name -> [the surrogate's data, the campaign's]) at which the shipped
+    ``model``'s data were made other than the campaign's; with ``progress``, one warning line on
+    stderr saying so (the surrogate still guides the search; the full-model stages use the
+    campaign's settings and judge it)."""
+    import sys
+
+    from .solver import surrogate_settings_differ
+    differ = surrogate_settings_differ(model, solver)
+    if differ and progress:
+        shown = ", ".join(f"{k} {a} (campaign {b})" for k, (a, b) in differ.items())
+        print(f"webgear: warning: the shipped response surrogate's data were made at other solver settings: {shown}; "
+              "the verification runs at the campaign's", file=sys.stderr)
+    return differ
 
 
 def warn_missed_targets(model: Any, name: str, progress: bool) -> None:

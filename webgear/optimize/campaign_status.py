@@ -28,7 +28,8 @@ def spec_from_saved(d: dict[str, Any]) -> Any:
                             include_unphysical=s["include_unphysical"]),
         budget=S.Budget(**d["budget"]), sampler=S.SamplerSpec(**d["sampler"]), storage=S.StorageSpec(**d["storage"]),
         executor=S.ExecutorSpec(**d["executor"]), verification=S.VerificationSpec(**d["verification"]),
-        seed=d["seed"], description=d["description"], materials=d["materials"], source=d["source"])
+        seed=d["seed"], description=d["description"], materials=d["materials"], source=d["source"],
+        solver=dict(d.get("solver") or {}))   # a run saved before [solver] existed ran at the defaults
 
 
 def read_run(run_dir: Any) -> tuple[Path, dict[str, Any], dict[str, Any]]:

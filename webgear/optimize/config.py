@@ -23,7 +23,8 @@ from .config_read import Reader, near
 from .config_run import QUICK, quick_budget, read_budget, read_executor, read_sampler, read_storage, \
     read_verification
 from .config_space import base_problems, is_uncertain, read_base, read_materials, read_search, read_space, \
-    searched_variables
+    searched_variables, space_solver
+from .solver import read_solver
 from .specs import OBJECTIVE_KINDS, Band, CampaignSpec, ConstraintsSpec, ExactLimits, LearnedLimit, ObjectiveSpec, \
     SearchSpec
 
@@ -45,7 +46,7 @@ AT_LEAST = ("thrust_film_min_ratio",) + PROBABILITIES
 """Limits that are lower bounds (">="): a film ratio and a probability; every other is an upper bound."""
 _FRACTIONS = ("contact_loss", "spline_engagement")
 _TOP = ("campaign", "space", "materials", "search", "objective", "constraints", "budget", "sampler", "storage",
-        "executor", "verification")
+        "executor", "verification", "solver")
 _CAMPAIGN = ("name", "description", "seed", "base_design", "space")
 _NAME = re.compile(r"[A-Za-z0-9][A-Za-z0-9._-]{0,99}")
 
@@ -112,6 +113,7 @@ def campaign_from_dict(table: Mapping[str, Any], source: str | None = None, *, b
     storage = read_storage(R.table(table, "storage", "storage"), R, check_url, environ)
     executor = read_executor(R.table(table, "executor", "executor"), R)
     verification = read_verification(R.table(table, "verification", "verification"), R)
+    solver = read_solver(R.table(table, "solver", "solver"), space_solver(space_label, R), R)
     if R.problems:
         raise InputError(R.problems, f"campaign {source}" if source else "campaign")
     return CampaignSpec(name=name, base_design=_resolved_base(base_label, root), space=space_label,
@@ -119,7 +121,7 @@ def campaign_from_dict(table: Mapping[str, Any], source: str | None = None, *, b
                         objective=objective, constraints=cons, search=search,
                         budget=qbudget if quick else budget, sampler=sampler, storage=storage, executor=executor,
                         verification=verification, seed=seed, description=description,
-                        materials={k: dict(v) for k, v in mat_tables.items()}, source=source)
+                        materials={k: dict(v) for k, v in mat_tables.items()}, source=source, solver=solver)
 
 
 def quick(spec: CampaignSpec) -> CampaignSpec:

@@ -88,6 +88,36 @@ def read_space(value: Any, base_dir: Path, R: Reader) -> tuple[str, dict[str, An
     return label, dict(table), _space(table, "space.variables", R)
 
 
+def space_file(label: str) -> Path | None:
+    """The spec file a campaign's space label names (a name in datasets/specs/ or a resolved path);
+    None for an inline space."""
+    if label == "inline":
+        return None
+    p = Path(label)
+    if p.is_file():
+        return p
+    root = SPECS_DIR / f"{label}.toml"
+    return root if root.is_file() else None
+
+
+def space_solver(label: str, R: Reader) -> dict[str, Any]:
+    """The ``[settings.solver]`` table of the space's spec file (empty for an inline space or a
+    file without one); a malformed one is a problem in ``R``."""
+    src = space_file(label)
+    if src is None:
+        return {}
+    from webgear.physics.tomlio import read_toml
+    try:
+        settings = read_toml(src).get("settings", {})
+    except InputError:
+        return {}   # read_space has reported the file
+    solver = settings.get("solver", {}) if isinstance(settings, Mapping) else {}
+    if not isinstance(solver, Mapping):
+        R.add("campaign.space", label, f"{src.name}: [settings.solver] must be a table of solver settings")
+        return {}
+    return dict(solver)
+
+
 def _space(table: Mapping[str, Any], path: str, R: Reader) -> DesignSpace | None:
     try:
         space = DesignSpace.from_dict(table, path)

@@ -275,7 +275,7 @@ def _unit(problem: Any, params_list: list[dict[str, Any]]) -> tuple[tuple[float 
 def design_record(path: Path, spec: CampaignSpec, full_model: bool) -> DesignRecord:
     """The baseline and the recommended design (RUN_DIR/recommended.toml): their ring quantities
     and, with ``full_model``, one full-model run each with recorded series (default model, Reynolds
-    bearings) and a speed sweep around the baseline's operating speed."""
+    bearings, the campaign's solver settings) and a speed sweep around the baseline's operating speed."""
     from webgear.physics.design import load_design
     designs = {"baseline": load_design(spec.base_design)}
     if (path / "recommended.toml").is_file():
@@ -284,7 +284,8 @@ def design_record(path: Path, spec: CampaignSpec, full_model: bool) -> DesignRec
     rows = ring_rows(designs)
     if not full_model:
         return DesignRecord(tuple(designs), rows, n0)
-    return DesignRecord(tuple(designs), rows, n0, full_series(designs), speed_sweeps(designs, n0))
+    return DesignRecord(tuple(designs), rows, n0, full_series(designs, spec.solver),
+                        speed_sweeps(designs, n0, spec.solver))
 
 
 def ring_rows(designs: dict[str, Any]) -> tuple[tuple[Any, ...], ...]:
@@ -298,12 +299,14 @@ def ring_rows(designs: dict[str, Any]) -> tuple[tuple[Any, ...], ...]:
     return tuple(tuple(plain(list(r))) for r in rows)
 
 
-def full_series(designs: dict[str, Any]) -> tuple[DesignSeries, ...]:
-    """One batch of full-model runs of the designs with recorded series: the first
-    HISTORY_PERIODS periods of each window and its spectra up to SPECTRUM_KHZ."""
-    from webgear.physics.dynamics.settings import SolverSettings
+def full_series(designs: dict[str, Any], solver: dict[str, Any] | None = None) -> tuple[DesignSeries, ...]:
+    """One batch of full-model runs of the designs with recorded series, at the campaign's
+    ``solver`` settings: the first HISTORY_PERIODS periods of each window and its spectra up to
+    SPECTRUM_KHZ."""
     from webgear.physics.evaluate import evaluate
-    r = evaluate(list(designs.values()), settings=SolverSettings(record_series=True, lyapunov=False))
+    from .solver import simulate_settings
+    settings = simulate_settings(solver or {}).updated(record_series=True, lyapunov=False)
+    r = evaluate(list(designs.values()), settings=settings)
     out = []
     for i, name in enumerate(designs):
         t, s = r.item_series(i)
@@ -332,16 +335,18 @@ def spectrum_peaks(f: np.ndarray, amp: np.ndarray, points: int = SPECTRUM_POINTS
     return fc, ac
 
 
-def speed_sweeps(designs: dict[str, Any], n0: float) -> tuple[SpeedSweep, ...]:
+def speed_sweeps(designs: dict[str, Any], n0: float, solver: dict[str, Any] | None = None) -> tuple[SpeedSweep, ...]:
     """A SPEED_POINTS speed sweep per design around the operating speed ``n0``, without the
     Lyapunov estimate (100 forcing periods more per run): the labels then come from the Poincare
-    section and its spectrum alone (``webgear.physics.dynamics.classify``)."""
-    from webgear.physics.dynamics.settings import SolverSettings
+    section and its spectrum alone (``webgear.physics.dynamics.classify``); the campaign's ``solver``
+    settings."""
     from webgear.physics.dynamics.sweep import sweep
+    from .solver import simulate_settings
     speeds = [float(v) for v in np.linspace(n0 * (1 - SPEED_SPAN), n0 * (1 + SPEED_SPAN), SPEED_POINTS)]
     out = []
     for name, d in designs.items():
-        sr = sweep(d, "speed_rpm", speeds, settings=SolverSettings(lyapunov=False), shared_mesh=True)
+        sr = sweep(d, "speed_rpm", speeds, settings=simulate_settings(solver or {}).updated(lyapunov=False),
+                   shared_mesh=True)
         r = sr.response
         out.append(SpeedSweep(name, tuple(float(v) for v in sr.values),
                               tuple(tuple(plain(list(r.dlc[:, k]))) for k in range(2)), tuple(plain(list(r.imbalance))),

@@ -72,12 +72,18 @@ def write_recommended(path: str | Path, design: Any, made_by: str, base: Any = N
     return write_atomic(path, header + "\n" + design.to_toml(), overwrite=overwrite)
 
 
-def simulate_dict(design: Any) -> dict[str, Any]:
-    """``Response.item_dict(0)`` of ``evaluate(design)`` at default options and settings: what
-    ``webgear simulate --design FILE --json`` prints for the file of ``design`` (the CLI adds
-    the design's name as ``design``)."""
+def simulate_dict(design: Any, settings: Any = None, bearing: str = "reynolds") -> dict[str, Any]:
+    """``Response.item_dict(0)`` of ``evaluate(design)`` at default options with ``bearing`` and
+    ``settings`` (default ``SolverSettings()``): what ``webgear simulate --design FILE --json``
+    (with ``--bearing`` and ``--solver KEY=VALUE`` for those) prints for the file of ``design``
+    (the CLI adds the design's name as ``design``)."""
+    from webgear.physics.dynamics.settings import ModelOptions
     from webgear.physics.evaluate import evaluate
-    return evaluate(design).item_dict(0)
+    from webgear.physics.plugins import load_target
+    from .verify_full import BEARINGS
+    target = BEARINGS[bearing]
+    options = ModelOptions(bearing=load_target(target) if ":" in target else target)
+    return evaluate(design, options=options, settings=settings).item_dict(0)
 
 
 def predicted_dict(outputs: Mapping[str, Any], exact: Mapping[str, Any] | None = None) -> dict[str, Any]:

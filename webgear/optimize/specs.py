@@ -176,6 +176,8 @@ class CampaignSpec:
     description: str = ""
     materials: dict[str, Any] = field(default_factory=dict)   # the campaign's own [materials.NAME] tables
     source: str | None = None        # the campaign file's path
+    solver: dict[str, Any] = field(default_factory=dict)      # SolverSettings fields every full-model stage
+                                                              # takes (the space's [settings.solver], then [solver])
 
     def to_dict(self) -> dict[str, Any]:
         """The spec as plain data (RUN_DIR/campaign.json; ``campaign_status.spec_from_saved`` reads it

@@ -42,7 +42,7 @@ from webgear.physics.dynamics.settings import SolverSettings
 
 from .evaluation import DERIVED, EXACT_OBJECTIVES, PERIOD1, Evaluation, from_prediction, with_derived
 from .specs import ExecutorSpec, VerificationSpec
-from .verify_full import FullRun, run_full
+from .verify_full import FullRun, run_full, stacked
 
 EXACT_RTOL = 1e-9
 
@@ -120,20 +120,25 @@ class VerificationResult:
 def verify(problem: Any, candidates: Sequence[Mapping[str, Any]], executor_spec: ExecutorSpec | None = None,
            verification_spec: VerificationSpec | None = None, settings: SolverSettings | None = None,
            progress: bool = True, *, surrogate: Any = None, effect: Mapping[str, float] | None = None,
-           executor: Any = None) -> VerificationResult:
+           executor: Any = None, first: FullRun | None = None) -> VerificationResult:
     """Verify ``candidates`` (params dicts of ``problem``) on the full model (module docstring).
 
     ``surrogate``: the response surrogate the search used (its predictions are made again here,
     one ``predict_all``); without it only the verified side is filled. ``effect``: the
     ``bearing_effect`` of the campaign (default: none). ``executor``: an open executor to reuse.
+    ``first``: the full-model run of the first candidate, already made at these settings (the
+    campaign's pre-flight of its base design), reused instead of solving it again.
     """
     t0 = time.perf_counter()
     vs = verification_spec or VerificationSpec()
     candidates = [dict(p) for p in candidates]
     scenarios = [dict(s) for s in problem.scenarios]
     designs = [problem.design(p) for p in candidates]
-    run = run_full(designs, scenarios, bearing=vs.bearing, settings=settings, executor=executor,
-                   executor_spec=executor_spec, progress=progress)
+    rest = designs[1:] if first is not None else designs
+    run = run_full(rest, scenarios, bearing=vs.bearing, settings=settings, executor=executor,
+                   executor_spec=executor_spec, progress=progress) if rest else None
+    if first is not None:
+        run = first if run is None else stacked(first, run)
     n = len(candidates)
     outputs = {k: run.columns[k] for k in learned_outputs() if k in run.columns}
     buildable = ~np.any(run.status == "infeasible", axis=1) & np.isfinite(run.exact["ring_max_shear_stress_Pa"])

@@ -155,6 +155,14 @@ class FullRun:
         return (self.ok & (self.motion == "period-1")).astype(float)
 
 
+def stacked(a: FullRun, b: FullRun) -> FullRun:
+    """The candidates of ``a`` then those of ``b`` (the same scenarios, bearing and settings) as one run."""
+    cat = np.concatenate
+    return FullRun({k: cat([a.columns[k], b.columns[k]]) for k in a.columns}, cat([a.status, b.status]),
+                   cat([a.motion, b.motion]), cat([a.error, b.error]), {k: cat([a.exact[k], b.exact[k]]) for k in a.exact},
+                   a.bearing, a.settings, a.seconds + b.seconds, b.executor or a.executor)
+
+
 def run_full(designs: Sequence[Any], scenarios: Sequence[Mapping[str, Any]], bearing: str = "reynolds",
              settings: SolverSettings | None = None, executor: Any = None, executor_spec: ExecutorSpec | None = None,
              options: Mapping[str, Any] | None = None, progress: bool = False) -> FullRun:

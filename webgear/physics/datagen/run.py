@@ -66,7 +66,7 @@ def _now() -> str:
 
 def generate(spec: DatasetSpec, out: str | Path, executor: Any = None, resume: bool = False,
              overwrite: bool = False, progress: bool = True,
-             on_chunk: Callable[[dict[str, Any]], None] | None = None) -> GenerateResult:
+             on_chunk: Callable[[dict[str, Any]], None] | None = None, check_first_chunk: bool = True) -> GenerateResult:
     """Evaluate every point of ``spec`` and store the dataset in folder ``out``.
 
     Parameters
@@ -83,6 +83,11 @@ def generate(spec: DatasetSpec, out: str | Path, executor: Any = None, resume: b
     on_chunk : callable, optional
         Called with each stored chunk's result (monitoring; an exception raised here stops the
         run like an interrupt, leaving it resumable).
+    check_first_chunk : bool
+        Stop a new dataset of more than one chunk whose first stored chunk has no ok point because
+        the solver failed (``first_chunk_problem``: an ``InputError`` naming its status counts and
+        first failure; the chunk is kept), before it spends the rest of its full-model time. False:
+        evaluate every chunk whatever they give (a spec made to fail, in a test).
     """
     t0 = time.perf_counter()
     ev = spec.build_evaluator()
@@ -100,7 +105,8 @@ def generate(spec: DatasetSpec, out: str | Path, executor: Any = None, resume: b
         # the executor is up (a scheduler reached, a pool started): only now is an old dataset replaced
         if manifest is None:
             manifest = store.create(spec, ev, len(chunks), overwrite=overwrite)
-        return _evaluate(spec, store, manifest, chunks, stratum, executor, progress, on_chunk, t0)
+        return _evaluate(spec, store, manifest, chunks, stratum, executor, progress, on_chunk, t0,
+                         check_first_chunk)
 
 
 def _resumed(store: Store, spec: DatasetSpec) -> dict[str, Any]:
@@ -117,7 +123,8 @@ def _resumed(store: Store, spec: DatasetSpec) -> dict[str, Any]:
 
 
 def _evaluate(spec: DatasetSpec, store: Store, manifest: dict[str, Any], chunks: list[Chunk], stratum: np.ndarray,
-              executor: Any, progress: bool, on_chunk: Any, t0: float) -> GenerateResult:
+              executor: Any, progress: bool, on_chunk: Any, t0: float, check_first_chunk: bool = True
+              ) -> GenerateResult:
     """Evaluate the chunks without a stored part on the open ``executor``; see ``generate``."""
     columns = manifest["columns"]
     done = store.done_chunks()
@@ -127,6 +134,7 @@ def _evaluate(spec: DatasetSpec, store: Store, manifest: dict[str, Any], chunks:
            "pid": os.getpid(), "host": platform.node()}  # lets a reader tell a live run from a killed one
     manifest.setdefault("runs", []).append(run)
     bar = _bar(progress, spec.n_points, sum(len(chunks[c].points) for c in done if c < len(chunks)))
+    stopped = None
     try:
         store.save_manifest(manifest)
         for chunk, res in executor.map_unordered(evaluate_chunk, todo):
@@ -140,9 +148,14 @@ def _evaluate(spec: DatasetSpec, store: Store, manifest: dict[str, Any], chunks:
             bar.update(len(chunk.points))
             if on_chunk is not None:
                 on_chunk(res)
+            if check_first_chunk and not done and len(todo) > 1 and run["chunks_computed"] == 1:
+                stopped = first_chunk_problem(spec, res, store.path)
+                if stopped is not None:
+                    raise stopped
     except BaseException:
-        run["status"] = "interrupted"
-        _close_run(store, manifest, run, t0, "interrupted")
+        why = "stopped" if stopped is not None else "interrupted"
+        run["status"] = why
+        _close_run(store, manifest, run, t0, why)
         raise
     finally:
         bar.close()
@@ -162,6 +175,27 @@ def _evaluate(spec: DatasetSpec, store: Store, manifest: dict[str, Any], chunks:
     _close_run(store, manifest, run, t0, "complete")
     return GenerateResult(store.path, spec.n_points, run["chunks_computed"], len(done), len(failed),
                           time.perf_counter() - t0, data)
+
+
+def first_chunk_problem(spec: DatasetSpec, res: dict[str, Any], path: Path) -> InputError | None:
+    """The error that stops a new dataset whose first stored chunk ``res`` has no ok point because
+    the solver failed (a point that is not ``infeasible``: geometry that cannot be built is a
+    legitimate answer), naming the chunk's status counts and its first failure's message; None when
+    the chunk has an ok point or only infeasible ones."""
+    status = [str(s) for s in np.asarray(res["status"], dtype=object).reshape(-1)]
+    error = list(np.asarray(res["error"], dtype=object).reshape(-1))
+    if "ok" in status or all(s == "infeasible" for s in status):
+        return None
+    counts = {k: status.count(k) for k in sorted(set(status))}
+    i = next(i for i, s in enumerate(status) if s != "infeasible")
+    message = str(error[i] or "no message").strip().replace("\n", " ")
+    shown = ", ".join(f"{v} {k}" for k, v in counts.items())
+    return InputError(Problem(
+        f"dataset {spec.name}", shown,
+        f"its first chunk ({len(status)} points) has no ok point: the solver failed on every buildable one "
+        f"(first: {status[i]}: {message}); it is kept in {path}",
+        hint="the solver settings ([settings.solver], a campaign's [solver]) cannot solve these designs: change "
+             "them and start again (--force)"))
 
 
 def _close_run(store: Store, manifest: dict[str, Any], run: dict[str, Any], t0: float, status: str) -> None:

@@ -1,0 +1,133 @@
+"""One set of solver settings for a whole campaign (``[solver]``, webgear.optimize.solver): read and
+checked with the file, and reaching every stage that runs the full model.
+
+References: ``webgear simulate`` of the base design at the same ``--solver`` setting (the located
+design's nominal +5 um point is a band point of the baseline's verification), the default-settings
+run of the shared campaign, and the exact command the run folder writes, run again."""
+
+import csv
+import json
+import shlex
+from dataclasses import replace
+
+import pytest
+from numpy.testing import assert_allclose
+
+from webgear.cli.main import main
+from webgear.optimize.campaign import load, run_campaign
+from webgear.optimize.campaign_parts import space_spec_of
+from webgear.optimize.config import DEFAULT_CAMPAIGN, load_campaign
+from webgear.optimize.config_space import SPECS_DIR
+from webgear.optimize.solver import simulate_command
+from webgear.physics.design import shipped_design
+from webgear.physics.errors import InputError
+
+STEPS = 32   # not the default 48: the located design's imbalance moves from 0.13313 to 0.13333 (measured)
+
+
+def _file(tmp_path, extra, space=None, name="c.toml"):
+    text = DEFAULT_CAMPAIGN.read_text(encoding="utf-8")
+    if space is not None:
+        text = text.replace('space = "web_design"', f'space = "{space}"')
+    path = tmp_path / name
+    path.write_text(text + "\n" + extra, encoding="utf-8")
+    return path
+
+
+def test_solver_table_is_read_and_checked(tmp_path):
+    assert load_campaign(DEFAULT_CAMPAIGN).solver == {}
+    assert load_campaign(_file(tmp_path, f"[solver]\nsteps_per_mesh = {STEPS}\n")).solver == {"steps_per_mesh": STEPS}
+    with pytest.raises(InputError) as e:
+        load_campaign(_file(tmp_path, "[solver]\nsteps_per_mesh = 3\nlyapunov = true\nmax_comon_period = 5\n"))
+    text = str(e.value)
+    assert "3 problems" in text
+    assert "solver.steps_per_mesh = 3: must be an integer >= 8" in text
+    assert "solver.lyapunov = True: is chosen by each stage" in text
+    assert "solver.max_comon_period = 5: is not a key of [solver] (did you mean 'max_common_period'?)" in text
+
+
+def test_space_settings_reach_the_campaign_and_the_campaign_wins(tmp_path):
+    """A space file's [settings.solver] (less the Lyapunov estimate and the series, which each stage
+    chooses) are the campaign's settings; [solver] overrides them key by key; the dataset spec of
+    the campaign keeps the space's own data switches and takes the campaign's settings."""
+    spec_text = (SPECS_DIR / "web_design.toml").read_text(encoding="utf-8")
+    spec_text = spec_text.replace("record_series = false", "record_series = false\nmax_common_period = 5000\n"
+                                  "steps_per_mesh = 40")
+    (tmp_path / "space.toml").write_text(spec_text, encoding="utf-8")
+    spec = load_campaign(_file(tmp_path, f"[solver]\nsteps_per_mesh = {STEPS}\n", space="space.toml"))
+    assert spec.solver == {"max_common_period": 5000, "steps_per_mesh": STEPS}
+    ds = space_spec_of(spec, shipped_design("located"))
+    assert ds.settings["solver"] == {"lyapunov": False, "record_series": False, "max_common_period": 5000,
+                                     "steps_per_mesh": STEPS}
+    bad = spec_text.replace("max_common_period = 5000", "max_common_period = 0")
+    (tmp_path / "space.toml").write_text(bad, encoding="utf-8")
+    with pytest.raises(InputError, match=r"space settings\.solver\.max_common_period = 0"):
+        load_campaign(_file(tmp_path, "", space="space.toml"))
+
+
+def test_the_command_names_only_what_differs():
+    assert simulate_command("r/recommended.toml", "reynolds", {"steps_per_mesh": 48}) == \
+        "webgear simulate --design r/recommended.toml"
+    assert simulate_command("my run/recommended.toml", "short", {"steps_per_mesh": STEPS, "initial": "static"}) == \
+        f"webgear simulate --design 'my run/recommended.toml' --bearing short --solver steps_per_mesh={STEPS} " \
+        "--solver initial=static"
+
+
+@pytest.fixture(scope="module")
+def solver_run(tmp_path_factory):
+    """The shared test campaign (located, --quick, the shipped surrogate) at steps_per_mesh = 32."""
+    spec = replace(load("located", quick=True), solver={"steps_per_mesh": STEPS})
+    return run_campaign(spec, out=tmp_path_factory.mktemp("solver") / "run", progress=False)
+
+
+def _simulate(argv, capsys):
+    capsys.readouterr()
+    assert main(argv + ["--json"]) == 0
+    return json.loads(capsys.readouterr().out)
+
+
+def test_every_stage_runs_at_the_campaigns_settings(solver_run, campaign_run, capsys):
+    run, s = solver_run.run_dir, solver_run.summary
+    assert solver_run.status == "complete"
+    assert s["solver"] == {"steps_per_mesh": STEPS} and s["settings"]["steps_per_mesh"] == STEPS
+    assert s["bearing"] == "reynolds"
+    # the shipped surrogate still guides the search, and the run says its data were made at 48 steps
+    manifest = json.loads((run / "manifest.json").read_text(encoding="utf-8"))
+    assert manifest["stages"]["surrogate"]["info"]["solver_differs"] == {"steps_per_mesh": [48, STEPS]}
+    # the verification of each round ran at the campaign's settings
+    assert json.loads((run / "verification" / "r0.json").read_text())["settings"]["solver"]["steps_per_mesh"] == STEPS
+    # the baseline (the pre-flight's run of the base design) at +5 um, the located design's own point, is
+    # webgear simulate of the located design at --solver steps_per_mesh=32, not at the defaults
+    ref = _simulate(["simulate", "--design", "located", "--no-lyapunov", "--solver", f"steps_per_mesh={STEPS}"], capsys)
+    default = _simulate(["simulate", "--design", "located", "--no-lyapunov"], capsys)
+    assert abs(ref["imbalance"] - default["imbalance"]) > 1e-5
+    for folder, expected in ((run, ref), (campaign_run.run_dir, default)):
+        with open(folder / "verification" / "baseline.csv", newline="") as fh:
+            row = next(r for r in csv.DictReader(fh) if r["candidate"] == "0"
+                       and float(r["scenario.gear_pair.errors.timing_error_m"]) == pytest.approx(5e-6))
+        assert_allclose(float(row["verified.imbalance"]), expected["imbalance"], rtol=1e-6)
+        assert_allclose([float(row["verified.dlc_1"]), float(row["verified.dlc_2"])], expected["dlc"], rtol=1e-6)
+
+
+def test_the_written_command_reproduces_the_verified_values(solver_run, capsys):
+    run, s = solver_run.run_dir, solver_run.summary
+    command = s["simulate_command"]
+    assert f"--solver steps_per_mesh={STEPS}" in command
+    assert f"verified values reproduced by: {command}" in (run / "recommended.toml").read_text(encoding="utf-8")
+    argv = shlex.split(command)
+    assert argv[:2] == ["webgear", "simulate"]
+    out = _simulate(argv[1:], capsys)
+    rec = s["recommended"]["verified"]
+    for k in ("imbalance", "dlc", "lsc", "rms_acceleration_m_per_s2", "mean_mesh_force_N"):
+        assert_allclose(out[k], rec[k], rtol=1e-6, err_msg=k)
+    assert out["solver_settings"]["steps_per_mesh"] == STEPS
+    # at the defaults the same file gives other values: the command is needed
+    plain = _simulate(["simulate", "--design", str(run / "recommended.toml")], capsys)
+    assert abs(plain["imbalance"] - rec["imbalance"]) > 1e-6
+
+
+def test_a_default_campaign_writes_the_plain_command(campaign_run):
+    s = campaign_run.summary
+    assert s["solver"] == {} and s["bearing"] == "reynolds"
+    assert s["simulate_command"] == shlex.join(["webgear", "simulate", "--design",
+                                                str((campaign_run.run_dir / "recommended.toml").resolve())])
