@@ -73,11 +73,56 @@ def test_the_command_names_only_what_differs():
         "--solver initial=static"
 
 
+SOLVES: list[tuple[str, int, int]] = []
+"""(who, designs, steps per mesh) of every full-model batch the solver run made."""
+
+
 @pytest.fixture(scope="module")
 def solver_run(tmp_path_factory):
-    """The shared test campaign (located, --quick, the shipped surrogate) at steps_per_mesh = 32."""
+    """The shared test campaign (located, --quick, the shipped surrogate) at steps_per_mesh = 32,
+    with every full-model batch of the pre-flight, the verification and the bearing effect recorded."""
+    import webgear.optimize.preflight as pre
+    import webgear.optimize.verify as ver
     spec = replace(load("located", quick=True), solver={"steps_per_mesh": STEPS})
-    return run_campaign(spec, out=tmp_path_factory.mktemp("solver") / "run", progress=False)
+
+    def spy(who, real):
+        def run_full(designs, scenarios, *a, settings=None, **k):
+            SOLVES.append((who, len(designs), settings.steps_per_mesh))
+            return real(designs, scenarios, *a, settings=settings, **k)
+        return run_full
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setattr(pre, "run_full", spy("preflight", pre.run_full))
+        mp.setattr(ver, "run_full", spy("verify", ver.run_full))
+        return run_campaign(spec, out=tmp_path_factory.mktemp("solver") / "run", progress=False)
+
+
+def test_the_base_design_is_solved_once_before_the_search(solver_run):
+    """The pre-flight is the first full-model batch (the base design alone); the baseline's verification
+    reuses it and solves only the best catalogue material; every batch at the campaign's 32 steps."""
+    assert SOLVES[0] == ("preflight", 1, STEPS)
+    assert sum(who == "preflight" for who, _, _ in SOLVES) == 1
+    base = json.loads((solver_run.run_dir / "baseline.json").read_text())
+    assert base["best_material"] is not None and SOLVES[1] == ("verify", 1, STEPS)   # not 2: the base is reused
+    assert {steps for _, _, steps in SOLVES} == {STEPS}
+    # the baseline's base row is the pre-flight's run: ok at every band point
+    with open(solver_run.run_dir / "verification" / "baseline.csv", newline="") as fh:
+        rows = [r for r in csv.DictReader(fh) if r["candidate"] == "0"]
+    assert [r["status"] for r in rows] == ["ok"] * 3
+
+
+def test_a_base_design_that_does_not_solve_is_refused_before_any_work(tmp_path, capsys):
+    """60 transient periods cannot verify the located design periodic (its runouts repeat after 850
+    mesh periods): exit 2, one line naming the status, the scenario and the solver's message, and
+    nothing left in the run folder."""
+    path = _file(tmp_path, "[solver]\nmax_transient_periods = 60\n")
+    out = tmp_path / "run"
+    assert main(["campaign", "run", str(path), "--quick", "--out", str(out)]) == 2
+    err = [line for line in capsys.readouterr().err.splitlines() if line.startswith("webgear: error")]
+    assert len(err) == 1, err
+    assert "campaign.base_design = 'located': does not solve ok on the full model (reynolds bearings, solver " \
+           "settings max_transient_periods = 60): not_steady at gear_pair.errors.timing_error_m = -5e-06" in err[0]
+    assert "(3 of 3 scenarios)" in err[0] and "[solver]" in err[0]
+    assert not out.exists()
 
 
 def _simulate(argv, capsys):
