@@ -10,7 +10,7 @@ from pathlib import Path
 from typing import Any, Iterator
 
 from ._progress import note_cold_kernels
-from .common import IMBALANCE, Refusals, emit_json, print_table, without_series, wrote
+from .common import IMBALANCE, Refusals, add_force_arg, emit_json, print_table, without_series, wrote
 
 _RUN = """\
 Run a design campaign: surrogate -> search -> verification -> refinement -> recommended design.
@@ -119,6 +119,58 @@ def _pair(v: Any) -> str:
     return "/".join(f"{x:.3f}" for x in v)
 
 
+_INIT = """\
+Write a campaign and its design space for your own gearbox: --out my_campaign.toml and
+my_campaign_space.toml next to it. The ring, groove and bore bounds come from the design's rim,
+root circles and shafts, so that every sampled design can be built (a Sobol' sample of the space
+is checked before writing); the operating envelope is +-25 % in speed and power around the design
+point, inside the models' operating range; the timing-error band is the ISO 1328-1 single-pitch
+tolerance of --iso-class at the pinion's size. Each bound's reason is a comment beside it.
+Check it with 'webgear campaign check', run it with 'webgear campaign run FILE --from-scratch'."""
+
+_CHECK = """\
+Read and check a campaign file as 'campaign run' does before any work (every problem at once, one
+line each, exit 2), without running anything: its base design and space (paths relative to the
+file), objective, constraints, budget, sampler, storage, executor, verification and solver settings."""
+
+
+def _init(args: argparse.Namespace) -> int:
+    from webgear.optimize.campaign_init_files import init_campaign
+    from .common import check_outputs
+    space = Path(args.out).with_name(f"{Path(args.out).stem}_space.toml")
+    check_outputs(args.force, ("--out", args.out), ("--out (its space)", space))
+    out = init_campaign(args.design, args.out, force=args.force, iso_class=args.iso_class)
+    wrote(out["space"], "design space")
+    wrote(out["campaign"], "campaign")
+    if args.json:
+        emit_json(out)
+        return 0
+    print(f"campaign {out['name']} for {out['base_design']}: timing-error band +-{out['band_m'] * 1e6:.2f} um "
+          f"(ISO 1328-1 class {out['iso_class']}); {out['buildable']} of {out['checked']} sampled designs can be built")
+    rows = [[k, b.get("low", "/".join(b.get("levels", []))), b.get("high", ""), b.get("unit", ""), b["why"]]
+            for k, b in out["bounds"].items() if not k.startswith("material.")]
+    print_table(["variable", "low", "high", "unit", "why"], rows)
+    for note in out["notes"]:
+        print(f"note: {note}")
+    print(f"next: webgear campaign check {out['campaign']}")
+    return 0
+
+
+def _check(args: argparse.Namespace) -> int:
+    from dataclasses import asdict
+
+    from webgear.optimize.campaign import load
+    spec = load(args.config)
+    out = {"config": str(args.config), "name": spec.name, "base_design": spec.base_design, "space": spec.space,
+           "objective": asdict(spec.objective), "solver": spec.solver, "ok": True}
+    if args.json:
+        emit_json(out)
+    else:
+        print(f"campaign {spec.name} ({args.config}): ok -- base design {spec.base_design}, space {spec.space}"
+              + (", solver " + ", ".join(f"{k} = {v}" for k, v in spec.solver.items()) if spec.solver else ""))
+    return 0
+
+
 def _status(args: argparse.Namespace) -> int:
     from webgear.optimize.campaign import campaign_status
     st = campaign_status(args.run_dir)
@@ -159,7 +211,7 @@ def _worker(args: argparse.Namespace) -> int:
 
 
 def register(sub: argparse._SubParsersAction) -> None:
-    """Add ``webgear campaign`` (run, status, worker) to the command parser."""
+    """Add ``webgear campaign`` (run, init, check, status, worker) to the command parser."""
     p = sub.add_parser("campaign", help="design campaigns: search on the surrogate, verify on the full model")
     s = p.add_subparsers(dest="action", metavar="ACTION", required=True)
     r = s.add_parser("run", help="run (or resume) a campaign", description=_RUN,
@@ -178,6 +230,21 @@ def register(sub: argparse._SubParsersAction) -> None:
     r.add_argument("--json", action="store_true", help="machine-readable summary, about 20 kB (no progress bars; the "
                    "full-model series stay in the run folder's files)")
     r.set_defaults(func=_run)
+    i = s.add_parser("init", help="write a campaign and its design space for your own gearbox", description=_INIT,
+                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    i.add_argument("--design", required=True, help="your design file (or a shipped design's name)")
+    i.add_argument("--out", required=True, help="the campaign file to write, e.g. my_campaign.toml (its space goes "
+                   "next to it as my_campaign_space.toml)")
+    i.add_argument("--iso-class", type=int, default=5, help="the gears' ISO 1328-1:2013 flank tolerance class, 1-11, "
+                   "which sets the timing-error band (default 5, the located design's)")
+    add_force_arg(i)
+    i.add_argument("--json", action="store_true", help="machine-readable output: the files, bounds and reasons")
+    i.set_defaults(func=_init)
+    c = s.add_parser("check", help="check a campaign file without running it", description=_CHECK,
+                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    c.add_argument("config", help="campaign TOML file or a shipped campaign's name")
+    c.add_argument("--json", action="store_true", help="machine-readable output")
+    c.set_defaults(func=_check)
     t = s.add_parser("status", help="stages done, best verified design, storage URL", description=_STATUS,
                      formatter_class=argparse.RawDescriptionHelpFormatter)
     t.add_argument("run_dir", help="campaign run folder")
