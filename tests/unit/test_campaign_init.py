@@ -154,6 +154,7 @@ def test_the_shipped_located_campaign_is_not_an_init_file():
 def test_a_quick_from_scratch_campaign_runs_from_an_init_file(tmp_path, capsys):
     out = tmp_path / "box" / "box.toml"
     assert main(["campaign", "init", "--design", "located", "--out", str(out)]) == 0
+    capsys.readouterr()
     t0 = time.perf_counter()
     code = main(["campaign", "run", str(out), "--quick", "--from-scratch", "--out", str(tmp_path / "run"), "--json"])
     assert code == 0, capsys.readouterr().err

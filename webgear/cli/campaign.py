@@ -96,7 +96,8 @@ def print_summary(summary: dict[str, Any], run_dir: Any) -> None:
                  "motion"], rows)
     rec = summary.get("recommended")
     if rec:
-        print(f"recommended design: {run_dir}/recommended.toml (webgear simulate --design {run_dir}/recommended.toml)")
+        command = summary.get("simulate_command") or f"webgear simulate --design {run_dir}/recommended.toml"
+        print(f"recommended design: {run_dir}/recommended.toml (reproduce its verified values: {command})")
         bad = [c for c in rec.get("constraints", []) if not c.get("satisfied")]
         print("constraints: all satisfied" if not bad else "constraints NOT satisfied: " +
               ", ".join(c["name"] for c in bad))

@@ -110,6 +110,13 @@ def verification_section(R: RunRecords) -> Section:
     return Section("verification", "Verification", blocks)
 
 
+def _settings_text(s: dict[str, Any]) -> str:
+    """The settings of the summary's verified values, in words: the bearing and the solver settings."""
+    solver = s.get("solver") or {}
+    shown = ", ".join(f"{k} = {v}" for k, v in solver.items()) or "default settings"
+    return f"{shown}, {s.get('bearing') or 'reynolds'} bearings"
+
+
 def recommended_section(R: RunRecords, full_model: bool) -> Section:
     """The report's section on the recommended design: its file, ring quantities and full-model values
     against the baseline's, and with ``full_model`` its histories, spectra and speed sweep; a note when none
@@ -121,8 +128,9 @@ def recommended_section(R: RunRecords, full_model: bool) -> Section:
                        ["No design verified feasible: the campaign made no recommendation (recommended.toml is "
                         "missing)."])
     s = R.summary or {}
-    blocks: list[Any] = [Code(rec_file.read_text(encoding="utf-8"), "recommended.toml (webgear simulate --design "
-                                                                     "recommended.toml reproduces its verified values)")]
+    command = s.get("simulate_command") or "webgear simulate --design recommended.toml"   # a run from before it
+    blocks: list[Any] = [Code(rec_file.read_text(encoding="utf-8"), f"recommended.toml ({command} reproduces its "
+                                                                     "verified values)")]
     if R.design is not None:
         blocks.append(Table(["ring quantity", "unit", *R.design.names], [list(r) for r in R.design.ring_rows],
                             "Derived ring quantities at the design torque (webgear.physics.summary.ring_summary)."))
@@ -136,8 +144,8 @@ def recommended_section(R: RunRecords, full_model: bool) -> Section:
     obj = [(s.get(w) or {}).get("objective", {}) for w in ("baseline", "recommended")]
     rows.insert(0, [f"objective {s.get('objective_name', '')} verified", "-", *[o.get("verified") for o in obj]])
     blocks.append(Table(["full model at the nominal point", "unit", "baseline", "recommended"], rows,
-                        "The full model (default settings, Reynolds bearings) at the design file's operating point "
-                        "and nominal errors (summary.json; per half where two values)."))
+                        f"The full model ({_settings_text(s)}) at the design file's operating point and nominal "
+                        "errors (summary.json; per half where two values)."))
     if not full_model:
         return Section("recommended", "The recommended design", blocks)
     if R.design is None or not R.design.series:
