@@ -38,12 +38,12 @@ def test_solver_table_is_read_and_checked(tmp_path):
     assert load_campaign(DEFAULT_CAMPAIGN).solver == {}
     assert load_campaign(_file(tmp_path, f"[solver]\nsteps_per_mesh = {STEPS}\n")).solver == {"steps_per_mesh": STEPS}
     with pytest.raises(InputError) as e:
-        load_campaign(_file(tmp_path, "[solver]\nsteps_per_mesh = 3\nlyapunov = true\nmax_comon_period = 5\n"))
+        load_campaign(_file(tmp_path, "[solver]\nsteps_per_mesh = 3\nlyapunov = true\nmax_transient_period = 5\n"))
     text = str(e.value)
     assert "3 problems" in text
     assert "solver.steps_per_mesh = 3: must be an integer >= 8" in text
     assert "solver.lyapunov = True: is chosen by each stage" in text
-    assert "solver.max_comon_period = 5: is not a key of [solver] (did you mean 'max_common_period'?)" in text
+    assert "solver.max_transient_period = 5: is not a key of [solver] (did you mean 'max_transient_periods'?)" in text
 
 
 def test_space_settings_reach_the_campaign_and_the_campaign_wins(tmp_path):
@@ -51,17 +51,17 @@ def test_space_settings_reach_the_campaign_and_the_campaign_wins(tmp_path):
     chooses) are the campaign's settings; [solver] overrides them key by key; the dataset spec of
     the campaign keeps the space's own data switches and takes the campaign's settings."""
     spec_text = (SPECS_DIR / "web_design.toml").read_text(encoding="utf-8")
-    spec_text = spec_text.replace("record_series = false", "record_series = false\nmax_common_period = 5000\n"
+    spec_text = spec_text.replace("record_series = false", "record_series = false\nmin_window_periods = 128\n"
                                   "steps_per_mesh = 40")
     (tmp_path / "space.toml").write_text(spec_text, encoding="utf-8")
     spec = load_campaign(_file(tmp_path, f"[solver]\nsteps_per_mesh = {STEPS}\n", space="space.toml"))
-    assert spec.solver == {"max_common_period": 5000, "steps_per_mesh": STEPS}
+    assert spec.solver == {"min_window_periods": 128, "steps_per_mesh": STEPS}
     ds = space_spec_of(spec, shipped_design("located"))
-    assert ds.settings["solver"] == {"lyapunov": False, "record_series": False, "max_common_period": 5000,
+    assert ds.settings["solver"] == {"lyapunov": False, "record_series": False, "min_window_periods": 128,
                                      "steps_per_mesh": STEPS}
-    bad = spec_text.replace("max_common_period = 5000", "max_common_period = 0")
+    bad = spec_text.replace("min_window_periods = 128", "min_window_periods = 0")
     (tmp_path / "space.toml").write_text(bad, encoding="utf-8")
-    with pytest.raises(InputError, match=r"space settings\.solver\.max_common_period = 0"):
+    with pytest.raises(InputError, match=r"space settings\.solver\.min_window_periods = 0"):
         load_campaign(_file(tmp_path, "", space="space.toml"))
 
 

@@ -144,12 +144,11 @@ z = 2.0
 
 # One set of solver settings for every full-model stage (dataset, baseline, verification,
 # refinement, summary, report); the run writes the `webgear simulate --solver` command that
-# reproduces its verified values. A gear pair whose forcing repeats only after many mesh periods
-# (hunting teeth with runouts) may need more than the defaults; the campaign's pre-flight solves
-# the base design first and names the status and the solver's message when it does not settle.
+# reproduces its verified values. The campaign's pre-flight solves the base design first at
+# these settings and names the status and the solver's message when it does not settle.
 [solver]
-# max_common_period = 5000
 # max_transient_periods = 6000
+# steps_per_mesh = 64
 """
 
 

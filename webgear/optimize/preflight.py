@@ -43,5 +43,5 @@ def check_solved(run: FullRun, scenarios: list[dict[str, Any]], spec: Any) -> No
         "campaign.base_design", spec.base_design,
         f"does not solve ok on the full model ({spec.verification.bearing} bearings, solver settings {shown}): "
         f"{run.status[0, j]} at {where} ({len(bad)} of {len(scenarios)} scenarios): {message}",
-        hint="give settings that solve it in [solver] (e.g. max_transient_periods, max_common_period) or fix the "
+        hint="give settings that solve it in [solver] (e.g. max_transient_periods, steady_tol) or fix the "
              "design; nothing was run"))
