@@ -73,7 +73,7 @@ def test_the_command_names_only_what_differs():
         "--solver initial=static"
 
 
-SOLVES: list[tuple[str, int, int]] = []
+SOLVES: list[tuple[str, int, int]] = []   # filled by the solver_run fixture
 """(who, designs, steps per mesh) of every full-model batch the solver run made."""
 
 
@@ -96,6 +96,7 @@ def solver_run(tmp_path_factory):
         return run_campaign(spec, out=tmp_path_factory.mktemp("solver") / "run", progress=False)
 
 
+@pytest.mark.slow   # the solver run: a --quick campaign of its own, about a minute on 2 cores
 def test_the_base_design_is_solved_once_before_the_search(solver_run):
     """The pre-flight is the first full-model batch (the base design alone); the baseline's verification
     reuses it and solves only the best catalogue material; every batch at the campaign's 32 steps."""
@@ -131,6 +132,7 @@ def _simulate(argv, capsys):
     return json.loads(capsys.readouterr().out)
 
 
+@pytest.mark.slow   # the solver run: a --quick campaign of its own, about a minute on 2 cores
 def test_every_stage_runs_at_the_campaigns_settings(solver_run, campaign_run, capsys):
     run, s = solver_run.run_dir, solver_run.summary
     assert solver_run.status == "complete"
@@ -154,6 +156,7 @@ def test_every_stage_runs_at_the_campaigns_settings(solver_run, campaign_run, ca
         assert_allclose([float(row["verified.dlc_1"]), float(row["verified.dlc_2"])], expected["dlc"], rtol=1e-6)
 
 
+@pytest.mark.slow   # the solver run: a --quick campaign of its own, about a minute on 2 cores
 def test_the_written_command_reproduces_the_verified_values(solver_run, capsys):
     run, s = solver_run.run_dir, solver_run.summary
     command = s["simulate_command"]
