@@ -165,3 +165,28 @@ def test_a_quick_from_scratch_campaign_runs_from_an_init_file(tmp_path, capsys):
     rec = s["summary"]["recommended"]
     assert rec["objective"]["verified"] <= s["summary"]["baseline"]["objective"]["verified"]
     assert time.perf_counter() - t0 < 600
+
+
+def test_the_bounds_follow_another_gearbox():
+    """A bigger hunting-tooth pair (3 mm module, 29/41 teeth, 30 mm face, 50 mm journals): the bounds
+    come from its own rim, roots and shafts, and every sampled design of it can be built."""
+    from webgear.physics.mesh.geometry import helical_geometry
+    big = shipped_design("located").updated({"gear_pair.normal_module_m": 0.003, "gear_pair.teeth_pinion": 29,
+                                             "gear_pair.teeth_gear": 41, "gear_pair.face_width_m": 0.030,
+                                             "bearing.journal.diameter_m": 0.050, "ring.min_aperture_m": 0.070,
+                                             "ring.thickness_m": 0.007})
+    g = helical_geometry(big.gear_pair)
+    res = derive(big)
+    b = {x.name: x for x in res.bounds}
+    assert res.feasible == res.checked == 1024
+    assert b["ring.length_m"].high == pytest.approx(0.030)                       # the rim width
+    assert 0.050 < b["ring.min_aperture_m"].low <= 0.051                         # above the journal
+    assert b["groove.gear.diameter_m"].high <= 0.97 * g.root_diameter_gear_m
+    assert b["groove.pinion.diameter_m"].high <= 0.9 * g.root_diameter_pinion_m
+    assert res.band_m == pytest.approx(single_pitch_tolerance_m(big, 5), abs=1e-8)
+    assert res.band_m > 4.99e-6                                                  # a bigger pinion: a wider tolerance
+    # the located ring (48 mm bore) over these 50 mm journals cannot sit radially: the axial path only, said why
+    small = derive(big.updated({"ring.min_aperture_m": 0.048}))
+    b = {x.name: x for x in small.bounds}
+    assert b["ring.load_path"].levels == ("axial",) and "cannot sit radially" in b["ring.load_path"].why
+    assert small.feasible == small.checked

@@ -179,3 +179,19 @@ def test_a_default_campaign_writes_the_plain_command(campaign_run):
     assert s["solver"] == {} and s["bearing"] == "reynolds"
     assert s["simulate_command"] == shlex.join(["webgear", "simulate", "--design",
                                                 str((campaign_run.run_dir / "recommended.toml").resolve())])
+
+
+def test_the_command_reproduces_the_summarys_verified_dict_with_another_bearing(capsys):
+    """What the summary's verified dicts are (``simulate_dict`` at the campaign's settings and
+    bearing) is what the written command prints: the short-bearing closed forms at 32 steps."""
+    from webgear.optimize.results import simulate_dict
+    from webgear.optimize.solver import simulate_settings
+    solver = {"steps_per_mesh": STEPS}
+    verified = simulate_dict(shipped_design("located"), simulate_settings(solver), "short")
+    argv = shlex.split(simulate_command("located", "short", solver))
+    assert argv[2:] == ["--design", "located", "--bearing", "short", "--solver", f"steps_per_mesh={STEPS}"]
+    out = _simulate(argv[1:], capsys)
+    for k in ("imbalance", "dlc", "lsc", "rms_acceleration_m_per_s2", "status", "motion"):
+        assert out[k] == verified[k], k
+    reynolds = simulate_dict(shipped_design("located"), simulate_settings(solver))
+    assert abs(reynolds["imbalance"] - verified["imbalance"]) > 1e-6   # the bearing matters: the command names it

@@ -37,11 +37,12 @@ def check_solved(run: FullRun, scenarios: list[dict[str, Any]], spec: Any) -> No
     j = bad[0]
     where = ", ".join(f"{k} = {v:g}" for k, v in scenarios[j].items()) or "its own operating point"
     settings = changed(spec.solver)
-    shown = ", ".join(f"{k} = {v}" for k, v in settings.items()) or "the defaults"
+    shown = ("solver settings " + ", ".join(f"{k} = {v}" for k, v in settings.items()) if settings
+             else "default solver settings")
     message = str(run.error[0, j] or "no message").strip().replace("\n", " ")
     raise InputError(Problem(
         "campaign.base_design", spec.base_design,
-        f"does not solve ok on the full model ({spec.verification.bearing} bearings, solver settings {shown}): "
+        f"does not solve ok on the full model ({spec.verification.bearing} bearings, {shown}): "
         f"{run.status[0, j]} at {where} ({len(bad)} of {len(scenarios)} scenarios): {message}",
         hint="give settings that solve it in [solver] (e.g. max_transient_periods, steady_tol) or fix the "
-             "design; nothing was run"))
+             "design; no stage was run"))
