@@ -14,7 +14,7 @@ import pytest
 
 from webgear.physics.datagen import DatasetSpec, InProcessExecutor, LocalPoolExecutor, Store, generate, load_dataset
 
-SOLVER = {"max_transient_periods": 40, "min_transient_periods": 10, "window_periods": 16, "max_common_period": 16,
+SOLVER = {"max_transient_periods": 40, "min_transient_periods": 10, "window_periods": 16,
           "lyapunov": False, "record_series": False}
 
 

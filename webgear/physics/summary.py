@@ -96,6 +96,7 @@ def groove_summary(d: Design, which: str) -> dict[str, Any]:
 def design_summary(d: Design) -> dict[str, Any]:
     """All derived quantities of ``d`` as a nested dict (SI, unit suffix on every key)."""
     from .arguments import design
+    from .dynamics.excitation import forcing_period   # the dynamics package imports this module
     design(d)
     g = helical_geometry(d.gear_pair)
     tq = design_torques(d)
@@ -130,7 +131,7 @@ def design_summary(d: Design) -> dict[str, Any]:
     return {"name": d.meta.name, "webgear_version": __version__, "loads": loads, "geometry": geo,
             "bodies": bodies, "ring": ring_summary(d),
             "groove": {"pinion": groove_summary(d, "pinion"), "gear": groove_summary(d, "gear")},
-            "axial": axial_summary(d)}
+            "axial": axial_summary(d), "forcing_period": forcing_period(d).to_dict()}
 
 
 def axial_summary(d: Design) -> dict[str, Any]:
