@@ -100,9 +100,10 @@ def simulate_command(design_file: Any, bearing: str, solver: Mapping[str, Any]) 
 
 
 def surrogate_settings_differ(model: Any, solver: Mapping[str, Any]) -> dict[str, Any]:
-    """The settings (name -> [the surrogate's data, the campaign's]) at which ``model``'s training
-    data were made other than the campaign's ``solver`` (``STAGE_KEYS`` aside): empty when they agree
-    or the model does not record them."""
+    """The campaign's own settings (``solver``: name -> [the surrogate's data, the campaign's]) that
+    ``model``'s training data were made at other values of: empty when they agree or the model does
+    not record them. A default the physics changed since the data were made is the physics
+    fingerprint's business (``webgear.physics.fingerprint``), not the campaign's."""
     made = (((getattr(model, "manifest_", None) or {}).get("evaluator") or {}).get("settings") or {}).get("solver")
     if not isinstance(made, Mapping):
         return {}
@@ -111,4 +112,4 @@ def surrogate_settings_differ(model: Any, solver: Mapping[str, Any]) -> dict[str
     except (InputError, TypeError):
         return {"solver": [dict(made), dict(solver)]}
     ours = asdict(simulate_settings(solver))
-    return {k: [theirs[k], ours[k]] for k in settings_fields() if theirs.get(k) != ours.get(k)}
+    return {k: [theirs.get(k), ours[k]] for k in solver if theirs.get(k) != ours.get(k)}
