@@ -161,3 +161,10 @@ def test_space_holds_the_base_design_and_the_campaign_its_band(name):
     assert band.low == -band.high
     v = space[band.variable]
     assert v.low <= 2 * band.low and 2 * band.high <= v.high   # the space covers the band twice over
+
+
+@pytest.mark.parametrize("name", ["marine", "aero"])
+def test_the_campaigns_are_shipped_by_name(name):
+    from webgear.optimize.campaign_files import resolve_config
+    p = resolve_config(name)
+    assert p.name == f"{name}.toml" and p.is_file() and "base_design" in p.read_text()

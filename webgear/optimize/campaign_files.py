@@ -15,7 +15,7 @@ from webgear.physics.errors import InputError, Problem
 
 from .specs import CampaignSpec
 
-SHIPPED = {"located": "webgear/optimize/campaigns/located.toml"}
+SHIPPED = {name: f"webgear/optimize/campaigns/{name}.toml" for name in ("located", "marine", "aero")}
 
 
 @dataclass
