@@ -64,13 +64,27 @@ from dataclasses import dataclass
 import numpy as np
 
 from .excitation import common_period, torque_loads
+from .harmonic_window import window_extremes, window_mean_square
 from .modal import linear_matrices
 from .statics import reduce, used_slots
 
 __all__ = ["HarmonicResponse", "harmonic_response"]
 
-_MAX_WINDOW_SAMPLES = 400_000
-"""Above this many samples (L0 mesh cycles times ``samples``) the window is not synthesised."""
+_MAX_WINDOW_CYCLES = 20_000
+"""Above this forcing period (mesh cycles) the window is not summed: the bound (module docstring)."""
+
+
+def window_bins(omegas, w_m: float, L0: int | None, samples: int) -> np.ndarray | None:
+    """The window bins w L0 / w_m (integers) of the parts at ``omegas`` (rad/s), or None where
+    there is no window: L0 None (incommensurate or above ``_MAX_WINDOW_CYCLES``) or a part off
+    the window's harmonics or at or above its Nyquist bin."""
+    if L0 is None:
+        return None
+    N = L0 * samples
+    q = [w * L0 / w_m for w in omegas]
+    if not all(abs(b - round(b)) < 1e-6 and 0 < round(b) < N // 2 for b in q):
+        return None
+    return np.array([int(round(b)) for b in q], np.int64)
 
 
 @dataclass(frozen=True)
@@ -243,48 +257,33 @@ def harmonic_response(model, samples: int = 96, parametric: int = 8) -> Harmonic
         z = np.exp(1j * (p - np.pi / 2))
         parts.append((w, F * z, acc * z, (S @ q) * z))
     extra = sum((np.abs(pt[1]) for pt in parts), np.zeros(2))
-    L0 = common_period(model) if parts else 1
-    if L0 is not None and L0 * samples <= _MAX_WINDOW_SAMPLES:
+    L0 = common_period(model, _MAX_WINDOW_CYCLES) if parts else 1
+    bins = window_bins([w for w, *_ in parts], w_m, L0, samples)
+    window = bins is not None
+    if window:
         # the forcing repeats after L0 mesh cycles: sampled over that window (the integrator's),
-        # the linear response's peak, load share and RMS are those of the superposed signals
-        # every component is a harmonic of the window's fundamental w_m / L0: the mesh harmonic n
-        # at bin n L0, a part at w at bin w L0 / w_m (an integer: L0 is a common period); the
-        # signals over the N = L0 samples points are one inverse real FFT of that spectrum
-        N = L0 * samples
-        bins = [w * L0 / w_m for w, *_ in parts]
-        if all(abs(q - round(q)) < 1e-6 and 0 < round(q) < N // 2 for q in bins):
-            def spectrum(mean_row: np.ndarray, harm: np.ndarray, k: int) -> np.ndarray:
-                X = np.zeros((len(harm), N // 2 + 1), complex)
-                X[:, 0] = mean_row * N
-                X[:, L0 * np.arange(1, n_h + 1)] = harm[:, 1:n_h + 1] * N
-                for q, pt in zip(bins, parts):
-                    X[:, int(round(q))] += pt[k] * (N / 2)
-                return X
-            # forces and wind-ups as signals (their peaks); the accelerations' mean square by
-            # Parseval, x_j = (X_0 + 2 Re sum_k X_k e^(2 pi i k j / N)) / N
-            sig = np.fft.irfft(np.vstack([spectrum(mean, Fh, 1)] + ([spectrum(w_static, Wh, 3)] if len(S) else [])),
-                               n=N, axis=1)
-            F_t, W_t = sig[:2], (sig[2:] if len(S) else windup_periodic)
-            ms_window = 2.0 * np.sum(np.abs(spectrum(np.zeros(2), Ah, 2)) ** 2, axis=1) / N ** 2
-            window = True
-        else:
-            window = False
+        # the linear response's peak, load share and RMS are those of the superposed signals;
+        # every component is a harmonic of the window's fundamental w_m / L0 (the mesh harmonic n
+        # at bin n L0, a part at w at bin w L0 / w_m), summed block by block (``harmonic_window``)
+        P = np.vstack([periodic] + ([windup_periodic] if len(S) else []))
+        A = np.array([np.concatenate([pt[1], pt[3]]) for pt in parts], complex).reshape(len(parts), len(P)).T
+        peak, lsc, reach_w = window_extremes(P, A, bins, L0, 2, 0.02 * Fs)
+        acc = np.array([pt[2] for pt in parts], complex).reshape(len(parts), 2).T
+        ms = window_mean_square(Ah[None, :, 1:n_h + 1], acc[None], bins[None], np.array([L0]))[0]
+        dlc = peak / Fs
     else:
-        window = False
-    if not window:
         # an incommensurate or very long forcing period: the parts' amplitudes add to the peak
         # (an upper bound of the linear superposition) and their mean squares to the RMS
-        F_t, W_t = periodic, windup_periodic
-    dlc = F_t.max(axis=1) / Fs + (0.0 if window else extra / Fs)
-    ms = ms_window if window else np.mean(acc_periodic ** 2, axis=1) + sum((0.5 * np.abs(pt[2]) ** 2 for pt in parts),
-                                                                         np.zeros(2))
-    # as the integrator: instants where the total mesh force is below 1 % of 2 F_static (the
-    # teeth about to separate) have no load share and are skipped; NaN only if every one is
-    total = F_t.sum(axis=0)
-    shared = total > 0.02 * Fs
-    lsc = (np.max(2.0 * F_t[:, shared] / total[shared], axis=1) if shared.any() else np.full(2, np.nan))
+        dlc = periodic.max(axis=1) / Fs + extra / Fs
+        ms = np.mean(acc_periodic ** 2, axis=1) + sum((0.5 * np.abs(pt[2]) ** 2 for pt in parts), np.zeros(2))
+        # as the integrator: instants where the total mesh force is below 1 % of 2 F_static (the
+        # teeth about to separate) have no load share and are skipped; NaN only if every one is
+        total = periodic.sum(axis=0)
+        shared = total > 0.02 * Fs
+        lsc = (np.max(2.0 * periodic[:, shared] / total[shared], axis=1) if shared.any() else np.full(2, np.nan))
+        reach_w = np.abs(windup_periodic).max(axis=1) if len(S) else np.zeros(0)
     clear = np.array([sp.clearance_rad for sp in model.splines])
-    reach = np.abs(W_t).max(axis=1) / clear if len(S) else np.zeros(0)
+    reach = reach_w / clear if len(S) else np.zeros(0)
     return HarmonicResponse(dlc=dlc, imbalance=float(abs(dlc[0] - dlc[1]) / dlc.mean()), lsc=lsc,
                             rms_acceleration_m_per_s2=np.sqrt(ms), mean_share=mean / Fs,
                             mesh_periodic_peak=periodic.max(axis=1) / Fs, extra_amplitude=extra / Fs,
