@@ -115,6 +115,17 @@ class HarmonicResponse:
     window_cycles: int | None
 
 
+def check_settings(samples: int, parametric: int) -> None:
+    """An ``InputError`` naming ``samples`` (an even integer >= 8) or ``parametric`` (an integer
+    in [0, samples / 4 - 1]) when either is not allowed."""
+    from ..errors import InputError, Problem
+    if isinstance(samples, bool) or not isinstance(samples, int) or samples < 8 or samples % 2:
+        raise InputError(Problem("samples", samples, "must be an even integer >= 8"))
+    if isinstance(parametric, bool) or not isinstance(parametric, int) or not 0 <= parametric < samples // 4:
+        raise InputError(Problem("parametric", parametric, f"must be an integer in [0, {samples // 4 - 1}] "
+                                 f"for {samples} samples"))
+
+
 def _mesh_force_at(model, H, K, M, C, w: float, f: np.ndarray, blocked: np.ndarray
                    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Mesh-force and mesh-acceleration phasors (2,) and the response Q (slots) for the load
@@ -165,11 +176,7 @@ def harmonic_response(model, samples: int = 96, parametric: int = 8) -> Harmonic
     if model is None:
         raise InputError(Problem("model", None, "must be a Model (webgear.build_model(design))"))
     instance(model, Model, "model")
-    if isinstance(samples, bool) or not isinstance(samples, int) or samples < 8 or samples % 2:
-        raise InputError(Problem("samples", samples, "must be an even integer >= 8"))
-    if isinstance(parametric, bool) or not isinstance(parametric, int) or not 0 <= parametric < samples // 4:
-        raise InputError(Problem("parametric", parametric, f"must be an integer in [0, {samples // 4 - 1}] "
-                                 f"for {samples} samples"))
+    check_settings(samples, parametric)
     contact = np.atleast_1d(model.static.get("mesh_contact", [1, 1]))
     if np.any(contact != 1):
         from ..errors import SolverError
@@ -267,7 +274,7 @@ def harmonic_response(model, samples: int = 96, parametric: int = 8) -> Harmonic
         # at bin n L0, a part at w at bin w L0 / w_m), summed block by block (``harmonic_window``)
         P = np.vstack([periodic] + ([windup_periodic] if len(S) else []))
         A = np.array([np.concatenate([pt[1], pt[3]]) for pt in parts], complex).reshape(len(parts), len(P)).T
-        peak, lsc, reach_w = window_extremes(P, A, bins, L0, 2, 0.02 * Fs)
+        peak, lsc, reach_w = window_extremes(P, A, bins, L0, 0.02 * Fs)
         acc = np.array([pt[2] for pt in parts], complex).reshape(len(parts), 2).T
         ms = window_mean_square(Ah[None, :, 1:n_h + 1], acc[None], bins[None], np.array([L0]))[0]
         dlc = peak / Fs

@@ -22,8 +22,8 @@ block. The mean square of a signal needs no samples (Parseval): ``window_mean_sq
 phasors' squares, the parts at one bin (a pinion runout and the input torque's fluctuation both
 at the pinion's speed) added first.
 
-Equal to the inverse real FFT of the window's spectrum, the former method, to 1e-13 of the
-signal (``tests/unit/test_harmonic_batch.py``). The product of a block depends on that design's
+Equal to the inverse real FFT of the window's spectrum, the former method, to 1e-15 (measured
+3e-16 on peaks, load shares, reach and mean squares; ``tests/unit/test_harmonic_batch.py``). The product of a block depends on that design's
 numbers alone (one matrix product per design and block, the same shapes for every design), so a
 design gives the same bits alone and in a batch.
 """
@@ -31,6 +31,7 @@ design gives the same bits alone and in a batch.
 from __future__ import annotations
 
 import numpy as np
+from numba import njit
 
 __all__ = ["window_extremes", "window_mean_square"]
 
@@ -38,13 +39,13 @@ _BLOCK_CYCLES = 256
 """Mesh cycles summed per matrix product (the window's memory: this x rows x samples doubles)."""
 
 
-def window_extremes(P: np.ndarray, A: np.ndarray, q: np.ndarray, L0: int, n_force: int,
-                    shared_above: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def window_extremes(P: np.ndarray, A: np.ndarray, q: np.ndarray, L0: int, shared_above: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Peaks of one design's window (see the module docstring). ``P`` (R, S): the rows'
-    mesh-periodic parts, mean included, the first ``n_force`` rows the mesh forces, the others
+    mesh-periodic parts, mean included, the first two rows the mesh forces, the others
     wind-ups; ``A`` (R, K): the parts' phasors; ``q`` (K,): their bins (integers, 0 < q < N / 2);
-    ``L0``: the window in mesh cycles. Returns (max_t F_i (n_force,), max_t 2 F_i / sum_j F_j over
-    the instants where sum_j F_j > ``shared_above`` (NaN if none; n_force,), max_t |w| (R - n_force,))."""
+    ``L0``: the window in mesh cycles. Returns (max_t F_i (2,), max_t 2 F_i / (F_1 + F_2) over the
+    instants where F_1 + F_2 > ``shared_above`` (NaN if none; 2,), max_t |w| (R - 2,)); all NaN if
+    a sample is."""
     R, S = P.shape
     K = A.shape[1]
     N = L0 * S
@@ -56,9 +57,9 @@ def window_extremes(P: np.ndarray, A: np.ndarray, q: np.ndarray, L0: int, n_forc
     rows[0] = P.reshape(-1)
     rows[1::2] = V.real.transpose(1, 0, 2).reshape(K, R * S)
     rows[2::2] = V.imag.transpose(1, 0, 2).reshape(K, R * S)
-    peak = np.full(n_force, -np.inf)
-    lsc = np.full(n_force, -np.inf)
-    reach = np.zeros(R - n_force)
+    out = np.full(2 + R, -np.inf)  # peaks of the forces, their load shares, then the wind-ups' |w|
+    out[4:] = 0.0
+    seen = np.zeros(2, np.bool_)  # [a shared instant, a NaN]
     for c0 in range(0, L0, _BLOCK_CYCLES):
         c = np.arange(c0, min(L0, c0 + _BLOCK_CYCLES), dtype=np.int64)
         th = 2.0 * np.pi * ((q[None, :] * c[:, None]) % L0) / L0  # (cycles, K)
@@ -66,17 +67,43 @@ def window_extremes(P: np.ndarray, A: np.ndarray, q: np.ndarray, L0: int, n_forc
         coef[:, 0] = 1.0
         coef[:, 1::2] = np.cos(th)
         coef[:, 2::2] = -np.sin(th)
-        x = (coef @ rows).reshape(len(c), R, S)
-        F = x[:, :n_force]
-        peak = np.maximum(peak, F.max(axis=(0, 2)))
-        total = F.sum(axis=1) if n_force != 2 else F[:, 0] + F[:, 1]
-        shared = total > shared_above
-        if shared.any():
-            ratio = 2.0 * F[:, :, :] / np.where(shared, total, 1.0)[:, None, :]
-            lsc = np.maximum(lsc, np.where(shared[:, None, :], ratio, -np.inf).max(axis=(0, 2)))
-        if R > n_force:
-            reach = np.maximum(reach, np.abs(x[:, n_force:]).max(axis=(0, 2)))
-    return peak, np.where(np.isfinite(lsc), lsc, np.nan), reach
+        _extremes((coef @ rows).reshape(len(c), R, S), float(shared_above), out, seen)
+    if seen[1]:
+        return np.full(2, np.nan), np.full(2, np.nan), np.full(R - 2, np.nan)
+    return out[:2], (out[2:4] if seen[0] else np.full(2, np.nan)), out[4:]
+
+
+@njit(cache=True)
+def _extremes(x, shared_above, out, seen):
+    """One block's samples x (cycles, R, S), the first two rows the mesh forces: their peaks into
+    out[0:2], the peaks of 2 F_i / (F_1 + F_2) where F_1 + F_2 > ``shared_above`` into out[2:4],
+    the other rows' peak |x| into out[4:] (running maxima); seen[0]: a shared instant, seen[1]: a NaN."""
+    C, R, S = x.shape
+    for c in range(C):
+        for s in range(S):
+            f1 = x[c, 0, s]
+            f2 = x[c, 1, s]
+            if f1 != f1 or f2 != f2:
+                seen[1] = True
+            if f1 > out[0]:
+                out[0] = f1
+            if f2 > out[1]:
+                out[1] = f2
+            tot = f1 + f2
+            if tot > shared_above:
+                seen[0] = True
+                r1 = 2.0 * f1 / tot
+                r2 = 2.0 * f2 / tot
+                if r1 > out[2]:
+                    out[2] = r1
+                if r2 > out[3]:
+                    out[3] = r2
+            for r in range(2, R):
+                v = abs(x[c, r, s])
+                if v != v:
+                    seen[1] = True
+                if v > out[r + 2]:
+                    out[r + 2] = v
 
 
 def window_mean_square(harm: np.ndarray, parts: np.ndarray, q: np.ndarray, L0: np.ndarray) -> np.ndarray:
