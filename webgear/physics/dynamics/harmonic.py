@@ -63,6 +63,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..bearing.threads import blas_single
 from .excitation import common_period, torque_loads
 from .harmonic_window import window_extremes, window_mean_square
 from .modal import linear_matrices
@@ -165,6 +166,7 @@ def _parametric(H, K, M, C, G: np.ndarray, dk: np.ndarray, w_m: float, P: int) -
     return ns, y0 - np.einsum("akj,aj->ak", W, z)
 
 
+@blas_single
 def harmonic_response(model, samples: int = 96, parametric: int = 8) -> HarmonicResponse:
     """The linear harmonic balance of ``model`` (a ``build_model`` result), with the mesh cycle
     sampled at ``samples`` phases (harmonics up to samples / 2 - 1 solved); ``parametric``: the

@@ -37,6 +37,7 @@ from typing import Any, Sequence
 
 import numpy as np
 
+from ..bearing.threads import blas_single
 from .excitation import common_period, torque_loads
 from .harmonic import _MAX_WINDOW_CYCLES, HarmonicResponse, check_settings, window_bins
 from .harmonic_window import window_extremes, window_mean_square
@@ -93,11 +94,14 @@ class HarmonicBatch:
                                 window_cycles=L0 if L0 > 0 else None)
 
 
+@blas_single
 def harmonic_batch(items: Sequence[Any], samples: int = 96, parametric: int = 8, options: Any = None) -> HarmonicBatch:
     """The linear harmonic balance of every model in ``items`` (``Model`` records, or designs built
     here with ``build_model(design, options=options)``), as ``harmonic_response(model, samples,
     parametric)`` of each (see the module docstring). A design ``build_model`` refuses, or whose
-    halves are not both in drive contact at rest, is a row with its status and NaN outputs."""
+    halves are not both in drive contact at rest, is a row with its status and NaN outputs. BLAS
+    runs on one thread within (``bearing.threads``: the small stacked solves are 10x slower on
+    threads that share the cores)."""
     from ..design import Design
     from ..errors import InputError, Problem, WebgearError
     from .model import Model, build_model
