@@ -6,8 +6,10 @@
   the input fluctuation at one bin) and of a 47/97 pair (4559 cycles): peaks, load-share peaks
   and wind-up reach to 1e-13 relative, the mean square to 1e-12 (measured at most 9e-16).
 * The batch against ``harmonic_response`` of the same models: every output to 1e-10 relative
-  (measured at most 8e-13, on the floating reference; the imbalance, a difference, 4e-12), the
-  harmonics to 1e-10 of the largest one; the rows it refuses are those harmonic_response refuses.
+  (measured at most 3e-15, the runout and torque amplitudes 8e-13: a blocked force less a nearly
+  equal response), the imbalance, a difference of two DLCs, to 1e-10 relative or 1e-13 absolute
+  (2e-15 measured), the harmonics to 1e-10 of the largest one; the rows it refuses are those
+  harmonic_response refuses.
 * Batch independence: a design alone and in a batch of 1000 gives the same bits.
 * A long forcing period: the 47/97 pair (L0 = 4559 mesh cycles, above the 1000 the balance once
   stopped at) against harmonic_response.
@@ -99,7 +101,7 @@ def _assert_equal_to_single(hb: HarmonicBatch, i: int, single, rtol: float = 1e-
     assert got.window_cycles == single.window_cycles
     for f in FIELDS:
         np.testing.assert_allclose(getattr(got, f), getattr(single, f), rtol=rtol, atol=0, err_msg=f)
-    np.testing.assert_allclose(got.imbalance, single.imbalance, rtol=rtol)
+    np.testing.assert_allclose(got.imbalance, single.imbalance, rtol=rtol, atol=1e-13)
     np.testing.assert_allclose(got.harmonics, single.harmonics, rtol=0, atol=rtol * single.harmonics.max())
 
 

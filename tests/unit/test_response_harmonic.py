@@ -55,8 +55,10 @@ def test_dataset_columns_are_the_per_design_balance(trained):
     row = data[data["point"] == hb["point"].iloc[3]].iloc[0]
     h = _balance({k: row[k] for k in SPEC["variables"]})
     got = hb.iloc[3]
+    # the columns come from harmonic_batch: equal to the per-design balance to 1e-10 relative (the
+    # imbalance, a difference of two DLCs, to 2e-15 absolute)
     assert_allclose([got["hb_dlc_1"], got["hb_dlc_2"], got["hb_imbalance"], got["hb_reach_2"]],
-                    [h.dlc[0], h.dlc[1], h.imbalance, h.stop_reach[1]], rtol=1e-12)
+                    [h.dlc[0], h.dlc[1], h.imbalance, h.stop_reach[1]], rtol=1e-10)
     assert not (trained / "ds" / "harmonic_s96_p8.parts").exists()  # joined and cleaned up
 
 

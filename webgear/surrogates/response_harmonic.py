@@ -28,9 +28,10 @@ network cannot place from a few thousand points, are physics the balance solves.
   against 0.044 % on the shipped held-out set). Each ensemble's std is calibrated on its own
   group's validation points.
 
-The balance needs the design's model (``build_model``, 20-40 ms with the learned bearing) and
-its own solves (about 17 ms): tens of designs a second on 2 cores, against 0.1-0.3 s a design for
-the full model's time integration and microseconds for the fast tier. This tier is for the designs
+The balance needs the design's model (``build_model``, 20-40 ms with the learned bearing: the
+row's own tooth contact analysis and bearing equilibria) and its own solves, a few ms a design in
+``harmonic_batch`` (a chunk's designs in one call): tens of designs a second on 2 cores, against
+0.1-0.3 s a design for the full model's time integration and microseconds for the fast tier. This tier is for the designs
 a campaign ranks and verifies, not for search. Measured in ``docs/response.md`` ("The harmonic
 tier") and ``benchmarks/results/response_harmonic.json``.
 
@@ -94,20 +95,27 @@ def _options_of(settings: Mapping[str, Any]):
 
 
 def _chunk(args: tuple[list[dict[str, Any]], dict[str, Any], int, int]) -> np.ndarray:
+    """The balance's columns of a chunk of space points: each point's model built, the balance of
+    the chunk in one ``harmonic_batch`` (equal to ``harmonic_response`` of each to 1e-10)."""
     from webgear.physics.datagen.response import design_of
-    from webgear.physics.dynamics.harmonic import harmonic_response
+    from webgear.physics.dynamics.harmonic_batch import harmonic_batch
     from webgear.physics.dynamics.model import build_model
     from webgear.physics.errors import WebgearError
     rows, settings, samples, parametric = args
     base, opts = _options_of(settings)
     out = np.full((len(rows), len(HB_COLUMNS)), np.nan)
+    built, at = [], []
     for r, row in enumerate(rows):
         try:
-            f = _features_of(harmonic_response(build_model(design_of(base, row), options=opts), samples=samples,
-                                               parametric=parametric))
-        except WebgearError:  # a design the model refuses (a half open at rest, a geometry check): NaN, not trusted
+            built.append(build_model(design_of(base, row), options=opts))
+        except WebgearError:  # a design the model refuses (a geometry check, the bearings): NaN, not trusted
             continue
-        out[r] = [f[c] for c in HB_COLUMNS]
+        at.append(r)
+    hb = harmonic_batch(built, samples=samples, parametric=parametric)
+    for i, r in enumerate(at):
+        if hb.status[i] == "ok":  # else a half open at rest, which the balance refuses: NaN, not trusted
+            f = _features_of(hb.response(i))
+            out[r] = [f[c] for c in HB_COLUMNS]
     return out
 
 

@@ -19,11 +19,12 @@ the physics), with every step after the model's build vectorised over the design
 Building the models (``build_model``: the statics, the bearings, the tooth contact analysis)
 stays one design at a time: pass ``Model`` records, or designs with the ``options`` to build them.
 
-Equal to ``harmonic_response`` of the same models to 1e-10 relative (tested; measured at most
-8e-13, 4e-12 on the imbalance, a difference; the mesh harmonics 3e-15 of the largest;
-``tests/unit/test_harmonic_batch.py``): the matrices
-are the same bits, the solves the same LAPACK calls, and what differs is the order of a few sums
-(a DFT for the FFT). A design's outputs do not depend on the batch it is in: the products over
+Equal to ``harmonic_response`` of the same models to 1e-10 relative (tested; measured 3e-15 on
+DLC, LSC, RMS, mean and peaks, 8e-13 on the runout and torque amplitudes, a blocked force less a
+nearly equal response; the imbalance, a difference of two DLCs, 2e-15 absolute: 5e-11 relative
+at an imbalance of 9e-5; ``tests/unit/test_harmonic_batch.py``): the matrices are the same bits,
+the solves the same LAPACK calls, the static mesh deflections the same dot products, and what
+differs is the order of a few sums (a DFT for the FFT). A design's outputs do not depend on the batch it is in: the products over
 DOFs, phases and harmonics are fixed-order sums over the small axis (never a BLAS product over
 the designs, whose rounding depends on the batch's shape), the solves are per design, and the
 window is one design's; tested bit for bit, alone and in a batch of 1000.
@@ -233,8 +234,10 @@ def _block(models: list, samples: int, parametric: int) -> dict[str, np.ndarray]
     w_m = np.array([m.omega_mesh_rad_per_s for m in models])
     # the blocked mesh force k(t) (delta_s - e(t) - b) and the stiffness variation over one cycle
     phi = np.arange(S) * (2.0 * np.pi / S)
-    d_s = _dot(np.stack([np.array([me.h for me in m.meshes]) for m in models]),
-               np.stack([m.q_static for m in models])[:, None, :])
+    # each mesh's static deflection h_i . q_s as harmonic_response takes it (one dot product per
+    # design and mesh: q_s holds the rigid rotation, whose parts cancel in the sum, so its order
+    # of summation shows in the compression delta_s - e - b at 1e-12)
+    d_s = np.array([[me.h @ m.q_static for me in m.meshes] for m in models])
     k_t = np.stack([np.array([me.stiffness(phi) for me in m.meshes]) for m in models])
     te = np.stack([np.array([me.te(phi) for me in m.meshes]) for m in models])
     half_b = np.array([[me.half_backlash_m for me in m.meshes] for m in models])
