@@ -191,9 +191,50 @@ def _synth(X: np.ndarray, S: int) -> np.ndarray:
     return acc
 
 
+def _mesh_samples(models, phi: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Each mesh's stiffness and separation at the phases ``phi`` (B, 2, S), as ``MeshLine.stiffness``
+    and ``.te`` give them. A tooth contact analysis's half (``mesh.stiffness.MeshStiffness``) is a
+    Fourier series in its own phase phi + 2 pi tau: its cos and sin table at these phases is
+    computed once for every design of that phase and number of harmonics (the designs of a space
+    share them), and each series is that table times its coefficients, the same products
+    ``mesh.fourier.fourier_series_value`` forms."""
+    from ..mesh.stiffness import MeshStiffness
+    tables: dict[tuple[float, int], tuple[np.ndarray, np.ndarray]] = {}
+
+    def series(fn, mean_of, a_of, b_of):
+        obj = getattr(fn, "__self__", None)
+        if not isinstance(obj, MeshStiffness) or getattr(fn, "__func__", None) is not getattr(MeshStiffness, fn.__name__):
+            return fn(phi)
+        A, B = getattr(obj, a_of), getattr(obj, b_of)
+        key = (float(obj.phase), len(A))
+        if key not in tables:
+            arg = np.outer(obj._own(phi), np.arange(1, len(A) + 1))
+            tables[key] = (np.cos(arg), np.sin(arg))
+        c, s = tables[key]
+        return getattr(obj, mean_of) + c @ A + s @ B
+
+    k_t, te = [], []
+    for m in models:
+        k_m, e_m = [], []
+        for me in m.meshes:
+            h = me.half
+            k_m.append(series(h.stiffness, "km_N_per_m", "A_N_per_m", "B_N_per_m") if me.stiffness_variation
+                       else np.full_like(phi, me.km_N_per_m))
+            e = (series(h.te, "unloaded_te_mean_m", "unloaded_te_A_m", "unloaded_te_B_m") if me.transmission_error
+                 else np.zeros_like(phi))
+            e_m.append(e + me.error_m)
+        k_t.append(k_m)
+        te.append(e_m)
+    return np.array(k_t), np.array(te)
+
+
 def _dynamic(K, M, C, w):
-    """The dynamic stiffness K - w^2 M + i w C of every design (B, n, n) at its frequencies w (B, F)."""
-    return K[:, None] - (w * w)[:, :, None, None] * M[:, None] + 1j * w[:, :, None, None] * C[:, None]
+    """The dynamic stiffness K - w^2 M + i w C of every design (B, n, n) at its frequencies w (B, F),
+    its real and imaginary parts written apart (the same bits as the complex expression)."""
+    Z = np.empty(w.shape + K.shape[1:], complex)
+    np.subtract(K[:, None], (w * w)[:, :, None, None] * M[:, None], out=Z.real)
+    np.multiply(w[:, :, None, None], C[:, None], out=Z.imag)
+    return Z
 
 
 def _linear(models, T):
@@ -238,8 +279,7 @@ def _block(models: list, samples: int, parametric: int) -> dict[str, np.ndarray]
     # design and mesh: q_s holds the rigid rotation, whose parts cancel in the sum, so its order
     # of summation shows in the compression delta_s - e - b at 1e-12)
     d_s = np.array([[me.h @ m.q_static for me in m.meshes] for m in models])
-    k_t = np.stack([np.array([me.stiffness(phi) for me in m.meshes]) for m in models])
-    te = np.stack([np.array([me.te(phi) for me in m.meshes]) for m in models])
+    k_t, te = _mesh_samples(models, phi)
     half_b = np.array([[me.half_backlash_m for me in m.meshes] for m in models])
     blocked = k_t * (d_s[:, :, None] - te - half_b[:, :, None])
     mean = _dot(blocked, np.ones(S)) / S
