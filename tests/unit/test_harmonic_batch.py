@@ -4,7 +4,9 @@
   blocks of cycles against the former method, the inverse real FFT of the window's whole spectrum
   (written out here), on signals of the located design's form (850 cycles; the pinion runout and
   the input fluctuation at one bin) and of a 47/97 pair (4559 cycles): peaks, load-share peaks
-  and wind-up reach to 1e-13 relative, the mean square to 1e-12 (measured at most 9e-16).
+  and wind-up reach to 1e-13 relative, the mean square to 1e-12 (measured at most 9e-16; 2e-14 on a
+  load share where the total force comes near zero), with parts of the located design's size and
+  up to five times the mesh ripple (the bounds then leave more groups to sum).
 * The batch against ``harmonic_response`` of the same models: every output to 1e-10 relative
   (measured at most 3e-15, the runout and torque amplitudes 8e-13: a blocked force less a nearly
   equal response), the imbalance, a difference of two DLCs, to 1e-10 relative or 1e-13 absolute
@@ -65,20 +67,24 @@ def _fft_window(P, A, q, L0):
 
 @pytest.mark.parametrize("L0, q", [(850, [34, 34, 25, 100]), (4559, [97, 47, 97, 188]), (1, [])],
                          ids=["located_850", "pair_47_97", "no_parts"])
-def test_window_equals_the_inverse_fft(L0, q):
-    rng = np.random.default_rng(L0)
+@pytest.mark.parametrize("scale", [50.0, 400.0])
+def test_window_equals_the_inverse_fft(L0, q, scale):
+    """Parts of 5-15 % of the mean (as the located design's) and of the size of the mesh ripple and
+    more, where the bounds leave most groups to sum: the same extremes."""
+    rng = np.random.default_rng(L0 + int(scale))
     S, K = 96, len(q)
     s = np.arange(S) * 2 * np.pi / S
-    # mesh forces about 1000 N with a ripple, and a wind-up row; parts 5-15 % of the mean
     P = np.vstack([1000 + 80 * np.cos(s + 0.3) + 20 * np.sin(3 * s), 1100 + 60 * np.sin(s) - 10 * np.cos(2 * s),
                    2e-3 + 1e-4 * np.cos(s)])
-    A = np.vstack([rng.normal(0, 50, K) + 1j * rng.normal(0, 50, K), rng.normal(0, 50, K) + 1j * rng.normal(0, 50, K),
-                   rng.normal(0, 2e-4, K) + 1j * rng.normal(0, 2e-4, K)])
+    A = np.vstack([rng.normal(0, scale, K) + 1j * rng.normal(0, scale, K),
+                   rng.normal(0, scale, K) + 1j * rng.normal(0, scale, K),
+                   rng.normal(0, 4e-6 * scale, K) + 1j * rng.normal(0, 4e-6 * scale, K)])
     x = _fft_window(P, A, q, L0)
     peak, lsc, reach = window_extremes(P, A, np.array(q, np.int64), L0, 0.02 * 1000)
     tot = x[0] + x[1]
+    shared = tot > 0.02 * 1000
     np.testing.assert_allclose(peak, x[:2].max(axis=1), rtol=1e-13)
-    np.testing.assert_allclose(lsc, (2 * x[:2] / tot).max(axis=1), rtol=1e-13)
+    np.testing.assert_allclose(lsc, (2 * x[:2, shared] / tot[shared]).max(axis=1), rtol=1e-13)
     np.testing.assert_allclose(reach, np.abs(x[2:]).max(axis=1), rtol=1e-13)
     # the mean square by Parseval: mesh harmonics 1 .. S/2 - 1 of the periodic part, and the parts
     harm = np.fft.rfft(P, axis=1)[:, 1:S // 2] / S
