@@ -1,6 +1,6 @@
 """Speed of webgear.physics.dynamics.harmonic_batch against the per-design balance, in one run.
 
-    PYTHONPATH=. python benchmarks/harmonic_batch.py [--designs 256] [--long 48]
+    PYTHONPATH=. python benchmarks/harmonic_batch.py [--designs 256] [--long 48] [--warm 64]
     -> benchmarks/results/harmonic_batch.json
 
 On one core (BLAS and numba threads 1); designs per second on 2 cores are twice the one-core
@@ -10,7 +10,10 @@ own settings (the bundled bearing surrogate, the LTCA with mesh reuse), at the d
 (96 samples a mesh cycle, 8 Hill harmonics). Timed on the same built models: ``harmonic_batch``
 (best of 3) and ``harmonic_response`` one model at a time (best of 2), their largest relative
 difference beside; and, apart, what building a row's model costs (``design_of`` and the first
-``build_model``, whose tooth contact analysis is the row's own). The long forcing period: the
+``build_model``, whose tooth contact analysis is the row's own), and the build of the first
+``--warm`` rows again with their LTCA in the process's cache (what a table of the mesh harmonics
+would leave: the bearings, the statics, the elements), with the dataset's bearing surrogate and the
+closed-form short bearing. The long forcing period: the
 located design with 47/97 teeth and a 1 mm module (both runouts: L0 = 4559 mesh cycles), the same
 space points applied to it. The window alone: the former inverse FFT of the 850-cycle window's
 spectrum (four rows, 81,600 points) against the block sums of ``harmonic_window``.
@@ -127,6 +130,7 @@ def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--designs", type=int, default=256)
     ap.add_argument("--long", type=int, default=48)
+    ap.add_argument("--warm", type=int, default=64)
     args = ap.parse_args()
     import webgear  # noqa: F401
     from webgear.physics.datagen.sampling import sample
@@ -145,6 +149,15 @@ def main() -> int:
     out["located_space"] = _compare(models)
     per = out["located_space"]["batch_s_per_design"]
     out["located_space"]["with_build_designs_per_s_two_cores"] = 2.0 / (per + t_design + t_build)
+    # the build without the row's tooth contact analysis (its LTCA already in this process's
+    # cache: what a table of the mesh harmonics over clamp radius and load would leave), with the
+    # dataset's bearing surrogate and with the closed-form short bearing
+    warm = rows[:args.warm]
+    for name, o in (("bearing_surrogate", opts), ("short_bearing", opts.updated(bearing="short"))):
+        _build(base, warm, o)  # every row's LTCA in the cache
+        _, td, tb = _build(base, warm, o)
+        out[f"build_without_ltca_{name}"] = {"design_of_s_per_design": td, "build_model_s_per_design": tb,
+                                             "with_batch_designs_per_s_two_cores": 2.0 / (per + td + tb)}
     long_base = shipped_design("located").updated(LONG)
     long_models, _, t_long = _build(long_base, rows[:args.long], opts)
     out["long_period_47_97"] = {**_compare(long_models), "build_model_s_per_design": t_long}

@@ -32,8 +32,9 @@ torque parts are summed as time signals over that window, sampled ``samples`` ti
     DLC_i = max_t F_i(t) / F_static,   LSC_i = max_t 2 F_i / (F_1 + F_2),
     imbalance = |DLC_1 - DLC_2| / mean DLC,   RMS acceleration over the window,
 
-so the peak, the load share and the RMS are those of the superposed response (an L0 above
-``_MAX_WINDOW_SAMPLES / samples`` or an incommensurate forcing falls back to the bound
+so the peak, the load share and the RMS are those of the superposed response, summed only where
+an extreme can be (``harmonic_window``: exact, O(L0) memory; an L0 above ``_MAX_WINDOW_CYCLES``
+or an incommensurate forcing falls back to the bound
 max F_periodic + sum_k |F_i,k| for the peak and sums of mean squares for the RMS, and leaves the
 parts out of the LSC; ``window_cycles`` is None then). The same sum of each spline stop's
 wind-up w = theta_g - theta_eg (static plus every part) gives ``stop_reach`` = max_t |w| over the
@@ -49,10 +50,11 @@ acceleration with the default ``parametric=8`` (at the mean stiffness alone, ``p
 and torque responses and the rectified mean (the n = 0 block is not solved); adding the first-order
 product (k_i(t) - k_m,i) (h_i Q_k(t) - r(t)) of the parts without its own response was tried and
 made DLC worse (-0.7 % -> -0.9 % on the located design), so it is left out. It costs one
-``build_model`` and about 17 ms on one thread: Hill's 416 x 416 system by the Woodbury identity
+``build_model`` and about 2.4 ms on one thread: Hill's 416 x 416 system by the Woodbury identity
 (``_parametric``: 16 blocks of 26 x 26 and one 32 x 32 system; the dense solve, 37 ms with the old
-window sum, is the reference of its test), the other harmonics as one stacked
-solve, and the window's inverse FFT. It is the response surrogate's harmonic tier's physics and a
+window sum, is the reference of its test), the other harmonics as one stacked solve, and the
+window's sums (17 ms with the former inverse FFT of the whole window). Many designs:
+``harmonic_batch`` (the same numbers, about twice as fast a design). It is the response surrogate's harmonic tier's physics and a
 check of the integrator, not a replacement of the nonlinear model (no contact loss, no
 sub-harmonics, no stop impacts).
 """
