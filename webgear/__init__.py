@@ -18,7 +18,8 @@ Designs: ``load_design``, ``reference_design``, ``Design`` (``Design.updated``, 
 the library's physical ones plus a design's own).
 Full model: ``evaluate``, ``build_model``, ``solve``, ``ModelOptions``, ``SolverSettings``,
 ``Response``, ``Status``, ``Model``; ``harmonic_response(build_model(d))``, the model linearised at
-its static solution and solved in the frequency domain (``webgear.physics.dynamics.harmonic``).
+its static solution and solved in the frequency domain (``webgear.physics.dynamics.harmonic``), and
+``harmonic_batch(models or designs)``, the same for many designs in one call (``HarmonicBatch``).
 Sweeps: ``sweep``, ``material_comparison``, ``SweepResult``.
 Surrogates: ``bundled_bearing()``, the shipped torch surrogate of the journal bearing (a
 ``BearingModel`` to pass as ``ModelOptions(bearing=...)``); ``bundled_response()``, the shipped
@@ -58,6 +59,7 @@ _EXPORTS = {
     "solve": "webgear.physics.dynamics.integrate", "ModelOptions": "webgear.physics.dynamics.settings",
     "SolverSettings": "webgear.physics.dynamics.settings", "Response": "webgear.physics.dynamics.response",
     "harmonic_response": "webgear.physics.dynamics.harmonic", "HarmonicResponse": "webgear.physics.dynamics.harmonic",
+    "harmonic_batch": "webgear.physics.dynamics.harmonic_batch", "HarmonicBatch": "webgear.physics.dynamics.harmonic_batch",
     "Status": "webgear.physics.dynamics.response", "sweep": "webgear.physics.dynamics.sweep",
     "material_comparison": "webgear.physics.dynamics.sweep", "SweepResult": "webgear.physics.dynamics.sweep",
     "WebgearError": "webgear.physics.errors", "InputError": "webgear.physics.errors", "DesignError": "webgear.physics.errors",
