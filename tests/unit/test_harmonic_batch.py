@@ -3,7 +3,8 @@
 * The window (``harmonic_window``): the superposed signals summed as a rank-(1 + 2K) product over
   blocks of cycles against the former method, the inverse real FFT of the window's whole spectrum
   (written out here), on signals of the located design's form (850 cycles; the pinion runout and
-  the input fluctuation at one bin) and of a 47/97 pair (4559 cycles): peaks, load-share peaks
+  the input fluctuation at one bin) and of 47/97 and 97/103 pairs (4559 and 9991 cycles, 959,136
+  samples a row): peaks, load-share peaks
   and wind-up reach to 1e-13 relative, the mean square to 1e-12 (measured at most 9e-16; 2e-14 on a
   load share where the total force comes near zero), with parts of the located design's size and
   up to five times the mesh ripple (the bounds then leave more groups to sum).
@@ -14,7 +15,7 @@
   harmonic_response refuses.
 * Batch independence: a design alone and in a batch of 1000 gives the same bits.
 * A long forcing period: the 47/97 pair (L0 = 4559 mesh cycles, above the 1000 the balance once
-  stopped at) against harmonic_response.
+  stopped at) against harmonic_response; and the bound both fall back to above the longest window.
 """
 
 from __future__ import annotations
@@ -65,8 +66,9 @@ def _fft_window(P, A, q, L0):
     return np.fft.irfft(X, n=N, axis=1)
 
 
-@pytest.mark.parametrize("L0, q", [(850, [34, 34, 25, 100]), (4559, [97, 47, 97, 188]), (1, [])],
-                         ids=["located_850", "pair_47_97", "no_parts"])
+@pytest.mark.parametrize("L0, q", [(850, [34, 34, 25, 100]), (4559, [97, 47, 97, 188]),
+                                   (9991, [103, 97, 103, 388]), (1, [])],
+                         ids=["located_850", "pair_47_97", "pair_97_103", "no_parts"])
 @pytest.mark.parametrize("scale", [50.0, 400.0])
 def test_window_equals_the_inverse_fft(L0, q, scale):
     """Parts of 5-15 % of the mean (as the located design's) and of the size of the mesh ripple and
@@ -138,6 +140,24 @@ def test_long_forcing_period_against_harmonic_response():
     hb = harmonic_batch([m, _model("located", {})])
     _assert_equal_to_single(hb, 0, single)
     assert hb.window_cycles.tolist() == [4559, 850]
+
+
+def test_the_bound_without_a_window_against_harmonic_response(models, monkeypatch):
+    """Above the longest window summed (here lowered below the located design's 850 cycles) both
+    paths fall back to the bound: the parts' amplitudes added to the mesh cycle's peak, their mean
+    squares to the RMS; equal, and above the windowed peak."""
+    from webgear.physics.dynamics import harmonic as hm
+    from webgear.physics.dynamics import harmonic_batch as hbm
+    windowed = harmonic_batch(models[:2])
+    monkeypatch.setattr(hm, "_MAX_WINDOW_CYCLES", 400)
+    monkeypatch.setattr(hbm, "_MAX_WINDOW_CYCLES", 400)
+    hb = harmonic_batch(models[:2])
+    assert hb.window_cycles.tolist() == [0, 0]
+    for i in range(2):
+        single = harmonic_response(models[i])
+        assert single.window_cycles is None
+        _assert_equal_to_single(hb, i, single)
+    assert np.all(hb.dlc > windowed.dlc)
 
 
 def test_designs_are_built_and_refusals_are_rows():
