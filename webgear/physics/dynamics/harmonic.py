@@ -54,9 +54,9 @@ made DLC worse (-0.7 % -> -0.9 % on the located design), so it is left out. It c
 (``_parametric``: 16 blocks of 26 x 26 and one 32 x 32 system; the dense solve, 37 ms with the old
 window sum, is the reference of its test), the other harmonics as one stacked solve, and the
 window's sums (17 ms with the former inverse FFT of the whole window). Many designs:
-``harmonic_batch`` (the same numbers, about twice as fast a design). It is the response surrogate's harmonic tier's physics and a
-check of the integrator, not a replacement of the nonlinear model (no contact loss, no
-sub-harmonics, no stop impacts).
+``harmonic_batch`` (the same numbers, about twice as fast a design). It is the response surrogate's
+harmonic tier's physics and a check of the integrator, not a replacement of the nonlinear model (no
+contact loss, no sub-harmonics, no stop impacts).
 """
 
 from __future__ import annotations

@@ -19,15 +19,15 @@ the physics), with every step after the model's build vectorised over the design
 Building the models (``build_model``: the statics, the bearings, the tooth contact analysis)
 stays one design at a time: pass ``Model`` records, or designs with the ``options`` to build them.
 
-Equal to ``harmonic_response`` of the same models to 1e-10 relative (tested; measured 3e-15 on
-DLC, LSC, RMS, mean and peaks, 8e-13 on the runout and torque amplitudes, a blocked force less a
-nearly equal response; the imbalance, a difference of two DLCs, 2e-15 absolute: 5e-11 relative
-at an imbalance of 9e-5; ``tests/unit/test_harmonic_batch.py``): the matrices are the same bits,
-the solves the same LAPACK calls, the static mesh deflections the same dot products, and what
-differs is the order of a few sums (a DFT for the FFT). A design's outputs do not depend on the batch it is in: the products over
-DOFs, phases and harmonics are fixed-order sums over the small axis (never a BLAS product over
-the designs, whose rounding depends on the batch's shape), the solves are per design, and the
-window is one design's; tested bit for bit, alone and in a batch of 1000.
+Equal to ``harmonic_response`` of the same models to 1e-10 relative (tested; measured 3e-15 on DLC,
+LSC, RMS, mean and peaks, 8e-13 on the runout and torque amplitudes, a blocked force less a nearly
+equal response; the imbalance, a difference of two DLCs, 2e-15 absolute: 5e-11 relative at an
+imbalance of 9e-5; ``tests/unit/test_harmonic_batch.py``): the matrices are the same bits, the
+solves the same LAPACK calls, the static mesh deflections the same dot products, and what differs is
+the order of a few sums (a DFT for the FFT). A design's outputs do not depend on the batch it is in:
+the products over DOFs, phases and harmonics are fixed-order sums over the small axis (never a BLAS
+product over the designs, whose rounding depends on the batch's shape), the solves are per design,
+and the window is one design's; tested bit for bit, alone and in a batch of 1000.
 Speed: ``benchmarks/harmonic_batch.py`` (``docs/dynamics.md``).
 """
 
@@ -88,7 +88,8 @@ class HarmonicBatch:
         L0 = int(self.window_cycles[i])
         return HarmonicResponse(dlc=self.dlc[i].copy(), imbalance=float(self.imbalance[i]), lsc=self.lsc[i].copy(),
                                 rms_acceleration_m_per_s2=self.rms_acceleration_m_per_s2[i].copy(),
-                                mean_share=self.mean_share[i].copy(), mesh_periodic_peak=self.mesh_periodic_peak[i].copy(),
+                                mean_share=self.mean_share[i].copy(),
+                                mesh_periodic_peak=self.mesh_periodic_peak[i].copy(),
                                 extra_amplitude=self.extra_amplitude[i].copy(), harmonics=self.harmonics[i].copy(),
                                 frequencies_rad_per_s=self.frequencies_rad_per_s[i].copy(),
                                 stop_reach=self.stop_reach[i, :int(self.n_stops[i])].copy(),
@@ -203,7 +204,8 @@ def _mesh_samples(models, phi: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 
     def series(fn, mean_of, a_of, b_of):
         obj = getattr(fn, "__self__", None)
-        if not isinstance(obj, MeshStiffness) or getattr(fn, "__func__", None) is not getattr(MeshStiffness, fn.__name__):
+        own = getattr(MeshStiffness, getattr(fn, "__name__", ""), None)
+        if not isinstance(obj, MeshStiffness) or getattr(fn, "__func__", None) is not own:
             return fn(phi)
         A, B = getattr(obj, a_of), getattr(obj, b_of)
         key = (float(obj.phase), len(A))

@@ -46,7 +46,8 @@ _GROUP = 8
 """Phases of a mesh cycle bounded together (``_candidates``)."""
 
 
-def window_extremes(P: np.ndarray, A: np.ndarray, q: np.ndarray, L0: int, shared_above: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def window_extremes(P: np.ndarray, A: np.ndarray, q: np.ndarray, L0: int,
+                    shared_above: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Peaks of one design's window (see the module docstring). ``P`` (R, S): the rows'
     mesh-periodic parts, mean included, the first two rows the mesh forces, the others
     wind-ups; ``A`` (R, K): the parts' phasors; ``q`` (K,): their bins (integers, 0 < q < N / 2);
@@ -174,9 +175,9 @@ def _candidates(P, A, drift, pp, starts, group, shared_above, cand):
 @njit(cache=True)
 def _evaluate(coef, rows, cand, starts, group, shared_above, out, seen):
     """The samples of the candidate groups, x[r, s] = sum_j coef[c, j] rows[r, s, j] (a fixed
-    order; ``rows`` (R, S, 1 + 2K)), and their extremes: the forces' peaks into out[0:2], the peaks of 2 F_i / (F_1 + F_2)
-    where F_1 + F_2 > ``shared_above`` into out[2:4], the other rows' peak |x| into out[4:] (running
-    maxima); seen[0]: a shared instant, seen[1]: a NaN."""
+    order; ``rows`` (R, S, 1 + 2K)), and their extremes: the forces' peaks into out[0:2], the peaks
+    of 2 F_i / (F_1 + F_2) where F_1 + F_2 > ``shared_above`` into out[2:4], the other rows' peak
+    |x| into out[4:] (running maxima); seen[0]: a shared instant, seen[1]: a NaN."""
     L0, G = cand.shape
     R, S, J = rows.shape
     x = np.empty(R)
