@@ -186,4 +186,6 @@ def test_bad_input_is_refused_by_name(models):
         harmonic_batch([models[0], "located"])
     with pytest.raises(InputError, match="items = 'Model'"):
         harmonic_batch(models[0])
+    with pytest.raises(InputError, match="options = 'ModelOptions'"):
+        harmonic_batch(models[:1], options=OPTS)  # a built model's options cannot be changed here
     assert len(harmonic_batch([])) == 0

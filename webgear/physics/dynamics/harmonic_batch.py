@@ -110,6 +110,9 @@ def harmonic_batch(items: Sequence[Any], samples: int = 96, parametric: int = 8,
     check_settings(samples, parametric)
     if isinstance(items, (Model, Design)) or not hasattr(items, "__len__"):
         raise InputError(Problem("items", type(items).__name__, "must be a sequence of Models or Designs"))
+    if options is not None and any(isinstance(it, Model) for it in items):
+        raise InputError(Problem("options", type(options).__name__, "are for building designs: a Model among the "
+                                 "items is built already (pass designs, or models without options)"))
     n, n_h = len(items), samples // 2 - 1
     out = _empty(n, n_h)
     models: list[Any] = [None] * n
