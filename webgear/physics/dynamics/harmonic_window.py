@@ -20,7 +20,7 @@ plus their drift over the group, sum_k |A_k| min(2, 2 pi q_k (_GROUP - 1) / N). 
 bound is below the best sample (less 1e-10 of the signal's size, for the rounding) cannot hold
 the peak; for the load share, with lam the best sampled 2 F_i / (F_1 + F_2), a group can hold a
 larger one only where the signal 2 F_i - lam (F_1 + F_2), of the same form, is positive, bounded
-the same way. On the located design's space 2-60 % of the groups are left (median 7 %), and the
+the same way. On the located design's space 1-36 % of the groups are left (median 3 %), and the
 window of 850 cycles costs 0.3-0.5 ms against 1.2-1.3 ms for the N-point inverse FFT it
 replaced (``benchmarks/results/harmonic_batch.json``).
 The memory is O(L0) numbers, never the N samples, so the window of 10,000 mesh cycles costs about
