@@ -275,7 +275,7 @@ def harmonic_response(model, samples: int = 96, parametric: int = 8) -> Harmonic
         # the forcing repeats after L0 mesh cycles: sampled over that window (the integrator's),
         # the linear response's peak, load share and RMS are those of the superposed signals;
         # every component is a harmonic of the window's fundamental w_m / L0 (the mesh harmonic n
-        # at bin n L0, a part at w at bin w L0 / w_m), summed block by block (``harmonic_window``)
+        # at bin n L0, a part at w at bin w L0 / w_m), summed where an extreme can be (``harmonic_window``)
         P = np.vstack([periodic] + ([windup_periodic] if len(S) else []))
         A = np.array([np.concatenate([pt[1], pt[3]]) for pt in parts], complex).reshape(len(parts), len(P)).T
         peak, lsc, reach_w = window_extremes(P, A, bins, L0, 0.02 * Fs)
