@@ -177,6 +177,23 @@ def test_designs_are_built_and_refusals_are_rows():
         harmonic_response(build_model(designs[2], options=OPTS))
 
 
+def test_space_points_are_made_designs_of_their_base():
+    """A design space's points with their base: the designs a dataset makes of them
+    (``design_of``), built with the options; a point whose design is refused is a row."""
+    from webgear.physics.datagen.response import design_of
+    base = shipped_design("located")
+    points = [{"ring.thickness_m": 0.004, "operating.speed_rpm": 7000.0}, {"ring.thickness_m": 0.5},
+              {"gear_pair.errors.timing_error_m": -4e-6}]
+    hb = harmonic_batch(points, options=OPTS, base=base)
+    assert list(hb.status) == ["ok", "refused", "ok"] and "ring.thickness_m" in hb.message[1]
+    for i in (0, 2):
+        _assert_equal_to_single(hb, i, harmonic_response(build_model(design_of(base, points[i]), options=OPTS)))
+    with pytest.raises(InputError, match="needs base="):
+        harmonic_batch(points)
+    with pytest.raises(InputError, match="base = 'str'"):
+        harmonic_batch(points, base="located")
+
+
 def test_bad_input_is_refused_by_name(models):
     with pytest.raises(InputError, match="samples = 7"):
         harmonic_batch(models[:1], samples=7)
@@ -186,6 +203,8 @@ def test_bad_input_is_refused_by_name(models):
         harmonic_batch([models[0], "located"])
     with pytest.raises(InputError, match="items = 'Model'"):
         harmonic_batch(models[0])
+    with pytest.raises(InputError, match="items = 'dict'"):
+        harmonic_batch({"ring.thickness_m": 0.004}, base=shipped_design("located"))
     with pytest.raises(InputError, match="options = 'ModelOptions'"):
         harmonic_batch(models[:1], options=OPTS)  # a built model's options cannot be changed here
     assert len(harmonic_batch([])) == 0

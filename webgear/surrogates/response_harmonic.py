@@ -95,27 +95,18 @@ def _options_of(settings: Mapping[str, Any]):
 
 
 def _chunk(args: tuple[list[dict[str, Any]], dict[str, Any], int, int]) -> np.ndarray:
-    """The balance's columns of a chunk of space points: each point's model built, the balance of
-    the chunk in one ``harmonic_batch`` (equal to ``harmonic_response`` of each to 1e-10)."""
-    from webgear.physics.datagen.response import design_of
+    """The balance's columns of a chunk of space points, the chunk in one ``harmonic_batch`` (each
+    point's model built as the dataset's evaluator builds it; equal to ``harmonic_response`` of each
+    to 1e-10). A point the model refuses (a geometry check, the bearings, a half open at rest) is a
+    NaN row: not trusted."""
     from webgear.physics.dynamics.harmonic_batch import harmonic_batch
-    from webgear.physics.dynamics.model import build_model
-    from webgear.physics.errors import WebgearError
     rows, settings, samples, parametric = args
     base, opts = _options_of(settings)
+    hb = harmonic_batch(rows, samples=samples, parametric=parametric, options=opts, base=base)
     out = np.full((len(rows), len(HB_COLUMNS)), np.nan)
-    built, at = [], []
-    for r, row in enumerate(rows):
-        try:
-            built.append(build_model(design_of(base, row), options=opts))
-        except WebgearError:  # a design the model refuses (a geometry check, the bearings): NaN, not trusted
-            continue
-        at.append(r)
-    hb = harmonic_batch(built, samples=samples, parametric=parametric)
-    for i, r in enumerate(at):
-        if hb.status[i] == "ok":  # else a half open at rest, which the balance refuses: NaN, not trusted
-            f = _features_of(hb.response(i))
-            out[r] = [f[c] for c in HB_COLUMNS]
+    for r in np.flatnonzero(hb.status == "ok"):
+        f = _features_of(hb.response(int(r)))
+        out[r] = [f[c] for c in HB_COLUMNS]
     return out
 
 

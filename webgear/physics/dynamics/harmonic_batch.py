@@ -17,7 +17,8 @@ the physics), with every step after the model's build vectorised over the design
   metrics.
 
 Building the models (``build_model``: the statics, the bearings, the tooth contact analysis)
-stays one design at a time: pass ``Model`` records, or designs with the ``options`` to build them.
+stays one design at a time: pass ``Model`` records, designs with the ``options`` to build them, or
+a design space's points with their ``base`` design.
 
 Equal to ``harmonic_response`` of the same models to 1e-10 relative (tested; measured 3e-15 on DLC,
 LSC, RMS, mean and peaks, 8e-13 on the runout and torque amplitudes, a blocked force less a nearly
@@ -34,7 +35,7 @@ Speed: ``benchmarks/harmonic_batch.py`` (``docs/dynamics.md``).
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any, Sequence
+from typing import Any, Mapping, Sequence
 
 import numpy as np
 
@@ -58,7 +59,7 @@ class HarmonicBatch:
     (n, 2); ``imbalance`` (n,); ``harmonics`` (n, 2, n_h); ``frequencies_rad_per_s`` (n, n_h);
     ``stop_reach`` (n, 2) (NaN where a design has fewer stops: ``n_stops``); ``window_cycles`` (n,)
     (0: the bound); ``status`` (n,): "ok", "open_mesh" (a half not in drive contact at rest, which
-    ``harmonic_response`` refuses) or "refused" (``build_model`` refused the design), with the
+    ``harmonic_response`` refuses) or "refused" (the design or ``build_model`` refused), with the
     reason in ``message``; the outputs of a row that is not ok are NaN."""
 
     dlc: np.ndarray
@@ -97,36 +98,47 @@ class HarmonicBatch:
 
 
 @blas_single
-def harmonic_batch(items: Sequence[Any], samples: int = 96, parametric: int = 8, options: Any = None) -> HarmonicBatch:
-    """The linear harmonic balance of every model in ``items`` (``Model`` records, or designs built
-    here with ``build_model(design, options=options)``), as ``harmonic_response(model, samples,
-    parametric)`` of each (see the module docstring). A design ``build_model`` refuses, or whose
-    halves are not both in drive contact at rest, is a row with its status and NaN outputs. BLAS
-    runs on one thread within (``bearing.threads``: the small stacked solves are 10x slower on
-    threads that share the cores)."""
+def harmonic_batch(items: Sequence[Any], samples: int = 96, parametric: int = 8, options: Any = None,
+                   base: Any = None) -> HarmonicBatch:
+    """The linear harmonic balance of every item, as ``harmonic_response(model, samples,
+    parametric)`` of each (see the module docstring). ``items``: ``Model`` records, designs (built
+    here with ``build_model(design, options=options)``) or a design space's points (mappings of the
+    space's keys, made designs of ``base`` as a dataset makes them, ``datagen.response.design_of``).
+    A point or design the model refuses (a geometry check, the bearings), or whose halves are not
+    both in drive contact at rest, is a row with its status and NaN outputs. BLAS runs on one
+    thread within (``bearing.threads``: the small stacked solves are 10x slower on threads that
+    share the cores)."""
     from ..design import Design
     from ..errors import InputError, Problem, WebgearError
     from .model import Model, build_model
     check_settings(samples, parametric)
-    if isinstance(items, (Model, Design)) or not hasattr(items, "__len__"):
-        raise InputError(Problem("items", type(items).__name__, "must be a sequence of Models or Designs"))
+    if isinstance(items, (Model, Design, Mapping)) or not hasattr(items, "__len__"):
+        raise InputError(Problem("items", type(items).__name__, "must be a sequence of Models, Designs or space "
+                                 "points"))
     if options is not None and any(isinstance(it, Model) for it in items):
         raise InputError(Problem("options", type(options).__name__, "are for building designs: a Model among the "
                                  "items is built already (pass designs, or models without options)"))
+    if base is not None and not isinstance(base, Design):
+        raise InputError(Problem("base", type(base).__name__, "must be the Design the space points change"))
     n, n_h = len(items), samples // 2 - 1
     out = _empty(n, n_h)
     models: list[Any] = [None] * n
     for r, it in enumerate(items):
         if isinstance(it, Model):
             models[r] = it
-        elif isinstance(it, Design):
+        elif isinstance(it, (Design, Mapping)):
+            if isinstance(it, Mapping) and base is None:
+                raise InputError(Problem(f"items[{r}]", "a space point", "needs base= (the Design it changes)"))
             try:
+                if isinstance(it, Mapping):
+                    from ..datagen.response import design_of
+                    it = design_of(base, it)
                 models[r] = build_model(it, options=options)
             except WebgearError as err:
                 out["status"][r], out["message"][r] = "refused", str(err)
                 continue
         else:
-            raise InputError(Problem(f"items[{r}]", type(it).__name__, "must be a Model or a Design"))
+            raise InputError(Problem(f"items[{r}]", type(it).__name__, "must be a Model, a Design or a space point"))
         contact = np.atleast_1d(models[r].static.get("mesh_contact", [1, 1]))
         if np.any(contact != 1):
             out["status"][r] = "open_mesh"
