@@ -32,8 +32,9 @@ torque parts are summed as time signals over that window, sampled ``samples`` ti
     DLC_i = max_t F_i(t) / F_static,   LSC_i = max_t 2 F_i / (F_1 + F_2),
     imbalance = |DLC_1 - DLC_2| / mean DLC,   RMS acceleration over the window,
 
-so the peak, the load share and the RMS are those of the superposed response (an L0 above
-``_MAX_WINDOW_SAMPLES / samples`` or an incommensurate forcing falls back to the bound
+so the peak, the load share and the RMS are those of the superposed response, summed only where
+an extreme can be (``harmonic_window``: exact, O(L0) memory; an L0 above ``_MAX_WINDOW_CYCLES``
+or an incommensurate forcing falls back to the bound
 max F_periodic + sum_k |F_i,k| for the peak and sums of mean squares for the RMS, and leaves the
 parts out of the LSC; ``window_cycles`` is None then). The same sum of each spline stop's
 wind-up w = theta_g - theta_eg (static plus every part) gives ``stop_reach`` = max_t |w| over the
@@ -49,12 +50,13 @@ acceleration with the default ``parametric=8`` (at the mean stiffness alone, ``p
 and torque responses and the rectified mean (the n = 0 block is not solved); adding the first-order
 product (k_i(t) - k_m,i) (h_i Q_k(t) - r(t)) of the parts without its own response was tried and
 made DLC worse (-0.7 % -> -0.9 % on the located design), so it is left out. It costs one
-``build_model`` and about 17 ms on one thread: Hill's 416 x 416 system by the Woodbury identity
+``build_model`` and about 2.4 ms on one thread: Hill's 416 x 416 system by the Woodbury identity
 (``_parametric``: 16 blocks of 26 x 26 and one 32 x 32 system; the dense solve, 37 ms with the old
-window sum, is the reference of its test), the other harmonics as one stacked
-solve, and the window's inverse FFT. It is the response surrogate's harmonic tier's physics and a
-check of the integrator, not a replacement of the nonlinear model (no contact loss, no
-sub-harmonics, no stop impacts).
+window sum, is the reference of its test), the other harmonics as one stacked solve, and the
+window's sums (17 ms with the former inverse FFT of the whole window). Many designs:
+``harmonic_batch`` (the same numbers, about twice as fast a design). It is the response surrogate's
+harmonic tier's physics and a check of the integrator, not a replacement of the nonlinear model (no
+contact loss, no sub-harmonics, no stop impacts).
 """
 
 from __future__ import annotations
@@ -63,14 +65,29 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..bearing.threads import blas_single
 from .excitation import common_period, torque_loads
+from .harmonic_window import window_extremes, window_mean_square
 from .modal import linear_matrices
 from .statics import reduce, used_slots
 
 __all__ = ["HarmonicResponse", "harmonic_response"]
 
-_MAX_WINDOW_SAMPLES = 400_000
-"""Above this many samples (L0 mesh cycles times ``samples``) the window is not synthesised."""
+_MAX_WINDOW_CYCLES = 20_000
+"""Above this forcing period (mesh cycles) the window is not summed: the bound (module docstring)."""
+
+
+def window_bins(omegas, w_m: float, L0: int | None, samples: int) -> np.ndarray | None:
+    """The window bins w L0 / w_m (integers) of the parts at ``omegas`` (rad/s), or None where
+    there is no window: L0 None (incommensurate or above ``_MAX_WINDOW_CYCLES``) or a part off
+    the window's harmonics or at or above its Nyquist bin."""
+    if L0 is None:
+        return None
+    N = L0 * samples
+    q = [w * L0 / w_m for w in omegas]
+    if not all(abs(b - round(b)) < 1e-6 and 0 < round(b) < N // 2 for b in q):
+        return None
+    return np.array([int(round(b)) for b in q], np.int64)
 
 
 @dataclass(frozen=True)
@@ -99,6 +116,17 @@ class HarmonicResponse:
     frequencies_rad_per_s: np.ndarray
     stop_reach: np.ndarray
     window_cycles: int | None
+
+
+def check_settings(samples: int, parametric: int) -> None:
+    """An ``InputError`` naming ``samples`` (an even integer >= 8) or ``parametric`` (an integer
+    in [0, samples / 4 - 1]) when either is not allowed."""
+    from ..errors import InputError, Problem
+    if isinstance(samples, bool) or not isinstance(samples, int) or samples < 8 or samples % 2:
+        raise InputError(Problem("samples", samples, "must be an even integer >= 8"))
+    if isinstance(parametric, bool) or not isinstance(parametric, int) or not 0 <= parametric < samples // 4:
+        raise InputError(Problem("parametric", parametric, f"must be an integer in [0, {samples // 4 - 1}] "
+                                 f"for {samples} samples"))
 
 
 def _mesh_force_at(model, H, K, M, C, w: float, f: np.ndarray, blocked: np.ndarray
@@ -140,6 +168,7 @@ def _parametric(H, K, M, C, G: np.ndarray, dk: np.ndarray, w_m: float, P: int) -
     return ns, y0 - np.einsum("akj,aj->ak", W, z)
 
 
+@blas_single
 def harmonic_response(model, samples: int = 96, parametric: int = 8) -> HarmonicResponse:
     """The linear harmonic balance of ``model`` (a ``build_model`` result), with the mesh cycle
     sampled at ``samples`` phases (harmonics up to samples / 2 - 1 solved); ``parametric``: the
@@ -151,11 +180,7 @@ def harmonic_response(model, samples: int = 96, parametric: int = 8) -> Harmonic
     if model is None:
         raise InputError(Problem("model", None, "must be a Model (webgear.build_model(design))"))
     instance(model, Model, "model")
-    if isinstance(samples, bool) or not isinstance(samples, int) or samples < 8 or samples % 2:
-        raise InputError(Problem("samples", samples, "must be an even integer >= 8"))
-    if isinstance(parametric, bool) or not isinstance(parametric, int) or not 0 <= parametric < samples // 4:
-        raise InputError(Problem("parametric", parametric, f"must be an integer in [0, {samples // 4 - 1}] "
-                                 f"for {samples} samples"))
+    check_settings(samples, parametric)
     contact = np.atleast_1d(model.static.get("mesh_contact", [1, 1]))
     if np.any(contact != 1):
         from ..errors import SolverError
@@ -243,48 +268,33 @@ def harmonic_response(model, samples: int = 96, parametric: int = 8) -> Harmonic
         z = np.exp(1j * (p - np.pi / 2))
         parts.append((w, F * z, acc * z, (S @ q) * z))
     extra = sum((np.abs(pt[1]) for pt in parts), np.zeros(2))
-    L0 = common_period(model) if parts else 1
-    if L0 is not None and L0 * samples <= _MAX_WINDOW_SAMPLES:
+    L0 = common_period(model, _MAX_WINDOW_CYCLES) if parts else 1
+    bins = window_bins([w for w, *_ in parts], w_m, L0, samples)
+    window = bins is not None
+    if window:
         # the forcing repeats after L0 mesh cycles: sampled over that window (the integrator's),
-        # the linear response's peak, load share and RMS are those of the superposed signals
-        # every component is a harmonic of the window's fundamental w_m / L0: the mesh harmonic n
-        # at bin n L0, a part at w at bin w L0 / w_m (an integer: L0 is a common period); the
-        # signals over the N = L0 samples points are one inverse real FFT of that spectrum
-        N = L0 * samples
-        bins = [w * L0 / w_m for w, *_ in parts]
-        if all(abs(q - round(q)) < 1e-6 and 0 < round(q) < N // 2 for q in bins):
-            def spectrum(mean_row: np.ndarray, harm: np.ndarray, k: int) -> np.ndarray:
-                X = np.zeros((len(harm), N // 2 + 1), complex)
-                X[:, 0] = mean_row * N
-                X[:, L0 * np.arange(1, n_h + 1)] = harm[:, 1:n_h + 1] * N
-                for q, pt in zip(bins, parts):
-                    X[:, int(round(q))] += pt[k] * (N / 2)
-                return X
-            # forces and wind-ups as signals (their peaks); the accelerations' mean square by
-            # Parseval, x_j = (X_0 + 2 Re sum_k X_k e^(2 pi i k j / N)) / N
-            sig = np.fft.irfft(np.vstack([spectrum(mean, Fh, 1)] + ([spectrum(w_static, Wh, 3)] if len(S) else [])),
-                               n=N, axis=1)
-            F_t, W_t = sig[:2], (sig[2:] if len(S) else windup_periodic)
-            ms_window = 2.0 * np.sum(np.abs(spectrum(np.zeros(2), Ah, 2)) ** 2, axis=1) / N ** 2
-            window = True
-        else:
-            window = False
+        # the linear response's peak, load share and RMS are those of the superposed signals;
+        # every component is a harmonic of the window's fundamental w_m / L0 (the mesh harmonic n
+        # at bin n L0, a part at w at bin w L0 / w_m), summed where an extreme can be (``harmonic_window``)
+        P = np.vstack([periodic] + ([windup_periodic] if len(S) else []))
+        A = np.array([np.concatenate([pt[1], pt[3]]) for pt in parts], complex).reshape(len(parts), len(P)).T
+        peak, lsc, reach_w = window_extremes(P, A, bins, L0, 0.02 * Fs)
+        acc = np.array([pt[2] for pt in parts], complex).reshape(len(parts), 2).T
+        ms = window_mean_square(Ah[None, :, 1:n_h + 1], acc[None], bins[None], np.array([L0]))[0]
+        dlc = peak / Fs
     else:
-        window = False
-    if not window:
         # an incommensurate or very long forcing period: the parts' amplitudes add to the peak
         # (an upper bound of the linear superposition) and their mean squares to the RMS
-        F_t, W_t = periodic, windup_periodic
-    dlc = F_t.max(axis=1) / Fs + (0.0 if window else extra / Fs)
-    ms = ms_window if window else np.mean(acc_periodic ** 2, axis=1) + sum((0.5 * np.abs(pt[2]) ** 2 for pt in parts),
-                                                                         np.zeros(2))
-    # as the integrator: instants where the total mesh force is below 1 % of 2 F_static (the
-    # teeth about to separate) have no load share and are skipped; NaN only if every one is
-    total = F_t.sum(axis=0)
-    shared = total > 0.02 * Fs
-    lsc = (np.max(2.0 * F_t[:, shared] / total[shared], axis=1) if shared.any() else np.full(2, np.nan))
+        dlc = periodic.max(axis=1) / Fs + extra / Fs
+        ms = np.mean(acc_periodic ** 2, axis=1) + sum((0.5 * np.abs(pt[2]) ** 2 for pt in parts), np.zeros(2))
+        # as the integrator: instants where the total mesh force is below 1 % of 2 F_static (the
+        # teeth about to separate) have no load share and are skipped; NaN only if every one is
+        total = periodic.sum(axis=0)
+        shared = total > 0.02 * Fs
+        lsc = (np.max(2.0 * periodic[:, shared] / total[shared], axis=1) if shared.any() else np.full(2, np.nan))
+        reach_w = np.abs(windup_periodic).max(axis=1) if len(S) else np.zeros(0)
     clear = np.array([sp.clearance_rad for sp in model.splines])
-    reach = np.abs(W_t).max(axis=1) / clear if len(S) else np.zeros(0)
+    reach = reach_w / clear if len(S) else np.zeros(0)
     return HarmonicResponse(dlc=dlc, imbalance=float(abs(dlc[0] - dlc[1]) / dlc.mean()), lsc=lsc,
                             rms_acceleration_m_per_s2=np.sqrt(ms), mean_share=mean / Fs,
                             mesh_periodic_peak=periodic.max(axis=1) / Fs, extra_amplitude=extra / Fs,
