@@ -149,8 +149,8 @@ def test_the_bound_without_a_window_against_harmonic_response(models, monkeypatc
     from webgear.physics.dynamics import harmonic as hm
     from webgear.physics.dynamics import harmonic_batch as hbm
     windowed = harmonic_batch(models[:2])
-    monkeypatch.setattr(hm, "_MAX_WINDOW_CYCLES", 400)
-    monkeypatch.setattr(hbm, "_MAX_WINDOW_CYCLES", 400)
+    monkeypatch.setattr(hm, "MAX_WINDOW_CYCLES", 400)
+    monkeypatch.setattr(hbm, "MAX_WINDOW_CYCLES", 400)
     hb = harmonic_batch(models[:2])
     assert hb.window_cycles.tolist() == [0, 0]
     for i in range(2):

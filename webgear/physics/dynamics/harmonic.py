@@ -33,7 +33,7 @@ torque parts are summed as time signals over that window, sampled ``samples`` ti
     imbalance = |DLC_1 - DLC_2| / mean DLC,   RMS acceleration over the window,
 
 so the peak, the load share and the RMS are those of the superposed response, summed only where
-an extreme can be (``harmonic_window``: exact, O(L0) memory; an L0 above ``_MAX_WINDOW_CYCLES``
+an extreme can be (``harmonic_window``: exact, O(L0) memory; an L0 above ``MAX_WINDOW_CYCLES``
 or an incommensurate forcing falls back to the bound
 max F_periodic + sum_k |F_i,k| for the peak and sums of mean squares for the RMS, and leaves the
 parts out of the LSC; ``window_cycles`` is None then). The same sum of each spline stop's
@@ -73,13 +73,13 @@ from .statics import reduce, used_slots
 
 __all__ = ["HarmonicResponse", "harmonic_response"]
 
-_MAX_WINDOW_CYCLES = 20_000
+MAX_WINDOW_CYCLES = 20_000
 """Above this forcing period (mesh cycles) the window is not summed: the bound (module docstring)."""
 
 
 def window_bins(omegas, w_m: float, L0: int | None, samples: int) -> np.ndarray | None:
     """The window bins w L0 / w_m (integers) of the parts at ``omegas`` (rad/s), or None where
-    there is no window: L0 None (incommensurate or above ``_MAX_WINDOW_CYCLES``) or a part off
+    there is no window: L0 None (incommensurate or above ``MAX_WINDOW_CYCLES``) or a part off
     the window's harmonics or at or above its Nyquist bin."""
     if L0 is None:
         return None
@@ -268,7 +268,7 @@ def harmonic_response(model, samples: int = 96, parametric: int = 8) -> Harmonic
         z = np.exp(1j * (p - np.pi / 2))
         parts.append((w, F * z, acc * z, (S @ q) * z))
     extra = sum((np.abs(pt[1]) for pt in parts), np.zeros(2))
-    L0 = common_period(model, _MAX_WINDOW_CYCLES) if parts else 1
+    L0 = common_period(model, MAX_WINDOW_CYCLES) if parts else 1
     bins = window_bins([w for w, *_ in parts], w_m, L0, samples)
     window = bins is not None
     if window:

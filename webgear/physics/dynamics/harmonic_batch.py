@@ -41,7 +41,7 @@ import numpy as np
 
 from ..bearing.threads import blas_single
 from .excitation import common_period, torque_loads
-from .harmonic import _MAX_WINDOW_CYCLES, HarmonicResponse, check_settings, window_bins
+from .harmonic import MAX_WINDOW_CYCLES, HarmonicResponse, check_settings, window_bins
 from .harmonic_window import window_extremes, window_mean_square
 from .modal import static_films
 from .statics import reduce, used_slots
@@ -345,7 +345,7 @@ def _block(models: list, samples: int, parametric: int) -> dict[str, np.ndarray]
     L0s = np.ones(B, np.int64)
     clear = np.array([[sp.clearance_rad for sp in m.splines] for m in models]).reshape(B, len(Sv))
     for b, m in enumerate(models):
-        L0 = common_period(m, _MAX_WINDOW_CYCLES) if wp.shape[1] else 1
+        L0 = common_period(m, MAX_WINDOW_CYCLES) if wp.shape[1] else 1
         q = window_bins(list(wp[b]), float(w_m[b]), L0, S)
         if q is not None:
             win[b], bins[b], L0s[b] = True, q, L0
