@@ -88,7 +88,8 @@ from numba import njit, prange
 I_NRO, O_RO = 56, 57  # runout terms: count, and their offset into fp (amplitude, w, phase each)
 # axial stops (``elements.AxialStop``): count, offsets of their slots (ip), stiffness and clearance (fp)
 I_NAX, O_AXD, O_AXK, O_AXW = 58, 59, 60, 61
-NI_HEAD = 62
+I_LYAPAL = 62  # mesh periods of the Lyapunov stretch renormalised before the estimate accumulates
+NI_HEAD = 63
 # float header
 S_H, S_TM, S_INVMR, S_DREF, S_VREF, S_TOL, S_D0LYAP, S_FILMMIN, S_FREF, S_WREF, S_T0, S_WSC = range(12)
 NS_HEAD = 12
@@ -591,6 +592,26 @@ def benettin_renormalise(W, yr, Ws, ysr, wts, m, d0, dt, acc):
 
 
 @njit(cache=True, error_model="numpy")
+def project_free(W, yr, Ws, ysr, fp, op, inv_mr, minv, n):
+    """Remove the free rotation from the shadow's separation: u_s - u and v_s - v each lose their
+    component phi (phi^T M x) / m_r along the rigid-body mode phi (M = diag(1 / minv), phi at
+    fp[op:], 1 / m_r = inv_mr). The equations never drive that mode (P_a removes it from every
+    force), so the separation along it only drifts (a velocity offset grows a linear wind-up);
+    left in, it is a zero exponent that the estimate ends on. A system without a free mode
+    (inv_mr = 0: the oscillator, Lorenz, Ueda) is left exactly as it is."""
+    if inv_mr == 0.0:
+        return
+    for part in range(2):
+        o = part * n
+        c = 0.0
+        for k in range(n):
+            c += fp[op + k] * (Ws[ysr, o + k] - W[yr, o + k]) / fp[minv + k]
+        c *= inv_mr
+        for k in range(n):
+            Ws[ysr, o + k] -= c * fp[op + k]
+
+
+@njit(cache=True, error_model="numpy")
 def _film_ok(aux, ip, fmin):
     for i in range(ip[I_NTH]):
         if not aux[12 + i] > fmin:
@@ -772,7 +793,9 @@ def run_item(ip, fp, mat, y0, ydir, met, poin, series, yend, res):
     d0 = shadow_start(W, yr, Ws, ysr, ydir, fp[S_D0LYAP], wts, m)
     auxl = np.zeros(16)
     acc = np.zeros(4)
-    for kl in range(ip[I_LYAP]):
+    skip = np.zeros(4)   # the alignment stretch's renormalisations, not counted
+    nal = ip[I_LYAPAL]
+    for kl in range(nal + ip[I_LYAP]):
         for j in range(N):
             t = t0 + (kl * N + j) * h
             etd_step(W, yr, ynr, t, 2 * j, h, ip, fp, lr, aux, aux_s, Z)
@@ -781,11 +804,13 @@ def run_item(ip, fp, mat, y0, ydir, met, poin, series, yend, res):
             yr, ynr = ynr, yr
         if not (_film_ok(aux, ip, fmin) and _film_ok(auxl, ip, fmin)):
             break
-        if not benettin_renormalise(W, yr, Ws, ysr, wts, m, d0, N * h, acc):
+        project_free(W, yr, Ws, ysr, fp, ip[O_PHI], fp[S_INVMR], ip[O_MINV], n)
+        if not benettin_renormalise(W, yr, Ws, ysr, wts, m, d0, N * h, skip if kl < nal else acc):
             break
-        res[2] = acc[3]
-        res[3] = kl + 1
         res[4] = t0 + (kl + 1) * N * h
+        if kl >= nal:
+            res[2] = acc[3]
+            res[3] = kl + 1 - nal
     for k in range(m):
         yend[k] = W[yr, k]
 

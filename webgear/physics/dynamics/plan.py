@@ -200,20 +200,15 @@ def model_system(model: Model, settings: SolverSettings | None = None, y0: np.nd
     k_m = model.meshes[0].km_N_per_m
     d_ref = F_s / k_m
     w_m = model.omega_mesh_rad_per_s
-    rng = np.random.default_rng(lyap_seed)
-    dvec = rng.standard_normal(2 * n)
     phi, m_slot = lp["phi"], lp["m"]
     used = np.zeros(n, bool)
     used[alias] = True
-    for part in (slice(0, n), slice(n, 2 * n)):
-        v = dvec[part]
-        v[~used] = 0.0
-        v -= phi * (phi @ (m_slot * v)) / lp["m_r"]
-        dvec[part] = v
-    norm = math.sqrt(float(np.sum(m_slot * (w_m ** 2 * dvec[:n] ** 2 + dvec[n:] ** 2))))
+    dvec = lyapunov_direction(lp, used, w_m, lyap_seed)
+    norm = _shadow_norm(m_slot, w_m, dvec)
     scale = math.sqrt(float(np.sum(m_slot[used]))) * w_m * d_ref
     Kskew = 0.5 * (lp["K"] - lp["K"].T)
     Kskew[np.abs(Kskew) < 1e-12 * np.abs(lp["K"]).max()] = 0.0
+    lyap_acc = lyapunov_split(st.lyapunov_periods, L0 or 1)
     s = System(
         n=n, L=lp["L"], minv=1.0 / m_slot, f0=f0s, n_steps=N, h=h, period_s=Tm, phi=phi, inv_mr=1.0 / lp["m_r"],
         meshes=meshes, ktab=ktab, etab=etab, deadzone=model.options.backlash, splines=splines,
@@ -221,10 +216,65 @@ def model_system(model: Model, settings: SolverSettings | None = None, y0: np.nd
         C_diss=lp["C"], K_skew=Kskew,
         y0=y0, lyap_dir=dvec / norm, L0=L0 or 1, p_max=PERIOD_N_MAX, min_transient=st.min_transient_periods,
         max_transient=st.max_transient_periods, n_window=win, n_poincare=min(st.poincare_samples, win),
-        lyapunov=st.lyapunov, lyapunov_periods=st.lyapunov_periods, record=st.record_series, d_ref=d_ref, v_ref=w_m * d_ref, tol=st.steady_tol,
+        lyapunov=st.lyapunov, lyapunov_periods=lyap_acc, lyapunov_align=st.lyapunov_periods - lyap_acc, record=st.record_series, d_ref=d_ref, v_ref=w_m * d_ref, tol=st.steady_tol,
         f_ref=2 * F_s, w_ref=w_m, d0_lyap=1e-7 * scale, film_min=film, mats=mats,
         w_scale=max(abs(w) for w in model.static["ring_windup_rad"]) if rings else 1.0)
     return s
+
+
+def _free_part(lp: dict, used: np.ndarray, dvec: np.ndarray) -> np.ndarray:
+    """dvec (u, v) on the used slots, without its component along the free rotation phi."""
+    n, phi, m_slot = used.size, lp["phi"], lp["m"]
+    out = dvec.copy()
+    for part in (slice(0, n), slice(n, 2 * n)):
+        v = out[part]
+        v[~used] = 0.0
+        v -= phi * (phi @ (m_slot * v)) / lp["m_r"]
+    return out
+
+
+def _shadow_norm(m_slot: np.ndarray, w_m: float, dvec: np.ndarray) -> float:
+    n = m_slot.size
+    return math.sqrt(float(np.sum(m_slot * (w_m ** 2 * dvec[:n] ** 2 + dvec[n:] ** 2))))
+
+
+LYAP_RANDOM_SHARE = 1e-3
+"""Share (in the shadow's norm) of the seeded random direction added to the least-damped mode."""
+
+
+def lyapunov_direction(lp: dict, used: np.ndarray, w_m: float, seed: int) -> np.ndarray:
+    """The shadow trajectory's starting direction: the least-damped mode of the linear part L (the
+    real and imaginary parts of its eigenvector, the free rotation excluded), plus
+    ``LYAP_RANDOM_SHARE`` of a random direction drawn from ``seed``, both without the free rotation.
+    Benettin's estimate needs its separation along the most unstable Floquet direction; starting
+    near the slowest linear mode shortens that alignment from several 1 / (lambda_1 - lambda_2)
+    (a random start: 10-25 % of 1000 mesh periods) to the orbit's departure from the linear part."""
+    m_slot = lp["m"]
+    lam, vec = np.linalg.eig(lp["L"])
+    best, rate = None, -np.inf
+    for k in np.argsort(-lam.real):
+        re, im = _free_part(lp, used, vec[:, k].real), _free_part(lp, used, vec[:, k].imag)
+        d = re + im
+        full = _shadow_norm(m_slot, w_m, vec[:, k].real + vec[:, k].imag)
+        if full > 0 and _shadow_norm(m_slot, w_m, d) > 1e-6 * full:   # not the free rotation nor an unused slot
+            best, rate = d, lam[k].real
+            break
+    rnd = _free_part(lp, used, np.random.default_rng(seed).standard_normal(used.size * 2))
+    rnd /= _shadow_norm(m_slot, w_m, rnd)
+    if best is None or not np.isfinite(rate):
+        return rnd
+    return best / _shadow_norm(m_slot, w_m, best) + LYAP_RANDOM_SHARE * rnd
+
+
+def lyapunov_split(periods: int, L0: int) -> int:
+    """The mesh periods of a Lyapunov stretch of ``periods`` that accumulate the estimate; the rest
+    come first and only align the shadow (renormalised, not counted). The local stretching rate
+    follows the phase of the combined forcing (L0 mesh periods), so the estimate accumulates whole
+    forcing periods, as many as fit; a stretch shorter than one forcing period accumulates its
+    last 90 %."""
+    if periods >= L0:
+        return periods // L0 * L0
+    return periods - periods // 10
 
 
 def linear_periodic_start(model, lp: dict, N: int, y_static: np.ndarray) -> np.ndarray:

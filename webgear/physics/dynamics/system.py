@@ -67,6 +67,7 @@ class System:
     f_ref: float = 1.0
     w_ref: float = 1.0
     d0_lyap: float = 1e-9
+    lyapunov_align: int = 0   # mesh periods of the Lyapunov stretch renormalised before it accumulates
     film_min: float = 0.0
     t0: float = 0.0
     w_scale: float = 1.0
@@ -182,7 +183,8 @@ def pack(systems: list[System]) -> Packed:
                 K.I_MAXTR: s.max_transient, K.I_NWIN: s.n_window, K.I_NPOIN: s.n_poincare,
                 K.I_LYAP: int(s.lyapunov_periods) if s.lyapunov else 0, K.I_REC: int(s.record), K.I_DEADZONE: int(s.deadzone),
                 K.I_NJ: len(s.journals), K.I_NEXT: len(s.ext_mean), K.I_PMAX: s.p_max, K.I_NRING: len(s.rings),
-                K.I_NC: len(cv), K.I_NKS: len(kv), K.I_NMAX: nmax}
+                K.I_NC: len(cv), K.I_NKS: len(kv), K.I_NMAX: nmax,
+                K.I_LYAPAL: int(s.lyapunov_align) if s.lyapunov else 0}
         for k, v in head.items():
             I[k] = v
         F[[K.S_H, K.S_TM, K.S_INVMR, K.S_DREF, K.S_VREF, K.S_TOL, K.S_D0LYAP, K.S_FILMMIN, K.S_FREF, K.S_WREF, K.S_T0, K.S_WSC]] = [
