@@ -526,6 +526,190 @@ def etd_step(W, yr, ynr, t, it, h, ip, fp, lr, aux, aux_s, Z):
             W[ynr, i] += (lr[m + k, i] * c1 + lr[m + r + k, i] * c2) + lr[m + 2 * r + k, i] * c3
 
 
+@njit(cache=True, error_model="numpy", inline="always")
+def _zone(x: float, b: float) -> int:
+    return 1 if x > b else (-1 if x < -b else 0)
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _state_readouts(W, row, ip, fp, out, orow):
+    """out[orow] = the readouts (``_readouts``' rho) of the state W[row], as ``etd_step`` forms them."""
+    n = ip[I_NDOF]
+    nmesh, nsp, nth = ip[I_NMESH], ip[I_NSP], ip[I_NTH]
+    for i in range(nmesh):
+        oi = ip[O_MIDX] + MAXNNZ * i
+        ov = ip[O_MVAL] + MAXNNZ * i
+        d = 0.0
+        dd = 0.0
+        for k in range(ip[ip[O_MNNZ] + i]):
+            j = ip[oi + k]
+            d += fp[ov + k] * W[row, j]
+            dd += fp[ov + k] * W[row, n + j]
+        out[orow, 2 * i] = d
+        out[orow, 2 * i + 1] = dd
+    for i in range(nsp):
+        out[orow, 2 * nmesh + i] = W[row, ip[ip[O_SPIJ] + 2 * i]] - W[row, ip[ip[O_SPIJ] + 2 * i + 1]]
+    for i in range(nth):
+        dof = ip[ip[O_THDOF] + i]
+        out[orow, 2 * nmesh + nsp + 2 * i] = W[row, dof]
+        out[orow, 2 * nmesh + nsp + 2 * i + 1] = W[row, n + dof]
+    for i in range(ip[I_NAX]):
+        out[orow, 2 * nmesh + nsp + 2 * nth + i] = W[row, ip[ip[O_AXD] + i]]
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def contact_share(x0: float, x1: float, b: float) -> float:
+    """The share of a step in which a switching coordinate going linearly from x0 to x1 lies beyond
+    +-b (the engaged side of a dead zone of half-width b: a mesh in contact, a stop engaged)."""
+    lo = min(x0, x1)
+    hi = max(x0, x1)
+    if not hi > lo:
+        return 1.0 if abs(x0) > b else 0.0
+    gap = min(hi, b) - max(lo, -b)
+    return 1.0 - max(gap, 0.0) / (hi - lo)
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _engaged(x: float, b: float, share: float) -> float:
+    """The dead zone's slope at x (1 beyond +-b, 0 within), or the located ``share`` when >= 0."""
+    if share >= 0.0:
+        return share
+    return 1.0 if abs(x) > b else 0.0
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _tangent_coeffs(ZB, sb, ZT, xr, Z, sr, it, ip, fp, cr, share):
+    """The coefficients of the tangent of G_nl (row cr of ZT): ``_coeffs``' derivative at the base
+    readouts ZB[sb] applied to the tangent readouts ZT[xr] (loads in row sr of Z, table index it).
+    share[e] >= 0 replaces the slope of switching element e (meshes, spline stops, axial stops in
+    that order) by its located engaged share of the step."""
+    nmesh, nsp, nth, nhl = ip[I_NMESH], ip[I_NSP], ip[I_NTH], ip[I_NHL]
+    nax = ip[I_NAX]
+    dz = ip[I_DEADZONE]
+    tw = ip[O_TABW]
+    er = Z[sr, nhl]
+    for i in range(nmesh):
+        b = fp[ip[O_MB] + i]
+        kt = fp[ip[O_KTAB] + i * tw + it]
+        sl = 1.0
+        if dz == 1:
+            sl = _engaged(ZB[sb, 2 * i] - fp[ip[O_ETAB] + i * tw + it] - er, b, share[i])
+        ZT[cr, i] = (kt * sl - fp[ip[O_MKM] + i]) * ZT[xr, 2 * i]
+    for i in range(nsp):
+        sl = _engaged(ZB[sb, 2 * nmesh + i], fp[ip[O_SPW] + i], share[nmesh + i])
+        ZT[cr, nmesh + i] = fp[ip[O_SPK] + i] * sl * ZT[xr, 2 * nmesh + i]
+    for i in range(nth):
+        c = 2 * nmesh + nsp + 2 * i
+        s = fp[ip[O_THS] + i]
+        hf = fp[ip[O_THH0] + i] + s * ZB[sb, c]
+        rr = fp[ip[O_THHS] + i] / hf
+        r3 = rr * rr * rr
+        ZT[cr, nmesh + nsp + i] = fp[ip[O_THD0] + i] * ((r3 - 1.0) * ZT[xr, c + 1] - 3.0 * r3 * s * ZB[sb, c + 1] * ZT[xr, c] / hf)
+    for i in range(nax):
+        c = 2 * nmesh + nsp + 2 * nth + i
+        sl = _engaged(ZB[sb, c], fp[ip[O_AXW] + i], share[nmesh + nsp + i])
+        ZT[cr, nmesh + nsp + nth + i] = fp[ip[O_AXK] + i] * sl * ZT[xr, c]
+    o = nmesh + nsp + nth + nax
+    for k in range(nhl + 1):
+        ZT[cr, o + k] = 0.0
+
+
+@njit(cache=True, error_model="numpy")
+def tangent_step(W, yr, ynr, X, xr, xnr, it, ip, fp, lr, Z, ZT, ZB, share):
+    """The tangent of one ETDRK4 step, X[xr] -> X[xnr], with every switch located: call it after
+    ``etd_step`` has taken the base state W[yr] to W[ynr] with scratch Z (its stage coefficients and
+    loads are read back from Z). ZT (``NZROWS`` x lr's width) and ZB (5 x q) are scratch, share
+    (meshes + spline stops + axial stops) too.
+
+    The step's exact derivative with respect to its start: the variational equations integrated by
+    the same ETDRK4 stages along the base trajectory's stages. Where a switching coordinate (a mesh's
+    delta - e - b, a spline stop's wind-up, an axial stop's travel) changes zone between the step's
+    start and end, the stages' slopes (0 or 1 at each stage state) are replaced by the share of the
+    step spent engaged, the crossing located by linear interpolation of the coordinate: the stage
+    values would otherwise weight the switch by where it falls among the stage times, an O(h) error
+    of the tangent per switch that does not shrink steadily with h. The laws are continuous, so the
+    tangent needs no jump at a switch; with the share the error per switch is O(h^2)."""
+    n = ip[I_NDOF]
+    m = 2 * n
+    nmesh, nsp, nth = ip[I_NMESH], ip[I_NSP], ip[I_NTH]
+    nax = ip[I_NAX]
+    nhl = ip[I_NHL]
+    q, r = _sizes(ip)
+    w = lr.shape[1]
+    rs = m + 3 * r
+    tw = ip[O_TABW]
+    # the base step's stage readouts (start, a, b, c) and its end
+    _state_readouts(W, yr, ip, fp, ZB, 0)
+    for l in range(q):
+        sa = Z[Z_P, m + l]
+        sb = Z[Z_P, m + l]
+        sc = Z[Z_P, m + q + l]
+        for k in range(r):
+            sa += lr[rs + k, l] * Z[Z_CU, k]
+            sb += lr[rs + k, l] * Z[Z_CA, k]
+            sc += lr[rs + k, q + l] * Z[Z_CU, k] + lr[rs + k, l] * (2.0 * Z[Z_CB, k] - Z[Z_CU, k])
+        ZB[1, l] = sa
+        ZB[2, l] = sb
+        ZB[3, l] = sc
+    _state_readouts(W, ynr, ip, fp, ZB, 4)
+    # located shares where a switching coordinate changes zone over the step
+    if ip[I_DEADZONE] == 1:
+        for i in range(nmesh):
+            b = fp[ip[O_MB] + i]
+            x0 = ZB[0, 2 * i] - fp[ip[O_ETAB] + i * tw + it] - Z[Z_LT, nhl]
+            x1 = ZB[4, 2 * i] - fp[ip[O_ETAB] + i * tw + it + 2] - Z[Z_LE, nhl]
+            share[i] = contact_share(x0, x1, b) if _zone(x0, b) != _zone(x1, b) else -1.0
+    else:
+        for i in range(nmesh):
+            share[i] = -1.0
+    for i in range(nsp):
+        wc = fp[ip[O_SPW] + i]
+        x0 = ZB[0, 2 * nmesh + i]
+        x1 = ZB[4, 2 * nmesh + i]
+        share[nmesh + i] = contact_share(x0, x1, wc) if _zone(x0, wc) != _zone(x1, wc) else -1.0
+    for i in range(nax):
+        c = fp[ip[O_AXW] + i]
+        x0 = ZB[0, 2 * nmesh + nsp + 2 * nth + i]
+        x1 = ZB[4, 2 * nmesh + nsp + 2 * nth + i]
+        share[nmesh + nsp + i] = contact_share(x0, x1, c) if _zone(x0, c) != _zone(x1, c) else -1.0
+    # the tangent through the same stages
+    _state_readouts(X, xr, ip, fp, ZT, Z_Z)
+    _tangent_coeffs(ZB, 0, ZT, Z_Z, Z, Z_LT, it, ip, fp, Z_CU, share)
+    for i in range(w):
+        ZT[Z_P, i] = 0.0
+    for j in range(m):
+        x0 = X[xr, j]
+        if x0 != 0.0:
+            for i in range(w):
+                ZT[Z_P, i] += lr[j, i] * x0
+    for l in range(q):
+        s = ZT[Z_P, m + l]
+        for k in range(r):
+            s += lr[rs + k, l] * ZT[Z_CU, k]
+        ZT[Z_Z, l] = s
+    _tangent_coeffs(ZB, 1, ZT, Z_Z, Z, Z_LH, it + 1, ip, fp, Z_CA, share)
+    for l in range(q):
+        s = ZT[Z_P, m + l]
+        for k in range(r):
+            s += lr[rs + k, l] * ZT[Z_CA, k]
+        ZT[Z_Z, l] = s
+    _tangent_coeffs(ZB, 2, ZT, Z_Z, Z, Z_LH, it + 1, ip, fp, Z_CB, share)
+    for l in range(q):
+        s = ZT[Z_P, m + q + l]
+        for k in range(r):
+            s += lr[rs + k, q + l] * ZT[Z_CU, k] + lr[rs + k, l] * (2.0 * ZT[Z_CB, k] - ZT[Z_CU, k])
+        ZT[Z_Z, l] = s
+    _tangent_coeffs(ZB, 3, ZT, Z_Z, Z, Z_LE, it + 2, ip, fp, Z_CC, share)
+    for i in range(m):
+        X[xnr, i] = ZT[Z_P, i]
+    for k in range(r):
+        c1 = ZT[Z_CU, k]
+        c2 = 2.0 * (ZT[Z_CA, k] + ZT[Z_CB, k])
+        c3 = ZT[Z_CC, k]
+        for i in range(m):
+            X[xnr, i] += (lr[m + k, i] * c1 + lr[m + r + k, i] * c2) + lr[m + 2 * r + k, i] * c3
+
+
 NROWS = 2  # rows of the state array W (the state and the next)
 
 
@@ -784,14 +968,18 @@ def run_item(ip, fp, mat, y0, ydir, met, poin, series, yend, res):
         yend[k] = W[yr, k]
     if status >= ST_DIVERGED or ip[I_LYAP] <= 0:
         return
-    Ws = np.zeros((NROWS, m))
-    ysr, ysnr = 0, 1
+    X = np.zeros((NROWS, m))     # the tangent vector (its start ydir, renormalised to unit norm)
+    xr, xnr = 0, 1
+    O = np.zeros((1, m))         # the origin of the tangent space, as the renormalisation's base state
     wts = np.empty(m)   # the norm sum_k m_k (w_ref^2 du_k^2 + dv_k^2)
     for k in range(n):
         wts[k] = fp[S_WREF] * fp[S_WREF] / fp[ip[O_MINV] + k]
         wts[n + k] = 1.0 / fp[ip[O_MINV] + k]
-    d0 = shadow_start(W, yr, Ws, ysr, ydir, fp[S_D0LYAP], wts, m)
-    auxl = np.zeros(16)
+    d0 = shadow_start(O, 0, X, xr, ydir, 1.0, wts, m)
+    q, r = _sizes(ip)
+    ZT = np.zeros((NZROWS, lr.shape[1]))
+    ZB = np.zeros((5, max(q, 1)))
+    share = np.zeros(max(nmesh + ip[I_NSP] + ip[I_NAX], 1))
     acc = np.zeros(4)
     skip = np.zeros(4)   # the alignment stretch's renormalisations, not counted
     nal = ip[I_LYAPAL]
@@ -799,13 +987,13 @@ def run_item(ip, fp, mat, y0, ydir, met, poin, series, yend, res):
         for j in range(N):
             t = t0 + (kl * N + j) * h
             etd_step(W, yr, ynr, t, 2 * j, h, ip, fp, lr, aux, aux_s, Z)
-            etd_step(Ws, ysr, ysnr, t, 2 * j, h, ip, fp, lr, auxl, aux_s, Z)
-            ysr, ysnr = ysnr, ysr
+            tangent_step(W, yr, ynr, X, xr, xnr, 2 * j, ip, fp, lr, Z, ZT, ZB, share)
+            xr, xnr = xnr, xr
             yr, ynr = ynr, yr
-        if not (_film_ok(aux, ip, fmin) and _film_ok(auxl, ip, fmin)):
+        if not _film_ok(aux, ip, fmin):
             break
-        project_free(W, yr, Ws, ysr, fp, ip[O_PHI], fp[S_INVMR], ip[O_MINV], n)
-        if not benettin_renormalise(W, yr, Ws, ysr, wts, m, d0, N * h, skip if kl < nal else acc):
+        project_free(O, 0, X, xr, fp, ip[O_PHI], fp[S_INVMR], ip[O_MINV], n)
+        if not benettin_renormalise(O, 0, X, xr, wts, m, d0, N * h, skip if kl < nal else acc):
             break
         res[4] = t0 + (kl + 1) * N * h
         if kl >= nal:

@@ -38,11 +38,11 @@ class KSParameters:
 
 def ks_system(p: KSParameters, omega: float, y0=None, steps: int = 64, transient: int = 200,
               window: int = 40, min_transient: int = 20, t0: float = 0.0, lyapunov_periods: int = 0,
-              ydir=(0.6, 0.8)) -> System:
+              ydir=(0.6, 0.8), lyapunov_align: int = 0) -> System:
     """The oscillator as a kernel ``System``: one mesh of unit stiffness and half-gap, the forcing
     period as the mesh period. With ``lyapunov_periods`` > 0 the kernel's Benettin estimate runs
-    after the window over that many forcing periods (norm du^2 + dv^2, shadow at 1e-8 along
-    ``ydir``)."""
+    after the window over that many forcing periods (norm du^2 + dv^2, the tangent vector started
+    along ``ydir``), after ``lyapunov_align`` forcing periods that only align the tangent vector."""
     T = 2 * math.pi / omega
     h = T / steps
     L = np.array([[0.0, 1.0], [-1.0, -2 * p.zeta]])
@@ -57,7 +57,7 @@ def ks_system(p: KSParameters, omega: float, y0=None, steps: int = 64, transient
         min_transient=min_transient, max_transient=transient, n_window=window, n_poincare=window,
         d_ref=1.0, v_ref=omega, tol=1e-7, t0=t0, lyapunov=lyapunov_periods > 0,
         lyapunov_periods=max(lyapunov_periods, 1), record=False, lyap_dir=np.asarray(ydir, float) / math.hypot(*ydir),
-        d0_lyap=1e-8, w_ref=1.0)
+        d0_lyap=1e-8, w_ref=1.0, lyapunov_align=lyapunov_align)
 
 
 def response(p: KSParameters, omega: float, y0=None, **kw) -> dict:
