@@ -18,7 +18,7 @@ from numpy.testing import assert_allclose
 
 from webgear.physics.dynamics.classify import CHAOS_THRESHOLD, classify, distinct_points, section_period
 from webgear.physics.dynamics.oscillator import KSParameters, response, responses
-from webgear.physics.dynamics.reference import ks_lyapunov_reference
+from webgear.physics.dynamics.reference import floquet_exponents, ks_lyapunov_reference
 
 CASE = KSParameters(zeta=0.05, Fm=0.1, F=(0.2, 0.0, 0.0), a=(0.2, 0.0, 0.0))
 OMEGA_CHAOS = 1.0
@@ -102,12 +102,25 @@ def test_period_2_with_separation():
     assert label == "period-2" and n == 2
     pts = np.stack([r["poincare"], r["poincare_v"]], axis=1)
     assert distinct_points(pts, 1.0) == 2
-    assert r["lyapunov"] < -0.5 * CASE.zeta
     ref = ks_lyapunov_reference(CASE, 0.55, 10, transient=60, y0=r["y_end"])
     sec = ref["section"][:, 0]
     assert_allclose(sec[2:], sec[:-2], atol=1e-6)             # repeats after 2 periods
     assert abs(sec[1] - sec[0]) > 0.1                          # not after 1
     assert_allclose(np.sort(sec[-2:]), np.sort(r["poincare"][np.isfinite(r["poincare"])][-2:]), atol=2e-4)
+
+
+def test_period_2_exponent_is_the_largest_floquet_exponent():
+    """Omega = 0.55 (period-2, the teeth separate twice a motion period): the kernel's exponent at
+    256 steps against the largest Floquet exponent of the reference's monodromy over two forcing
+    periods (-0.0200007 per unit tau): within 2 % (measured 1.0 %; 11 % at 64 steps, 1.6 % at 128,
+    0.03 % at 512)."""
+    T = 2 * math.pi / 0.55
+    ref = ks_lyapunov_reference(CASE, 0.55, 40, transient=300, vectors=2)
+    fl = floquet_exponents(ref["maps"], 2, T)
+    assert_allclose(fl.sum(), -2 * CASE.zeta, atol=1e-9)
+    r = _kernel(0.55, steps=256, periods=1000, lyapunov_align=100)
+    assert r["steady"] and r["x_min"] < 1.0
+    assert_allclose(r["lyapunov"], fl[0], rtol=0.02)
 
 
 def test_period_2_label_is_the_section_period_not_the_kernel_lag():

@@ -18,7 +18,8 @@ import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
-from webgear.physics.dynamics.oscillator import KSParameters
+from webgear.physics.dynamics.kernel import contact_share
+from webgear.physics.dynamics.oscillator import KSParameters, response
 from webgear.physics.dynamics.reference import floquet_exponents, ks_lyapunov_reference
 
 OMEGA = 0.8
@@ -64,6 +65,30 @@ def test_one_and_two_vectors_and_a_tighter_tolerance_agree(case):
     assert_allclose(one["lyapunov"], r["lyapunov"], rtol=1e-7)
     tight = ks_lyapunov_reference(p, OMEGA, 40, transient=300, vectors=2, rtol=1e-12)
     assert_allclose([tight["lyapunov"], tight["lyapunov_2"]], [r["lyapunov"], r["lyapunov_2"]], rtol=1e-6)
+
+
+@pytest.mark.parametrize("steps, rtol", [(128, 0.02), (512, 0.003)])
+def test_kernel_exponent_is_the_largest_floquet_exponent(case, steps, rtol):
+    """The compiled kernel's estimate (the tangent of its ETDRK4 step with the switches located,
+    1000 forcing periods after 100 of alignment) against the reference's largest Floquet exponent,
+    computed here. Measured error: 0.7 % and 1.0 % at 128 steps, 0.03 % and 0.08 % at 512
+    (4 % and 10 % at 48; ``benchmarks/lyapunov.py``, ``benchmarks/results/lyapunov.json``)."""
+    p, r, _ = case
+    fl = floquet_exponents(r["maps"], 1, T)
+    k = response(p, OMEGA, steps=steps, transient=600, window=64, lyapunov_periods=1000, lyapunov_align=100)
+    assert k["steady"] and k["x_min"] < 1.0     # settled, and the teeth separate
+    assert_allclose(k["lyapunov"], fl[0], rtol=rtol)
+
+
+def test_contact_share_locates_the_switch_within_a_step():
+    """The engaged share of a step over which a coordinate moves linearly from x0 to x1, dead zone
+    of half-width 1: leaving contact a quarter of the way, entering it 5/7 of the way, crossing the whole gap,
+    and staying on one side."""
+    assert contact_share(1.25, 0.25, 1.0) == pytest.approx(0.25)
+    assert contact_share(0.5, 1.2, 1.0) == pytest.approx(0.2 / 0.7)
+    assert contact_share(-0.5, 1.5, 1.0) == pytest.approx(0.25)
+    assert contact_share(1.5, -1.5, 1.0) == pytest.approx(1.0 / 3.0)
+    assert contact_share(1.1, 1.3, 1.0) == 1.0 and contact_share(0.2, -0.4, 1.0) == 0.0
 
 
 def test_the_sum_rule_holds_on_the_chaotic_case():
