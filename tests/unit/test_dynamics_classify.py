@@ -37,6 +37,23 @@ def test_a_slow_drift_is_not_period_1():
     assert distinct_points(_pts(x), 1.0) == 4     # centres at 1.000, 1.001, 1.002, 1.003
 
 
+def test_the_section_itself_must_repeat_at_the_kernel_lag():
+    """n = L0 (no shorter period): every sample is compared with the one L0 earlier within the
+    kernel's steady_tol. A section repeating every 40 samples to 1e-6 is period-1 with n = 40; one
+    that drifts by 1e-5 a sample (4e-4 a lag) fails steady_tol 2e-4 and is labelled as a run without
+    repetition (not settled with a negative exponent), although the kernel reported it steady; a
+    section of no more than one lag cannot be tested and keeps the kernel's verdict."""
+    L0 = 40
+    x = 1.0 + 0.01 * np.sin(2 * np.pi * np.arange(3 * L0) / L0) + 1e-6 * np.cos(np.arange(3 * L0))
+    assert section_period(_pts(x), 1.0, L0, steady_tol=2e-4) == L0
+    assert classify(True, 1, L0, -5.0, 1e-3, True, _pts(x), 1.0, 2e-4)[:2] == ("period-1", L0)
+    drift = x + 1e-5 * np.arange(3 * L0)
+    assert section_period(_pts(drift), 1.0, L0, steady_tol=2e-4) == 0
+    assert classify(True, 1, L0, -5.0, 1e-3, True, _pts(drift), 1.0, 2e-4)[:2] == ("not settled", 0)
+    assert classify(True, 1, L0, -5.0, 1e-3, True, _pts(drift), 1.0)[:2] == ("period-1", L0)
+    assert section_period(_pts(drift[:L0]), 1.0, L0, steady_tol=2e-4) == L0
+
+
 def test_quasi_periodic_chaotic_and_not_settled():
     """No repetition (steady False), L0 = 1. A second frequency 0.2371 per mesh period with a zero
     exponent is quasi-periodic; the same with lambda T_m = 0.1 is chaotic, with -0.1 (still

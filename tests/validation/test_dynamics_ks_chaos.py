@@ -37,6 +37,12 @@ REF_SCATTER = 0.0016     # the std of one reference run
 KERNEL_SCATTER = 0.0020  # the std of one kernel run at 64 steps a period
 TOL = 3 * math.hypot(KERNEL_SCATTER, REF_MEAN_SE)  # 3 std of one kernel run against the mean: 16 %
 PERIODS = 4000
+# Ten times longer kernel runs (benchmarks/lyapunov.py, 6 starts of 40000 periods after 100 of
+# alignment, the tangent of the step with the switches located): mean 0.03806 at 64 steps, 0.03723
+# at 128, 0.03762 at 256 (+1.9 %, -0.3 %, +0.7 % from REF_LAMBDA); one run's std 0.00045 at 128.
+LONG_PERIODS = 40000
+LONG_SCATTER = 0.00045
+LONG_TOL = 3 * math.hypot(LONG_SCATTER, REF_MEAN_SE)  # 4.9 %, the reference mean's own 1.1 % included
 
 
 def _kernel(omega, steps=64, periods=PERIODS, p=CASE, **kw):
@@ -49,24 +55,23 @@ def _label(r, omega):
 
 
 def test_chaotic_case_exponent_matches_the_independent_method():
-    """lambda_1 of the kernel (64 steps per forcing period, 4000 periods; 0.0374 +- 0.0020 over 30
-    starts) against the event-located variational reference's mean 0.03735 +- ``TOL`` (the two
-    follow different trajectories, so they agree only statistically: see ``REF_LAMBDA``)."""
-    r = _kernel(OMEGA_CHAOS)
+    """lambda_1 of the kernel (128 steps per forcing period, 40000 periods) against the
+    event-located variational reference's mean 0.03735 +- ``LONG_TOL`` (the two follow different
+    trajectories, so they agree only statistically: see ``REF_LAMBDA``)."""
+    r = _kernel(OMEGA_CHAOS, steps=128, periods=LONG_PERIODS, lyapunov_align=100)
     assert not r["steady"]
-    assert_allclose(r["lyapunov"], REF_LAMBDA, atol=TOL)
+    assert_allclose(r["lyapunov"], REF_LAMBDA, atol=LONG_TOL)
     label, n, _ = _label(r, OMEGA_CHAOS)
     assert label == "chaotic" and n == 0
     assert r["lyapunov"] * 2 * math.pi / OMEGA_CHAOS > 10 * CHAOS_THRESHOLD
 
 
-@pytest.mark.parametrize("steps", [128, 256])
+@pytest.mark.parametrize("steps", [64, 256])
 def test_chaotic_exponent_converges_with_the_step(steps):
-    """The backlash's kink is crossed inside a step (not located): the estimate must still agree
-    with the reference at finer steps, within the same tolerance (64 steps: the test above; 32
-    steps per period is not resolved, ``test_32_steps_is_not_resolved``)."""
-    r = _kernel(OMEGA_CHAOS, steps=steps)
-    assert_allclose(r["lyapunov"], REF_LAMBDA, atol=TOL)  # over 30 starts: 0.0370 +- 0.0015 (128), 0.0376 +- 0.0014 (256)
+    """The same at 64 and 256 steps (means of 6 starts +1.9 % and +0.7 %; 32 steps per period is not
+    resolved, ``test_32_steps_is_not_resolved``)."""
+    r = _kernel(OMEGA_CHAOS, steps=steps, periods=LONG_PERIODS, lyapunov_align=100)
+    assert_allclose(r["lyapunov"], REF_LAMBDA, atol=LONG_TOL)
 
 
 def test_32_steps_is_not_resolved():

@@ -21,7 +21,8 @@ over the verified periodic stretch of a run (``kernel``), scaled by the static m
 
 Labels (``classify``):
 
-* "period-k": the run repeated (steady state), k = lcm(n, L0) / L0 forcing periods;
+* "period-k": the run repeated (steady state: the kernel's test, and every sample of the section
+  against the one p L0 earlier within the same ``steady_tol``), k = lcm(n, L0) / L0 forcing periods;
 * "chaotic": no repetition and lambda T_m > ``CHAOS_THRESHOLD`` (neighbouring orbits separate
   e-fold within 200 mesh periods; a window's estimate of a stable orbit scatters well below it);
 * "quasi-periodic": no repetition, |lambda T_m| <= ``CHAOS_THRESHOLD`` (a torus has a zero largest
@@ -61,11 +62,16 @@ def distinct_points(samples: np.ndarray, scale: float, radius: float = RADIUS) -
     return int(centres.shape[0])
 
 
-def section_period(samples: np.ndarray, scale: float, lag: int, radius: float = RADIUS) -> int:
+def section_period(samples: np.ndarray, scale: float, lag: int, radius: float = RADIUS,
+                   steady_tol: float | None = None) -> int:
     """Smallest n dividing ``lag`` for which the samples of every residue class k mod n lie within
     ``radius * scale`` of each other (peak-to-peak of each coordinate, so each class is one cluster
     of ``distinct_points``: a slow drift that moves each sample a little does not pass); needs
-    more than n finite rows to test n; ``lag`` when none passes."""
+    more than n finite rows to test n. When none passes, n = ``lag`` itself: with ``steady_tol``
+    every sample is compared with the one ``lag`` earlier, as the kernel's steady test compares
+    them (max |s_k - s_(k - lag)| below ``steady_tol * scale``), and 0 is returned when one pair
+    differs by more (the section does not repeat at the kernel's lag); ``lag`` when it repeats or
+    when the section holds too few samples to tell (the kernel's own test then stands)."""
     pts = samples[np.all(np.isfinite(samples), axis=1)] / scale
     for n in range(1, lag):
         if lag % n or pts.shape[0] <= n:
@@ -74,6 +80,8 @@ def section_period(samples: np.ndarray, scale: float, lag: int, radius: float = 
         cls = pts[:m].reshape(-1, n, pts.shape[1])
         if np.max(np.ptp(cls, axis=0)) < radius:
             return n
+    if steady_tol is not None and pts.shape[0] > lag and not np.max(np.abs(pts[lag:] - pts[:-lag])) < steady_tol:
+        return 0
     return lag
 
 
@@ -113,7 +121,7 @@ def off_harmonic(peaks: np.ndarray, L0: int, n_samples: int) -> bool:
 
 
 def classify(steady: bool, lag: int, L0: int, lyapunov_per_s: float, mesh_period_s: float, lyap_done: bool,
-             section: np.ndarray, scale: float) -> tuple[str, int, np.ndarray]:
+             section: np.ndarray, scale: float, steady_tol: float | None = None) -> tuple[str, int, np.ndarray]:
     """(label, n, section peaks) of one run.
 
     Parameters
@@ -124,11 +132,15 @@ def classify(steady: bool, lag: int, L0: int, lyapunov_per_s: float, mesh_period
     mesh_period_s : T_m, s
     section : (k, 2) section samples of delta_1, delta_2, m (NaN rows ignored)
     scale : static mesh deflection, m
+    steady_tol : the kernel's steady-state tolerance (fraction of ``scale``); given, a steady run's
+        section must itself repeat at the kernel's lag within it (``section_period``), else the run
+        is labelled as one without repetition
     """
     peaks = section_peaks(section[:, 0])
     if steady and lag >= 1:
-        n = section_period(section, scale, lag * L0)
-        return f"period-{forcing_periods(n, L0)}", n, peaks
+        n = section_period(section, scale, lag * L0, steady_tol=steady_tol)
+        if n > 0:
+            return f"period-{forcing_periods(n, L0)}", n, peaks
     if lyap_done and np.isfinite(lyapunov_per_s):
         lt = lyapunov_per_s * mesh_period_s
         if lt > CHAOS_THRESHOLD:

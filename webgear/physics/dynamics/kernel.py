@@ -59,10 +59,12 @@ Per batch item (in parallel over the batch):
    (status 1). A non-finite
    or runaway state stops the item (status 2); a thrust film thinner than the film the step was
    checked for stops it too (status 3).
-2. Optionally, the largest Lyapunov exponent by Benettin's method over ip[I_LYAP] further
-   periods (a shadow trajectory at distance d0 in the norm sum m_k (w_ref^2 du_k^2 + dv_k^2),
-   renormalised every mesh period by ``benettin_renormalise``, the one implementation that the
-   Lorenz and Ueda validations call too).
+2. Optionally, the largest Lyapunov exponent by Benettin's method: a tangent vector carried by
+   ``tangent_step`` (the derivative of each ETDRK4 step, with the switches of the meshes, spline
+   stops and axial stops located), its free-rotation component removed (``project_free``) and
+   renormalised every mesh period in the norm sum m_k (w_ref^2 du_k^2 + dv_k^2) by
+   ``benettin_renormalise``, the one implementation that the Lorenz and Ueda validations call
+   too: ip[I_LYAPAL] periods that only align the vector, then ip[I_LYAP] that accumulate.
 
 The Poincare section is once per mesh period (``docs/dynamics.md``): the samples of the
 verified periodic stretch (or of the run's end when it never repeats), up to ip[I_NPOIN] of
@@ -91,8 +93,8 @@ I_NAX, O_AXD, O_AXK, O_AXW = 58, 59, 60, 61
 I_LYAPAL = 62  # mesh periods of the Lyapunov stretch renormalised before the estimate accumulates
 NI_HEAD = 63
 # float header
-S_H, S_TM, S_INVMR, S_DREF, S_VREF, S_TOL, S_D0LYAP, S_FILMMIN, S_FREF, S_WREF, S_T0, S_WSC = range(12)
-NS_HEAD = 12
+S_H, S_TM, S_INVMR, S_DREF, S_VREF, S_TOL, S_FILMMIN, S_FREF, S_WREF, S_T0, S_WSC = range(11)
+NS_HEAD = 11
 MAXNNZ = 8  # entries of a mesh direction vector
 # metrics
 M_FMAX, M_FMIN, M_FSUM, M_LSC, M_ASUM, M_ASQ, M_DMIN, M_DMAX, M_LOSS, M_BACK, M_SPL, M_RT = (
@@ -777,9 +779,9 @@ def benettin_renormalise(W, yr, Ws, ysr, wts, m, d0, dt, acc):
 
 @njit(cache=True, error_model="numpy")
 def project_free(W, yr, Ws, ysr, fp, op, inv_mr, minv, n):
-    """Remove the free rotation from the shadow's separation: u_s - u and v_s - v each lose their
-    component phi (phi^T M x) / m_r along the rigid-body mode phi (M = diag(1 / minv), phi at
-    fp[op:], 1 / m_r = inv_mr). The equations never drive that mode (P_a removes it from every
+    """Remove the free rotation from a separation Ws[ysr] - W[yr] (a tangent vector with W[yr] = 0):
+    its u and v halves each lose their component phi (phi^T M x) / m_r along the rigid-body mode
+    phi (M = diag(1 / minv), phi at fp[op:], 1 / m_r = inv_mr). The equations never drive that mode (P_a removes it from every
     force), so the separation along it only drifts (a velocity offset grows a linear wind-up);
     left in, it is a zero exponent that the estimate ends on. A system without a free mode
     (inv_mr = 0: the oscillator, Lorenz, Ueda) is left exactly as it is."""

@@ -74,7 +74,7 @@ def build_response(models, systems, met, poin, series, yend, res, labels=None) -
         d_static = Fs / m.meshes[0].km_N_per_m
         section = poin[b, :, [0, 2]].T
         mo, n_sec, pk = classify(code == ST_STEADY, int(res[b, 5]), s.L0, res[b, 2], m.mesh_period_s, lyap_done,
-                                 section, d_static)
+                                 section, d_static, s.tol)
         peaks_Hz[b] = pk / m.mesh_period_s
         ints["motion_period_mesh_cycles"][b] = n_sec
         ints["section_samples"][b] = int(np.sum(np.all(np.isfinite(section), axis=1)))

@@ -57,7 +57,7 @@ def ks_system(p: KSParameters, omega: float, y0=None, steps: int = 64, transient
         min_transient=min_transient, max_transient=transient, n_window=window, n_poincare=window,
         d_ref=1.0, v_ref=omega, tol=1e-7, t0=t0, lyapunov=lyapunov_periods > 0,
         lyapunov_periods=max(lyapunov_periods, 1), record=False, lyap_dir=np.asarray(ydir, float) / math.hypot(*ydir),
-        d0_lyap=1e-8, w_ref=1.0, lyapunov_align=lyapunov_align)
+        w_ref=1.0, lyapunov_align=lyapunov_align)
 
 
 def response(p: KSParameters, omega: float, y0=None, **kw) -> dict:

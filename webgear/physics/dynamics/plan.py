@@ -204,8 +204,7 @@ def model_system(model: Model, settings: SolverSettings | None = None, y0: np.nd
     used = np.zeros(n, bool)
     used[alias] = True
     dvec = lyapunov_direction(lp, used, w_m, lyap_seed)
-    norm = _shadow_norm(m_slot, w_m, dvec)
-    scale = math.sqrt(float(np.sum(m_slot[used]))) * w_m * d_ref
+    norm = _tangent_norm(m_slot, w_m, dvec)
     Kskew = 0.5 * (lp["K"] - lp["K"].T)
     Kskew[np.abs(Kskew) < 1e-12 * np.abs(lp["K"]).max()] = 0.0
     lyap_acc = lyapunov_split(st.lyapunov_periods, L0 or 1)
@@ -217,7 +216,7 @@ def model_system(model: Model, settings: SolverSettings | None = None, y0: np.nd
         y0=y0, lyap_dir=dvec / norm, L0=L0 or 1, p_max=PERIOD_N_MAX, min_transient=st.min_transient_periods,
         max_transient=st.max_transient_periods, n_window=win, n_poincare=min(st.poincare_samples, win),
         lyapunov=st.lyapunov, lyapunov_periods=lyap_acc, lyapunov_align=st.lyapunov_periods - lyap_acc, record=st.record_series, d_ref=d_ref, v_ref=w_m * d_ref, tol=st.steady_tol,
-        f_ref=2 * F_s, w_ref=w_m, d0_lyap=1e-7 * scale, film_min=film, mats=mats,
+        f_ref=2 * F_s, w_ref=w_m, film_min=film, mats=mats,
         w_scale=max(abs(w) for w in model.static["ring_windup_rad"]) if rings else 1.0)
     return s
 
@@ -233,17 +232,17 @@ def _free_part(lp: dict, used: np.ndarray, dvec: np.ndarray) -> np.ndarray:
     return out
 
 
-def _shadow_norm(m_slot: np.ndarray, w_m: float, dvec: np.ndarray) -> float:
+def _tangent_norm(m_slot: np.ndarray, w_m: float, dvec: np.ndarray) -> float:
     n = m_slot.size
     return math.sqrt(float(np.sum(m_slot * (w_m ** 2 * dvec[:n] ** 2 + dvec[n:] ** 2))))
 
 
 LYAP_RANDOM_SHARE = 1e-3
-"""Share (in the shadow's norm) of the seeded random direction added to the least-damped mode."""
+"""Share (in the tangent's norm) of the seeded random direction added to the least-damped mode."""
 
 
 def lyapunov_direction(lp: dict, used: np.ndarray, w_m: float, seed: int) -> np.ndarray:
-    """The shadow trajectory's starting direction: the least-damped mode of the linear part L (the
+    """The Lyapunov tangent vector's starting direction: the least-damped mode of the linear part L (the
     real and imaginary parts of its eigenvector, the free rotation excluded), plus
     ``LYAP_RANDOM_SHARE`` of a random direction drawn from ``seed``, both without the free rotation.
     Benettin's estimate needs its separation along the most unstable Floquet direction; starting
@@ -255,15 +254,15 @@ def lyapunov_direction(lp: dict, used: np.ndarray, w_m: float, seed: int) -> np.
     for k in np.argsort(-lam.real):
         re, im = _free_part(lp, used, vec[:, k].real), _free_part(lp, used, vec[:, k].imag)
         d = re + im
-        full = _shadow_norm(m_slot, w_m, vec[:, k].real + vec[:, k].imag)
-        if full > 0 and _shadow_norm(m_slot, w_m, d) > 1e-6 * full:   # not the free rotation nor an unused slot
+        full = _tangent_norm(m_slot, w_m, vec[:, k].real + vec[:, k].imag)
+        if full > 0 and _tangent_norm(m_slot, w_m, d) > 1e-6 * full:   # not the free rotation nor an unused slot
             best, rate = d, lam[k].real
             break
     rnd = _free_part(lp, used, np.random.default_rng(seed).standard_normal(used.size * 2))
-    rnd /= _shadow_norm(m_slot, w_m, rnd)
+    rnd /= _tangent_norm(m_slot, w_m, rnd)
     if best is None or not np.isfinite(rate):
         return rnd
-    return best / _shadow_norm(m_slot, w_m, best) + LYAP_RANDOM_SHARE * rnd
+    return best / _tangent_norm(m_slot, w_m, best) + LYAP_RANDOM_SHARE * rnd
 
 
 def lyapunov_split(periods: int, L0: int) -> int:

@@ -66,7 +66,6 @@ class System:
     v_ref: float = 1.0
     f_ref: float = 1.0
     w_ref: float = 1.0
-    d0_lyap: float = 1e-9
     lyapunov_align: int = 0   # mesh periods of the Lyapunov stretch renormalised before it accumulates
     film_min: float = 0.0
     t0: float = 0.0
@@ -187,8 +186,8 @@ def pack(systems: list[System]) -> Packed:
                 K.I_LYAPAL: int(s.lyapunov_align) if s.lyapunov else 0}
         for k, v in head.items():
             I[k] = v
-        F[[K.S_H, K.S_TM, K.S_INVMR, K.S_DREF, K.S_VREF, K.S_TOL, K.S_D0LYAP, K.S_FILMMIN, K.S_FREF, K.S_WREF, K.S_T0, K.S_WSC]] = [
-            s.h, s.period_s, s.inv_mr, s.d_ref, s.v_ref, s.tol, s.d0_lyap, s.film_min, s.f_ref, s.w_ref, s.t0,
+        F[[K.S_H, K.S_TM, K.S_INVMR, K.S_DREF, K.S_VREF, K.S_TOL, K.S_FILMMIN, K.S_FREF, K.S_WREF, K.S_T0, K.S_WSC]] = [
+            s.h, s.period_s, s.inv_mr, s.d_ref, s.v_ref, s.tol, s.film_min, s.f_ref, s.w_ref, s.t0,
             s.w_scale]
         F[fo["O_MINV"]:fo["O_MINV"] + nmax] = 1.0
         F[fo["O_MINV"]:fo["O_MINV"] + ns] = s.minv
