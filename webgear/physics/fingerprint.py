@@ -23,7 +23,7 @@ import hashlib
 import json
 from typing import Any, Mapping
 
-PHYSICS_MODEL_VERSION = 1
+PHYSICS_MODEL_VERSION = 2
 """Bump when a physics change alters any ``dynamics.full`` output for the same inputs and settings."""
 
 
