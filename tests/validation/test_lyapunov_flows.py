@@ -1,5 +1,6 @@
-"""The full model's Lyapunov estimator (``kernel.benettin_renormalise``: Benettin's shadow
-trajectory, renormalised every interval) on flows with published largest exponents.
+"""The full model's Lyapunov renormalisation (``kernel.benettin_renormalise``, Benettin's method;
+here on a shadow trajectory, in the kernel on a tangent vector) on flows with published largest
+exponents.
 
 Only the stepper is written here (classical RK4, the flows are smooth); the separation norm,
 the renormalisation, the accumulation and the estimate are the kernel's compiled functions,
@@ -86,14 +87,16 @@ def test_lorenz_largest_exponent():
 def test_ueda_largest_exponent():
     """Ueda's oscillator x'' + 0.05 x' + x^3 = 7.5 cos t (Ueda, J. Stat. Phys. 20, 181, 1979):
     lambda_1 = 0.0999 1/(time unit) with exponents (0.0999, 0, -0.1499), whose sum is -0.05 as
-    it must be (Sprott, Chaos and Time-Series Analysis, Oxford 2001, pp. 182-183 and 429, RK4).
-    Renormalised once per forcing period (2 pi, as the kernel does once per mesh period), over
-    4000 periods: rtol 8 %, the scatter of such estimates (Sprott's own table gives 0.1034 for
-    another run length)."""
+    it must be (Sprott, Chaos and Time-Series Analysis, Oxford 2001, pp. 182-183 and 429, RK4);
+    Sprott's own table gives 0.1034 for another run length, so the published value is known to
+    3.5 %. Renormalised once per forcing period (2 pi, as the kernel does once per mesh period),
+    over 40000 periods: measured from 4 starts 1e-9 apart 0.10312 on average, one run's std 0.00044
+    (0.4 %; 4000 periods scatter ten times more). The estimate must lie between the two published
+    values, widened by 3 std of one run (1.3 %)."""
     T = 2 * math.pi
-    acc = _largest_exponent(_ueda, np.array([2.5, 0.0]), T / 200, 200, 4000, 200 * 100, 1e-8)
-    assert acc[2] == 4000
-    assert_allclose(acc[3], 0.0999, rtol=0.08)
+    acc = _largest_exponent(_ueda, np.array([2.5, 0.0]), T / 200, 200, 40_000, 200 * 100, 1e-8)
+    assert acc[2] == 40_000
+    assert 0.0999 - 0.0013 < acc[3] < 0.1034 + 0.0013
 
 
 def test_renormalisation_of_a_linear_flow_is_exact():
