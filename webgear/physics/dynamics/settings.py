@@ -141,9 +141,12 @@ class SolverSettings:
         Least number of Poincare samples (one per mesh period) the window must hold; the section
         keeps every sample of the verified periodic stretch, up to max(window, 4 L0).
     lyapunov : bool
-        Estimate the largest Lyapunov exponent after the window (a shadow trajectory).
+        Estimate the largest Lyapunov exponent after the window (a tangent vector, Benettin's method).
     lyapunov_periods : int
-        Mesh periods of the Lyapunov estimate (each costs two periods of integration).
+        Mesh periods of the Lyapunov estimate (each costs about two periods of integration): the
+        whole forcing periods among them accumulate it, the rest first align the tangent vector.
+        The default 100 is for the motion labels (within 12 % on the located design, whose forcing
+        period is 850 mesh periods); 1000 or more for an exponent to 1-2 % (``docs/dynamics.md``).
     record_series : bool
         Keep the time series of the window (needed for spectra and plots).
     initial : str
