@@ -15,9 +15,9 @@ Three records, each against an independent reference:
   periods from ``--chaos-starts`` starts 1e-9 apart per step count (mean, one run's std), against
   the reference's mean over 16 runs of 4000 periods (``REF_LAMBDA`` of ``test_dynamics_ks_chaos``);
   ``--full`` recomputes that reference from 4 starts (about 30 s each).
-* ``model``: the full model at 8000 rpm (located and reference designs): ``lyapunov_per_s`` per
-  ``lyapunov_periods``, and with stiffness variation and transmission error off against the
-  least-damped mode of ``modal``.
+* ``model``: the full model at 8000 rpm (located and reference designs; located at 16 kW, where a
+  mesh separates): ``lyapunov_per_s`` per ``lyapunov_periods``, and with stiffness variation and
+  transmission error off against the least-damped mode of ``modal``.
 """
 
 from __future__ import annotations
@@ -93,21 +93,23 @@ def ks_chaotic(starts: int, periods: int, full: bool) -> dict:
 
 def model() -> list[dict]:
     out = []
-    for name in ("located", "reference"):
-        d = shipped_design(name).updated({"operating.speed_rpm": 8000.0})
-        for label, opts in (("as shipped", ModelOptions()),
-                            ("stiffness variation and TE off", ModelOptions(stiffness_variation=False,
-                                                                            transmission_error=False))):
-            m = build_model(d, options=opts)
-            rows = []
-            for P in (100, 1000, 3000, 10000, 30000):
-                t0 = time.perf_counter()
-                r = solve([m], SolverSettings(lyapunov_periods=P, record_series=False))
-                rows.append({"lyapunov_periods": P, "lyapunov_per_s": float(r.lyapunov_per_s[0]),
-                             "motion": r.motion[0], "seconds": time.perf_counter() - t0})
-                print(name, label, P, rows[-1]["lyapunov_per_s"], flush=True)
-            out.append({"design": name, "model": label, "least_damped_mode_per_s": float(np.max(linearise(m).eigenvalues.real)),
-                        "estimates": rows})
+    linear = ModelOptions(stiffness_variation=False, transmission_error=False)
+    for name, label, changes, opts in (("located", "as shipped", {}, ModelOptions()),
+                                       ("located", "stiffness variation and TE off", {}, linear),
+                                       ("located", "16 kW: tooth separation", {"operating.power_kW": 16.0}, ModelOptions()),
+                                       ("reference", "as shipped", {}, ModelOptions()),
+                                       ("reference", "stiffness variation and TE off", {}, linear)):
+        d = shipped_design(name).updated({"operating.speed_rpm": 8000.0, **changes})
+        m = build_model(d, options=opts)
+        rows = []
+        for P in (100, 1000, 3000, 10000, 30000):
+            t0 = time.perf_counter()
+            r = solve([m], SolverSettings(lyapunov_periods=P, record_series=False))
+            rows.append({"lyapunov_periods": P, "lyapunov_per_s": float(r.lyapunov_per_s[0]),
+                         "motion": r.motion[0], "seconds": time.perf_counter() - t0})
+            print(name, label, P, rows[-1]["lyapunov_per_s"], flush=True)
+        out.append({"design": name, "model": label, "least_damped_mode_per_s": float(np.max(linearise(m).eigenvalues.real)),
+                    "estimates": rows})
     return out
 
 

@@ -59,6 +59,19 @@ def test_linear_model_exponent_is_its_least_damped_mode(name):
     np.testing.assert_allclose(_exponent(m, 1000), _least_damped(m), rtol=0.05)
 
 
+def test_exponent_converges_through_tooth_separation():
+    """Located at 16 kW, 8000 rpm: mesh 1 is apart 53 % of the time (the tangent crosses tooth
+    separation twice a mesh period). Measured -88.8, -94.2, -94.3 1/s over 1000, 3000, 10000 mesh
+    periods (before: -32.9, -9.7, -2.5, drifting to zero); 3000 against 10000 within 2 %. A single
+    forcing period after different alignments reads -89 .. -101: the slowest Floquet pair rotates the
+    tangent vector, so 1000 mesh periods (one forcing period here) are good to about 6 % only."""
+    m = build_model(shipped_design("located").updated({"operating.power_kW": 16.0}))
+    r = solve([m], SolverSettings(lyapunov_periods=3000, record_series=False))
+    assert r.status[0] == "ok" and r.contact_loss_fraction[0][0] > 0.3
+    np.testing.assert_allclose(float(r.lyapunov_per_s[0]), _exponent(m, 10000), rtol=0.02)
+    assert float(r.lyapunov_per_s[0]) < -80.0
+
+
 def test_free_rotation_is_projected_out_of_the_tangent_vector():
     """``project_free`` removes exactly the M-weighted component along phi from both halves of the
     separation and leaves the rest; with no free mode (1 / m_r = 0) nothing changes."""
