@@ -21,6 +21,7 @@ from webgear.physics.dynamics import kernel
 from webgear.physics.dynamics.integrate import solve
 from webgear.physics.dynamics.modal import linearise
 from webgear.physics.dynamics.model import build_model
+from webgear.physics.dynamics.plan import lyapunov_split, model_system
 from webgear.physics.dynamics.settings import ModelOptions, SolverSettings
 
 LINEAR = ModelOptions(stiffness_variation=False, transmission_error=False)
@@ -94,3 +95,13 @@ def test_free_rotation_is_projected_out_of_the_tangent_vector():
     untouched = base + sep
     kernel.project_free(base, 0, untouched, 0, fp, n, 0.0, 0, n)
     np.testing.assert_array_equal(untouched, base + sep)
+
+
+def test_the_estimate_accumulates_whole_forcing_periods():
+    """``lyapunov_periods`` 1000 on located (L0 = 850): 150 align, 850 accumulate; 10000: 9350
+    accumulate; shorter than one forcing period (100 on the reference design, L0 = 425): the last
+    90; the oscillator's single-frequency forcing (L0 = 1): all of them."""
+    assert [lyapunov_split(p, L0) for p, L0 in ((1000, 850), (10000, 850), (100, 425), (37, 1))] == [850, 9350, 90, 37]
+    m = _model("located")
+    s = model_system(m, SolverSettings(lyapunov_periods=1000))
+    assert (s.L0, s.lyapunov_periods, s.lyapunov_align) == (850, 850, 150)

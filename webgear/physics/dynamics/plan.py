@@ -203,7 +203,7 @@ def model_system(model: Model, settings: SolverSettings | None = None, y0: np.nd
     phi, m_slot = lp["phi"], lp["m"]
     used = np.zeros(n, bool)
     used[alias] = True
-    dvec = lyapunov_direction(lp, used, w_m, lyap_seed)
+    dvec = lyapunov_direction(lp, used, w_m, lyap_seed, slowest=st.lyapunov)
     norm = _tangent_norm(m_slot, w_m, dvec)
     Kskew = 0.5 * (lp["K"] - lp["K"].T)
     Kskew[np.abs(Kskew) < 1e-12 * np.abs(lp["K"]).max()] = 0.0
@@ -241,14 +241,20 @@ LYAP_RANDOM_SHARE = 1e-3
 """Share (in the tangent's norm) of the seeded random direction added to the least-damped mode."""
 
 
-def lyapunov_direction(lp: dict, used: np.ndarray, w_m: float, seed: int) -> np.ndarray:
+def lyapunov_direction(lp: dict, used: np.ndarray, w_m: float, seed: int, slowest: bool = True) -> np.ndarray:
     """The Lyapunov tangent vector's starting direction: the least-damped mode of the linear part L (the
     real and imaginary parts of its eigenvector, the free rotation excluded), plus
     ``LYAP_RANDOM_SHARE`` of a random direction drawn from ``seed``, both without the free rotation.
     Benettin's estimate needs its separation along the most unstable Floquet direction; starting
     near the slowest linear mode shortens that alignment from several 1 / (lambda_1 - lambda_2)
-    (a random start: 10-25 % of 1000 mesh periods) to the orbit's departure from the linear part."""
+    (a random start: 10-25 % of 1000 mesh periods) to the orbit's departure from the linear part.
+    ``slowest`` False: the random direction alone (no eigen-decomposition; for a run without the
+    estimate)."""
     m_slot = lp["m"]
+    rnd = _free_part(lp, used, np.random.default_rng(seed).standard_normal(used.size * 2))
+    rnd /= _tangent_norm(m_slot, w_m, rnd)
+    if not slowest:
+        return rnd
     lam, vec = np.linalg.eig(lp["L"])
     best, rate = None, -np.inf
     for k in np.argsort(-lam.real):
@@ -258,8 +264,6 @@ def lyapunov_direction(lp: dict, used: np.ndarray, w_m: float, seed: int) -> np.
         if full > 0 and _tangent_norm(m_slot, w_m, d) > 1e-6 * full:   # not the free rotation nor an unused slot
             best, rate = d, lam[k].real
             break
-    rnd = _free_part(lp, used, np.random.default_rng(seed).standard_normal(used.size * 2))
-    rnd /= _tangent_norm(m_slot, w_m, rnd)
     if best is None or not np.isfinite(rate):
         return rnd
     return best / _tangent_norm(m_slot, w_m, best) + LYAP_RANDOM_SHARE * rnd
@@ -267,7 +271,7 @@ def lyapunov_direction(lp: dict, used: np.ndarray, w_m: float, seed: int) -> np.
 
 def lyapunov_split(periods: int, L0: int) -> int:
     """The mesh periods of a Lyapunov stretch of ``periods`` that accumulate the estimate; the rest
-    come first and only align the shadow (renormalised, not counted). The local stretching rate
+    come first and only align the tangent vector (renormalised, not counted). The local stretching rate
     follows the phase of the combined forcing (L0 mesh periods), so the estimate accumulates whole
     forcing periods, as many as fit; a stretch shorter than one forcing period accumulates its
     last 90 %."""
