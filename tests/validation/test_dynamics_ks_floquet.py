@@ -18,7 +18,7 @@ import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
-from webgear.physics.dynamics.kernel import contact_share
+from webgear.physics.dynamics.kernel import crossing_share
 from webgear.physics.dynamics.oscillator import KSParameters, response
 from webgear.physics.dynamics.reference import floquet_exponents, ks_lyapunov_reference
 
@@ -67,7 +67,7 @@ def test_one_and_two_vectors_and_a_tighter_tolerance_agree(case):
     assert_allclose([tight["lyapunov"], tight["lyapunov_2"]], [r["lyapunov"], r["lyapunov_2"]], rtol=1e-6)
 
 
-@pytest.mark.parametrize("steps, rtol", [(128, 0.02), (512, 0.003)])
+@pytest.mark.parametrize("steps, rtol", [(48, 0.08), (128, 0.01), (512, 0.002)])
 def test_kernel_exponent_is_the_largest_floquet_exponent(case, steps, rtol):
     """The compiled kernel's estimate (the tangent of its ETDRK4 step with the switches located,
     1000 forcing periods after 100 of alignment) against the reference's largest Floquet exponent,
@@ -80,15 +80,17 @@ def test_kernel_exponent_is_the_largest_floquet_exponent(case, steps, rtol):
     assert_allclose(k["lyapunov"], fl[0], rtol=rtol)
 
 
-def test_contact_share_locates_the_switch_within_a_step():
-    """The engaged share of a step over which a coordinate moves linearly from x0 to x1, dead zone
-    of half-width 1: leaving contact a quarter of the way, entering it 5/7 of the way, crossing the whole gap,
-    and staying on one side."""
-    assert contact_share(1.25, 0.25, 1.0) == pytest.approx(0.25)
-    assert contact_share(0.5, 1.2, 1.0) == pytest.approx(0.2 / 0.7)
-    assert contact_share(-0.5, 1.5, 1.0) == pytest.approx(0.25)
-    assert contact_share(1.5, -1.5, 1.0) == pytest.approx(1.0 / 3.0)
-    assert contact_share(1.1, 1.3, 1.0) == 1.0 and contact_share(0.2, -0.4, 1.0) == 0.0
+def test_crossing_share_locates_the_switch_within_a_step():
+    """The engaged share of a step over which a coordinate goes from x0 to x1 in another zone (dead
+    zone of half-width 1), the crossing on the cubic Hermite interpolant of the ends and slopes.
+    Straight lines (slopes x1 - x0): leaving contact a quarter of the way, entering it 5/7 of the
+    way, crossing the whole gap either way. A parabola 1.25 - s^2 (slopes 0 and -2, reproduced
+    exactly) leaves contact at s = 0.5, where the chord would put it at 0.25."""
+    assert crossing_share(1.25, 0.25, -1.0, -1.0, 1.0) == pytest.approx(0.25)
+    assert crossing_share(0.5, 1.2, 0.7, 0.7, 1.0) == pytest.approx(0.2 / 0.7)
+    assert crossing_share(-0.5, 1.5, 2.0, 2.0, 1.0) == pytest.approx(0.25)
+    assert crossing_share(1.5, -1.5, -3.0, -3.0, 1.0) == pytest.approx(1.0 / 3.0)
+    assert crossing_share(1.25, 0.25, 0.0, -2.0, 1.0) == pytest.approx(0.5, abs=1e-12)
 
 
 def test_the_sum_rule_holds_on_the_chaotic_case():

@@ -560,15 +560,35 @@ def _state_readouts(W, row, ip, fp, out, orow):
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def contact_share(x0: float, x1: float, b: float) -> float:
-    """The share of a step in which a switching coordinate going linearly from x0 to x1 lies beyond
-    +-b (the engaged side of a dead zone of half-width b: a mesh in contact, a stop engaged)."""
-    lo = min(x0, x1)
-    hi = max(x0, x1)
-    if not hi > lo:
-        return 1.0 if abs(x0) > b else 0.0
-    gap = min(hi, b) - max(lo, -b)
-    return 1.0 - max(gap, 0.0) / (hi - lo)
+def _hermite_root(x0: float, x1: float, m0: float, m1: float, c: float) -> float:
+    """The s in [0, 1] where the cubic Hermite interpolant of (x0, slope m0) at 0 and (x1, m1) at 1
+    (slopes per unit s) equals c, known to cross once: Newton from the linear root."""
+    s = (x0 - c) / (x0 - x1)
+    for _ in range(6):
+        s2 = s * s
+        s3 = s2 * s
+        p = (2 * s3 - 3 * s2 + 1) * x0 + (s3 - 2 * s2 + s) * m0 + (3 * s2 - 2 * s3) * x1 + (s3 - s2) * m1 - c
+        dp = (6 * s2 - 6 * s) * x0 + (3 * s2 - 4 * s + 1) * m0 + (6 * s - 6 * s2) * x1 + (3 * s2 - 2 * s) * m1
+        if not dp != 0.0:
+            break
+        s = min(max(s - p / dp, 0.0), 1.0)
+    return s
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def crossing_share(x0: float, x1: float, m0: float, m1: float, b: float) -> float:
+    """The engaged share (beyond +-b) of a step over which a switching coordinate goes from x0 to x1
+    in another zone, with the slopes m0, m1 (per step) at its ends: the crossings of the cubic
+    Hermite interpolant, each located once."""
+    z0 = _zone(x0, b)
+    z1 = _zone(x1, b)
+    if z0 != 0 and z1 == 0:
+        return _hermite_root(x0, x1, m0, m1, z0 * b)
+    if z0 == 0 and z1 != 0:
+        return 1.0 - _hermite_root(x0, x1, m0, m1, z1 * b)
+    sa = _hermite_root(x0, x1, m0, m1, z0 * b)
+    sb = _hermite_root(x0, x1, m0, m1, z1 * b)
+    return sa + 1.0 - max(sb, sa)
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -617,7 +637,7 @@ def _tangent_coeffs(ZB, sb, ZT, xr, Z, sr, it, ip, fp, cr, share):
 
 
 @njit(cache=True, error_model="numpy")
-def tangent_step(W, yr, ynr, X, xr, xnr, it, ip, fp, lr, Z, ZT, ZB, share):
+def tangent_step(W, yr, ynr, X, xr, xnr, it, h, ip, fp, lr, Z, ZT, ZB, share):
     """The tangent of one ETDRK4 step, X[xr] -> X[xnr], with every switch located: call it after
     ``etd_step`` has taken the base state W[yr] to W[ynr] with scratch Z (its stage coefficients and
     loads are read back from Z). ZT (``NZROWS`` x lr's width) and ZB (5 x q) are scratch, share
@@ -627,9 +647,10 @@ def tangent_step(W, yr, ynr, X, xr, xnr, it, ip, fp, lr, Z, ZT, ZB, share):
     the same ETDRK4 stages along the base trajectory's stages. Where a switching coordinate (a mesh's
     delta - e - b, a spline stop's wind-up, an axial stop's travel) changes zone between the step's
     start and end, the stages' slopes (0 or 1 at each stage state) are replaced by the share of the
-    step spent engaged, the crossing located by linear interpolation of the coordinate: the stage
-    values would otherwise weight the switch by where it falls among the stage times, an O(h) error
-    of the tangent per switch that does not shrink steadily with h. The laws are continuous, so the
+    step spent engaged (``crossing_share``: the crossing located on the cubic Hermite interpolant of
+    the coordinate and its rate at the step's ends, h the step in s): the stage values would
+    otherwise weight the switch by where it falls among the stage times, an O(h) error of the
+    tangent per switch that does not shrink steadily with h. The laws are continuous, so the
     tangent needs no jump at a switch; with the share the error per switch is O(h^2)."""
     n = ip[I_NDOF]
     m = 2 * n
@@ -660,7 +681,11 @@ def tangent_step(W, yr, ynr, X, xr, xnr, it, ip, fp, lr, Z, ZT, ZB, share):
             b = fp[ip[O_MB] + i]
             x0 = ZB[0, 2 * i] - fp[ip[O_ETAB] + i * tw + it] - Z[Z_LT, nhl]
             x1 = ZB[4, 2 * i] - fp[ip[O_ETAB] + i * tw + it + 2] - Z[Z_LE, nhl]
-            share[i] = contact_share(x0, x1, b) if _zone(x0, b) != _zone(x1, b) else -1.0
+            if _zone(x0, b) != _zone(x1, b):
+                de = (x1 - ZB[4, 2 * i]) - (x0 - ZB[0, 2 * i])   # the error's change over the step
+                share[i] = crossing_share(x0, x1, h * ZB[0, 2 * i + 1] + de, h * ZB[4, 2 * i + 1] + de, b)
+            else:
+                share[i] = -1.0
     else:
         for i in range(nmesh):
             share[i] = -1.0
@@ -668,12 +693,19 @@ def tangent_step(W, yr, ynr, X, xr, xnr, it, ip, fp, lr, Z, ZT, ZB, share):
         wc = fp[ip[O_SPW] + i]
         x0 = ZB[0, 2 * nmesh + i]
         x1 = ZB[4, 2 * nmesh + i]
-        share[nmesh + i] = contact_share(x0, x1, wc) if _zone(x0, wc) != _zone(x1, wc) else -1.0
+        share[nmesh + i] = -1.0
+        if _zone(x0, wc) != _zone(x1, wc):
+            a, c = ip[ip[O_SPIJ] + 2 * i], ip[ip[O_SPIJ] + 2 * i + 1]
+            share[nmesh + i] = crossing_share(x0, x1, h * (W[yr, n + a] - W[yr, n + c]),
+                                              h * (W[ynr, n + a] - W[ynr, n + c]), wc)
     for i in range(nax):
         c = fp[ip[O_AXW] + i]
         x0 = ZB[0, 2 * nmesh + nsp + 2 * nth + i]
         x1 = ZB[4, 2 * nmesh + nsp + 2 * nth + i]
-        share[nmesh + nsp + i] = contact_share(x0, x1, c) if _zone(x0, c) != _zone(x1, c) else -1.0
+        share[nmesh + nsp + i] = -1.0
+        if _zone(x0, c) != _zone(x1, c):
+            dof = ip[ip[O_AXD] + i]
+            share[nmesh + nsp + i] = crossing_share(x0, x1, h * W[yr, n + dof], h * W[ynr, n + dof], c)
     # the tangent through the same stages
     _state_readouts(X, xr, ip, fp, ZT, Z_Z)
     _tangent_coeffs(ZB, 0, ZT, Z_Z, Z, Z_LT, it, ip, fp, Z_CU, share)
@@ -989,7 +1021,7 @@ def run_item(ip, fp, mat, y0, ydir, met, poin, series, yend, res):
         for j in range(N):
             t = t0 + (kl * N + j) * h
             etd_step(W, yr, ynr, t, 2 * j, h, ip, fp, lr, aux, aux_s, Z)
-            tangent_step(W, yr, ynr, X, xr, xnr, 2 * j, ip, fp, lr, Z, ZT, ZB, share)
+            tangent_step(W, yr, ynr, X, xr, xnr, 2 * j, h, ip, fp, lr, Z, ZT, ZB, share)
             xr, xnr = xnr, xr
             yr, ynr = ynr, yr
         if not _film_ok(aux, ip, fmin):
