@@ -38,10 +38,10 @@ KERNEL_SCATTER = 0.0020  # the std of one kernel run at 64 steps a period
 TOL = 3 * math.hypot(KERNEL_SCATTER, REF_MEAN_SE)  # 3 std of one kernel run against the mean: 16 %
 PERIODS = 4000
 # Ten times longer kernel runs (benchmarks/lyapunov.py, 6 starts of 40000 periods after 100 of
-# alignment, the tangent of the step with the switches located): mean 0.03806 at 64 steps, 0.03723
-# at 128, 0.03762 at 256 (+1.9 %, -0.3 %, +0.7 % from REF_LAMBDA); one run's std 0.00045 at 128.
+# alignment, the tangent of the step with the switches located): mean 0.03808 at 64 steps, 0.03726
+# at 128, 0.03761 at 256 (+1.9 %, -0.2 %, +0.7 % from REF_LAMBDA); one run's std 0.00046 at 128.
 LONG_PERIODS = 40000
-LONG_SCATTER = 0.00045
+LONG_SCATTER = 0.00046
 LONG_TOL = 3 * math.hypot(LONG_SCATTER, REF_MEAN_SE)  # 4.9 %, the reference mean's own 1.1 % included
 
 
@@ -117,15 +117,15 @@ def test_period_2_with_separation():
 def test_period_2_exponent_is_the_largest_floquet_exponent():
     """Omega = 0.55 (period-2, the teeth separate twice a motion period): the kernel's exponent at
     256 steps against the largest Floquet exponent of the reference's monodromy over two forcing
-    periods (-0.0200007 per unit tau): within 2 % (measured 1.0 %; 11 % at 64 steps, 1.6 % at 128,
-    0.03 % at 512)."""
+    periods (-0.0200007 per unit tau): within 1 % (measured 0.34 %; 3.3 % at 64 steps, 0.64 % at
+    128, 0.09 % at 512)."""
     T = 2 * math.pi / 0.55
     ref = ks_lyapunov_reference(CASE, 0.55, 40, transient=300, vectors=2)
     fl = floquet_exponents(ref["maps"], 2, T)
     assert_allclose(fl.sum(), -2 * CASE.zeta, atol=1e-9)
     r = _kernel(0.55, steps=256, periods=1000, lyapunov_align=100)
     assert r["steady"] and r["x_min"] < 1.0
-    assert_allclose(r["lyapunov"], fl[0], rtol=0.02)
+    assert_allclose(r["lyapunov"], fl[0], rtol=0.01)
 
 
 def test_period_2_label_is_the_section_period_not_the_kernel_lag():

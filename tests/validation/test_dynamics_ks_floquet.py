@@ -71,8 +71,8 @@ def test_one_and_two_vectors_and_a_tighter_tolerance_agree(case):
 def test_kernel_exponent_is_the_largest_floquet_exponent(case, steps, rtol):
     """The compiled kernel's estimate (the tangent of its ETDRK4 step with the switches located,
     1000 forcing periods after 100 of alignment) against the reference's largest Floquet exponent,
-    computed here. Measured error: 0.7 % and 1.0 % at 128 steps, 0.03 % and 0.08 % at 512
-    (4 % and 10 % at 48; ``benchmarks/lyapunov.py``, ``benchmarks/results/lyapunov.json``)."""
+    computed here. Measured error: 0.08 % and 6.2 % at 48 steps, 0.01 % and 0.51 % at 128, 0.00 %
+    and 0.03 % at 512 (``benchmarks/lyapunov.py``, ``benchmarks/results/lyapunov.json``)."""
     p, r, _ = case
     fl = floquet_exponents(r["maps"], 1, T)
     k = response(p, OMEGA, steps=steps, transient=600, window=64, lyapunov_periods=1000, lyapunov_align=100)
