@@ -146,7 +146,7 @@ class SolverSettings:
         Mesh periods of the Lyapunov estimate (each costs about two periods of integration): the
         whole forcing periods among them accumulate it, the rest first align the tangent vector.
         The default 100 is for the motion labels (within 12 % on the located design, whose forcing
-        period is 850 mesh periods); 1000 or more for an exponent to 1-2 % (``docs/dynamics.md``).
+        period is 850 mesh periods); 1000 or more for an exponent to 1-2 % (``docs/lyapunov.md``).
     record_series : bool
         Keep the time series of the window (needed for spectra and plots).
     initial : str
