@@ -430,6 +430,32 @@ def _coeffs(Z, zr, sr, it, ip, fp, cr, aux):
     Z[cr, o + nhl] = 1.0
 
 
+@njit(cache=True, error_model="numpy", inline="always")
+def _state_readouts(W, row, ip, fp, out, orow):
+    """out[orow] = the readouts (``_readouts``' rho) of the state W[row], as ``etd_step`` forms them."""
+    n = ip[I_NDOF]
+    nmesh, nsp, nth = ip[I_NMESH], ip[I_NSP], ip[I_NTH]
+    for i in range(nmesh):
+        oi = ip[O_MIDX] + MAXNNZ * i
+        ov = ip[O_MVAL] + MAXNNZ * i
+        d = 0.0
+        dd = 0.0
+        for k in range(ip[ip[O_MNNZ] + i]):
+            j = ip[oi + k]
+            d += fp[ov + k] * W[row, j]
+            dd += fp[ov + k] * W[row, n + j]
+        out[orow, 2 * i] = d
+        out[orow, 2 * i + 1] = dd
+    for i in range(nsp):
+        out[orow, 2 * nmesh + i] = W[row, ip[ip[O_SPIJ] + 2 * i]] - W[row, ip[ip[O_SPIJ] + 2 * i + 1]]
+    for i in range(nth):
+        dof = ip[ip[O_THDOF] + i]
+        out[orow, 2 * nmesh + nsp + 2 * i] = W[row, dof]
+        out[orow, 2 * nmesh + nsp + 2 * i + 1] = W[row, n + dof]
+    for i in range(ip[I_NAX]):
+        out[orow, 2 * nmesh + nsp + 2 * nth + i] = W[row, ip[ip[O_AXD] + i]]
+
+
 # rows of the step's scratch array Z (``etd_step``)
 Z_CU, Z_CA, Z_CB, Z_CC, Z_Z, Z_LT, Z_LH, Z_LE, Z_P, Z_Y = range(10)
 NZROWS = 10
@@ -445,32 +471,14 @@ def etd_step(W, yr, ynr, t, it, h, ip, fp, lr, aux, aux_s, Z):
     the part from L y; aux_s is scratch."""
     n = ip[I_NDOF]
     m = 2 * n
-    nmesh, nsp, nth = ip[I_NMESH], ip[I_NSP], ip[I_NTH]
+    nmesh = ip[I_NMESH]
     q, r = _sizes(ip)
     w = lr.shape[1]
     _loads(t, ip, fp, Z, Z_LT)
     _loads(t + 0.5 * h, ip, fp, Z, Z_LH)
     _loads(t + h, ip, fp, Z, Z_LE)
     # the readouts of y itself, as ``nonlinear`` forms them
-    for i in range(nmesh):
-        oi = ip[O_MIDX] + MAXNNZ * i
-        ov = ip[O_MVAL] + MAXNNZ * i
-        d = 0.0
-        dd = 0.0
-        for k in range(ip[ip[O_MNNZ] + i]):
-            j = ip[oi + k]
-            d += fp[ov + k] * W[yr, j]
-            dd += fp[ov + k] * W[yr, n + j]
-        Z[Z_Z, 2 * i] = d
-        Z[Z_Z, 2 * i + 1] = dd
-    for i in range(nsp):
-        Z[Z_Z, 2 * nmesh + i] = W[yr, ip[ip[O_SPIJ] + 2 * i]] - W[yr, ip[ip[O_SPIJ] + 2 * i + 1]]
-    for i in range(nth):
-        dof = ip[ip[O_THDOF] + i]
-        Z[Z_Z, 2 * nmesh + nsp + 2 * i] = W[yr, dof]
-        Z[Z_Z, 2 * nmesh + nsp + 2 * i + 1] = W[yr, n + dof]
-    for i in range(ip[I_NAX]):
-        Z[Z_Z, 2 * nmesh + nsp + 2 * nth + i] = W[yr, ip[ip[O_AXD] + i]]
+    _state_readouts(W, yr, ip, fp, Z, Z_Z)
     _coeffs(Z, Z_Z, Z_LT, it, ip, fp, Z_CU, aux)
     # P = [E y, rho E2 y, rho E2 E2 y, HROW y]: y into a local row, four inputs per pass
     for j in range(m):
@@ -531,32 +539,6 @@ def etd_step(W, yr, ynr, t, it, h, ip, fp, lr, aux, aux_s, Z):
 @njit(cache=True, error_model="numpy", inline="always")
 def _zone(x: float, b: float) -> int:
     return 1 if x > b else (-1 if x < -b else 0)
-
-
-@njit(cache=True, error_model="numpy", inline="always")
-def _state_readouts(W, row, ip, fp, out, orow):
-    """out[orow] = the readouts (``_readouts``' rho) of the state W[row], as ``etd_step`` forms them."""
-    n = ip[I_NDOF]
-    nmesh, nsp, nth = ip[I_NMESH], ip[I_NSP], ip[I_NTH]
-    for i in range(nmesh):
-        oi = ip[O_MIDX] + MAXNNZ * i
-        ov = ip[O_MVAL] + MAXNNZ * i
-        d = 0.0
-        dd = 0.0
-        for k in range(ip[ip[O_MNNZ] + i]):
-            j = ip[oi + k]
-            d += fp[ov + k] * W[row, j]
-            dd += fp[ov + k] * W[row, n + j]
-        out[orow, 2 * i] = d
-        out[orow, 2 * i + 1] = dd
-    for i in range(nsp):
-        out[orow, 2 * nmesh + i] = W[row, ip[ip[O_SPIJ] + 2 * i]] - W[row, ip[ip[O_SPIJ] + 2 * i + 1]]
-    for i in range(nth):
-        dof = ip[ip[O_THDOF] + i]
-        out[orow, 2 * nmesh + nsp + 2 * i] = W[row, dof]
-        out[orow, 2 * nmesh + nsp + 2 * i + 1] = W[row, n + dof]
-    for i in range(ip[I_NAX]):
-        out[orow, 2 * nmesh + nsp + 2 * nth + i] = W[row, ip[ip[O_AXD] + i]]
 
 
 @njit(cache=True, error_model="numpy", inline="always")
