@@ -59,10 +59,12 @@ Per batch item (in parallel over the batch):
    (status 1). A non-finite
    or runaway state stops the item (status 2); a thrust film thinner than the film the step was
    checked for stops it too (status 3).
-2. Optionally, the largest Lyapunov exponent by Benettin's method over ip[I_LYAP] further
-   periods (a shadow trajectory at distance d0 in the norm sum m_k (w_ref^2 du_k^2 + dv_k^2),
-   renormalised every mesh period by ``benettin_renormalise``, the one implementation that the
-   Lorenz and Ueda validations call too).
+2. Optionally, the largest Lyapunov exponent by Benettin's method: a tangent vector carried by
+   ``tangent_step`` (the derivative of each ETDRK4 step, with the switches of the meshes, spline
+   stops and axial stops located), its free-rotation component removed (``project_free``) and
+   renormalised every mesh period in the norm sum m_k (w_ref^2 du_k^2 + dv_k^2) by
+   ``benettin_renormalise``, the one implementation that the Lorenz and Ueda validations call
+   too: ip[I_LYAPAL] periods that only align the vector, then ip[I_LYAP] that accumulate.
 
 The Poincare section is once per mesh period (``docs/dynamics.md``): the samples of the
 verified periodic stretch (or of the run's end when it never repeats), up to ip[I_NPOIN] of
@@ -88,10 +90,11 @@ from numba import njit, prange
 I_NRO, O_RO = 56, 57  # runout terms: count, and their offset into fp (amplitude, w, phase each)
 # axial stops (``elements.AxialStop``): count, offsets of their slots (ip), stiffness and clearance (fp)
 I_NAX, O_AXD, O_AXK, O_AXW = 58, 59, 60, 61
-NI_HEAD = 62
+I_LYAPAL = 62  # mesh periods of the Lyapunov stretch renormalised before the estimate accumulates
+NI_HEAD = 63
 # float header
-S_H, S_TM, S_INVMR, S_DREF, S_VREF, S_TOL, S_D0LYAP, S_FILMMIN, S_FREF, S_WREF, S_T0, S_WSC = range(12)
-NS_HEAD = 12
+S_H, S_TM, S_INVMR, S_DREF, S_VREF, S_TOL, S_FILMMIN, S_FREF, S_WREF, S_T0, S_WSC = range(11)
+NS_HEAD = 11
 MAXNNZ = 8  # entries of a mesh direction vector
 # metrics
 M_FMAX, M_FMIN, M_FSUM, M_LSC, M_ASUM, M_ASQ, M_DMIN, M_DMAX, M_LOSS, M_BACK, M_SPL, M_RT = (
@@ -427,6 +430,32 @@ def _coeffs(Z, zr, sr, it, ip, fp, cr, aux):
     Z[cr, o + nhl] = 1.0
 
 
+@njit(cache=True, error_model="numpy", inline="always")
+def _state_readouts(W, row, ip, fp, out, orow):
+    """out[orow] = the readouts (``_readouts``' rho) of the state W[row], as ``etd_step`` forms them."""
+    n = ip[I_NDOF]
+    nmesh, nsp, nth = ip[I_NMESH], ip[I_NSP], ip[I_NTH]
+    for i in range(nmesh):
+        oi = ip[O_MIDX] + MAXNNZ * i
+        ov = ip[O_MVAL] + MAXNNZ * i
+        d = 0.0
+        dd = 0.0
+        for k in range(ip[ip[O_MNNZ] + i]):
+            j = ip[oi + k]
+            d += fp[ov + k] * W[row, j]
+            dd += fp[ov + k] * W[row, n + j]
+        out[orow, 2 * i] = d
+        out[orow, 2 * i + 1] = dd
+    for i in range(nsp):
+        out[orow, 2 * nmesh + i] = W[row, ip[ip[O_SPIJ] + 2 * i]] - W[row, ip[ip[O_SPIJ] + 2 * i + 1]]
+    for i in range(nth):
+        dof = ip[ip[O_THDOF] + i]
+        out[orow, 2 * nmesh + nsp + 2 * i] = W[row, dof]
+        out[orow, 2 * nmesh + nsp + 2 * i + 1] = W[row, n + dof]
+    for i in range(ip[I_NAX]):
+        out[orow, 2 * nmesh + nsp + 2 * nth + i] = W[row, ip[ip[O_AXD] + i]]
+
+
 # rows of the step's scratch array Z (``etd_step``)
 Z_CU, Z_CA, Z_CB, Z_CC, Z_Z, Z_LT, Z_LH, Z_LE, Z_P, Z_Y = range(10)
 NZROWS = 10
@@ -442,32 +471,14 @@ def etd_step(W, yr, ynr, t, it, h, ip, fp, lr, aux, aux_s, Z):
     the part from L y; aux_s is scratch."""
     n = ip[I_NDOF]
     m = 2 * n
-    nmesh, nsp, nth = ip[I_NMESH], ip[I_NSP], ip[I_NTH]
+    nmesh = ip[I_NMESH]
     q, r = _sizes(ip)
     w = lr.shape[1]
     _loads(t, ip, fp, Z, Z_LT)
     _loads(t + 0.5 * h, ip, fp, Z, Z_LH)
     _loads(t + h, ip, fp, Z, Z_LE)
     # the readouts of y itself, as ``nonlinear`` forms them
-    for i in range(nmesh):
-        oi = ip[O_MIDX] + MAXNNZ * i
-        ov = ip[O_MVAL] + MAXNNZ * i
-        d = 0.0
-        dd = 0.0
-        for k in range(ip[ip[O_MNNZ] + i]):
-            j = ip[oi + k]
-            d += fp[ov + k] * W[yr, j]
-            dd += fp[ov + k] * W[yr, n + j]
-        Z[Z_Z, 2 * i] = d
-        Z[Z_Z, 2 * i + 1] = dd
-    for i in range(nsp):
-        Z[Z_Z, 2 * nmesh + i] = W[yr, ip[ip[O_SPIJ] + 2 * i]] - W[yr, ip[ip[O_SPIJ] + 2 * i + 1]]
-    for i in range(nth):
-        dof = ip[ip[O_THDOF] + i]
-        Z[Z_Z, 2 * nmesh + nsp + 2 * i] = W[yr, dof]
-        Z[Z_Z, 2 * nmesh + nsp + 2 * i + 1] = W[yr, n + dof]
-    for i in range(ip[I_NAX]):
-        Z[Z_Z, 2 * nmesh + nsp + 2 * nth + i] = W[yr, ip[ip[O_AXD] + i]]
+    _state_readouts(W, yr, ip, fp, Z, Z_Z)
     _coeffs(Z, Z_Z, Z_LT, it, ip, fp, Z_CU, aux)
     # P = [E y, rho E2 y, rho E2 E2 y, HROW y]: y into a local row, four inputs per pass
     for j in range(m):
@@ -523,6 +534,196 @@ def etd_step(W, yr, ynr, t, it, h, ip, fp, lr, aux, aux_s, Z):
         c3 = Z[Z_CC, k]
         for i in range(m):
             W[ynr, i] += (lr[m + k, i] * c1 + lr[m + r + k, i] * c2) + lr[m + 2 * r + k, i] * c3
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _zone(x: float, b: float) -> int:
+    return 1 if x > b else (-1 if x < -b else 0)
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _hermite_root(x0: float, x1: float, m0: float, m1: float, c: float) -> float:
+    """The s in [0, 1] where the cubic Hermite interpolant of (x0, slope m0) at 0 and (x1, m1) at 1
+    (slopes per unit s) equals c, known to cross once: Newton from the linear root."""
+    s = (x0 - c) / (x0 - x1)
+    for _ in range(6):
+        s2 = s * s
+        s3 = s2 * s
+        p = (2 * s3 - 3 * s2 + 1) * x0 + (s3 - 2 * s2 + s) * m0 + (3 * s2 - 2 * s3) * x1 + (s3 - s2) * m1 - c
+        dp = (6 * s2 - 6 * s) * x0 + (3 * s2 - 4 * s + 1) * m0 + (6 * s - 6 * s2) * x1 + (3 * s2 - 2 * s) * m1
+        if not dp != 0.0:
+            break
+        s = min(max(s - p / dp, 0.0), 1.0)
+    return s
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def crossing_share(x0: float, x1: float, m0: float, m1: float, b: float) -> float:
+    """The engaged share (beyond +-b) of a step over which a switching coordinate goes from x0 to x1
+    in another zone, with the slopes m0, m1 (per step) at its ends: the crossings of the cubic
+    Hermite interpolant, each located once."""
+    z0 = _zone(x0, b)
+    z1 = _zone(x1, b)
+    if z0 != 0 and z1 == 0:
+        return _hermite_root(x0, x1, m0, m1, z0 * b)
+    if z0 == 0 and z1 != 0:
+        return 1.0 - _hermite_root(x0, x1, m0, m1, z1 * b)
+    sa = _hermite_root(x0, x1, m0, m1, z0 * b)
+    sb = _hermite_root(x0, x1, m0, m1, z1 * b)
+    return sa + 1.0 - max(sb, sa)
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _engaged(x: float, b: float, share: float) -> float:
+    """The dead zone's slope at x (1 beyond +-b, 0 within), or the located ``share`` when >= 0."""
+    if share >= 0.0:
+        return share
+    return 1.0 if abs(x) > b else 0.0
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _tangent_coeffs(ZB, sb, ZT, xr, Z, sr, it, ip, fp, cr, share):
+    """The coefficients of the tangent of G_nl (row cr of ZT): ``_coeffs``' derivative at the base
+    readouts ZB[sb] applied to the tangent readouts ZT[xr] (loads in row sr of Z, table index it).
+    share[e] >= 0 replaces the slope of switching element e (meshes, spline stops, axial stops in
+    that order) by its located engaged share of the step."""
+    nmesh, nsp, nth, nhl = ip[I_NMESH], ip[I_NSP], ip[I_NTH], ip[I_NHL]
+    nax = ip[I_NAX]
+    dz = ip[I_DEADZONE]
+    tw = ip[O_TABW]
+    er = Z[sr, nhl]
+    for i in range(nmesh):
+        b = fp[ip[O_MB] + i]
+        kt = fp[ip[O_KTAB] + i * tw + it]
+        sl = 1.0
+        if dz == 1:
+            sl = _engaged(ZB[sb, 2 * i] - fp[ip[O_ETAB] + i * tw + it] - er, b, share[i])
+        ZT[cr, i] = (kt * sl - fp[ip[O_MKM] + i]) * ZT[xr, 2 * i]
+    for i in range(nsp):
+        sl = _engaged(ZB[sb, 2 * nmesh + i], fp[ip[O_SPW] + i], share[nmesh + i])
+        ZT[cr, nmesh + i] = fp[ip[O_SPK] + i] * sl * ZT[xr, 2 * nmesh + i]
+    for i in range(nth):
+        c = 2 * nmesh + nsp + 2 * i
+        s = fp[ip[O_THS] + i]
+        hf = fp[ip[O_THH0] + i] + s * ZB[sb, c]
+        rr = fp[ip[O_THHS] + i] / hf
+        r3 = rr * rr * rr
+        ZT[cr, nmesh + nsp + i] = fp[ip[O_THD0] + i] * ((r3 - 1.0) * ZT[xr, c + 1] - 3.0 * r3 * s * ZB[sb, c + 1] * ZT[xr, c] / hf)
+    for i in range(nax):
+        c = 2 * nmesh + nsp + 2 * nth + i
+        sl = _engaged(ZB[sb, c], fp[ip[O_AXW] + i], share[nmesh + nsp + i])
+        ZT[cr, nmesh + nsp + nth + i] = fp[ip[O_AXK] + i] * sl * ZT[xr, c]
+    o = nmesh + nsp + nth + nax
+    for k in range(nhl + 1):
+        ZT[cr, o + k] = 0.0
+
+
+@njit(cache=True, error_model="numpy")
+def tangent_step(W, yr, ynr, X, xr, xnr, it, h, ip, fp, lr, Z, ZT, ZB, share):
+    """The tangent of one ETDRK4 step, X[xr] -> X[xnr], with every switch located: call it after
+    ``etd_step`` has taken the base state W[yr] to W[ynr] with scratch Z (its stage coefficients and
+    loads are read back from Z). ZT (``NZROWS`` x lr's width) and ZB (5 x q) are scratch, share
+    (meshes + spline stops + axial stops) too.
+
+    The step's exact derivative with respect to its start: the variational equations integrated by
+    the same ETDRK4 stages along the base trajectory's stages. Where a switching coordinate (a mesh's
+    delta - e - b, a spline stop's wind-up, an axial stop's travel) changes zone between the step's
+    start and end, the stages' slopes (0 or 1 at each stage state) are replaced by the share of the
+    step spent engaged (``crossing_share``: the crossing located on the cubic Hermite interpolant of
+    the coordinate and its rate at the step's ends, h the step in s): the stage values would
+    otherwise weight the switch by where it falls among the stage times, an O(h) error of the
+    tangent per switch that does not shrink steadily with h. The laws are continuous, so the
+    tangent needs no jump at a switch; with the share the error per switch is O(h^2)."""
+    n = ip[I_NDOF]
+    m = 2 * n
+    nmesh, nsp, nth = ip[I_NMESH], ip[I_NSP], ip[I_NTH]
+    nax = ip[I_NAX]
+    nhl = ip[I_NHL]
+    q, r = _sizes(ip)
+    w = lr.shape[1]
+    rs = m + 3 * r
+    tw = ip[O_TABW]
+    # the base step's stage readouts (start, a, b, c) and its end
+    _state_readouts(W, yr, ip, fp, ZB, 0)
+    for l in range(q):
+        sa = Z[Z_P, m + l]
+        sb = Z[Z_P, m + l]
+        sc = Z[Z_P, m + q + l]
+        for k in range(r):
+            sa += lr[rs + k, l] * Z[Z_CU, k]
+            sb += lr[rs + k, l] * Z[Z_CA, k]
+            sc += lr[rs + k, q + l] * Z[Z_CU, k] + lr[rs + k, l] * (2.0 * Z[Z_CB, k] - Z[Z_CU, k])
+        ZB[1, l] = sa
+        ZB[2, l] = sb
+        ZB[3, l] = sc
+    _state_readouts(W, ynr, ip, fp, ZB, 4)
+    # located shares where a switching coordinate changes zone over the step
+    if ip[I_DEADZONE] == 1:
+        for i in range(nmesh):
+            b = fp[ip[O_MB] + i]
+            x0 = ZB[0, 2 * i] - fp[ip[O_ETAB] + i * tw + it] - Z[Z_LT, nhl]
+            x1 = ZB[4, 2 * i] - fp[ip[O_ETAB] + i * tw + it + 2] - Z[Z_LE, nhl]
+            if _zone(x0, b) != _zone(x1, b):
+                de = (x1 - ZB[4, 2 * i]) - (x0 - ZB[0, 2 * i])   # the error's change over the step
+                share[i] = crossing_share(x0, x1, h * ZB[0, 2 * i + 1] + de, h * ZB[4, 2 * i + 1] + de, b)
+            else:
+                share[i] = -1.0
+    else:
+        for i in range(nmesh):
+            share[i] = -1.0
+    for i in range(nsp):
+        wc = fp[ip[O_SPW] + i]
+        x0 = ZB[0, 2 * nmesh + i]
+        x1 = ZB[4, 2 * nmesh + i]
+        share[nmesh + i] = -1.0
+        if _zone(x0, wc) != _zone(x1, wc):
+            a, c = ip[ip[O_SPIJ] + 2 * i], ip[ip[O_SPIJ] + 2 * i + 1]
+            share[nmesh + i] = crossing_share(x0, x1, h * (W[yr, n + a] - W[yr, n + c]),
+                                              h * (W[ynr, n + a] - W[ynr, n + c]), wc)
+    for i in range(nax):
+        c = fp[ip[O_AXW] + i]
+        x0 = ZB[0, 2 * nmesh + nsp + 2 * nth + i]
+        x1 = ZB[4, 2 * nmesh + nsp + 2 * nth + i]
+        share[nmesh + nsp + i] = -1.0
+        if _zone(x0, c) != _zone(x1, c):
+            dof = ip[ip[O_AXD] + i]
+            share[nmesh + nsp + i] = crossing_share(x0, x1, h * W[yr, n + dof], h * W[ynr, n + dof], c)
+    # the tangent through the same stages
+    _state_readouts(X, xr, ip, fp, ZT, Z_Z)
+    _tangent_coeffs(ZB, 0, ZT, Z_Z, Z, Z_LT, it, ip, fp, Z_CU, share)
+    for i in range(w):
+        ZT[Z_P, i] = 0.0
+    for j in range(m):
+        x0 = X[xr, j]
+        if x0 != 0.0:
+            for i in range(w):
+                ZT[Z_P, i] += lr[j, i] * x0
+    for l in range(q):
+        s = ZT[Z_P, m + l]
+        for k in range(r):
+            s += lr[rs + k, l] * ZT[Z_CU, k]
+        ZT[Z_Z, l] = s
+    _tangent_coeffs(ZB, 1, ZT, Z_Z, Z, Z_LH, it + 1, ip, fp, Z_CA, share)
+    for l in range(q):
+        s = ZT[Z_P, m + l]
+        for k in range(r):
+            s += lr[rs + k, l] * ZT[Z_CA, k]
+        ZT[Z_Z, l] = s
+    _tangent_coeffs(ZB, 2, ZT, Z_Z, Z, Z_LH, it + 1, ip, fp, Z_CB, share)
+    for l in range(q):
+        s = ZT[Z_P, m + q + l]
+        for k in range(r):
+            s += lr[rs + k, q + l] * ZT[Z_CU, k] + lr[rs + k, l] * (2.0 * ZT[Z_CB, k] - ZT[Z_CU, k])
+        ZT[Z_Z, l] = s
+    _tangent_coeffs(ZB, 3, ZT, Z_Z, Z, Z_LE, it + 2, ip, fp, Z_CC, share)
+    for i in range(m):
+        X[xnr, i] = ZT[Z_P, i]
+    for k in range(r):
+        c1 = ZT[Z_CU, k]
+        c2 = 2.0 * (ZT[Z_CA, k] + ZT[Z_CB, k])
+        c3 = ZT[Z_CC, k]
+        for i in range(m):
+            X[xnr, i] += (lr[m + k, i] * c1 + lr[m + r + k, i] * c2) + lr[m + 2 * r + k, i] * c3
 
 
 NROWS = 2  # rows of the state array W (the state and the next)
@@ -589,6 +790,26 @@ def benettin_renormalise(W, yr, Ws, ysr, wts, m, d0, dt, acc):
     for k in range(m):
         Ws[ysr, k] = W[yr, k] + (Ws[ysr, k] - W[yr, k]) * (d0 / d)
     return True
+
+
+@njit(cache=True, error_model="numpy")
+def project_free(W, yr, Ws, ysr, fp, op, inv_mr, minv, n):
+    """Remove the free rotation from a separation Ws[ysr] - W[yr] (a tangent vector with W[yr] = 0):
+    its u and v halves each lose their component phi (phi^T M x) / m_r along the rigid-body mode
+    phi (M = diag(1 / minv), phi at fp[op:], 1 / m_r = inv_mr). The equations never drive that mode (P_a removes it from every
+    force), so the separation along it only drifts (a velocity offset grows a linear wind-up);
+    left in, it is a zero exponent that the estimate ends on. A system without a free mode
+    (inv_mr = 0: the oscillator, Lorenz, Ueda) is left exactly as it is."""
+    if inv_mr == 0.0:
+        return
+    for part in range(2):
+        o = part * n
+        c = 0.0
+        for k in range(n):
+            c += fp[op + k] * (Ws[ysr, o + k] - W[yr, o + k]) / fp[minv + k]
+        c *= inv_mr
+        for k in range(n):
+            Ws[ysr, o + k] -= c * fp[op + k]
 
 
 @njit(cache=True, error_model="numpy")
@@ -782,29 +1003,37 @@ def run_item(ip, fp, mat, y0, ydir, met, poin, series, yend, res):
         yend[k] = W[yr, k]
     if status >= ST_DIVERGED or ip[I_LYAP] <= 0:
         return
-    Ws = np.zeros((NROWS, m))
-    ysr, ysnr = 0, 1
+    X = np.zeros((NROWS, m))     # the tangent vector (its start ydir, renormalised to unit norm)
+    xr, xnr = 0, 1
+    O = np.zeros((1, m))         # the origin of the tangent space, as the renormalisation's base state
     wts = np.empty(m)   # the norm sum_k m_k (w_ref^2 du_k^2 + dv_k^2)
     for k in range(n):
         wts[k] = fp[S_WREF] * fp[S_WREF] / fp[ip[O_MINV] + k]
         wts[n + k] = 1.0 / fp[ip[O_MINV] + k]
-    d0 = shadow_start(W, yr, Ws, ysr, ydir, fp[S_D0LYAP], wts, m)
-    auxl = np.zeros(16)
+    d0 = shadow_start(O, 0, X, xr, ydir, 1.0, wts, m)
+    q, r = _sizes(ip)
+    ZT = np.zeros((NZROWS, lr.shape[1]))
+    ZB = np.zeros((5, max(q, 1)))
+    share = np.zeros(max(nmesh + ip[I_NSP] + ip[I_NAX], 1))
     acc = np.zeros(4)
-    for kl in range(ip[I_LYAP]):
+    skip = np.zeros(4)   # the alignment stretch's renormalisations, not counted
+    nal = ip[I_LYAPAL]
+    for kl in range(nal + ip[I_LYAP]):
         for j in range(N):
             t = t0 + (kl * N + j) * h
             etd_step(W, yr, ynr, t, 2 * j, h, ip, fp, lr, aux, aux_s, Z)
-            etd_step(Ws, ysr, ysnr, t, 2 * j, h, ip, fp, lr, auxl, aux_s, Z)
-            ysr, ysnr = ysnr, ysr
+            tangent_step(W, yr, ynr, X, xr, xnr, 2 * j, h, ip, fp, lr, Z, ZT, ZB, share)
+            xr, xnr = xnr, xr
             yr, ynr = ynr, yr
-        if not (_film_ok(aux, ip, fmin) and _film_ok(auxl, ip, fmin)):
+        if not _film_ok(aux, ip, fmin):
             break
-        if not benettin_renormalise(W, yr, Ws, ysr, wts, m, d0, N * h, acc):
+        project_free(O, 0, X, xr, fp, ip[O_PHI], fp[S_INVMR], ip[O_MINV], n)
+        if not benettin_renormalise(O, 0, X, xr, wts, m, d0, N * h, skip if kl < nal else acc):
             break
-        res[2] = acc[3]
-        res[3] = kl + 1
         res[4] = t0 + (kl + 1) * N * h
+        if kl >= nal:
+            res[2] = acc[3]
+            res[3] = kl + 1 - nal
     for k in range(m):
         yend[k] = W[yr, k]
 
