@@ -187,9 +187,13 @@ def test_a_damaged_sweep_checkpoint_chunk_is_computed_again_not_trusted(tmp_path
     import numpy as np
 
     from webgear.physics.dynamics.integrate import _PARTS, _load_chunk, _save_chunk
-    parts = tuple(np.arange(6.0).reshape(2, 3) + k for k in range(len(_PARTS)))
+    from webgear.physics.dynamics.kernel import NRES
+    parts = tuple(np.arange(2.0 * NRES).reshape(2, NRES) + k for k in range(len(_PARTS)))
     f = _save_chunk(tmp_path / "chunk-x.npz", parts) and tmp_path / "chunk-x.npz"
     assert all(np.array_equal(a, b) for a, b in zip(_load_chunk(f), parts))
+    old = tmp_path / "chunk-old.npz"         # an older kernel's record (fewer result entries): computed again
+    _save_chunk(old, tuple(p[:, :6] for p in parts))
+    assert _load_chunk(old) is None
     f.write_bytes(f.read_bytes()[: f.stat().st_size // 2])
     assert _load_chunk(f) is None           # truncated: computed again
     f.write_bytes(b"\xff" * 64)
