@@ -33,10 +33,10 @@ def fit_problems(d: "Design") -> list[Problem]:
     if d.ring.material != RIGID and d.ring.material not in lib:
         out.append(Problem("ring.material", d.ring.material,
                            f"is not a known material; choose '{RIGID}' or one of " + ", ".join(names)))
-    out += geometry_problems(d.gear_pair)
+    g = helical_geometry(d.gear_pair)  # once, for every check below
+    out += geometry_problems(d.gear_pair, geometry=g)
     if out:
         return out
-    g = helical_geometry(d.gear_pair)
     out += operating_problems(d, g)
     r = d.ring
     if r.outer_diameter_m >= g.root_diameter_gear_m:

@@ -225,9 +225,11 @@ def tip_land_m(g: HelicalGeometry, which: str, x: float) -> float:
     return da * (st / d + involute(at) - involute(aat))
 
 
-def modification_problems(pair: GearPair, prefix: str = "gear_pair") -> list[Problem]:
-    """Flank modifications and lead slopes larger than the tooth or the flank they are cut on."""
-    g = helical_geometry(pair)
+def modification_problems(pair: GearPair, prefix: str = "gear_pair",
+                          geometry: HelicalGeometry | None = None) -> list[Problem]:
+    """Flank modifications and lead slopes larger than the tooth or the flank they are cut on
+    (``geometry``: ``helical_geometry(pair)`` when the caller has it)."""
+    g = helical_geometry(pair) if geometry is None else geometry
     m = pair.modifications
     out: list[Problem] = []
     key = f"{prefix}.modifications"
@@ -254,10 +256,11 @@ def modification_problems(pair: GearPair, prefix: str = "gear_pair") -> list[Pro
     return out
 
 
-def geometry_problems(pair: GearPair, prefix: str = "gear_pair") -> list[Problem]:
+def geometry_problems(pair: GearPair, prefix: str = "gear_pair",
+                      geometry: HelicalGeometry | None = None) -> list[Problem]:
     """Geometric nonsense: undercut, contact ratio below 1, interference, pointed teeth, and
-    flank modifications larger than the tooth."""
-    g = helical_geometry(pair)
+    flank modifications larger than the tooth (``geometry`` as for ``modification_problems``)."""
+    g = helical_geometry(pair) if geometry is None else geometry
     out: list[Problem] = []
     at, beta = g.transverse_pressure_angle_rad, g.helix_angle_rad
     for name, z, x in (("pinion", g.teeth_pinion, pair.profile_shift_pinion),
@@ -287,5 +290,5 @@ def geometry_problems(pair: GearPair, prefix: str = "gear_pair") -> list[Problem
             out.append(Problem(f"{prefix}.profile_shift_{name}", x,
                                f"leaves a {name} tip land of {s_tip * 1e3:.3f} mm < 0.2 m_n (pointed tooth)"))
     if not pointed and g.contact_ratio_transverse >= 1.0:
-        out += modification_problems(pair, prefix)
+        out += modification_problems(pair, prefix, g)
     return out

@@ -31,7 +31,7 @@ from ..errors import InputError, Problem, SolverError
 from ..materials import Material
 from .contact import ContactSolution, solve_active_set, solve_cvxpy
 from .contact_lines import ContactPoints, contact_points
-from .geometry import helical_geometry, plane_of_action
+from .geometry import HelicalGeometry, helical_geometry, plane_of_action
 from .separations import initial_separation_m
 from .tooth import VirtualTooth, hertz_compliance
 
@@ -94,12 +94,14 @@ class MeshModel:
     bore_radius_pinion_m, bore_radius_gear_m : float
         Radius at which the fillet-foundation model clamps each gear body, m.
     settings : MeshSettings
+    geometry : HelicalGeometry, optional
+        ``helical_geometry(pair)`` when the caller has it (a model build does).
     """
 
     def __init__(self, pair, material: Material, bore_radius_pinion_m: float, bore_radius_gear_m: float,
-                 settings: MeshSettings = MeshSettings()):
+                 settings: MeshSettings = MeshSettings(), geometry: HelicalGeometry | None = None):
         self.pair, self.settings = pair, settings
-        self.geometry = g = helical_geometry(pair)
+        self.geometry = g = helical_geometry(pair) if geometry is None else geometry
         self.poa = plane_of_action(g)
         self.hertz = hertz_compliance(material.E, material.nu)
         if settings.tooth_model == "pe":

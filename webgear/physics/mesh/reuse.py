@@ -35,7 +35,7 @@ from ..design import GearPair
 from ..errors import InputError, Problem, SolverError
 from ..materials import Material
 from .contact import solve_active_set
-from .geometry import helical_geometry
+from .geometry import HelicalGeometry, helical_geometry
 from .ltca import LtcaSweep, MeshModel, MeshSettings
 from .separations import initial_separation_m
 from .tooth import ToothPoints, VirtualTooth
@@ -76,17 +76,18 @@ def _gear_tooth(model: MeshModel, r_gear_m: float) -> VirtualTooth:
 
 @lru_cache(maxsize=8)
 def contact_basis(pair: GearPair, material: Material, r_pinion_m: float, settings: MeshSettings, positions: int,
-                  half: int) -> ContactBasis:
+                  half: int, geometry: HelicalGeometry | None = None) -> ContactBasis:
     """The basis of one half (cached per process; a few tens of MB at most).
 
     ``pair`` with ``errors.contact_part()`` (what the LTCA sees), ``r_pinion_m`` the pinion's
-    clamp radius (m), ``positions`` equally spaced mesh positions of one period."""
+    clamp radius (m), ``positions`` equally spaced mesh positions of one period; ``geometry``:
+    ``helical_geometry(pair)`` when the caller has it."""
     if settings.tooth_model != "pe":
         raise InputError(Problem("settings.tooth_model", settings.tooth_model,
                                  "must be 'pe' for the reuse path (the uniform model has no bore)"))
     # any valid gear bore builds the model: its fillet term is left out of the basis
-    model = MeshModel(pair, material, r_pinion_m, 0.5 * helical_geometry(pair).root_diameter_gear_m / 1.2,
-                      settings=settings)
+    g = helical_geometry(pair) if geometry is None else geometry
+    model = MeshModel(pair, material, r_pinion_m, 0.5 * g.root_diameter_gear_m / 1.2, settings=settings, geometry=g)
     pinion, gear = model.teeth
     tau = np.arange(positions) / positions
     pts = model.points(tau)

@@ -181,18 +181,19 @@ def _record(half: int, sw: LtcaSweep, n_harmonics: int, phase: float, iso: IsoSt
 
 @lru_cache(maxsize=64)
 def _halves(pair, material: Material, radii: tuple[float, float], load_N: float, settings: MeshSettings,
-            n_harmonics: int, positions: int, reuse: bool = False) -> tuple[MeshStiffness, MeshStiffness]:
-    iso = iso6336_stiffness(pair, line_load_N_per_mm(pair, load_N))
+            n_harmonics: int, positions: int, reuse: bool, g: HelicalGeometry) -> tuple[MeshStiffness, MeshStiffness]:
+    # g (the pair's geometry, a function of the pair) is in the key only because it is handed in
+    iso = iso6336_stiffness(pair, line_load_N_per_mm(pair, load_N), geometry=g)
     phase = stagger_phase(pair.stagger_deg, pair.teeth_pinion)
     errs = pair.errors
     if reuse:  # the same sweep from the bore- and load-independent parts kept per process
         from .reuse import contact_basis, reused_sweep
 
         def sweep(half: int) -> LtcaSweep:
-            return reused_sweep(contact_basis(pair, material, radii[0], settings, positions, half),
+            return reused_sweep(contact_basis(pair, material, radii[0], settings, positions, half, g),
                                 radii[1], load_N, half)
     else:
-        model = MeshModel(pair, material, *radii, settings=settings)
+        model = MeshModel(pair, material, *radii, settings=settings, geometry=g)
 
         def sweep(half: int) -> LtcaSweep:
             return model.sweep(positions, load_N, half=half)
@@ -216,12 +217,13 @@ def max_normal_load_N(pair: GearPair) -> float:
 
 def mesh_stiffness(pair: GearPair, material: Material, load_N: float, body_radii: tuple[float, float],
                    n_harmonics: int = 50, positions: int = 64, settings: MeshSettings = MeshSettings(),
-                   reuse: bool = False) -> tuple[MeshStiffness, MeshStiffness]:
+                   reuse: bool = False, geometry: HelicalGeometry | None = None) -> tuple[MeshStiffness, MeshStiffness]:
     """Both halves of a gear pair (``GearPair``) at normal load ``load_N`` (N per half).
 
     ``body_radii`` are the fillet-foundation clamp radii of pinion and gear (m). ``reuse``: solve
     from the parts of the LTCA that neither the gear bore nor the load changes, kept per process
     (``webgear.physics.mesh.reuse``: the same result to round-off, about 4x faster for the next bore or load).
+    ``geometry``: ``helical_geometry(pair)`` when the caller has it (a model build does).
     """
     if not (isinstance(load_N, (int, float)) and math.isfinite(load_N) and load_N > 0):
         raise InputError(Problem("load_N", load_N, "must be a finite normal load per half > 0", "N"))
@@ -241,8 +243,9 @@ def mesh_stiffness(pair: GearPair, material: Material, load_N: float, body_radii
     pair = dataclasses.replace(pair, errors=pair.errors.contact_part())
     if not isinstance(reuse, bool):
         raise InputError(Problem("reuse", reuse, "must be true or false"))
+    g = helical_geometry(pair) if geometry is None else geometry  # the errors do not enter the geometry
     return _halves(pair, material, tuple(float(r) for r in body_radii), float(load_N), settings,
-                   int(n_harmonics), int(positions), reuse)
+                   int(n_harmonics), int(positions), reuse, g)
 
 
 def mesh_excitation(design: Design, n_harmonics: int = 50, positions: int = 64, load_N: float | None = None,
@@ -270,7 +273,7 @@ def mesh_excitation(design: Design, n_harmonics: int = 50, positions: int = 64, 
     g = helical_geometry(pair) if geometry is None else geometry
     load = nominal_normal_load_N(design, g) if load_N is None else load_N
     halves = mesh_stiffness(pair, design.gear_material, load, body_radii_m(design, g), n_harmonics, positions, settings,
-                            reuse)
+                            reuse, g)
     w_m = 2.0 * math.pi * design.operating.speed_rpm * pair.teeth_pinion / 60.0
     iso = iso6336_stiffness(pair, line_load_N_per_mm(pair, load), geometry=g)
     return HerringboneMesh(halves=halves, mesh_frequency_rad_per_s=w_m, geometry=g, iso6336=iso, settings=settings)
