@@ -79,8 +79,23 @@ def solve_sommerfeld(evaluate: Callable[[float], tuple[float, float, Any]], somm
     leaves it or the slope is not negative. Returns (e, payload of the last evaluation).
     With ``accept`` a Newton step taken from |ln S - target| < 10 sqrt(rtol) is returned
     without evaluating it (its error is then ~ rtol by quadratic convergence; the payload
-    is None and the caller evaluates the final point itself).
+    is None and the caller evaluates the final point itself). The steps are ``sommerfeld_search``'s.
     """
+    search = sommerfeld_search(sommerfeld, lo, hi, guess, rtol, max_iter, accept)
+    e = next(search)
+    while True:
+        try:
+            e = search.send(evaluate(e))
+        except StopIteration as done:
+            return done.value
+
+
+def sommerfeld_search(sommerfeld: float, lo: float, hi: float, guess: float, rtol: float = 1e-8,
+                      max_iter: int = 60, accept: bool = False):
+    """``solve_sommerfeld``'s search as a generator: it yields each eccentricity to evaluate and is
+    sent back (S, dlnS/de, payload); it returns (e, payload). Many searches can so be driven in
+    lockstep with one batched model call per step (``webgear.physics.bearing.batch``), each taking
+    exactly the steps it takes alone."""
     if not (np.isfinite(sommerfeld) and sommerfeld > 0):
         raise InputError(Problem("sommerfeld", sommerfeld, "must be finite and > 0"))
     target = math.log(sommerfeld)
@@ -89,7 +104,7 @@ def solve_sommerfeld(evaluate: Callable[[float], tuple[float, float, Any]], somm
     e = guess
     best = None
     for _ in range(max_iter):
-        somm, slope, payload = evaluate(e)
+        somm, slope, payload = yield e
         g = math.log(somm) - target
         if best is None or abs(g) < abs(best[0]):
             best = (g, e)

@@ -113,13 +113,24 @@ def journal_state(design: Design, options: ModelOptions, load_N: float, load_ang
         raise InputError(Problem("options.bearing", type(choice).__name__, "must follow the BearingModel "
                                  "protocol (name, dimensionless(ld, eccentricity, cavitation))"))
     from ..bearing.journal import journal_coefficients
-    # webgear.physics.bearing.frames measures the load direction from straight down (a = angle + pi/2)
-    bc = journal_coefficients(jb, load_N, speed_rad_s * 60 / (2 * math.pi),
-                              load_angle_rad=load_angle_rad + 0.5 * math.pi, rotation=rotation, model=model,
+    bc = journal_coefficients(*journal_query(design, load_N, load_angle_rad, speed_rad_s, rotation), model=model,
                               warm=warm if model is None else None)
+    return bearing_state(design, load_N, load_angle_rad, bc)
+
+
+def journal_query(design: Design, load_N: float, load_angle_rad: float, speed_rad_s: float, rotation: int) -> tuple:
+    """``journal_coefficients``' arguments (bearing, load N, speed rpm, load direction, rotation) for
+    ``journal_state``'s: ``webgear.physics.bearing.frames`` measures the load direction from straight
+    down (a = angle + pi/2)."""
+    return (design.bearing.journal, load_N, speed_rad_s * 60 / (2 * math.pi), load_angle_rad + 0.5 * math.pi,
+            rotation)
+
+
+def bearing_state(design: Design, load_N: float, load_angle_rad: float, bc) -> BearingState:
+    """The ``BearingState`` of ``journal_coefficients``' answer ``bc`` for ``journal_state``'s load."""
     return BearingState(load_N, load_angle_rad, float(bc.eccentricity), float(bc.attitude_rad),
                         np.asarray(bc.journal_position_m, float), np.asarray(bc.K_N_per_m, float),
-                        np.asarray(bc.C_Ns_per_m, float), c, bc.model)
+                        np.asarray(bc.C_Ns_per_m, float), design.bearing.journal.radial_clearance_m, bc.model)
 
 
 # --- thrust plates --------------------------------------------------------------------------

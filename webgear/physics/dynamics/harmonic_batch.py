@@ -99,7 +99,7 @@ class HarmonicBatch:
 
 @blas_single
 def harmonic_batch(items: Sequence[Any], samples: int = 96, parametric: int = 8, options: Any = None,
-                   base: Any = None) -> HarmonicBatch:
+                   base: Any = None, table: Any = None) -> HarmonicBatch:
     """The linear harmonic balance of every item, as ``harmonic_response(model, samples,
     parametric)`` of each (see the module docstring). ``items``: ``Model`` records, designs (built
     here with ``build_model(design, options=options)``) or a design space's points (mappings of the
@@ -107,10 +107,15 @@ def harmonic_batch(items: Sequence[Any], samples: int = 96, parametric: int = 8,
     A point or design the model refuses (a geometry check, the bearings), or whose halves are not
     both in drive contact at rest, is a row with its status and NaN outputs. BLAS runs on one
     thread within (``bearing.threads``: the small stacked solves are 10x slower on threads that
-    share the cores)."""
+    share the cores). Designs and points are built together (``harmonic_build.build_models``: each
+    model ``build_model``'s, bit for bit); ``table``: a ``mesh.harmonics_table.MeshHarmonicsTable``
+    whose mesh harmonics replace each applicable row's own LTCA (the fast path, within the table's
+    error; None: every row's own LTCA, the exact path)."""
     from ..design import Design
-    from ..errors import InputError, Problem, WebgearError
-    from .model import Model, build_model
+    from ..errors import InputError, Problem
+    from ..mesh.harmonics_table import MeshHarmonicsTable
+    from .harmonic_build import build_models
+    from .model import Model
     check_settings(samples, parametric)
     if isinstance(items, (Model, Design, Mapping)) or not hasattr(items, "__len__"):
         raise InputError(Problem("items", type(items).__name__, "must be a sequence of Models, Designs or space "
@@ -120,25 +125,30 @@ def harmonic_batch(items: Sequence[Any], samples: int = 96, parametric: int = 8,
                                  "items is built already (pass designs, or models without options)"))
     if base is not None and not isinstance(base, Design):
         raise InputError(Problem("base", type(base).__name__, "must be the Design the space points change"))
+    if table is not None and not isinstance(table, MeshHarmonicsTable):
+        raise InputError(Problem("table", type(table).__name__, "must be a MeshHarmonicsTable "
+                                 "(webgear.physics.mesh.harmonics_table) or None"))
     n, n_h = len(items), samples // 2 - 1
     out = _empty(n, n_h)
     models: list[Any] = [None] * n
+    to_build: list[int] = []
     for r, it in enumerate(items):
         if isinstance(it, Model):
             models[r] = it
         elif isinstance(it, (Design, Mapping)):
             if isinstance(it, Mapping) and base is None:
                 raise InputError(Problem(f"items[{r}]", "a space point", "needs base= (the Design it changes)"))
-            try:
-                if isinstance(it, Mapping):
-                    from ..datagen.response import design_of
-                    it = design_of(base, it)
-                models[r] = build_model(it, options=options)
-            except WebgearError as err:
-                out["status"][r], out["message"][r] = "refused", str(err)
-                continue
+            to_build.append(r)
         else:
             raise InputError(Problem(f"items[{r}]", type(it).__name__, "must be a Model, a Design or a space point"))
+    built, messages = build_models([items[r] for r in to_build], options, base, table)
+    for r, m, msg in zip(to_build, built, messages):
+        models[r] = m
+        if m is None:
+            out["status"][r], out["message"][r] = "refused", msg
+    for r in range(n):
+        if models[r] is None:
+            continue
         contact = np.atleast_1d(models[r].static.get("mesh_contact", [1, 1]))
         if np.any(contact != 1):
             out["status"][r] = "open_mesh"
@@ -209,18 +219,20 @@ def _synth(X: np.ndarray, S: int) -> np.ndarray:
 
 def _mesh_samples(models, phi: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Each mesh's stiffness and separation at the phases ``phi`` (B, 2, S), as ``MeshLine.stiffness``
-    and ``.te`` give them. A tooth contact analysis's half (``mesh.stiffness.MeshStiffness``) is a
+    and ``.te`` give them. A tooth contact analysis's half (``mesh.stiffness.MeshStiffness``, or a
+    table's ``mesh.harmonics_table.TabledHalf``) is a
     Fourier series in its own phase phi + 2 pi tau: its cos and sin table at these phases is
     computed once for every design of that phase and number of harmonics (the designs of a space
     share them), and each series is that table times its coefficients, the same products
     ``mesh.fourier.fourier_series_value`` forms."""
+    from ..mesh.harmonics_table import TabledHalf
     from ..mesh.stiffness import MeshStiffness
     tables: dict[tuple[float, int], tuple[np.ndarray, np.ndarray]] = {}
 
     def series(fn, mean_of, a_of, b_of):
         obj = getattr(fn, "__self__", None)
-        own = getattr(MeshStiffness, getattr(fn, "__name__", ""), None)
-        if not isinstance(obj, MeshStiffness) or getattr(fn, "__func__", None) is not own:
+        own = getattr(type(obj), getattr(fn, "__name__", ""), None)
+        if not isinstance(obj, (MeshStiffness, TabledHalf)) or getattr(fn, "__func__", None) is not own:
             return fn(phi)
         A, B = getattr(obj, a_of), getattr(obj, b_of)
         key = (float(obj.phase), len(A))

@@ -67,6 +67,7 @@ from ..mesh.geometry import helical_geometry
 from ..ring import ring_damping, ring_stiffness
 from ..summary import design_torques
 from . import dofs
+from .analytic_mesh import MeshHalf
 from .components import BearingState, ThrustFilm, journal_state, mesh_halves, thrust_film
 from .elements import AxialStop, ExternalLoad, Journal, MeshLine, SplineStop, Spring, ThrustPlate, of_kind
 from .statics import StaticState
@@ -199,24 +200,41 @@ def _check_operating(op) -> None:
 
 
 def build_model(design: Design, operating: Operating | None = None, options: ModelOptions | None = None,
-                warm: WarmStarts | None = None) -> Model:
+                warm: WarmStarts | None = None, mesh: tuple[MeshHalf, MeshHalf] | None = None) -> Model:
     """Assemble the model of ``design`` at ``operating`` (default: the design's own operating point)
     with the model choices ``options`` (default ``ModelOptions()``; solver settings go to ``solve``).
     ``warm``: a ``webgear.physics.bearing.warm.WarmStarts`` the caller owns (e.g. one per sweep) for the
     Reynolds bearings; None: a fresh one for this build alone, so the model depends on its inputs
-    alone."""
+    alone. ``mesh``: both halves' mesh (``analytic_mesh.MeshHalf``) when the caller has them, e.g. from a
+    ``webgear.physics.mesh.harmonics_table.MeshHarmonicsTable``; None: as ``options.mesh`` asks (the LTCA)."""
     from .. import arguments
     from ..design import Operating
-    from .statics import solve_statics
     arguments.design(design)
     arguments.instance(operating, Operating, "operating")
     options = arguments.instance(options, ModelOptions, "options") or ModelOptions()
     arguments.instance(warm, WarmStarts, "warm")
+    if mesh is not None and not (isinstance(mesh, tuple) and len(mesh) == 2
+                                 and all(isinstance(h, MeshHalf) for h in mesh)):
+        raise InputError(Problem("mesh", type(mesh).__name__, "must be two MeshHalf records (one per helical half)"))
     op = design.operating if operating is None else operating
     _check_operating(op)
     if op is not design.operating:
         design = design.updated({f"operating.{k}": v for k, v in op.to_dict().items()})
-    g = helical_geometry(design.gear_pair)  # the design's derived geometry, once per build
+    statics = static_model(design, options, helical_geometry(design.gear_pair), mesh)
+    # without the caller's WarmStarts the four journals share a fresh one: each starts from the
+    # equilibria of those solved before it in this build (a third faster for the reference),
+    # and the model still depends on its inputs alone
+    warm = WarmStarts() if warm is None else warm
+    return with_journals(statics, _journals(statics, warm))
+
+
+def static_model(design: Design, options: ModelOptions, g, mesh: tuple[MeshHalf, MeshHalf] | None = None) -> Model:
+    """``build_model``'s model before the journals: every other element, the linear part and the
+    static state (``statics.solve_statics``), for a checked ``design`` at its own operating point
+    with its geometry ``g`` (``helical_geometry``, computed once per build) and the ``mesh`` halves
+    (None: as ``options.mesh`` asks). ``with_journals`` finishes it."""
+    from .statics import solve_statics
+    op = design.operating
     gp = design.gear_pair
     pin, rim, web = _masses(design, g)
     sh = design.shafts
@@ -234,7 +252,7 @@ def build_model(design: Design, operating: Operating | None = None, options: Mod
     thrust = None if design.bearing.pinion_axial is not None else thrust_film(design)
     springs, splines, ring_k, ring_c = _springs(design, options, pin, rim, web)
     plates = () if thrust is None else (ThrustPlate(D("p1", "z"), 1.0, thrust), ThrustPlate(D("p2", "z"), -1.0, thrust))
-    meshes = _mesh_lines(design, options, g, pin, rim)
+    meshes = _mesh_lines(design, options, g, pin, rim, mesh)
     rbp, rbg = g.base_radius_pinion_m, g.base_radius_gear_m
     w_in = op.speed_rad_per_s
     ratio = gp.gear_ratio
@@ -281,17 +299,19 @@ def build_model(design: Design, operating: Operating | None = None, options: Mod
         base_radii_m=(rbp, rbg), runout=runout_terms(gp.errors, w_in, w_in / ratio),
         q_static=np.zeros(n), static=None, bearings={})
     q, static = solve_statics(draft)
-    # without the caller's WarmStarts the four journals share a fresh one: each starts from the
-    # equilibria of those solved before it in this build (a third faster for the reference),
-    # and the model still depends on its inputs alone
-    warm = WarmStarts() if warm is None else warm
-    journals = _journals(replace(draft, q_static=q, static=static), warm)
+    return replace(draft, q_static=q, static=static)
+
+
+def with_journals(model: Model, journals: tuple[Journal, ...]) -> Model:
+    """``static_model``'s model with its journals (at the static loads it found) stamped into K0, C0
+    and f0 and added to its elements: ``build_model``'s record."""
+    n = dofs.NDOF
     K_b, C_b, f_b = np.zeros((n, n)), np.zeros((n, n)), np.zeros(n)
     for e in journals:
         e.stamp(K_b, C_b)
         e.stamp_force(f_b)
-    return replace(draft, K0=K + K_b, C0=C + C_b, f0=f0 + f_b, elements=elements + journals, q_static=q,
-                   static=static, bearings={e.node: e.bearing for e in journals})
+    return replace(model, K0=model.K0 + K_b, C0=model.C0 + C_b, f0=model.f0 + f_b,
+                   elements=model.elements + journals, bearings={e.node: e.bearing for e in journals})
 
 
 def _springs(design, options, pin: Body, rim: Body, web: Body
@@ -376,12 +396,12 @@ def _journal(model: Model, node: str, W: np.ndarray, w: float, rot: int, warm: W
             hint=err.problems[0].allowed)) from None
 
 
-def _mesh_lines(design, options, g, pin: Body, rim: Body) -> tuple[MeshLine, MeshLine]:
+def _mesh_lines(design, options, g, pin: Body, rim: Body, mesh=None) -> tuple[MeshLine, MeshLine]:
     D = dofs.dof
     psi = g.working_pressure_angle_rad
     bb = g.base_helix_angle_rad
     rbp, rbg = g.base_radius_pinion_m, g.base_radius_gear_m
-    halves = mesh_halves(design, options, g)
+    halves = mesh_halves(design, options, g) if mesh is None else mesh
     gp = design.gear_pair
     out = []
     for i, (hand, half) in enumerate(zip((1.0, -1.0), halves), start=1):
@@ -409,19 +429,29 @@ def runout_terms(errors, w_pinion: float, w_gear: float) -> tuple[tuple[float, f
     return tuple(out)
 
 
-def _journals(model: Model, warm: WarmStarts | None = None) -> tuple[Journal, ...]:
-    """The journal elements at the static loads found by ``solve_statics``: each bearing's
-    coefficients and its static reaction (a constant force)."""
+def journal_loads(model: Model) -> list[tuple[str, np.ndarray, float, int, tuple]]:
+    """Each journal's static load on its film at the static state ``static_model`` found: (node, the
+    bearing's reaction R on the journal N (2,), speed rad/s, rotation +-1, the key of its load; the
+    halves of a floating pinion load their bearings alike and share one solution)."""
     speeds = {"p1": (model.omega_in_rad_per_s, 1), "p2": (model.omega_in_rad_per_s, 1),
               "eg1": (model.omega_out_rad_per_s, -1), "eg2": (model.omega_out_rad_per_s, -1)}
-    done: dict = {}
     out = []
     for node in dofs.JOURNALS:
         R = model.static["journal_reactions_N"][node]  # bearing force on the journal
         W = -R
         w, rot = speeds[node]
-        key = (round(float(np.hypot(*W)), 9), round(float(math.atan2(W[1], W[0])), 12), w, rot)
-        if key not in done:  # the halves of a floating pinion load their bearings alike
-            done[key] = _journal(model, node, W, w, rot, warm)
+        out.append((node, R, w, rot, (round(float(np.hypot(*W)), 9), round(float(math.atan2(W[1], W[0])), 12), w, rot)))
+    return out
+
+
+def _journals(model: Model, warm: WarmStarts | None = None, solved: dict | None = None) -> tuple[Journal, ...]:
+    """The journal elements at the static loads found by ``solve_statics``: each bearing's
+    coefficients and its static reaction (a constant force). ``solved``: the states of some load
+    keys (``journal_loads``) the caller has already (a batched equilibrium)."""
+    done: dict = dict(solved or {})
+    out = []
+    for node, R, w, rot, key in journal_loads(model):
+        if key not in done:
+            done[key] = _journal(model, node, -R, w, rot, warm)
         out.append(Journal(node, done[key], R))
     return tuple(out)
