@@ -17,9 +17,12 @@ closed-form short bearing. The long forcing period: the
 located design with 47/97 teeth and a 1 mm module (both runouts: L0 = 4559 mesh cycles), the same
 space points applied to it. The window alone: the former inverse FFT of the 850-cycle window's
 spectrum (four rows, 81,600 points) against the bounded sums of ``harmonic_window``. Tabled mesh
-harmonics, tried (``mesh_table_tried``): k_m and the stiffness series of each half by the LTCA on a
-12 x 4 grid of clamp radius and ln load, splines between; their error against each row's own LTCA
-and what they change in the balance.
+harmonics: k_m and the stiffness series of each half by the LTCA on a
+24 x 6 grid of clamp radius and ln load, splines between (``mesh.harmonics_table``): the batched
+build from the space points (``batched_build``: ``harmonic_batch(points, base=, table=)``, the table
+made once and timed apart; the exact path without the table beside), its error against each row's
+own LTCA and what it changes in the balance, with the load average before and after (the machine
+is shared).
 """
 
 from __future__ import annotations
@@ -129,62 +132,45 @@ def _window(model) -> dict:
     return out
 
 
-def _mesh_table(base, opts, models, n_radius: int = 12, n_load: int = 4) -> dict:
-    """Tabled mesh harmonics, tried: each half's k_m and stiffness series (A_n, B_n) by the LTCA on a
-    grid of the gear's clamp radius and ln load spanning these models (``statics_table``'s axes), a
-    bicubic spline per coefficient; against each model's own LTCA: the stiffness at the balance's
-    96 phases, and the balance with the tabled series in place of the model's (its k_m, statics and
-    TE kept)."""
-    from dataclasses import replace
-
-    from scipy.interpolate import RectBivariateSpline
-
-    from webgear.physics.dynamics.analytic_mesh import MeshHalf
-    from webgear.physics.dynamics.elements import MeshLine
+def _batched_build(spec, base, opts, rows, models, repeat: int = 2) -> dict:
+    """The batched build from the space points (``harmonic_batch(points, base=, table=)``): the mesh
+    harmonics table over the space's bounds (made once, timed apart), then the build and the balance
+    of every point (best of ``repeat``); the exact path (no table: every point's own LTCA, the
+    bearings in lockstep) once; the table's error against the models built one at a time."""
     from webgear.physics.dynamics.harmonic_batch import harmonic_batch
-    from webgear.physics.mesh.fourier import fourier_series_value
-    from webgear.physics.mesh.stiffness import body_radii_m, mesh_stiffness, nominal_normal_load_N
-    r = np.array([body_radii_m(m.design)[1] for m in models])
-    lf = np.log([nominal_normal_load_N(m.design) for m in models])
-    R = np.linspace(r.min() * (1 - 1e-9), r.max() * (1 + 1e-9), n_radius)
-    L = np.linspace(lf.min() - 1e-9, lf.max() + 1e-9, n_load)
-    r_pin = body_radii_m(base)[0]
+    from webgear.physics.mesh.harmonics_table import space_harmonics_table
+    low = {v.name: v.low for v in spec.space.continuous}
+    high = {v.name: v.high for v in spec.space.continuous}
     t = time.perf_counter()
-    nodes = np.empty((2, n_radius, n_load, 1 + 2 * opts.n_harmonics))
-    for a, rr in enumerate(R):
-        for b, ll in enumerate(L):
-            for i, h in enumerate(mesh_stiffness(base.gear_pair, base.gear_material, float(np.exp(ll)), (r_pin, rr),
-                                                 opts.n_harmonics, opts.mesh_positions, reuse=opts.mesh_reuse)):
-                nodes[i, a, b] = np.concatenate([[h.km_N_per_m], h.A_N_per_m, h.B_N_per_m])
+    table = space_harmonics_table(base, opts, low, high)
     t_table = time.perf_counter() - t
-    splines = [[RectBivariateSpline(R, L, nodes[i, :, :, j], kx=3, ky=3, s=0) for j in range(nodes.shape[3])]
-               for i in range(2)]
+    n = len(rows)
+    harmonic_batch(rows[:4], options=opts, base=base, table=table)
+    best = np.inf
+    for _ in range(repeat):
+        t = time.perf_counter()
+        hb = harmonic_batch(rows, options=opts, base=base, table=table)
+        best = min(best, time.perf_counter() - t)
+    ok = int((hb.status == "ok").sum())
     t = time.perf_counter()
-    coef = np.array([[[sp.ev(r, lf) for sp in half] for half in splines]])[0].transpose(2, 0, 1)  # (n, 2, 1 + 2n_k)
-    t_eval = (time.perf_counter() - t) / len(models)
+    exact = harmonic_batch(rows, options=opts, base=base)
+    t_exact = time.perf_counter() - t
+    same = (exact.status == hb.status) & (hb.status == "ok")
+    rel = {f: float(np.nanmax(np.abs(getattr(hb, f)[same] / getattr(exact, f)[same] - 1)))
+           for f in ("dlc", "lsc", "rms_acceleration_m_per_s2", "stop_reach", "mean_share")}
     phi = np.arange(96) * (2 * np.pi / 96)
-    n_k = opts.n_harmonics
-    err_k, err_km, tabled = 0.0, 0.0, []
-    for m, c in zip(models, coef):
-        lines = []
-        for i, me in enumerate(m.meshes):
-            own = me.half.stiffness.__self__
-            A, B = c[i, 1:1 + n_k], c[i, 1 + n_k:]
-
-            def k_of(p, own=own, A=A, B=B, km=me.km_N_per_m):
-                return fourier_series_value(km, A, B, own._own(p))
-            err_k = max(err_k, float(np.max(np.abs(k_of(phi) - me.half.stiffness(phi))) / me.km_N_per_m))
-            err_km = max(err_km, abs(c[i, 0] / me.km_N_per_m - 1))
-            lines.append(replace(me, half=MeshHalf(me.km_N_per_m, k_of, me.half.te, me.half.te_mean_m, "table")))
-        it = iter(lines)
-        tabled.append(replace(m, elements=tuple(next(it) if type(e) is MeshLine else e for e in m.elements)))
-    exact, tab = harmonic_batch(models), harmonic_batch(tabled)
-    ok = (exact.status == "ok") & (tab.status == "ok")
-    rel = {f: float(np.nanmax(np.abs(getattr(tab, f)[ok] / getattr(exact, f)[ok] - 1)))
-           for f in ("dlc", "lsc", "rms_acceleration_m_per_s2", "stop_reach")}
-    return {"grid": [n_radius, n_load], "ltca_calls": n_radius * n_load, "table_build_s": t_table,
-            "table_eval_s_per_design": t_eval, "max_stiffness_error_over_km": err_k,
-            "max_km_error": float(err_km), "balance_max_relative_difference": rel, "designs": int(ok.sum())}
+    err_k = err_km = 0.0
+    from webgear.physics.dynamics.harmonic_build import build_models
+    for m, tm in zip(models, build_models([m.design for m in models], opts, None, table)[0]):
+        for a, b in zip(m.meshes, tm.meshes):
+            err_k = max(err_k, float(np.max(np.abs(a.stiffness(phi) - b.stiffness(phi)))) / a.km_N_per_m)
+            err_km = max(err_km, abs(b.km_N_per_m / a.km_N_per_m - 1))
+    return {"table_grid": [len(table.radius_m), len(table.log_load)], "table_build_s": t_table,
+            "points": n, "ok": ok, "status_equal_to_exact": bool(np.array_equal(exact.status, hb.status)),
+            "s_per_point": best / n, "points_per_s_two_cores": 2 * n / best, "ok_designs_per_s_two_cores": 2 * ok / best,
+            "exact_path_s_per_point": t_exact / n, "exact_path_ok_designs_per_s_two_cores": 2 * ok / t_exact,
+            "max_stiffness_error_over_km": err_k, "max_km_error": err_km,
+            "balance_max_relative_difference_to_exact": rel}
 
 
 def main() -> int:
@@ -219,13 +205,18 @@ def main() -> int:
         _, td, tb = _build(base, warm, o)
         out[f"build_without_ltca_{name}"] = {"design_of_s_per_design": td, "build_model_s_per_design": tb,
                                              "with_batch_designs_per_s_two_cores": 2.0 / (per + td + tb)}
-    out["mesh_table_tried"] = _mesh_table(base, opts, models)
+    out["load_average_before_batched_build"] = list(os.getloadavg())
+    out["batched_build"] = _batched_build(spec, base, opts, rows, models)
+    out["load_average_after_batched_build"] = list(os.getloadavg())
+    out["batched_build"]["per_design_path_ok_designs_per_s_two_cores"] = out["located_space"][
+        "with_build_designs_per_s_two_cores"]
     long_base = shipped_design("located").updated(LONG)
     long_models, _, t_long = _build(long_base, rows[:args.long], opts)
     out["long_period_47_97"] = {**_compare(long_models), "build_model_s_per_design": t_long}
     out["window_850_cycles"] = _window(models[0])
-    out["note"] = ("one core, machine shared with other jobs; two cores = twice one core. The build is the row's own "
-                   "LTCA and bearing equilibria, one design at a time")
+    out["note"] = ("one core, machine shared with other jobs; two cores = twice one core. The per-design path's build "
+                   "is the row's own LTCA and bearing equilibria, one design at a time; the batched build's is "
+                   "the table's mesh harmonics and the lockstep bearing equilibria")
     print(out, flush=True)
     write("harmonic_batch", out, echo=False)
     return 0

@@ -46,3 +46,17 @@ def test_one_geometry_per_design_check(counted):
     counted.clear()
     base.updated({"ring.thickness_m": base.ring.thickness_m * 1.01})
     assert len(counted) == 1
+
+
+def test_one_geometry_per_point_in_the_batched_build(counted):
+    from webgear.physics.dynamics.harmonic_build import build_models
+    from webgear.physics.mesh.harmonics_table import harmonics_table
+    base = shipped_design("located")
+    options = ModelOptions(mesh_reuse=True, bearing="short")
+    r = 0.5 * base.ring.outer_diameter_m
+    table = harmonics_table(base, options, (r * 0.99, r * 1.01), (1500.0, 3500.0), n_radius=4, n_load=4)
+    points = [{"ring.thickness_m": base.ring.thickness_m * (1 + 1e-3 * i)} for i in range(3)]
+    counted.clear()
+    models, _ = build_models(points, options, base, table)
+    assert all(m.meshes[0].half.source == "table" for m in models)
+    assert len(counted) == 2 * len(points)  # each point's design checked (design_of), then built
