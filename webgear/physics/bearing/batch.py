@@ -29,7 +29,7 @@ import numpy as np
 from ..errors import WebgearError
 from .analytic import ocvirk
 from .equilibrium import DEFAULT_RANGE, sommerfeld_search, sommerfeld_slope
-from .journal import JournalBearing, _check_operating, _dimensional
+from .journal import JournalBearing, check_operating, dimensional_coefficients
 from .protocol import BearingModel, DimensionlessCoefficients
 from .threads import blas_single
 
@@ -80,7 +80,7 @@ def journal_coefficients_many(queries: Sequence[tuple[JournalBearing, float, flo
     asked: dict[int, float] = {}
     for i, (bearing, load_N, speed_rpm, angle, rotation) in enumerate(queries):
         try:
-            _check_operating(load_N, speed_rpm, angle, rotation, bearing)
+            check_operating(load_N, speed_rpm, angle, rotation, bearing)
         except WebgearError:
             continue
         if load_N == 0.0:
@@ -108,7 +108,7 @@ def journal_coefficients_many(queries: Sequence[tuple[JournalBearing, float, flo
                     nxt[i] = searches[i][0].send((float(point.sommerfeld), sommerfeld_slope(point), point))
                 except StopIteration as done:
                     bearing, load_N, speed_rpm, angle, rotation = queries[i]
-                    out[i] = _dimensional(bearing, done.value[1], speed_rpm, angle, rotation, model.name)
+                    out[i] = dimensional_coefficients(bearing, done.value[1], speed_rpm, angle, rotation, model.name)
                 except WebgearError:  # too light (the light-load path), too heavy, not converged: alone
                     pass
         asked = nxt

@@ -421,11 +421,13 @@ def max_laminar_speed_rpm(bearing: JournalBearing) -> float:
 
 def check_journal_speed(bearing: JournalBearing, speed_rpm: float) -> None:
     """Refuse a speed (``speed_rpm`` problem) the laminar film model does not hold for."""
-    _check_operating(None, speed_rpm, 0.0, 1, bearing)
+    check_operating(None, speed_rpm, 0.0, 1, bearing)
 
 
-def _check_operating(load_N: float | None, speed_rpm: float, load_angle_rad: float, rotation: int,
-                     bearing: JournalBearing | None = None) -> None:
+def check_operating(load_N: float | None, speed_rpm: float, load_angle_rad: float, rotation: int,
+                    bearing: JournalBearing | None = None) -> None:
+    """``journal_coefficients``' checks of an operating point (load N, speed rpm, load direction rad,
+    rotation +-1; the laminar speed limit with ``bearing``): an ``InputError`` naming each problem."""
     check_rotation(rotation)
     problems = []
     if load_N is not None and not (np.isfinite(load_N) and load_N >= 0):
@@ -445,8 +447,11 @@ def _check_operating(load_N: float | None, speed_rpm: float, load_angle_rad: flo
         raise InputError(problems)
 
 
-def _dimensional(bearing: JournalBearing, dc: DimensionlessCoefficients, speed_rpm: float,
-                 load_angle_rad: float, rotation: int, model: str) -> BearingCoefficients:
+def dimensional_coefficients(bearing: JournalBearing, dc: DimensionlessCoefficients, speed_rpm: float,
+                             load_angle_rad: float, rotation: int, model: str) -> BearingCoefficients:
+    """The ``BearingCoefficients`` of an equilibrium's dimensionless solution ``dc`` (the load from
+    its Sommerfeld number; speed rpm, load direction rad from straight down, rotation +-1, the
+    model's name)."""
     c = bearing.radial_clearance_m
     r = 0.5 * bearing.diameter_m
     n_rev_s = speed_rpm / 60.0
@@ -513,7 +518,7 @@ def journal_coefficients(bearing: JournalBearing, load_N: float, speed_rpm: floa
         None: a cold solve, whose result depends on the arguments alone. A ``model`` passed
         in carries its own (``ReynoldsBearing(..., warm=...)``).
     """
-    _check_operating(load_N, speed_rpm, load_angle_rad, rotation, bearing)
+    check_operating(load_N, speed_rpm, load_angle_rad, rotation, bearing)
     model = _model(bearing, model, warm)
     r = 0.5 * bearing.diameter_m
     ld = bearing.length_m / bearing.diameter_m
@@ -529,14 +534,14 @@ def journal_coefficients(bearing: JournalBearing, load_N: float, speed_rpm: floa
     except LightLoad as light:
         dc, eps = light_equilibrium(model, ld, somm, bearing.cavitation, light)
         if eps == float(dc.eccentricity):
-            return _dimensional(bearing, dc, speed_rpm, load_angle_rad, rotation, model.name)
+            return dimensional_coefficients(bearing, dc, speed_rpm, load_angle_rad, rotation, model.name)
         kf, cf = film_scaled(dc)
         return _film_dimensional(bearing, dc, kf, cf, eps, load_N, speed_rpm, load_angle_rad, rotation, model.name)
     except InputError as err:
         if err.problems and err.problems[0].field == "sommerfeld":
             raise InputError(Problem("load_N", load_N, err.problems[0].allowed, "N")) from None
         raise
-    return _dimensional(bearing, dc, speed_rpm, load_angle_rad, rotation, model.name)
+    return dimensional_coefficients(bearing, dc, speed_rpm, load_angle_rad, rotation, model.name)
 
 
 def _unloaded(bearing: JournalBearing, model: BearingModel, ld: float, speed_rpm: float, load_angle_rad: float,
@@ -558,7 +563,7 @@ def coefficients_at_eccentricity(bearing: JournalBearing, eccentricity: float, s
     Same conventions, units and ``warm`` as ``journal_coefficients``; ``load_N`` of the result
     is W = mu N L D (R/c)^2 / S(e).
     """
-    _check_operating(None, speed_rpm, load_angle_rad, rotation, bearing)
+    check_operating(None, speed_rpm, load_angle_rad, rotation, bearing)
     model = _model(bearing, model, warm)
     dc = scalar_coefficients(model.dimensionless(bearing.length_m / bearing.diameter_m, eccentricity, bearing.cavitation))
-    return _dimensional(bearing, dc, speed_rpm, load_angle_rad, rotation, model.name)
+    return dimensional_coefficients(bearing, dc, speed_rpm, load_angle_rad, rotation, model.name)

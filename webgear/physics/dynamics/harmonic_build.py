@@ -17,7 +17,7 @@ of designs or a design space's points (made designs of ``base`` as a dataset mak
   for a bearing model with ``dimensionless`` only (the bundled surrogate) runs all the equilibrium
   searches in lockstep, one model call per step; any load that path does not take, and every
   load of the short bearing, the Reynolds solver or fixed matrices, is solved as ``build_model``
-  solves it (``model._journals``, one fresh ``WarmStarts`` per row);
+  solves it (``model.journals_of``, one fresh ``WarmStarts`` per row);
 * ``model.with_journals`` stamps them, as ``build_model``.
 
 Without a table every model is ``build_model``'s, bit for bit (tested, with the bundled bearing
@@ -40,7 +40,7 @@ from ..errors import InputError, Problem, WebgearError
 from ..mesh.geometry import helical_geometry
 from .analytic_mesh import MeshHalf
 from .components import bearing_state, journal_query
-from .model import _journals, journal_loads, static_model, with_journals
+from .model import journals_of, journal_loads, static_model, with_journals
 from .settings import ModelOptions
 
 __all__ = ["build_models"]
@@ -86,7 +86,7 @@ def build_models(items: Sequence[Any], options: ModelOptions | None = None, base
         if m is None:
             continue
         try:
-            models[r] = with_journals(m, _journals(m, WarmStarts(), solved[r]))
+            models[r] = with_journals(m, journals_of(m, WarmStarts(), solved[r]))
         except WebgearError as err:
             messages[r] = str(err)
     return models, messages
@@ -120,7 +120,7 @@ def _tabled(designs: list, geoms: list, options: ModelOptions, table: Any) -> li
 
 def _bearings(statics: list, options: ModelOptions) -> list[dict]:
     """Each row's journal states by load key (``model.journal_loads``), from the lockstep searches;
-    a load left out is solved alone by ``model._journals``."""
+    a load left out is solved alone by ``model.journals_of``."""
     out: list[dict] = [{} for _ in statics]
     if not batched_model(options.bearing):
         return out

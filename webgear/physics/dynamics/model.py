@@ -225,7 +225,7 @@ def build_model(design: Design, operating: Operating | None = None, options: Mod
     # equilibria of those solved before it in this build (a third faster for the reference),
     # and the model still depends on its inputs alone
     warm = WarmStarts() if warm is None else warm
-    return with_journals(statics, _journals(statics, warm))
+    return with_journals(statics, journals_of(statics, warm))
 
 
 def static_model(design: Design, options: ModelOptions, g, mesh: tuple[MeshHalf, MeshHalf] | None = None) -> Model:
@@ -444,7 +444,7 @@ def journal_loads(model: Model) -> list[tuple[str, np.ndarray, float, int, tuple
     return out
 
 
-def _journals(model: Model, warm: WarmStarts | None = None, solved: dict | None = None) -> tuple[Journal, ...]:
+def journals_of(model: Model, warm: WarmStarts | None = None, solved: dict | None = None) -> tuple[Journal, ...]:
     """The journal elements at the static loads found by ``solve_statics``: each bearing's
     coefficients and its static reaction (a constant force). ``solved``: the states of some load
     keys (``journal_loads``) the caller has already (a batched equilibrium)."""
