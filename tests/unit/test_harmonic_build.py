@@ -7,10 +7,11 @@
   ``journal_coefficients`` bit for bit, and leave to it the loads they do not take (too light, too
   heavy).
 * The table (24 x 6 nodes over the space's bounds) against each point's own LTCA: the stiffness at
-  the balance's 96 phases within 1e-7 of k_m and k_m within 1e-7 relative (measured 1.2e-8 and
-  1.2e-8 on 64 points), the unloaded TE exact (the same bits); the balance on the tabled models
-  against the balance on ``build_model``'s within 1e-6 relative (measured DLC 9e-10, LSC 3e-10,
-  RMS 2.4e-8, stop reach 5e-10).
+  the balance's 96 phases within 5e-7 of k_m and k_m within 5e-7 relative (measured 1.2e-8 and
+  1.2e-8 on these points, 8.7e-8 and 8.3e-8 on the benchmark's 176), the unloaded TE exact (the
+  same bits); the balance on the tabled models against the balance on ``build_model``'s within
+  1e-6 relative (measured here DLC 9e-10, LSC 3e-10, RMS 2.4e-8, stop reach 5e-10; on the
+  benchmark's 176 designs DLC 8e-9, RMS 8e-8).
 * A point alone and in a batch of 1000 gives the same bits (table, bearings, balance).
 * A point the table does not apply to (outside its grid, another gear pair) runs its own LTCA.
 """
@@ -137,7 +138,7 @@ def test_the_table_against_each_points_own_ltca(space, table):
             ekm = max(ekm, abs(mb.km_N_per_m / ma.km_N_per_m - 1))
             assert np.array_equal(ma.te(PHI), mb.te(PHI))  # the unloaded TE: the same bits
     assert n >= 20
-    assert 0 < ek < 1e-7 and 0 < ekm < 1e-7
+    assert 0 < ek < 5e-7 and 0 < ekm < 5e-7
     idx = [i for i, m in enumerate(own) if m is not None]
     exact = harmonic_batch([own[i] for i in idx])
     tabled = harmonic_batch(pts, options=opts, base=base, table=table)

@@ -21,10 +21,10 @@ coefficients. The table applies to a design with the base's contact pair (its te
 lead slopes: ``errors.contact_part()``), gear material and pinion clamp radius, and the options it
 was made with (``applies``); anything else needs its own LTCA.
 
-Its error against each row's own LTCA (``tests/unit/test_harmonic_build.py``, measured on 64
-Sobol' points of the located space, 24 x 6 nodes): the stiffness at the balance's phases within
-~1e-7 of k_m, k_m itself ~1e-6 relative (the docs quote the measured numbers,
-``docs/dynamics.md``).
+Its error against each row's own LTCA (24 x 6 nodes over the located space's bounds; tested to
+5e-7 in ``tests/unit/test_harmonic_build.py``, measured in ``benchmarks/harmonic_batch.py`` on its
+176 buildable Sobol' points): the stiffness at the balance's 96 phases within 8.7e-8 of k_m, k_m
+within 8.3e-8 relative, the unloaded TE the same bits (``docs/dynamics.md``).
 """
 
 from __future__ import annotations
