@@ -16,9 +16,11 @@ the physics), with every step after the model's build vectorised over the design
 * the window's sums (``harmonic_window``, one design at a time: its cost is the samples') and the
   metrics.
 
-Building the models (``build_model``: the statics, the bearings, the tooth contact analysis)
-stays one design at a time: pass ``Model`` records, designs with the ``options`` to build them, or
-a design space's points with their ``base`` design.
+Pass ``Model`` records, designs with the ``options`` to build them, or a design space's points
+with their ``base`` design: designs and points are built together (``harmonic_build.build_models``:
+the bearings' equilibria in lockstep, each model ``build_model``'s bit for bit), with a ``table``
+(``mesh.harmonics_table.MeshHarmonicsTable``) taking the mesh harmonics from it instead of each
+row's own tooth contact analysis (the fast path, within the table's error: ``docs/dynamics.md``).
 
 Equal to ``harmonic_response`` of the same models to 1e-10 relative (tested; measured 3e-15 on DLC,
 LSC, RMS, mean and peaks, 8e-13 on the runout and torque amplitudes, a blocked force less a nearly
