@@ -167,7 +167,8 @@ def _batched_build(spec, base, opts, rows, models, repeat: int = 2) -> dict:
             err_km = max(err_km, abs(b.km_N_per_m / a.km_N_per_m - 1))
     return {"table_grid": [len(table.radius_m), len(table.log_load)], "table_build_s": t_table,
             "points": n, "ok": ok, "status_equal_to_exact": bool(np.array_equal(exact.status, hb.status)),
-            "s_per_point": best / n, "points_per_s_two_cores": 2 * n / best, "ok_designs_per_s_two_cores": 2 * ok / best,
+            "s_per_point": best / n, "points_per_s_two_cores": 2 * n / best,
+            "ok_designs_per_s_two_cores": 2 * ok / best,
             "exact_path_s_per_point": t_exact / n, "exact_path_ok_designs_per_s_two_cores": 2 * ok / t_exact,
             "max_stiffness_error_over_km": err_k, "max_km_error": err_km,
             "balance_max_relative_difference_to_exact": rel}
