@@ -5,7 +5,7 @@
   state, the journals), with the dataset's bearing surrogate and with the short bearing, on Sobol'
   points of the located space (``datasets/specs/web_design.toml``); the lockstep equilibria equal
   ``journal_coefficients`` bit for bit, and leave to it the loads they do not take (too light, too
-  heavy).
+  heavy, a point the model refuses: the other points of that step are asked again one by one).
 * The table (24 x 6 nodes over the space's bounds) against each point's own LTCA: the stiffness at
   the balance's 96 phases within 5e-7 of k_m and k_m within 5e-7 relative (measured 1.2e-8 and
   1.2e-8 on these points, 8.7e-8 and 8.3e-8 on the benchmark's 176), the unloaded TE exact (the
@@ -119,6 +119,38 @@ def test_lockstep_equilibria_equal_the_single_searches(space):
         assert one.eccentricity == bc.eccentricity and one.attitude_rad == bc.attitude_rad
         assert np.array_equal(one.K_N_per_m, bc.K_N_per_m) and np.array_equal(one.C_Ns_per_m, bc.C_Ns_per_m)
     assert journal_coefficients_many(queries[:2], "short") == [None, None]
+
+
+class _Refusing:
+    """A bearing model that refuses any step asking for an eccentricity above ``limit`` (as a
+    surrogate refuses a point outside its range), else the bundled surrogate's answer."""
+
+    name = "refusing"
+
+    def __init__(self, inner, limit):
+        self.inner, self.limit = inner, limit
+        self.eccentricity_range = inner.eccentricity_range
+
+    def dimensionless(self, ld, eccentricity, cavitation="reynolds"):
+        from webgear.physics.errors import Problem
+        if np.any(np.asarray(eccentricity) > self.limit):
+            raise InputError(Problem("eccentricity", float(np.max(eccentricity)), f"must be <= {self.limit}"))
+        return self.inner.dimensionless(ld, eccentricity, cavitation)
+
+
+def test_a_step_the_model_refuses_leaves_its_searches_to_the_single_path(space):
+    from webgear.physics.bearing.batch import journal_coefficients_many
+    from webgear.physics.bearing.journal import journal_coefficients
+    _, base, opts, _ = space
+    model = _Refusing(opts.bearing, 0.45)
+    jb = base.bearing.journal
+    queries = [(jb, w, 8000.0, 0.3, 1) for w in (400.0, 1500.0, 3000.0, 6000.0, 12000.0)]
+    many = journal_coefficients_many(queries, model)
+    assert any(bc is None for bc in many) and any(bc is not None for bc in many)
+    for q, bc in zip(queries, many):
+        if bc is not None:
+            one = journal_coefficients(*q, model=model)
+            assert np.array_equal(one.K_N_per_m, bc.K_N_per_m) and one.eccentricity == bc.eccentricity
 
 
 def test_the_table_against_each_points_own_ltca(space, table):

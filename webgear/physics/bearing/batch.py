@@ -13,7 +13,8 @@ the bits ``journal_coefficients`` gives it alone (tested through the model build
 
 A query this path does not take -- a zero load, a load outside the checks of
 ``journal_coefficients``, a load too light for the model's range (``LightLoad``: the light-load
-solution), a load too heavy, a search that fails -- is ``None`` in the answer: the caller asks
+solution), a load too heavy, a search that fails, a point the model refuses (a step of many with such a
+point is asked again point by point) -- is ``None`` in the answer: the caller asks
 ``journal_coefficients`` for it alone, which gives its answer or its error. So does every query of
 a model with its own ``equilibrium`` (the short bearing) or of the Reynolds solver (``model`` None:
 its warm starts make each answer depend on the ones before).
@@ -101,16 +102,26 @@ def journal_coefficients_many(queries: Sequence[tuple[JournalBearing, float, flo
             groups.setdefault((searches[i][1], searches[i][2]), []).append(i)
         nxt: dict[int, float] = {}
         for (ld, cav), idx in groups.items():
-            dc = model.dimensionless(np.full(len(idx), ld), np.array([asked[i] for i in idx]), cav)
-            for k, i in enumerate(idx):
-                point = _row(dc, k)
-                try:
-                    nxt[i] = searches[i][0].send((float(point.sommerfeld), sommerfeld_slope(point), point))
-                except StopIteration as done:
-                    bearing, load_N, speed_rpm, angle, rotation = queries[i]
-                    out[i] = dimensional_coefficients(bearing, done.value[1], speed_rpm, angle, rotation, model.name)
-                except WebgearError:  # too light (the light-load path), too heavy, not converged: alone
-                    pass
+            try:
+                answers = [(idx, model.dimensionless(np.full(len(idx), ld), np.array([asked[i] for i in idx]), cav))]
+            except WebgearError:  # a point the model refuses (outside a surrogate's range): each point alone
+                answers = []
+                for i in idx:
+                    try:
+                        answers.append(([i], model.dimensionless(np.full(1, ld), np.array([asked[i]]), cav)))
+                    except WebgearError:  # this search is left to the single path, which says why
+                        pass
+            for rows, dc in answers:
+                for k, i in enumerate(rows):
+                    point = _row(dc, k)
+                    try:
+                        nxt[i] = searches[i][0].send((float(point.sommerfeld), sommerfeld_slope(point), point))
+                    except StopIteration as done:
+                        bearing, load_N, speed_rpm, angle, rotation = queries[i]
+                        out[i] = dimensional_coefficients(bearing, done.value[1], speed_rpm, angle, rotation,
+                                                          model.name)
+                    except WebgearError:  # too light (the light-load path), too heavy, not converged: alone
+                        pass
         asked = nxt
     return out
 
