@@ -52,6 +52,12 @@ def test_the_section_itself_must_repeat_at_the_kernel_lag():
     assert classify(True, 1, L0, -5.0, 1e-3, True, _pts(drift), 1.0, 2e-4)[:2] == ("not settled", 0)
     assert classify(True, 1, L0, -5.0, 1e-3, True, _pts(drift), 1.0)[:2] == ("period-1", L0)
     assert section_period(_pts(drift[:L0]), 1.0, L0, steady_tol=2e-4) == L0
+    # a transient decaying through the section's first lag (5e-4 apart at first, 1e-9 in the
+    # last lag) repeats: the latest pairs decide
+    decay = x + 5e-4 * np.exp(-np.arange(3 * L0) / 4.0) * np.cos(np.arange(3 * L0))
+    assert np.max(np.abs(decay[L0:] - decay[:-L0])) > 2e-4
+    assert section_period(_pts(decay), 1.0, L0, steady_tol=2e-4) == L0
+    assert classify(True, 1, L0, -5.0, 1e-3, True, _pts(decay), 1.0, 2e-4)[:2] == ("period-1", L0)
 
 
 def test_quasi_periodic_chaotic_and_not_settled():

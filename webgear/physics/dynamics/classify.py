@@ -68,8 +68,9 @@ def section_period(samples: np.ndarray, scale: float, lag: int, radius: float = 
     ``radius * scale`` of each other (peak-to-peak of each coordinate, so each class is one cluster
     of ``distinct_points``: a slow drift that moves each sample a little does not pass); needs
     more than n finite rows to test n. When none passes, n = ``lag`` itself: with ``steady_tol``
-    every sample is compared with the one ``lag`` earlier, as the kernel's steady test compares
-    them (max |s_k - s_(k - lag)| below ``steady_tol * scale``), and 0 is returned when one pair
+    each of the section's last ``lag`` samples (all of them after the first ``lag``, when fewer)
+    is compared with the one ``lag`` earlier, as the kernel's steady test compares them
+    (max |s_k - s_(k - lag)| below ``steady_tol * scale``), and 0 is returned when one pair
     differs by more (the section does not repeat at the kernel's lag); ``lag`` when it repeats or
     when the section holds too few samples to tell (the kernel's own test then stands)."""
     pts = samples[np.all(np.isfinite(samples), axis=1)] / scale
@@ -80,7 +81,12 @@ def section_period(samples: np.ndarray, scale: float, lag: int, radius: float = 
         cls = pts[:m].reshape(-1, n, pts.shape[1])
         if np.max(np.ptp(cls, axis=0)) < radius:
             return n
-    if steady_tol is not None and pts.shape[0] > lag and not np.max(np.abs(pts[lag:] - pts[:-lag])) < steady_tol:
+    # the latest lag of pairs: a transient still decaying through the window's first samples (the
+    # kernel confirms 10 periods, a slow oscillatory decay leaves later pairs a few steady_tol
+    # apart: 4.2e-4 at 2e-4 on located, 4818 rpm, 9.7 kW, in a window of two forcing periods)
+    # is periodic when it has decayed; a drift or a second frequency is not
+    if steady_tol is not None and pts.shape[0] > lag \
+            and not np.max(np.abs(pts[lag:] - pts[:-lag])[-lag:]) < steady_tol:
         return 0
     return lag
 
