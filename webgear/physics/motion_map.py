@@ -10,7 +10,9 @@ that each resume where an interrupted run stopped:
    labels differ, the midpoint (linear in speed, geometric in power), ``refine`` times.
 3. **exponent**: the Lyapunov exponent where a run did not settle, and at a 10 % sample of the
    others (chosen by a digest of the point, so the same points every run): a settled run's
-   exponent checks its label (a period-n orbit is stable: lambda < 0).
+   exponent checks its label (a period-n orbit is stable: lambda < 0). This pass (and the next)
+   allows a transient of 12 forcing periods and analyses 4 (``_long``), so that a slow start-up
+   settles and a second frequency (a torus) can be resolved.
 4. **starts**: ``ics`` starting states, with the exponent, (the default and perturbed ones, ``sweep.perturbed_start``)
    at every point next to a change of label, so coexisting attractors show up.
 
@@ -235,6 +237,7 @@ def run_motion_map(out: str | Path, *, cases: Sequence[MapCase] = DEFAULT_CASES,
     settings = settings or SolverSettings()
     if not isinstance(settings, SolverSettings):
         raise InputError(Problem("settings", type(settings).__name__, "must be a SolverSettings"))
+    settings = settings.updated(record_series=False)   # the map keeps no time series
     lyap = settings.updated(lyapunov=True, lyapunov_periods=lyapunov_periods)
     plain = settings.updated(lyapunov=False)
     out = Path(out)
@@ -256,11 +259,12 @@ def run_motion_map(out: str | Path, *, cases: Sequence[MapCase] = DEFAULT_CASES,
             rows += _rows(c, mids, "refine", plain, out, progress=progress)
         exp_pts = [(r["speed_rpm"], r["power_kW"]) for r in rows if r["status"] != "failed"
                    and (not r["motion"].startswith("period-") or _sampled(c, r["speed_rpm"], r["power_kW"], sample_fraction))]
-        rows += _rows(c, exp_pts, "exponent", lyap, out, progress=progress) if exp_pts else []
+        long = _long(lyap, c)
+        rows += _rows(c, exp_pts, "exponent", long, out, progress=progress) if exp_pts else []
         fin = MotionMap(rows).final()
         _, near = _changes([r for r in fin if r["status"] != "failed"])
         if ics > 1 and near:
-            rows += _rows(c, sorted(near), "starts", lyap, out, ics=ics, progress=progress)
+            rows += _rows(c, sorted(near), "starts", long, out, ics=ics, progress=progress)
         points += rows
         meta["seconds"][c.name] = round(time.perf_counter() - t0, 1)
         mm = MotionMap(points, meta)
@@ -269,6 +273,25 @@ def run_motion_map(out: str | Path, *, cases: Sequence[MapCase] = DEFAULT_CASES,
         say(f"{c.name}: {len(rows)} solves in {meta['seconds'][c.name]:.0f} s; labels "
             + ", ".join(f"{k} {v}" for k, v in meta["labels"].get(c.name, {}).items()))
     return MotionMap(points, meta)
+
+
+LONG_TRANSIENT_FORCING_PERIODS = 12
+"""The exponent and starts passes' transient cap, in forcing periods (the grid's default is 3)."""
+
+SECTION_FORCING_PERIODS = 4
+"""The exponent and starts passes' window and Poincare section, in forcing periods: the classifier
+needs ``classify.MIN_FORCING_PERIODS`` of them to resolve a frequency off the forcing's harmonics
+(a torus), which the default window of one forcing period cannot."""
+
+
+def _long(lyap, case: MapCase):
+    """The settings of the passes that decide a label: the exponent on, a transient cap of
+    ``LONG_TRANSIENT_FORCING_PERIODS`` forcing periods (a slow start-up settles instead of being
+    called non-periodic) and a window of ``SECTION_FORCING_PERIODS``."""
+    from .dynamics.excitation import forcing_period
+    L0 = forcing_period(case.base()).mesh_cycles
+    return lyap.updated(max_transient_periods=max(3000, LONG_TRANSIENT_FORCING_PERIODS * L0),
+                        min_window_periods=SECTION_FORCING_PERIODS * L0, poincare_samples=SECTION_FORCING_PERIODS * L0)
 
 
 def _label_counts(mm: MotionMap) -> dict[str, dict[str, int]]:
