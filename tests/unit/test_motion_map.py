@@ -124,3 +124,25 @@ def test_a_small_study_runs_and_resumes(tmp_path):
     assert time.perf_counter() - t < 0.5 * sum(first.meta["seconds"].values()) + 5
     assert [r["dlc_1"] for r in again.points] == [r["dlc_1"] for r in first.points]
     assert math.isfinite(again.points[0]["imbalance"])
+
+
+def test_the_shipped_study_is_the_default_study_and_agrees_with_its_docs():
+    """The stored map: every default case on the whole default grid, its recorded settings, and the
+    findings docs/motion_map.md states (non-periodic motion only on located with its errors, below
+    2.2 kW and above 10,500 rpm; the reference design and the error-free cases all period-1)."""
+    m = mm.load_motion_map()
+    assert [c["name"] for c in m.meta["cases"]] == [c.name for c in mm.DEFAULT_CASES]
+    assert m.meta["speeds_rpm"] == list(mm.DEFAULT_SPEEDS_RPM) and m.meta["powers_kW"] == list(mm.DEFAULT_POWERS_KW)
+    assert m.meta["refine"] == 2 and m.meta["ics"] == 3 and m.meta["lyapunov_periods"] == 3000
+    fin = m.final()
+    for c in mm.DEFAULT_CASES:
+        grid = {(r["speed_rpm"], r["power_kW"]) for r in m.points if r["case"] == c.name and r["pass"] == "grid"}
+        assert grid == {(s, p) for s in mm.DEFAULT_SPEEDS_RPM for p in mm.DEFAULT_POWERS_KW}
+    other = [r for r in fin if r["status"] != "failed" and r["motion"] != "period-1"]
+    assert other and all(r["design"] == "located" and r["errors"] for r in other)
+    assert all(r["power_kW"] < 2.2 and r["speed_rpm"] > 10_500 for r in other)
+    chaotic = {(r["case"], r["speed_rpm"], r["power_kW"]) for r in fin if r["motion"] == "chaotic"}
+    assert chaotic == {("located/rigid", mm.DEFAULT_SPEEDS_RPM[9], 1.0), ("located/peek", 15000.0, 1.0)}
+    assert all(r["lyapunov_per_mesh_period"] > 0.005 for r in fin if r["motion"] == "chaotic")
+    failed = {(r["speed_rpm"], r["power_kW"]) for r in fin if r["status"] == "failed"}
+    assert failed == {(1000.0, 200.0)}

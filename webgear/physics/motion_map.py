@@ -253,7 +253,7 @@ def run_motion_map(out: str | Path, *, cases: Sequence[MapCase] = DEFAULT_CASES,
         grid = [(float(s), float(p)) for p in powers_kW for s in speeds_rpm]
         rows = _rows(c, grid, "grid", plain, out, progress=progress)
         for level in range(refine):
-            mids, _ = _changes(rows)
+            mids, _ = _changes([r for r in rows if r["status"] != "failed"])   # a design limit is no motion
             if not mids:
                 break
             rows += _rows(c, mids, "refine", plain, out, progress=progress)
