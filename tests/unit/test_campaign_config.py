@@ -61,7 +61,7 @@ def test_shipped_campaign_loads_with_its_documented_values():
     assert spec.objective.bands == (Band("gear_pair.errors.timing_error_m", -5e-6, 5e-6, 3),)
     assert spec.constraints.learned == (LearnedLimit("dlc_max", 1.6, "<="),
                                         LearnedLimit("period1_probability", 0.9, ">="))
-    assert spec.budget == Budget(trials=1000, batch_size=64, top_k=4, refine_rounds=1, dataset_points=512, rank_pool=40)
+    assert spec.budget == Budget(full_model_evaluations=300, trials=1000, batch_size=64, top_k=4, rank_pool=40)
     # where the file does not override, the spec is specs.py's defaults
     assert spec.search == SearchSpec()
     assert spec.constraints.exact == ExactLimits() and spec.constraints.k_std == 2.0
@@ -81,7 +81,7 @@ def _keys(t, prefix=""):
 
 # keys whose value in the file differs from specs.py's default (the file's comments say so) or that
 # have no default (the name, the band, the quick budget)
-_NOT_DEFAULT = {"campaign__name", "campaign__description", "budget__top_k", "budget__refine_rounds", "budget__rank_pool"}
+_NOT_DEFAULT = {"campaign__name", "campaign__description", "budget__top_k", "budget__rank_pool"}
 
 
 @pytest.mark.parametrize("key", [k for k in _keys(SHIPPED) if k not in _NOT_DEFAULT
@@ -93,8 +93,8 @@ def test_a_key_left_out_takes_the_value_the_file_writes(key):
 
 def test_quick_budget_from_the_file_and_from_code():
     q = load_campaign(DEFAULT_CAMPAIGN, quick=True).budget
-    assert q == Budget(dataset_points=48, trials=256, batch_size=64, top_k=2, refine_rounds=0, refine_points=16,
-                       rank_pool=8)
+    assert q == Budget(full_model_evaluations=72, dataset_points=48, trials=256, balance_trials=96, batch_size=32,
+                       top_k=2, refine_rounds=0, refine_points=12, rank_pool=8)
     spec = load(table(budget__quick=...))
     assert load(table(budget__quick=...), quick=True).budget == quick(spec).budget
     assert all(getattr(quick(spec).budget, k) == v for k, v in QUICK.items())
@@ -290,8 +290,10 @@ def test_single_objective_sampler_with_two_objectives():
 
 @pytest.mark.parametrize("key,value,text", [
     ("trials", 0, "positive integer"), ("top_k", 2.5, "positive integer"), ("batch_size", "64", "positive integer"),
-    ("refine_rounds", -1, "integer >= 0"), ("dataset_points", True, "positive integer"),
-    ("trust_radius", 1.5, "<= 1.0")])
+    ("refine_rounds", -1, "integer >= 0"), ("dataset_points", True, "integer >= 0"),
+    ("trust_radius", 1.5, "<= 1.0"), ("full_model_evaluations", 0, "positive integer"),
+    ("full_model_evaluations", 70_000, "<= 65,536"), ("balance_trials", 0, "positive integer"),
+    ("search_model", "neural", "one of balance, network"), ("flagged", "sometimes", "one of correction, full")])
 def test_budgets_not_positive_integers(key, value, text):
     find(problems(table(**{f"budget__{key}": value})), f"budget.{key}", text)
 

@@ -12,8 +12,8 @@ pytestmark = pytest.mark.slow
 
 
 def test_quick_from_scratch_campaign(tmp_path):
-    """--quick --from-scratch: the campaign's own full-model points (and one active-learning
-    round), a surrogate trained on them,
+    """--quick --from-scratch with ``search_model = "network"``: the campaign's own full-model points
+    (and one active-learning round), a surrogate trained on them,
     the search and the verification; the recommended design verified feasible and better than the
     baseline on the verified robust objective. The issue's target is 2 minutes on 2 cores; the
     bound here leaves room for a loaded CI machine."""
@@ -22,7 +22,8 @@ def test_quick_from_scratch_campaign(tmp_path):
     from webgear.optimize.campaign import load
     spec = load("located", quick=True)
     # one active-learning round of 12 points (4 candidates x 3 band points), where the surrogate is least sure
-    spec = dataclasses.replace(spec, budget=dataclasses.replace(spec.budget, active_rounds=1, active_batch=12))
+    spec = dataclasses.replace(spec, budget=dataclasses.replace(spec.budget, active_rounds=1, active_batch=12,
+                                                                search_model="network", full_model_evaluations=80))
     t0 = time.perf_counter()
     res = run_campaign(spec, out=tmp_path / "run", from_scratch=True, progress=False)
     wall = time.perf_counter() - t0

@@ -106,6 +106,15 @@ def print_summary(summary: dict[str, Any], run_dir: Any) -> None:
     t = summary.get("timings_s", {})
     if t:
         print("stages: " + ", ".join(f"{k} {v:.0f} s" for k, v in t.items()))
+    _budget_line(summary.get("budget"))
+
+
+def _budget_line(b: Any) -> None:
+    """One line: the full-model evaluations spent of the budget, and why the rounds stopped."""
+    if b:
+        stopped = f"; stopped: {b['stopped']}" if b.get("stopped") else ""
+        print(f"budget: {b['spent']} of {b['full_model_evaluations']} full-model evaluations spent, {b['left']} left"
+              f"{stopped}")
 
 
 def _pm(m: Any, s: Any) -> str:
@@ -190,6 +199,7 @@ def _status(args: argparse.Namespace) -> int:
         what = f"{obj.get('kind', '')} {obj.get('output', '')}".strip() or "objective"
         unit = " (fraction)" if "imbalance" in str(obj.get("output", "")) else ""
         print(f"best verified: {what}{unit} {best['objective']:.5g} ({best['label']}), {best['file'] or ''}")
+    _budget_line(st.get("budget"))
     print(f"optuna storage: {st['storage']}  (optuna-dashboard {st['storage']})")
     return 0
 

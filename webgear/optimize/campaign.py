@@ -47,14 +47,13 @@ from webgear.physics.fileio import read_json
 
 from .campaign_parts import (EpochBar, TrialBar, best_trial, complete_trials, feasible_mask, quality_head, search_of,
                              settings_note, shown_storage, space_spec_of, verification_table, warn_missed_targets)
-from .campaign_points import add_verified_points, write_verification_csv
+from .campaign_points import add_verified_points
 from .campaign_stages import BaselineStage, RoundContext, SearchStage, Stage, VerifyStage, round_stages
 from .config import constrained
-from .solver import data_settings, simulate_command, simulate_settings
+from .solver import data_settings
 from .runfolder import RunFolder
 from .specs import CampaignSpec
-from .stage_records import (BaselineRecord, Incumbent, RecommendationRecord, SearchRecord, SurrogateRecord,
-                            VerificationRecord, better)
+from .stage_records import BaselineRecord, Incumbent, SearchRecord, SurrogateRecord, VerificationRecord, better
 from .storage import StorageNotUsedWarning, warn_unused_env  # noqa: F401 (the CLI's)
 from .campaign_files import SHIPPED, CampaignResult, campaign_digest, load, resolve_config  # noqa: F401 (re-exported)
 
@@ -116,12 +115,38 @@ class Runner:
         self._storage: Any = None
         self._harmonic: ResponseSurrogate | None = None
         self._preflight: Any = None   # the base design's full-model run (verify_full.FullRun)
-        if spec.budget.rank_pool:
+        self._own: Any = None         # the campaign's own search model (the balance and its correction)
+        self.round_top_k: int | None = None      # the candidates the budget pays for this round
+        self.check_budget()   # a budget its parts exceed is refused before any work
+        if spec.budget.rank_pool and not self.own_balance():
             self.harmonic_tier()  # refused before any work when the shipped harmonic tier does not serve
         # every check has passed: only now is anything written
         self.folder.open()
         write_json(self.folder.file("campaign.json"), {"spec": spec.to_dict(), "quick": quick,
                                                         "from_scratch": from_scratch})
+
+    def own_balance(self) -> bool:
+        """Whether the campaign searches on its own harmonic balance (no shipped surrogate serves it, or
+        ``--from-scratch``, and ``budget.search_model`` is "balance")."""
+        if self.spec.budget.search_model != "balance":
+            return False
+        return self.from_scratch or self.shipped_match()[0] is None
+
+    def check_budget(self) -> None:
+        """Refuse a budget whose first parts exceed ``full_model_evaluations`` (``campaign_budget.check``)."""
+        import optuna.distributions as od
+
+        from .campaign_budget import check
+        from .problem import SearchProblem
+        problem = SearchProblem.from_spec(self.spec, self.space_spec.space, self.base)
+        d = problem.distributions().get("ring.material")
+        materials = isinstance(d, od.CategoricalDistribution) and len(d.choices) > 1
+        own = self.from_scratch or self.shipped_match()[0] is None
+        check(self.spec.budget, len(problem.scenarios), materials, own, self.spec.budget.search_model)
+
+    def seed_of(self, *parts: Any) -> int:
+        """A seed derived from the campaign's seed and ``parts`` (a stage's coordinates)."""
+        return _seed(self.spec.seed, *parts)
 
     def storage(self) -> Any:
         """The campaign's optuna storage, opened once per run (``close`` releases it)."""
@@ -131,7 +156,10 @@ class Runner:
         return self._storage
 
     def close(self) -> None:
-        """Release the storage (a database's connections; a journal file holds none)."""
+        """Release the storage (a database's connections; a journal file holds none) and the search
+        model's balance workers."""
+        if self._own is not None:
+            self._own.close()
         if self._storage is not None:
             from .storage import close_storage
             close_storage(self._storage)
@@ -185,6 +213,9 @@ class Runner:
         spec_r = self.spec
         problem = SearchProblem.from_spec(spec_r, surrogate.space, surrogate.base)
         self.baseline_stage(problem, surrogate)
+        if self._own is not None:
+            from .campaign_rounds import run_rounds
+            return self.finish_stage(*run_rounds(self, problem, surrogate))
         best: Incumbent | None = None
         frames_note: list[dict[str, Any]] = []
         for r in range(self.spec.budget.refine_rounds + 1):
@@ -195,16 +226,26 @@ class Runner:
             improved = prev is None or (best is not None and prev.objective - best.objective
                                         >= self.spec.budget.tolerance)
             need = table.needs_refinement
-            if r == self.spec.budget.refine_rounds or not need or (r > 0 and not improved):
-                frames_note.append({"round": r, "stopped": "rounds used" if r == self.spec.budget.refine_rounds else
-                                    ("verification agrees" if not need else "no improvement")})
+            from .campaign_budget import designs, spent
+            b, n_s = self.spec.budget, len(problem.scenarios)
+            left = b.full_model_evaluations - spent(self.folder.path, True)
+            pays = left >= (designs(b.refine_points, n_s) + b.top_k) * n_s   # a network round is paid whole
+            if r == b.refine_rounds or not need or (r > 0 and not improved) or not pays:
+                frames_note.append({"round": r, "left": left, "stopped": "rounds used" if r == b.refine_rounds else
+                                    ("verification agrees" if not need else "no improvement" if r > 0 and not
+                                     improved else f"budget spent ({left} evaluations left)")})
                 break
             centre = dict(best.params) if best is not None else dict(table.candidates[0].params)
             from .data import trust_region
             spec_r = trust_region(self.spec, problem, centre, self.spec.budget.trust_radius)
             surrogate = self.refine_stage(r + 1, spec_r, surrogate)
             problem = SearchProblem.from_spec(spec_r, surrogate.space, surrogate.base)
-        return self.finish_stage(best, frames_note)
+        from .campaign_budget import spent
+        used = spent(self.folder.path, True)
+        return self.finish_stage(best, frames_note, {"full_model_evaluations": self.spec.budget.full_model_evaluations,
+                                                     "spent": used, "left": self.spec.budget.full_model_evaluations
+                                                     - used, "rounds": len(frames_note) and frames_note[-1]["round"]
+                                                     + 1, "stopped": frames_note[-1]["stopped"]})
 
     def preflight(self) -> None:
         """The base design solved once at the campaign's settings (``webgear.optimize.preflight``), refused
@@ -238,6 +279,9 @@ class Runner:
         from webgear.surrogates.response_io import load_response
         if self.folder.done("surrogate"):
             info = SurrogateRecord.from_dict(self.folder.info("surrogate"))
+            if info.source == "balance":
+                from .campaign_rounds import surrogate_stage
+                return surrogate_stage(self, info.why)
             if info.source == "shipped":
                 model, name = self.shipped_match()[0], "bundled (the shipped response surrogate)"
             else:
@@ -252,11 +296,14 @@ class Runner:
             differ = settings_note(shipped, self.spec.solver, self.progress)
             self._end({**info, "solver_differs": differ} if differ else info)
             return shipped
+        if self.spec.budget.search_model == "balance":
+            from .campaign_rounds import surrogate_stage
+            return surrogate_stage(self, why)
         from .problem import SearchProblem
         from .data import sample_params
+        from .campaign_budget import dataset_designs
         problem = SearchProblem.from_spec(self.spec, self.space_spec.space, self.base)
-        n_scen = len(problem.scenarios)
-        n_cand = max(1, -(-self.spec.budget.dataset_points // n_scen))
+        n_cand = dataset_designs(self.spec.budget, len(problem.scenarios), "network")
         params = sample_params(problem, n_cand, _seed(self.spec.seed, "initial"))
         frame = self.generate("initial", problem, params)
         model = self.train([frame], 0)
@@ -353,24 +400,25 @@ class Runner:
         study = create_study(self.spec, storage, name, problem)
         evaluate_batch = make_batch_evaluator(problem, surrogate)
         b = self.spec.budget
+        n_trials = b.balance_trials if self._own is not None else b.trials
         multi = problem.spec.objective.multi
         is_constrained = constrained(self.spec.constraints)
         self.folder.manifest["current_search"] = {"round": r, "study": name, "storage": shown_storage(self.spec.storage,
                                                                                               self.folder.path),
                                                   "surrogate": self.folder.info("surrogate").get("file")
                                                   if r == 0 else f"surrogate-r{r}.pt",
-                                                  "search": search_of(problem.spec), "budget": b.trials}
+                                                  "search": search_of(problem.spec), "budget": n_trials}
         self.folder.save()
-        bar = TrialBar(self.progress, b.trials, f"search r{r}")
+        bar = TrialBar(self.progress, n_trials, f"search r{r}")
         try:
             while True:
                 done = complete_trials(study)
                 bar.to(done)
-                if done >= b.trials:
+                if done >= n_trials:
                     break
                 # a sampler per batch, seeded by (seed, round, trials done): a resumed run asks the same trials
                 study.sampler = make_sampler(self.spec.sampler, multi, is_constrained, _seed(self.spec.seed, r, done))
-                run_trials(study, min(b.trials, done + b.batch_size), evaluate_batch, b.batch_size, progress=False)
+                run_trials(study, min(n_trials, done + b.batch_size), evaluate_batch, b.batch_size, progress=False)
         finally:
             bar.close()
         journal = ()
@@ -454,27 +502,33 @@ class Runner:
         self._begin(f"verify-r{r}")
         from .select import select_candidates
         b = self.spec.budget
+        k = self.round_top_k or b.top_k
         ranking = None
+        avoid = self.verified_params(r) if self._own is not None else []   # the budget loop verifies new designs
         if b.rank_pool:
-            pool = select_candidates(study, problem, b.rank_pool, b.min_distance)
+            pool = select_candidates(study, problem, max(b.rank_pool, k + 1), b.min_distance, avoid)
             from .rank import rank_candidates
-            cands, ranking = rank_candidates(problem, surrogate, self.harmonic_tier(), pool, b.top_k, self.progress)
+            cands, ranking = rank_candidates(problem, surrogate, self.harmonic_tier(), pool, k, self.progress)
         else:
-            cands = select_candidates(study, problem, b.top_k, b.min_distance)
+            cands = select_candidates(study, problem, k, b.min_distance, avoid)
         table = self.verify_candidates(f"r{r}", problem, surrogate, cands, r, study)
         if ranking is not None:
             from dataclasses import replace
             table = replace(table, ranking=ranking)
         write_json(path, table.to_dict())
         self.write_back(study, table)
+        from .campaign_budget import spent
         self._end({"candidates": len(cands), "disagree": sum(c.disagrees for c in table.candidates),
-                   "verified_feasible": sum(c.verified_feasible for c in table.candidates)},
+                   "verified_feasible": sum(c.verified_feasible for c in table.candidates),
+                   "spent": spent(self.folder.path, True)},   # the budget loop's state after the round
                   files=(f"verification/r{r}.json", f"verification/r{r}.csv"))
         return table
 
     def harmonic_tier(self) -> ResponseSurrogate:
         """The shipped harmonic tier of the response surrogate, when it serves this campaign;
         an ``InputError`` naming ``budget.rank_pool`` otherwise."""
+        if self._own is not None:
+            return self._own   # the campaign's own balance and correction rank
         if self._harmonic is None:
             h, why = self.shipped_match("harmonic")
             if h is None:
@@ -483,29 +537,21 @@ class Runner:
             self._harmonic = h
         return self._harmonic
 
+    def verified_params(self, r: int) -> list[dict[str, Any]]:
+        """The designs verified before round ``r`` (the baseline's and every earlier round's)."""
+        from .stage_records import VerificationRecord
+        base = BaselineRecord.from_dict(self.folder.info("baseline"))
+        out = [dict(c.params) for c in (base.baseline, base.best_material) if c is not None]
+        for q in range(r):
+            f = self.folder.file(f"verification/r{q}.json")
+            out += [dict(c.params) for c in VerificationRecord.from_dict(read_json(f, "--out")).candidates]
+        return out
+
     def write_back(self, study: Study, table: VerificationRecord) -> None:
-        """Verified values into the search study (a study user attribute per trial) and into the
-        campaign's second study ``NAME-verified`` (one trial per verified candidate)."""
-        import optuna
-        verified = dict(study.user_attrs.get("verified", {}))
-        for c in table.candidates:
-            if c.trial is not None:
-                verified[str(c.trial)] = {"objective_verified": c.objective_verified,
-                                          "verified_feasible": c.verified_feasible, "disagrees": c.disagrees}
-        study.set_user_attr("verified", verified)
-        vs = optuna.create_study(study_name=f"{self.spec.name}-verified", storage=self.storage(),
-                                 load_if_exists=True, direction="minimize")
-        seen = {(t.user_attrs.get("round"), t.user_attrs.get("trial")) for t in vs.get_trials(deepcopy=False)}
-        dists = study.trials[0].distributions if study.trials else {}
-        for c in table.candidates:
-            if (table.round, c.trial) in seen or c.objective_verified is None:
-                continue
-            params = {k: v for k, v in c.params.items() if k in dists}
-            vs.add_trial(optuna.trial.create_trial(
-                params=params, distributions={k: dists[k] for k in params}, value=c.objective_verified,
-                user_attrs={"round": table.round, "trial": c.trial, "verified_feasible": c.verified_feasible,
-                            "objective_predicted": c.objective_predicted, "objective_std": c.objective_std,
-                            "bearing": self.spec.verification.bearing}))
+        """Verified values into the search study and the campaign's study ``NAME-verified``
+        (``campaign_points.write_back``)."""
+        from .campaign_points import write_back
+        write_back(self.storage(), self.spec.name, self.spec.verification.bearing, study, table)
 
     def add_verified_points(self, tag: str, res: VerificationResult, problem: SearchProblem) -> None:
         """The verified rows into RUN_DIR/verified_points.parquet (``campaign_parts.add_verified_points``)."""
@@ -531,60 +577,11 @@ class Runner:
         return model
 
     # --- stage 6: the recommendation -----------------------------------------------------------
-    def finish_stage(self, best: Incumbent | None, rounds: list[dict[str, Any]]) -> CampaignResult:
-        """Stage 6, run or read back: write the recommended design (RUN_DIR/recommended.toml, when one
-        verified feasible), summary.json and verification.csv; the campaign's result."""
-        from .results import DesignReport, simulate_dict, summary, write_recommended, write_summary
-        from .problem import SearchProblem
-        if not self._begin("finish"):
-            data = read_json(self.folder.file("summary.json"), "--out")
-            status = self.folder.info("finish")["status"]
-            return CampaignResult(self.folder.path, data, status, self.folder.timings())
-        base_info = BaselineRecord.from_dict(self.folder.info("baseline"))
-        problem = SearchProblem.from_spec(self.spec, self.space_spec.space, self.base)
-        bearing, solver = self.spec.verification.bearing, self.spec.solver
-        command = simulate_command(self.folder.file("recommended.toml"), bearing, solver)
-        reports = {}
-        for who, row in (("baseline", base_info.baseline), ("best_material", base_info.best_material),
-                         ("recommended", best.row if best else None)):
-            if row is None:
-                continue
-            design = problem.design(dict(row.params))
-            path = None
-            if who == "recommended":
-                path = self.folder.file("recommended.toml")
-                write_recommended(path, design, made_by=f"webgear campaign {self.spec.name} (round {best.round})\n"
-                                  f"verified values reproduced by: {command}",
-                                  base=self.base, overwrite=True)   # the stage's own file, when it runs again
-            reports[who] = DesignReport(name=who, predicted=dict(row.predicted_nominal),
-                                        predicted_std=dict(row.predicted_nominal_std),
-                                        verified=simulate_dict(design, simulate_settings(solver), bearing),
-                                        objective={"predicted": row.objective_predicted,
-                                                   "predicted_std": row.objective_std,
-                                                   "verified": row.objective_verified},
-                                        constraints=[dict(c) for c in row.constraints_verified], exact=dict(row.exact),
-                                        path=str(path) if path else None,
-                                        extra={"label": row.label, "params": dict(row.params)})
-        data = summary(reports["baseline"], reports.get("recommended", reports["baseline"]), simulate_settings(solver),
-                       extra={"campaign": self.spec.name, "seed": self.spec.seed, "objective_name": self.spec.objective.output
-                              + f" ({self.spec.objective.kind})", "rounds": rounds,
-                              "timings_s": self.folder.timings(), "bearing": bearing,
-                              "solver": dict(solver), "simulate_command": command if best is not None else None})
-        if "recommended" not in reports:
-            data["recommended"] = None
-        if "best_material" in reports:
-            data["best_material"] = reports["best_material"].to_dict()
-        write_summary(self.folder.file("summary.json"), data, overwrite=True)
-        write_verification_csv(self.folder, ["baseline"] + [f"r{r}" for r in range(self.spec.budget.refine_rounds + 1)])
-        rec = RecommendationRecord("complete" if best is not None else "no feasible design",
-                                   "recommended.toml" if best else None, data)
-        status = rec.status
-        made = ("summary.json", rec.recommended,
-                "verification.csv" if self.folder.file("verification.csv").exists() else None)
-        self._end(rec.info(), files=tuple(f for f in made if f))
-        data["timings_s"] = self.folder.timings()
-        return CampaignResult(self.folder.path, data, status, self.folder.timings())
-
+    def finish_stage(self, best: Incumbent | None, rounds: list[dict[str, Any]],
+                     budget: dict[str, Any] | None = None) -> CampaignResult:
+        """Stage 6 (``webgear.optimize.campaign_finish``), run or read back; the campaign's result."""
+        from .campaign_finish import finish_stage
+        return finish_stage(self, best, rounds, budget)
 
 
 def campaign_status(run_dir: str | os.PathLike[str]) -> dict[str, Any]:

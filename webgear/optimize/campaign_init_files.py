@@ -109,25 +109,32 @@ period1_probability = 0.9      # the predicted probability of period-1 motion, >
 # dlc_max = 1.6                # a peak DLC limit: set it once the baseline's verified DLC is known
 
 [budget]
-dataset_points = 512           # from scratch: full-model points of the first dataset
+full_model_evaluations = 300   # every full-model run counted (each design at each band point)
+search_model = "balance"       # the harmonic balance of this design + a correction learned from the runs
+flagged = "correction"
+dataset_points = 0             # 0: 30 % of the budget
 active_rounds = 0
 active_batch = 64
 trials = 1000
+balance_trials = 256
 batch_size = 64
 top_k = 4
-rank_pool = 0                  # the harmonic tier serves only the shipped space and base design
+rank_pool = 0                  # the search already ranks on this campaign's own balance
 min_distance = 0.05
-refine_rounds = 1
-refine_points = 64
+refine_rounds = 8
+refine_points = 24
 trust_radius = 0.15
 tolerance = 5e-4
 
 [budget.quick]
+full_model_evaluations = 72
 dataset_points = 48
 trials = 256
+balance_trials = 96
+batch_size = 32
 top_k = 2
 refine_rounds = 0
-refine_points = 16
+refine_points = 12
 
 [sampler]
 name = "tpe"

@@ -4,7 +4,7 @@ rows the next surrogate trains on) and ``verification.csv`` (every verified row 
 from __future__ import annotations
 
 from pathlib import Path
-from typing import TYPE_CHECKING, Sequence
+from typing import TYPE_CHECKING, Any, Sequence
 
 if TYPE_CHECKING:
     from .problem import SearchProblem
@@ -52,3 +52,29 @@ def write_verification_csv(folder: RunFolder, tags: Sequence[str]) -> None:
     if parts:
         with atomic_output(folder.file("verification.csv"), overwrite=True) as tmp:
             pd.concat(parts, ignore_index=True).to_csv(tmp, index=False)
+
+
+def write_back(storage: Any, name: str, bearing: str, study: Any, table: Any) -> None:
+    """Verified values into the search study (a study user attribute per trial) and into the
+    campaign ``name``'s second study ``NAME-verified`` on ``storage`` (one trial per verified
+    candidate, marked with the verification's ``bearing``)."""
+    import optuna
+    verified = dict(study.user_attrs.get("verified", {}))
+    for c in table.candidates:
+        if c.trial is not None:
+            verified[str(c.trial)] = {"objective_verified": c.objective_verified,
+                                      "verified_feasible": c.verified_feasible, "disagrees": c.disagrees}
+    study.set_user_attr("verified", verified)
+    vs = optuna.create_study(study_name=f"{name}-verified", storage=storage,
+                             load_if_exists=True, direction="minimize")
+    seen = {(t.user_attrs.get("round"), t.user_attrs.get("trial")) for t in vs.get_trials(deepcopy=False)}
+    dists = study.trials[0].distributions if study.trials else {}
+    for c in table.candidates:
+        if (table.round, c.trial) in seen or c.objective_verified is None:
+            continue
+        params = {k: v for k, v in c.params.items() if k in dists}
+        vs.add_trial(optuna.trial.create_trial(
+            params=params, distributions={k: dists[k] for k in params}, value=c.objective_verified,
+            user_attrs={"round": table.round, "trial": c.trial, "verified_feasible": c.verified_feasible,
+                        "objective_predicted": c.objective_predicted, "objective_std": c.objective_std,
+                        "bearing": bearing}))

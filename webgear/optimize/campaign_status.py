@@ -62,6 +62,13 @@ def campaign_status(run_dir: Any) -> dict[str, Any]:
         if not any(f"verification/{f.name}" in d for ds in damage.values() for d in ds):
             best = better(best, VerificationRecord.from_dict(read_json(f, "run_dir")))
     rec = path / "recommended.toml"
+    stages = manifest.get("stages", {})
+    budget = (stages.get("finish", {}).get("info") or {}).get("budget")
+    if budget is None:   # still running (or interrupted): what the folder holds so far
+        from .campaign_budget import spent
+        used = spent(path, stages.get("baseline", {}).get("status") == "done")
+        budget = {"full_model_evaluations": spec.budget.full_model_evaluations, "spent": used,
+                  "left": spec.budget.full_model_evaluations - used, "stopped": None}
     problems = [f"{d} (stage {k})" for k, ds in damage.items() for d in ds]
     return {"name": spec.name, "run_dir": str(path), "state": state,
             "problems": problems, "recover": recover_hint(path, manifest) if problems else
@@ -72,7 +79,8 @@ def campaign_status(run_dir: Any) -> dict[str, Any]:
             "best_verified": None if best is None else {"objective": best.objective, "round": best.round,
                                                         "params": dict(best.params), "label": best.row.label,
                                                         "file": str(rec) if rec.exists() else None},
-            "storage": shown_storage(spec.storage, path), "current_search": manifest.get("current_search")}
+            "storage": shown_storage(spec.storage, path), "current_search": manifest.get("current_search"),
+            "budget": budget}
 
 
 def join_worker(run_dir: Any, storage: str | None = None, study: str | None = None,

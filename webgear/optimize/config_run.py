@@ -13,14 +13,18 @@ from urllib.parse import urlsplit
 from webgear.physics.errors import InputError
 
 from .config_read import Reader, near
-from .specs import EXECUTOR_KINDS, SAMPLERS, STORAGE_KINDS, Budget, ExecutorSpec, SamplerSpec, StorageSpec, \
+from .specs import EXECUTOR_KINDS, FLAGGED, SAMPLERS, SEARCH_MODELS, STORAGE_KINDS, Budget, ExecutorSpec, SamplerSpec, StorageSpec, \
     VerificationSpec
 
 # fields that count things (rounds may be 0: no active learning, no refinement)
-_COUNTS = {"dataset_points": 1, "active_rounds": 0, "active_batch": 1, "trials": 1, "batch_size": 1, "top_k": 1,
-           "refine_rounds": 0, "refine_points": 1, "rank_pool": 0}
+_COUNTS = {"full_model_evaluations": 1, "dataset_points": 0, "active_rounds": 0, "active_batch": 1, "trials": 1,
+           "balance_trials": 1, "batch_size": 1, "top_k": 1, "refine_rounds": 0, "refine_points": 0, "rank_pool": 0}
+_CHOICES = {"search_model": SEARCH_MODELS, "flagged": FLAGGED}
 _FULL_POINT = "a full-model point costs about 2.5 s on one core"
 _MAXIMA = {
+    "full_model_evaluations": (65_536, f"{_FULL_POINT}: 65,536 points take about 45 h on one core"),
+    "balance_trials": (100_000, "each trial solves the harmonic balance at every band point (about 40 ms a design on "
+                                "one core with its model's build): 100,000 trials take hours a round"),
     "dataset_points": (65_536, f"{_FULL_POINT}: 65,536 points take about 45 h on one core"),
     "active_batch": (65_536, f"{_FULL_POINT}: 65,536 points take about 45 h on one core"),
     "refine_points": (65_536, f"{_FULL_POINT}: 65,536 points take about 45 h on one core"),
@@ -34,8 +38,8 @@ _MAXIMA = {
 }
 """Upper bounds of the budget's counts, from what a round costs on this kind of machine, so a
 campaign that could not finish is refused when the file is read, not after hours."""
-QUICK = {"dataset_points": 48, "active_rounds": 0, "trials": 256, "batch_size": 64, "top_k": 2,
-         "refine_rounds": 0, "refine_points": 16}
+QUICK = {"full_model_evaluations": 72, "dataset_points": 48, "active_rounds": 0, "trials": 256, "balance_trials": 96,
+         "batch_size": 32, "top_k": 2, "refine_rounds": 0, "refine_points": 12}
 """What ``--quick`` changes when a file has no ``[budget.quick]``: a campaign from the shipped
 surrogate in about a minute on 2 cores (the baseline and 2 candidates verified on the full model,
 no refinement; 54 s measured), from scratch 48 full-model points more."""
@@ -65,6 +69,8 @@ def read_budget(t: Mapping[str, Any], R: Reader, path: str = "budget", base: Bud
             if x is not None and k in _MAXIMA and x > _MAXIMA[k][0]:
                 R.add(f"{path}.{k}", x, f"must be <= {_MAXIMA[k][0]:,} ({_MAXIMA[k][1]})")
                 x = None
+        elif k in _CHOICES:
+            x = R.choice(v, f"{path}.{k}", _CHOICES[k])
         elif k == "trust_radius":
             x = R.number(v, f"{path}.{k}", "-", gt=0.0, le=1.0, hint="a half-width in unit-cube coordinates")
         else:

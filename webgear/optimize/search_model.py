@@ -276,7 +276,7 @@ class BalanceSearchModel:
         for j, name in enumerate(self.outputs_):
             if not rows.size:
                 break
-            mu, sd = self.gps_[name].predict(F[rows], return_std=True)
+            mu, sd = _predict(self.gps_[name], F[rows])
             sd = sd * np.where(trusted[rows], self.scale_[name]["trusted"], self.scale_[name]["flagged"])
             if name in RESIDUAL:
                 m, s = H[rows, HB_COLUMNS.index(RESIDUAL[name])] + mu, sd
@@ -312,16 +312,26 @@ def _fit_gp(X: np.ndarray, y: np.ndarray, seed: int, kernel: Any = None, restart
     import warnings
 
     from sklearn.exceptions import ConvergenceWarning
+    from threadpoolctl import threadpool_limits
     from sklearn.gaussian_process import GaussianProcessRegressor
     from sklearn.gaussian_process.kernels import ConstantKernel, Matern, WhiteKernel
     if kernel is None:
         kernel = ConstantKernel(1.0, (1e-3, 1e3)) * Matern(np.ones(X.shape[1]), (1e-2, 1e2), nu=2.5) \
             + WhiteKernel(1e-2, (1e-3, 1e1))
     gp = GaussianProcessRegressor(kernel, normalize_y=True, n_restarts_optimizer=restarts, random_state=seed)
-    with warnings.catch_warnings():
+    # one BLAS thread: the factorisations are small, and threads spinning on a shared machine (or
+    # beside the balance's workers) made a refit 3x slower (measured)
+    with warnings.catch_warnings(), threadpool_limits(1):
         warnings.simplefilter("ignore", ConvergenceWarning)   # a length scale at its bound: kept there
         gp.fit(X, y)
     return gp
+
+
+def _predict(gp: Any, X: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """A GP's mean and std at ``X``, on one BLAS thread (as ``_fit_gp``)."""
+    from threadpoolctl import threadpool_limits
+    with threadpool_limits(1):
+        return gp.predict(X, return_std=True)
 
 
 def _cv_z(gp: Any, X: np.ndarray, y: np.ndarray, groups: np.ndarray, seed: int) -> np.ndarray:
@@ -338,7 +348,7 @@ def _cv_z(gp: Any, X: np.ndarray, y: np.ndarray, groups: np.ndarray, seed: int) 
         if not te.any() or te.all():
             continue
         m = _fit_gp(X[~te], y[~te], seed, gp.kernel_, restarts=0)
-        mu, sd = m.predict(X[te], return_std=True)
+        mu, sd = _predict(m, X[te])
         z[te] = (y[te] - mu) / np.maximum(sd, 1e-300)
     return z
 

@@ -44,7 +44,7 @@ def distance(problem: Any, a: Mapping[str, Any], b: Mapping[str, Any]) -> float:
 
 
 def select_candidates(study_or_table: optuna.Study | Sequence[Mapping[str, Any]], problem: Any, k: int,
-                      min_distance: float) -> list[dict[str, Any]]:
+                      min_distance: float, avoid: Sequence[Mapping[str, Any]] = ()) -> list[dict[str, Any]]:
     """The params of the top-``k`` distinct feasible trials, best first (module docstring).
 
     Parameters
@@ -58,6 +58,8 @@ def select_candidates(study_or_table: optuna.Study | Sequence[Mapping[str, Any]]
         How many (fewer when fewer distinct feasible trials exist).
     min_distance : float
         Least distance between two chosen candidates (unit-cube units).
+    avoid : list of dict
+        Designs already verified: a trial closer than ``min_distance`` to one is not chosen.
     """
     rows = table_of(study_or_table) if isinstance(study_or_table, optuna.Study) else list(study_or_table)
     rows = [r for r in rows if r["feasible"]]
@@ -70,7 +72,7 @@ def select_candidates(study_or_table: optuna.Study | Sequence[Mapping[str, Any]]
         if len(chosen) >= k:
             break
         p = dict(rows[i]["params"])
-        if all(distance(problem, p, c) >= min_distance for c in chosen):
+        if all(distance(problem, p, c) >= min_distance for c in [*chosen, *avoid]):
             chosen.append(p)
     return chosen
 

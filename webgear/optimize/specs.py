@@ -20,6 +20,8 @@ envelope: the worst over the operating envelope (speed x power) and the bands.""
 
 SAMPLERS = ("tpe", "gp", "nsga2", "cmaes", "random")
 STORAGE_KINDS = ("journal", "rdb")
+SEARCH_MODELS = ("balance", "network")
+FLAGGED = ("correction", "full")
 EXECUTOR_KINDS = ("serial", "process", "dask")
 
 
@@ -105,21 +107,29 @@ class SearchSpec:
 
 @dataclass(frozen=True)
 class Budget:
-    """How much a campaign spends: its full-model points (dataset, active learning, refinement), the
-    surrogate trials per round, the candidates verified, and when the rounds stop."""
-    dataset_points: int = 512        # from-scratch dataset size (full-model points)
+    """How much a campaign spends: ``full_model_evaluations`` in all (every band point of every
+    full-model run counted: the baseline, the dataset, the trust-region points and the verified
+    candidates), what its parts take of it, the surrogate trials per round, and when the rounds stop
+    (``webgear.optimize.campaign_budget``)."""
+    full_model_evaluations: int = 300  # the whole campaign's full-model runs (each design at each band point)
+    search_model: str = "balance"    # without a shipped surrogate: "balance" (the harmonic balance + a learned
+                                     # correction) or "network" (a response surrogate trained on the campaign's data)
+    flagged: str = "correction"      # balance: designs a spline stop reaches, predicted by the "correction" (its
+                                     # larger std) or left to the "full" model (no prediction in the search)
+    dataset_points: int = 0          # from-scratch dataset size (full-model points); 0: derived from the budget
     active_rounds: int = 0
     active_batch: int = 64
-    trials: int = 1000               # surrogate trials per search round
+    trials: int = 1000               # surrogate trials per search round (a network: shipped or trained)
+    balance_trials: int = 256        # search trials per round on the balance (a few ms of balance per band point)
     batch_size: int = 64             # trials asked and evaluated together
     top_k: int = 5                   # candidates verified per round
     rank_pool: int = 0               # 0: off; N > top_k: the N best distinct candidates re-ranked on the
-                                     # shipped harmonic tier of the response surrogate, its top_k verified
+                                     # harmonic tier (the shipped one, or the campaign's own balance), its top_k verified
     min_distance: float = 0.05       # distinct candidates: this far apart in the unit cube (Euclidean)
-    refine_rounds: int = 2
-    refine_points: int = 64          # new full-model points per refinement round, in the trust region
-    trust_radius: float = 0.15       # half-width of the trust region, unit-cube coordinates
-    tolerance: float = 5e-4          # stop when the verified best improves by less (objective units)
+    refine_rounds: int = 8           # at most this many rounds after the first (the budget usually ends them)
+    refine_points: int = 24          # new full-model points per round after the first, in the trust region
+    trust_radius: float = 0.15       # half-width of the first trust region, unit-cube coordinates
+    tolerance: float = 5e-4          # a round succeeds when the verified best improves by this much (objective units)
 
 
 @dataclass(frozen=True)

@@ -254,20 +254,24 @@ def better(best: Incumbent | None, table: VerificationRecord) -> Incumbent | Non
 @dataclass(frozen=True)
 class RecommendationRecord:
     """The end of a campaign: its ``status`` ("complete" or "no feasible design"), the design
-    file (``recommended``, None without one) and the summary (summary.json's content)."""
+    file (``recommended``, None without one), the summary (summary.json's content) and the budget
+    (evaluations given, spent and left, the rounds, why they stopped; None in a run folder written
+    before campaigns kept it)."""
 
     status: str
     recommended: str | None
     summary: Mapping[str, Any] = field(default_factory=dict)
+    budget: Mapping[str, Any] | None = None
 
     def to_dict(self) -> Json:
         """The record's JSON form (what its file in the run folder holds)."""
-        return {"status": self.status, "recommended": self.recommended, "summary": dict(self.summary)}
+        out = {"status": self.status, "recommended": self.recommended, "summary": dict(self.summary)}
+        return out if self.budget is None else {**out, "budget": dict(self.budget)}
 
     @classmethod
     def from_dict(cls, d: Mapping[str, Any]) -> RecommendationRecord:
         """The record read back from its ``to_dict`` form."""
-        return cls(str(d["status"]), d.get("recommended"), dict(d.get("summary") or {}))
+        return cls(str(d["status"]), d.get("recommended"), dict(d.get("summary") or {}), d.get("budget"))
 
     @classmethod
     def load(cls, run_dir: Folder) -> RecommendationRecord:
@@ -276,4 +280,5 @@ class RecommendationRecord:
 
     def info(self) -> Json:
         """The finish stage's manifest info."""
-        return {"status": self.status, "recommended": self.recommended}
+        out = {"status": self.status, "recommended": self.recommended}
+        return out if self.budget is None else {**out, "budget": dict(self.budget)}

@@ -1,0 +1,170 @@
+"""The rounds of a campaign that searches on its own harmonic balance (``[budget] search_model =
+"balance"``, no shipped surrogate): the search model's stages and the budget loop.
+
+* ``surrogate``: the first dataset (``campaign_budget.dataset_designs``: Sobol' candidates of the
+  search that can be built -- the exact ring checks, no full-model run spent on a ring that does
+  not fit -- at every band point) and the balance's correction fit on it
+  (``webgear.optimize.search_model``);
+* round 0: the search on the balance over the whole search region, its ``top_k`` distinct
+  feasible candidates verified;
+* round r >= 1: a trust region around the verified incumbent (``campaign_budget.TrustRegion``:
+  doubled after a round that improved the verified best by ``tolerance``, halved after one that
+  did not), ``refine_points`` new full-model points in it (``data-rR``), the correction refit on
+  every full-model point so far (``train-rR``: the datasets and every verified row), the search in
+  the region and its best candidates verified -- none within ``min_distance`` of a design verified
+  before.
+
+The rounds go on after a verification that agrees (more candidates, a moved or shrunk region, a
+refit correction) until the budget is spent, the region has converged, or ``refine_rounds`` is
+reached (``campaign_budget.stop_reason``). Every stage is recorded in the manifest and read back on
+``--resume``; the correction is refit from the points its stage records (the same points, the same
+seed: the same model), so a resumed run follows the same rounds.
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING, Any
+
+from . import campaign_budget as cb
+
+if TYPE_CHECKING:
+    from .search_model import BalanceSearchModel
+    from .stage_records import Incumbent
+
+
+def buildable_sample(problem: Any, n: int, seed: int) -> list[dict[str, Any]]:
+    """``n`` Sobol' candidates of ``problem`` whose ring can be built (the exact checks), in Sobol' order;
+    fewer when fewer of 16 n can be."""
+    from .data import sample_params
+    from .evaluation import exact_of
+    cands = sample_params(problem, 16 * n, seed)
+    _, ok, _ = exact_of(problem, cands)
+    return [c for c, good in zip(cands, ok) if good][:n] or cands[:n]
+
+
+def frames_of(folder: Any, datasets: list[str], verified: list[str]) -> Any:
+    """The full-model points of the datasets ``data/NAME`` and the verified rows of the tags ``verified``,
+    as one frame."""
+    import pandas as pd
+
+    from webgear.physics.datagen.store import load_dataset
+    from webgear.physics.fileio import read_parquet
+    out = [load_dataset(folder.file(f"data/{d}"))[0] for d in datasets]
+    ver = folder.file("verified_points.parquet")
+    if verified and ver.exists():
+        df = read_parquet(ver, "--out", "delete it and run the campaign again with --resume")
+        out.append(df[df["source"].isin([f"verification {t}" for t in verified])])
+    return pd.concat(out, ignore_index=True)
+
+
+def fit_model(runner: Any, datasets: list[str], verified: list[str]) -> BalanceSearchModel:
+    """The campaign's search model fit on the points of ``datasets`` and ``verified`` (``frames_of``)."""
+    from webgear.physics.datagen.store import load_dataset
+
+    from .search_model import BalanceSearchModel, needed_outputs
+    _, manifest = load_dataset(runner.folder.file(f"data/{datasets[0]}"))
+    b = runner.spec.budget
+    model = BalanceSearchModel(runner.space_spec.space, runner.base, manifest["evaluator"]["settings"],
+                               needed_outputs(runner.spec), flagged=b.flagged, seed=runner.spec.seed,
+                               workers=_workers(runner.spec.executor))
+    previous = runner._own
+    if previous is not None:
+        model._cache, model._pool = previous._cache, previous._pool   # a design's balance is solved once a run
+        previous._pool = None
+    return model.fit(frames_of(runner.folder, datasets, verified), previous)
+
+
+def _workers(executor: Any) -> int:
+    """The balance's processes: the executor's workers (every core by default), 1 for a serial one."""
+    import os
+    if executor.kind == "serial":
+        return 1
+    return int(executor.workers or len(os.sched_getaffinity(0)))
+
+
+def surrogate_stage(runner: Any, why: str) -> BalanceSearchModel:
+    """Stage 1 with the balance, run or read back: the first dataset and the correction fit on it."""
+    from .problem import SearchProblem
+    from .stage_records import SurrogateRecord
+    if runner.folder.done("surrogate"):
+        runner._own = fit_model(runner, ["initial"], [])
+        return runner._own
+    runner._begin("surrogate")
+    problem = SearchProblem.from_spec(runner.spec, runner.space_spec.space, runner.base)
+    n_cand = cb.dataset_designs(runner.spec.budget, len(problem.scenarios), "balance")
+    frame = runner.generate("initial", problem, buildable_sample(problem, n_cand, runner.seed_of("initial")))
+    model = runner._own = fit_model(runner, ["initial"], [])
+    runner._end(SurrogateRecord("balance", why, model.quality_, None, len(frame), n_cand).to_dict())
+    return model
+
+
+def refine(runner: Any, r: int, spec_r: Any, n_designs: int, verified: list[str]) -> BalanceSearchModel:
+    """Round ``r``'s trust-region points (``data-rR``, ``n_designs`` designs at every band point) and the
+    correction refit on every point so far (``train-rR``), each run or read back."""
+    from .campaign_parts import search_of
+    from .problem import SearchProblem
+    if runner._begin(f"data-r{r}"):
+        problem = SearchProblem.from_spec(spec_r, runner.space_spec.space, runner.base)
+        frame = runner.generate(f"refine-{r}", problem, buildable_sample(problem, n_designs,
+                                                                         runner.seed_of("refine", r))) \
+            if n_designs else None
+        runner._end({"points": 0 if frame is None else len(frame), "search": search_of(spec_r)})
+    datasets = [d for d in ["initial"] + [f"refine-{q}" for q in range(1, r + 1)]
+                if runner.folder.file(f"data/{d}/manifest.json").exists()]
+    if runner.folder.done(f"train-r{r}"):
+        info = runner.folder.info(f"train-r{r}")
+        runner._own = fit_model(runner, list(info["datasets"]), list(info["verified"]))
+        return runner._own
+    runner._begin(f"train-r{r}")
+    model = runner._own = fit_model(runner, datasets, verified)
+    runner._end({"datasets": datasets, "verified": verified, "quality": model.quality_})
+    return model
+
+
+def run_rounds(runner: Any, problem: Any, model: BalanceSearchModel) -> tuple[Incumbent | None, list, dict]:
+    """The budget loop (module docstring): the best verified design, the rounds' notes and the budget's
+    record (evaluations, spent, left, why it stopped)."""
+    from .campaign_stages import RoundContext, round_stages
+    from .data import trust_region
+    from .problem import SearchProblem
+    from .stage_records import better
+    b = runner.spec.budget
+    S = len(problem.scenarios)
+    region = cb.TrustRegion(b.trust_radius, b.trust_radius)
+    best: Incumbent | None = None
+    notes: list[dict[str, Any]] = []
+    verified = ["baseline"]
+    r, k = 0, min(b.top_k, max(1, (b.full_model_evaluations - cb.spent(runner.folder.path, True)) // S))
+    spec_r = runner.spec
+    while True:
+        runner.round_top_k = k
+        table = [runner.run_or_load(st, RoundContext(r, problem, model)) for st in round_stages(r)][-1]
+        verified.append(f"r{r}")
+        prev = best
+        best = better(best, table)
+        improved = best is not None and (prev is None or prev.objective - best.objective >= b.tolerance)
+        if r > 0:
+            region.update(improved)
+        # what the round had spent when it was done (a resumed run decides as the first did)
+        used = runner.folder.info(f"verify-r{r}").get("spent")
+        left = b.full_model_evaluations - (cb.spent(runner.folder.path, True) if used is None else int(used))
+        note = {"round": r, "candidates": len(table.candidates), "improved": bool(improved),
+                "radius": region.radius if r > 0 else None, "left": left}
+        why = cb.stop_reason(b, r, left, S, region)
+        pts, k = cb.round_plan(b, left, S)
+        if why is None and k < 1:
+            why = f"budget spent ({left} evaluations left, one design costs {S})"
+        if why is not None:
+            notes.append({**note, "stopped": why})
+            break
+        notes.append(note)
+        centre = dict(best.params) if best is not None else dict(table.candidates[0].params)
+        r += 1
+        spec_r = trust_region(runner.spec, SearchProblem.from_spec(runner.spec, runner.space_spec.space, runner.base),
+                              centre, region.radius)
+        model = refine(runner, r, spec_r, pts, list(verified))
+        problem = SearchProblem.from_spec(spec_r, runner.space_spec.space, runner.base)
+    used = cb.spent(runner.folder.path, True)
+    record = {"full_model_evaluations": b.full_model_evaluations, "spent": used,
+              "left": b.full_model_evaluations - used, "rounds": r + 1, "stopped": notes[-1]["stopped"]}
+    return best, notes, record
