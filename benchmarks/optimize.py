@@ -12,8 +12,10 @@ evaluations -- every band point of every design counts, and for the campaign als
 data, its refinement data, the baseline verification and the bearing-effect measurement -- compare
 the verified best feasible objective of
 
-- the surrogate-assisted campaign from scratch (``run_campaign(..., from_scratch=True)``: its
-  own dataset, a trained surrogate, the search, verification, one refinement round);
+- the campaign from scratch (``run_campaign(..., from_scratch=True)`` with ``[budget]
+  full_model_evaluations`` the budget: its own dataset, its search model -- the file's
+  ``search_model``, by default its own harmonic balance with a learned correction -- the search,
+  verification and trust-region rounds until the budget is spent);
 - optuna TPE (multivariate, constrained) directly on the full model, trials in batches of
   ``--workers`` evaluated in parallel;
 - optuna GPSampler (constrained) directly on the full model, the same way;
@@ -76,20 +78,25 @@ def scenarios_of(spec: Any) -> int:
 
 
 def campaign_spec(base_spec: Any, seed: int, budget: int) -> Any:
-    """The campaign ``base_spec`` with budgets that spend ``budget`` full-model evaluations in all."""
-    spec = base_spec
-    s = scenarios_of(spec)
-    top_k = 3
-    fixed = 2 * s + 2                      # baseline + best material at every band point, bearing effect
-    refine = s * max(2, round(0.2 * budget / s))
-    verify = 2 * top_k * s                 # two rounds
-    dataset = budget - fixed - verify - refine
-    # 500 surrogate trials a round (the default campaign's 2000 cost 4 min of TPE sampling each: the
-    # benchmark's six campaigns would spend most of the hour in the sampler, not the full model)
-    b = dataclasses.replace(spec.budget, dataset_points=dataset, top_k=top_k, refine_rounds=1, refine_points=refine,
-                            trials=500)
-    return dataclasses.replace(spec, seed=seed, budget=b,
-                               verification=dataclasses.replace(spec.verification, bearing="surrogate"))
+    """The campaign ``base_spec`` given ``budget`` full-model evaluations in all (``[budget]
+    full_model_evaluations``: the campaign derives its parts from it and spends it, as a user's run
+    does); its other budget fields are the file's."""
+    b = dataclasses.replace(base_spec.budget, full_model_evaluations=budget)
+    return dataclasses.replace(base_spec, seed=seed, budget=b,
+                               verification=dataclasses.replace(base_spec.verification, bearing="surrogate"))
+
+
+def too_small(spec: Any, budget: int) -> bool:
+    """Whether the campaign refuses ``budget`` (its baseline, first dataset and first verification
+    exceed it: ``webgear.optimize.campaign_budget.check``)."""
+    from webgear.optimize.campaign_budget import check
+    from webgear.physics.errors import InputError
+    b = campaign_spec(spec, 0, budget).budget
+    try:
+        check(b, scenarios_of(spec), True, True, b.search_model)
+    except InputError:
+        return True
+    return False
 
 
 def run_campaign_once(base_spec: Any, seed: int, budget: int, workers: int) -> dict[str, Any]:
@@ -222,10 +229,10 @@ def main() -> None:
     budgets = [int(b) for b in args.budgets.split(",")]
     methods = args.methods.split(",")
     # the campaign's first dataset gets what the fixed costs leave; a surrogate needs 16 points
-    small = [b for b in budgets if "campaign" in methods and campaign_spec(spec, 0, b).budget.dataset_points < 16]
+    small = [b for b in budgets if "campaign" in methods and too_small(spec, b)]
     if small:
-        ap.error(f"--budgets {','.join(map(str, small))}: leaves the campaign fewer than 16 full-model points to "
-                 f"train on (its baseline, verification and refinement take the rest); give a larger budget")
+        ap.error(f"--budgets {','.join(map(str, small))}: less than the campaign's baseline, first dataset and "
+                 f"first verification take (budget.full_model_evaluations); give a larger budget")
     t_all = time.perf_counter()
     runs: list[dict[str, Any]] = []
     load0 = os.getloadavg()

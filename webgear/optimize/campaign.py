@@ -5,8 +5,8 @@ Stages (each recorded in the run folder's manifest, resumed where it stopped; se
 
 1. ``surrogate``: the shipped response surrogate when the campaign's space and base design are
    the ones it was trained on (and not ``from_scratch``); else the campaign's own full-model
-   points (``webgear.optimize.data``: Sobol' candidates of the search at every band point) and a
-   surrogate trained on them.
+   points and on them its own harmonic balance's correction (``campaign_rounds``, the default
+   ``budget.search_model``) or a network trained on them.
 2. ``baseline``: the base design and the best catalogue material at the base geometry, verified
    with the full model (Reynolds bearings) at every scenario; the learned bearing's own effect
    on the responses, measured once at the base design.
@@ -15,11 +15,11 @@ Stages (each recorded in the run folder's manifest, resumed where it stopped; se
 4. ``verify-rK``: the top-k distinct feasible candidates verified with the full model
    (``webgear.optimize.verify``); the verified values are written back into the study (a study user
    attribute per trial) and into a second study ``NAME-verified``, and added to the data.
-5. ``data-rK`` / ``train-rK`` (refinement): where verification disagreed with the prediction
-   beyond its uncertainty (plus the learned bearing's effect) or a verified candidate was
-   infeasible, new full-model points in a trust region around the incumbent, a surrogate trained
-   on all the campaign's points, and another search in that region -- until the verified best
-   improves by less than ``budget.tolerance`` or the rounds run out.
+5. ``data-rK`` / ``train-rK``: on the balance, every round until the full-model budget is spent
+   or the trust region converges (``campaign_rounds``, ``campaign_budget``); on a network, where
+   verification disagreed (or a candidate was infeasible), trust-region points and a network
+   trained on all the campaign's points -- until the verified best improves by less than
+   ``budget.tolerance``, the rounds run out or the budget cannot pay a round.
 6. ``finish``: the best verified feasible design as ``recommended.toml`` (with the base design's
    nominal errors) and ``summary.json``.
 
@@ -43,7 +43,6 @@ from typing import TYPE_CHECKING, Any
 
 from webgear.physics.datagen.store import write_json_atomic as write_json
 from webgear.physics.errors import InputError, Problem
-from webgear.physics.fileio import read_json
 
 from .campaign_parts import (EpochBar, TrialBar, best_trial, complete_trials, feasible_mask, quality_head, search_of,
                              settings_note, shown_storage, space_spec_of, verification_table, warn_missed_targets)
@@ -405,8 +404,9 @@ class Runner:
         is_constrained = constrained(self.spec.constraints)
         self.folder.manifest["current_search"] = {"round": r, "study": name, "storage": shown_storage(self.spec.storage,
                                                                                               self.folder.path),
-                                                  "surrogate": self.folder.info("surrogate").get("file")
-                                                  if r == 0 else f"surrogate-r{r}.pt",
+                                                  "surrogate": "balance" if self._own is not None else
+                                                  self.folder.info("surrogate").get("file") if r == 0 else
+                                                  f"surrogate-r{r}.pt",
                                                   "search": search_of(problem.spec), "budget": n_trials}
         self.folder.save()
         bar = TrialBar(self.progress, n_trials, f"search r{r}")
@@ -504,13 +504,16 @@ class Runner:
         b = self.spec.budget
         k = self.round_top_k or b.top_k
         ranking = None
-        avoid = self.verified_params(r) if self._own is not None else []   # the budget loop verifies new designs
+        from .campaign_rounds import no_candidates, verified_before
+        avoid = verified_before(self.folder, r) if self._own is not None else []   # the loop verifies new designs
         if b.rank_pool:
             pool = select_candidates(study, problem, max(b.rank_pool, k + 1), b.min_distance, avoid)
             from .rank import rank_candidates
             cands, ranking = rank_candidates(problem, surrogate, self.harmonic_tier(), pool, k, self.progress)
         else:
             cands = select_candidates(study, problem, k, b.min_distance, avoid)
+        if not cands:   # every feasible trial lies near a design verified before: nothing new to verify
+            return no_candidates(self, r, path)
         table = self.verify_candidates(f"r{r}", problem, surrogate, cands, r, study)
         if ranking is not None:
             from dataclasses import replace
@@ -536,16 +539,6 @@ class Runner:
                                          f"needs the shipped harmonic tier: {why} (set it to 0)"))
             self._harmonic = h
         return self._harmonic
-
-    def verified_params(self, r: int) -> list[dict[str, Any]]:
-        """The designs verified before round ``r`` (the baseline's and every earlier round's)."""
-        from .stage_records import VerificationRecord
-        base = BaselineRecord.from_dict(self.folder.info("baseline"))
-        out = [dict(c.params) for c in (base.baseline, base.best_material) if c is not None]
-        for q in range(r):
-            f = self.folder.file(f"verification/r{q}.json")
-            out += [dict(c.params) for c in VerificationRecord.from_dict(read_json(f, "--out")).candidates]
-        return out
 
     def write_back(self, study: Study, table: VerificationRecord) -> None:
         """Verified values into the search study and the campaign's study ``NAME-verified``

@@ -21,7 +21,9 @@ least one design at every band point, and stop early only for ``refine_rounds`` 
 evidence of convergence: the trust region (``TrustRegion``, as TuRBO: Eriksson et al. 2019)
 doubles its half-width after a round whose verified best improved by at least ``tolerance`` and
 halves it after one that did not; when it has shrunk below ``trust_radius / 8`` -- three rounds in
-a row without improvement -- the campaign has converged on its incumbent and stops.
+a row without improvement -- the campaign has converged on its incumbent and stops. It stops too
+when a round's search offers no feasible design farther than ``min_distance`` from every design
+verified before (``campaign_rounds``).
 """
 
 from __future__ import annotations

@@ -23,6 +23,7 @@ seed: the same model), so a resumed run follows the same rounds.
 
 from __future__ import annotations
 
+from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from . import campaign_budget as cb
@@ -42,36 +43,60 @@ def buildable_sample(problem: Any, n: int, seed: int) -> list[dict[str, Any]]:
     return [c for c, good in zip(cands, ok) if good][:n] or cands[:n]
 
 
-def frames_of(folder: Any, datasets: list[str], verified: list[str]) -> Any:
-    """The full-model points of the datasets ``data/NAME`` and the verified rows of the tags ``verified``,
-    as one frame."""
+def frames_of(path: Any, datasets: list[str], verified: list[str]) -> Any:
+    """The full-model points of the run folder ``path``'s datasets ``data/NAME`` and its verified rows of
+    the tags ``verified``, as one frame."""
     import pandas as pd
 
     from webgear.physics.datagen.store import load_dataset
     from webgear.physics.fileio import read_parquet
-    out = [load_dataset(folder.file(f"data/{d}"))[0] for d in datasets]
-    ver = folder.file("verified_points.parquet")
+    out = [load_dataset(Path(path) / "data" / d)[0] for d in datasets]
+    ver = Path(path) / "verified_points.parquet"
     if verified and ver.exists():
         df = read_parquet(ver, "--out", "delete it and run the campaign again with --resume")
         out.append(df[df["source"].isin([f"verification {t}" for t in verified])])
     return pd.concat(out, ignore_index=True)
 
 
-def fit_model(runner: Any, datasets: list[str], verified: list[str]) -> BalanceSearchModel:
-    """The campaign's search model fit on the points of ``datasets`` and ``verified`` (``frames_of``)."""
+def new_model(path: Any, spec: Any, space: Any, base: Any, datasets: list[str]) -> BalanceSearchModel:
+    """The campaign ``spec``'s search model over ``space`` and ``base`` at the settings of the run folder
+    ``path``'s first dataset, not fitted."""
     from webgear.physics.datagen.store import load_dataset
 
     from .search_model import BalanceSearchModel, needed_outputs
-    _, manifest = load_dataset(runner.folder.file(f"data/{datasets[0]}"))
-    b = runner.spec.budget
-    model = BalanceSearchModel(runner.space_spec.space, runner.base, manifest["evaluator"]["settings"],
-                               needed_outputs(runner.spec), flagged=b.flagged, seed=runner.spec.seed,
-                               workers=_workers(runner.spec.executor))
+    _, manifest = load_dataset(Path(path) / "data" / datasets[0])
+    return BalanceSearchModel(space, base, manifest["evaluator"]["settings"], needed_outputs(spec),
+                              flagged=spec.budget.flagged, seed=spec.seed, workers=_workers(spec.executor))
+
+
+def fit_model(runner: Any, datasets: list[str], verified: list[str]) -> BalanceSearchModel:
+    """The campaign's search model fit on the points of ``datasets`` and ``verified`` (``frames_of``)."""
+    model = new_model(runner.folder.path, runner.spec, runner.space_spec.space, runner.base, datasets)
     previous = runner._own
     if previous is not None:
-        model._cache, model._pool = previous._cache, previous._pool   # a design's balance is solved once a run
-        previous._pool = None
-    return model.fit(frames_of(runner.folder, datasets, verified), previous)
+        model.take_balance(previous)   # a design's balance is solved once a run
+    return model.fit(frames_of(runner.folder.path, datasets, verified), previous)
+
+
+def model_of_folder(path: Any, manifest: dict[str, Any], spec: Any) -> BalanceSearchModel:
+    """The search model of a finished or interrupted run folder's last round (``webgear report campaign``):
+    the chain of fits its stages record, each from the one before (as the run made them)."""
+    from webgear.physics.design import load_design
+
+    from .campaign_parts import space_spec_of
+    base = load_design(spec.base_design)
+    space = space_spec_of(spec, base).space
+    stages = manifest.get("stages", {})
+    fits = [(["initial"], [])] + [(list(v["info"]["datasets"]), list(v["info"]["verified"]))
+                                  for k, v in sorted(((k, v) for k, v in stages.items() if k.startswith("train-r")
+                                                      and v.get("status") == "done"), key=lambda kv: int(kv[0][7:]))]
+    model = None
+    for datasets, verified in fits:
+        m = new_model(path, spec, space, base, datasets)
+        if model is not None:
+            m.take_balance(model)
+        model = m.fit(frames_of(path, datasets, verified), model)
+    return model
 
 
 def _workers(executor: Any) -> int:
@@ -121,6 +146,32 @@ def refine(runner: Any, r: int, spec_r: Any, n_designs: int, verified: list[str]
     return model
 
 
+def verified_before(folder: Any, r: int) -> list[dict[str, Any]]:
+    """The designs verified before round ``r`` (the baseline's and every earlier round's)."""
+    from webgear.physics.fileio import read_json
+
+    from .stage_records import BaselineRecord, VerificationRecord
+    base = BaselineRecord.from_dict(folder.info("baseline"))
+    out = [dict(c.params) for c in (base.baseline, base.best_material) if c is not None]
+    for q in range(r):
+        rec = VerificationRecord.from_dict(read_json(folder.file(f"verification/r{q}.json"), "--out"))
+        out += [dict(c.params) for c in rec.candidates]
+    return out
+
+
+def no_candidates(runner: Any, r: int, path: Any) -> Any:
+    """Round ``r``'s verification when the search offers no design it has not verified: an empty record
+    (``verification/rR.json``), nothing run."""
+    from webgear.physics.datagen.store import write_json_atomic
+
+    from .stage_records import VerificationRecord
+    table = VerificationRecord(r, runner.spec.verification.bearing, {}, 0.0, None, ())
+    write_json_atomic(path, table.to_dict())
+    runner._end({"candidates": 0, "disagree": 0, "verified_feasible": 0, "spent": cb.spent(runner.folder.path, True)},
+                files=(f"verification/r{r}.json",))
+    return table
+
+
 def run_rounds(runner: Any, problem: Any, model: BalanceSearchModel) -> tuple[Incumbent | None, list, dict]:
     """The budget loop (module docstring): the best verified design, the rounds' notes and the budget's
     record (evaluations, spent, left, why it stopped)."""
@@ -151,6 +202,9 @@ def run_rounds(runner: Any, problem: Any, model: BalanceSearchModel) -> tuple[In
         note = {"round": r, "candidates": len(table.candidates), "improved": bool(improved),
                 "radius": region.radius if r > 0 else None, "left": left}
         why = cb.stop_reason(b, r, left, S, region)
+        if not table.candidates:
+            why = ("no new candidate: every feasible design the round's search found (if any) lies within "
+                   "min_distance of one verified before")
         pts, k = cb.round_plan(b, left, S)
         if why is None and k < 1:
             why = f"budget spent ({left} evaluations left, one design costs {S})"

@@ -145,7 +145,8 @@ def _store(path: Path, manifest: dict[str, Any], stage: str, record: Any, t0: fl
 
 def _problem(path: Path, manifest: dict[str, Any], spec: CampaignSpec, ctx: dict[str, Any]) -> tuple[Any, Any]:
     """The SearchProblem of the last search (a refinement round's trust region included) and
-    the surrogate that served it (the shipped one or the folder's surrogate-rK.pt)."""
+    the surrogate that served it (the shipped one, the folder's surrogate-rK.pt, or the campaign's own
+    balance and correction)."""
     if "problem" not in ctx:
         from dataclasses import replace
 
@@ -156,7 +157,11 @@ def _problem(path: Path, manifest: dict[str, Any], spec: CampaignSpec, ctx: dict
         name = cur.get("surrogate")
         if name is None:
             name = (manifest.get("stages", {}).get("surrogate", {}).get("info") or {}).get("file")
-        surrogate = bundled_response() if name in (None, "shipped") else load_response(path / name)
+        if name == "balance":   # the campaign's own balance and correction, refit as the run did
+            from .campaign_rounds import model_of_folder
+            surrogate = model_of_folder(path, manifest, spec)
+        else:
+            surrogate = bundled_response() if name in (None, "shipped") else load_response(path / name)
         sr = cur.get("search")
         if sr:
             spec = replace(spec, search=replace(spec.search, bounds={k: tuple(v) for k, v in sr["bounds"].items()},

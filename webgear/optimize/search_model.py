@@ -148,7 +148,9 @@ class BalanceSearchModel:
         from webgear.physics.datagen.executors import LocalPoolExecutor, TaskLost
         from webgear.physics.errors import SolverError
         if self._pool is None:
+            import atexit
             self._pool = LocalPoolExecutor(self.workers).__enter__()
+            atexit.register(self.close)   # stopped at exit when no caller closed it (a report's model)
         parts = np.array_split(np.arange(len(rows)), min(self.workers, len(rows)))
         tasks = [(self.settings, [rows[i] for i in p], self.samples, self.parametric) for p in parts]
         out: dict[int, np.ndarray] = {}
@@ -158,6 +160,14 @@ class BalanceSearchModel:
                                   "with --resume")
             out[i] = part
         return np.vstack([out[i] for i in range(len(tasks))])
+
+    def take_balance(self, previous: "BalanceSearchModel") -> None:
+        """Take over ``previous``'s solved balances and its pool of workers (a refit of the same run)."""
+        self._cache = previous._cache
+        if previous._pool is not None:
+            import atexit
+            self._pool, previous._pool = previous._pool, None
+            atexit.register(self.close)
 
     def close(self) -> None:
         """Stop the model's pool of balance workers, if it started one."""

@@ -41,7 +41,9 @@ def coverage(unit_points: Mapping[str, np.ndarray], names: Sequence[str]) -> Fig
     1 = high bound; a categorical variable by level index), one colour per point set."""
     fig = Figure(figsize=(6.5, min(8.0, 0.9 + 0.32 * len(names))), constrained_layout=True)
     ax = fig.subplots()
-    colours = ("0.6", "tab:blue", "tab:red", "tab:green", "tab:purple")
+    palette = ("0.6", "tab:blue", "tab:red", "tab:green", "tab:purple", "tab:orange", "tab:brown", "tab:pink",
+               "tab:olive", "tab:cyan")
+    colours = [palette[i % len(palette)] for i in range(len(unit_points))]   # every point set, however many
     offsets = np.linspace(-0.25, 0.25, max(len(unit_points), 1))
     for (label, u), c, off in zip(unit_points.items(), colours, offsets):
         if len(u) == 0:
@@ -156,7 +158,10 @@ def verified_parity(rows: Sequence[Mapping[str, Any]], outputs: Sequence[str]) -
     against the full model with Reynolds bearings, one panel per output, one colour per source."""
     fig, axes = _grid(len(outputs))
     sources = sorted({str(r["source"]) for r in rows})
-    colours = dict(zip(sources, ("tab:gray", "tab:blue", "tab:red", "tab:green", "tab:purple", "tab:orange")))
+    # a campaign that spends its budget has many rounds: the palette repeats rather than running out
+    palette = ("tab:gray", "tab:blue", "tab:red", "tab:green", "tab:purple", "tab:orange", "tab:brown", "tab:pink",
+               "tab:olive", "tab:cyan")
+    colours = {src: palette[i % len(palette)] for i, src in enumerate(sources)}
     for ax, c in zip(axes, outputs):
         vs, ps = [], []
         for src in sources:
