@@ -83,3 +83,24 @@ def test_a_campaign_whose_parts_exceed_its_budget_is_refused_before_any_work(tmp
     with pytest.raises(InputError, match="budget.full_model_evaluations"):
         run_campaign(spec, out=tmp_path / "run", from_scratch=True, progress=False)
     assert not (tmp_path / "run").exists() or not any((tmp_path / "run").iterdir())
+
+
+def test_a_run_folder_from_before_the_budget_is_refused_on_resume_but_still_read(campaign_run, tmp_path):
+    """A run folder whose campaign.json has no budget.full_model_evaluations (written before campaigns
+    had one): --resume is refused in one line saying why; campaign status still reads it."""
+    import json
+    import shutil
+
+    from webgear.optimize.campaign import campaign_status, run_campaign
+    old = tmp_path / "old"
+    shutil.copytree(campaign_run.run_dir, old)
+    saved = json.loads((old / "campaign.json").read_text())
+    for k in ("full_model_evaluations", "search_model", "flagged", "balance_trials"):
+        del saved["spec"]["budget"][k]
+    (old / "campaign.json").write_text(json.dumps(saved))
+    m = json.loads((old / "manifest.json").read_text())
+    m["campaign_digest"] = "0" * 16          # its digest was of the older spec
+    (old / "manifest.json").write_text(json.dumps(m))
+    with pytest.raises(InputError, match="made before campaigns had a full-model budget.*new folder"):
+        run_campaign("located", out=old, resume=True, quick=True, progress=False)
+    assert campaign_status(old)["state"] == "complete"

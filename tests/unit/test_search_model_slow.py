@@ -54,7 +54,6 @@ def test_flagged_full_gives_flagged_designs_no_prediction(fitted):
     full = BalanceSearchModel(space_spec.space, problem.base, space_spec.settings, ["imbalance"], flagged="full",
                               workers=1)
     full._cache = dict(model._cache)   # the same balance, solved once
-    from .search_model_helpers import located_points as _  # noqa: F401 (the frame is the fixture's)
     pred = full.fit(test).predict_all(test)
     both = model.predict_all(test)
     flagged = both.feasible & ~both.trusted

@@ -84,6 +84,11 @@ class RunFolder:
                                          "continue it, or choose another folder"))
             self.manifest = folder_manifest(self.path, "--out", FORMAT, "start the run again in a new folder")
             if self.manifest.get("campaign_digest") != digest:
+                if _before_budget(self.path):
+                    raise InputError(Problem("--out", str(self.path), "holds a run made before campaigns had a "
+                                             "full-model budget ([budget] full_model_evaluations) and searched on "
+                                             "their own harmonic balance: it cannot be resumed (campaign status and "
+                                             "report campaign still read it); start the campaign in a new folder"))
                 raise InputError(Problem("--out", str(self.path), "holds a run of another campaign (or of other "
                                          "options: --quick, --from-scratch); a resumed run must be the same campaign"))
         elif resume:
@@ -263,3 +268,13 @@ def recover_hint(run_dir: Path, manifest: dict[str, Any], what: str = "make them
         args = [a for a in argv if a != "--resume"]
         return f"{what} with 'webgear " + " ".join(args) + " --resume'"
     return f"{what} with 'webgear campaign run CAMPAIGN --out {run_dir} --resume' (the run's campaign and options)"
+
+
+def _before_budget(path: Path) -> bool:
+    """Whether the run folder's campaign.json was written before ``[budget] full_model_evaluations``."""
+    import json
+    try:
+        budget = json.loads((path / "campaign.json").read_text(encoding="utf-8"))["spec"]["budget"]
+    except (OSError, ValueError, KeyError, TypeError):
+        return False
+    return isinstance(budget, dict) and "full_model_evaluations" not in budget
