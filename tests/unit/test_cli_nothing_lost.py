@@ -62,14 +62,20 @@ def test_a_new_dataset_refused_at_its_executor_leaves_nothing(tmp_path):
 
 
 def test_a_campaign_refused_before_any_work_leaves_nothing(tmp_path, capsys):
-    """budget.rank_pool needs the shipped harmonic tier, which serves only the located base design."""
+    """On a network, budget.rank_pool needs the shipped harmonic tier, which serves only the located base
+    design (a campaign on its own balance ranks with it); and a budget its parts exceed."""
     f = tmp_path / "c.toml"
-    f.write_text(LOCATED.read_text().replace('base_design = "located"', 'base_design = "reference"', 1))
+    f.write_text(LOCATED.read_text().replace('base_design = "located"', 'base_design = "reference"', 1)
+                 .replace('search_model = "balance"', 'search_model = "network"', 1))
     for _ in range(2):   # the same refusal again: no "already holds a campaign run"
         refused(capsys, ["campaign", "run", str(f), "--quick", "--out", str(tmp_path / "run")], "budget.rank_pool")
         assert not (tmp_path / "run").exists()
     (tmp_path / "empty").mkdir()
     refused(capsys, ["campaign", "run", str(f), "--quick", "--out", str(tmp_path / "empty")], "budget.rank_pool")
+    assert list((tmp_path / "empty").iterdir()) == []
+    f.write_text(LOCATED.read_text().replace('full_model_evaluations = 72', 'full_model_evaluations = 40', 1))
+    refused(capsys, ["campaign", "run", str(f), "--quick", "--from-scratch", "--out", str(tmp_path / "empty")],
+            "budget.full_model_evaluations")
     assert list((tmp_path / "empty").iterdir()) == []
 
 
