@@ -1,6 +1,6 @@
 """The shipped gearboxes' campaigns from scratch (``make test-slow``): ``--from-scratch --quick`` on
 webgear/optimize/campaigns/aero.toml and marine.toml makes each campaign's own full-model data in its
-design space, trains a surrogate on it, searches and verifies, and recommends a design the full
+design space, fits its own harmonic balance's correction on it, searches and verifies, and recommends a design the full
 model verifies feasible and no worse than its baseline on the robust objective (the worst
 imbalance over the timing-error band: +-3.25 um for aero, +-7.8 um for marine, whose 2077-cycle
 forcing every stage solves at the default settings)."""
