@@ -104,3 +104,21 @@ def test_a_run_folder_from_before_the_budget_is_refused_on_resume_but_still_read
     with pytest.raises(InputError, match="made before campaigns had a full-model budget.*new folder"):
         run_campaign("located", out=old, resume=True, quick=True, progress=False)
     assert campaign_status(old)["state"] == "complete"
+
+
+def test_campaign_check_shows_the_plan_and_refuses_a_budget_its_parts_exceed(tmp_path, capsys):
+    from pathlib import Path
+
+    from webgear.cli.main import main
+    assert main(["campaign", "check", "located"]) == 0
+    out = capsys.readouterr().out
+    assert ("budget: 300 full-model evaluations: the baseline <= 8, from scratch a dataset of 90, then rounds of 24 "
+            "trust-region points and 4 x 3 band points verified") in out
+    text = (Path(__file__).resolve().parents[2] / "webgear" / "optimize" / "campaigns" / "located.toml").read_text()
+    f = tmp_path / "small.toml"
+    f.write_text(text.replace("full_model_evaluations = 300", "full_model_evaluations = 50", 1)
+                 .replace("dataset_points = 0 ", "dataset_points = 48", 1))
+    assert main(["campaign", "check", str(f)]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "budget.full_model_evaluations = 50: must cover the baseline 8 + " \
+        "budget.dataset_points 48 + budget.top_k x 3 band points 12 = 68" in err

@@ -170,14 +170,17 @@ def _check(args: argparse.Namespace) -> int:
     from dataclasses import asdict
 
     from webgear.optimize.campaign import load
+    from webgear.optimize.campaign_budget import check_spec
     spec = load(args.config)
+    plan = check_spec(spec)   # a budget its parts exceed is refused here as by a run
     out = {"config": str(args.config), "name": spec.name, "base_design": spec.base_design, "space": spec.space,
-           "objective": asdict(spec.objective), "solver": spec.solver, "ok": True}
+           "objective": asdict(spec.objective), "solver": spec.solver, "budget": plan, "ok": True}
     if args.json:
         emit_json(out)
     else:
         print(f"campaign {spec.name} ({args.config}): ok -- base design {spec.base_design}, space {spec.space}"
               + (", solver " + ", ".join(f"{k} = {v}" for k, v in spec.solver.items()) if spec.solver else ""))
+        print(f"budget: {plan}")
     return 0
 
 

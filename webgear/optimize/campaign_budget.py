@@ -81,6 +81,27 @@ def check(budget: Any, scenarios: int, materials: bool, own_data: bool, model: s
                                       + "budget.top_k"))
 
 
+def check_spec(spec: Any) -> str:
+    """``check`` of a campaign spec as a run from scratch spends it (the larger need: its own dataset),
+    and the plan in one line (``webgear campaign check``)."""
+    import optuna.distributions as od
+
+    from webgear.physics.design import load_design
+
+    from .campaign_parts import space_spec_of
+    from .problem import SearchProblem
+    base = load_design(spec.base_design)
+    problem = SearchProblem.from_spec(spec, space_spec_of(spec, base).space, base)
+    d = problem.distributions().get("ring.material")
+    materials = isinstance(d, od.CategoricalDistribution) and len(d.choices) > 1
+    b, S = spec.budget, len(problem.scenarios)
+    check(b, S, materials, True, b.search_model)
+    data = dataset_designs(b, S, b.search_model) * S
+    return (f"{b.full_model_evaluations} full-model evaluations: the baseline <= {baseline_cost(S, materials)}, "
+            f"from scratch a dataset of {data}, then rounds of {designs(b.refine_points, S) * S} trust-region points "
+            f"and {b.top_k} x {S} band points verified")
+
+
 def spent(path: Any, baseline_done: bool) -> int:
     """The full-model evaluations recorded in the run folder ``path``: every dataset's points (``data/*``),
     every verified row (``verified_points.parquet``: the baseline's and each round's) and, once the
