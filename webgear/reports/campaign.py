@@ -205,11 +205,24 @@ def surrogate_section(R: RunRecords) -> Section:
                       "campaign's). The parity, residual, calibration, learning-curve and confusion figures are from "
                       "the quality record shipped inside that model, measured on its own held-out data set; the "
                       "campaign's verified points follow as a parity plot of their own.")
+    elif R.surrogate_source == "balance":
+        outs = (q.get("headline") or {}).get("outputs") or {}
+        blocks.append("The campaign searched on its own harmonic balance with a Gaussian-process correction fit on "
+                      "its full-model points and refit every round (docs/optimize_search_model.md). The last fit's "
+                      "calibration, by a 4-fold cross-validation by design, follows; the campaign's verified points, "
+                      "below, are its test.")
+        blocks.append(Table(["output", "points", "trusted", "std scale (trusted)", "std scale (flagged)",
+                             "within 2 std (cross-validated)"],
+                            [[k, v.get("points"), v.get("trusted"), (v.get("std_scale") or {}).get("trusted"),
+                              (v.get("std_scale") or {}).get("flagged"), v.get("cv_within_2_std")]
+                             for k, v in outs.items()],
+                            "The correction of each output the campaign needs: the factor its GP std is scaled by "
+                            "so that 95 % of the held-out z-scores lie within 2 std, per group."))
     else:
         blocks.append(f"The campaign trained its own surrogate ({R.surrogate_source}) on its full-model points. "
                       + ("Its quality record follows." if q.get("parity") else
                          "It carries no held-out quality record: the campaign's verified points, below, are its test."))
-    head = q.get("headline") or {}
+    head = (q.get("headline") or {}) if R.surrogate_source != "balance" else {}
     if head:
         from webgear.surrogates.response_quality import TARGETS
         blocks.append(Table(["headline error (95th percentile)", "value (-)", "target (-)", "meets"],

@@ -49,7 +49,8 @@ class RunRecords:
 
     @property
     def surrogate_source(self) -> str:
-        """"shipped" or the file of the surrogate that served the last search."""
+        """"shipped", "balance" (the campaign's own harmonic balance and correction) or the file of the
+        surrogate that served the last search."""
         cur = (self.manifest.get("current_search") or {}).get("surrogate")
         if cur is None:
             cur = (self.manifest.get("stages", {}).get("surrogate", {}).get("info") or {}).get("file")
