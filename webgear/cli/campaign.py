@@ -106,6 +106,15 @@ def print_summary(summary: dict[str, Any], run_dir: Any) -> None:
     t = summary.get("timings_s", {})
     if t:
         print("stages: " + ", ".join(f"{k} {v:.0f} s" for k, v in t.items()))
+    _budget_line(summary.get("budget"))
+
+
+def _budget_line(b: Any) -> None:
+    """One line: the full-model evaluations spent of the budget, and why the rounds stopped."""
+    if b:
+        stopped = f"; stopped: {b['stopped']}" if b.get("stopped") else ""
+        print(f"budget: {b['spent']} of {b['full_model_evaluations']} full-model evaluations spent, {b['left']} left"
+              f"{stopped}")
 
 
 def _pm(m: Any, s: Any) -> str:
@@ -161,14 +170,17 @@ def _check(args: argparse.Namespace) -> int:
     from dataclasses import asdict
 
     from webgear.optimize.campaign import load
+    from webgear.optimize.campaign_budget import check_spec
     spec = load(args.config)
+    plan = check_spec(spec)   # a budget its parts exceed is refused here as by a run
     out = {"config": str(args.config), "name": spec.name, "base_design": spec.base_design, "space": spec.space,
-           "objective": asdict(spec.objective), "solver": spec.solver, "ok": True}
+           "objective": asdict(spec.objective), "solver": spec.solver, "budget": plan, "ok": True}
     if args.json:
         emit_json(out)
     else:
         print(f"campaign {spec.name} ({args.config}): ok -- base design {spec.base_design}, space {spec.space}"
               + (", solver " + ", ".join(f"{k} = {v}" for k, v in spec.solver.items()) if spec.solver else ""))
+        print(f"budget: {plan}")
     return 0
 
 
@@ -190,6 +202,7 @@ def _status(args: argparse.Namespace) -> int:
         what = f"{obj.get('kind', '')} {obj.get('output', '')}".strip() or "objective"
         unit = " (fraction)" if "imbalance" in str(obj.get("output", "")) else ""
         print(f"best verified: {what}{unit} {best['objective']:.5g} ({best['label']}), {best['file'] or ''}")
+    _budget_line(st.get("budget"))
     print(f"optuna storage: {st['storage']}  (optuna-dashboard {st['storage']})")
     return 0
 
