@@ -30,5 +30,6 @@ def generate_killing_a_worker(spec: Any, folder: Path) -> tuple[Any, dict]:
                 killed.update(worker=victim, tasks=busy[victim])
                 os.kill(pids[victim], signal.SIGKILL)
 
-        res = generate(spec, folder, DaskExecutor(client=client), progress=False, on_chunk=kill_one)
+        res = generate(spec, folder, DaskExecutor(client=client), progress=False, on_chunk=kill_one,
+                       check_first_chunk=False)   # the tiny settings never settle: the point is the bookkeeping
     return res, killed

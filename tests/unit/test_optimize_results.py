@@ -69,6 +69,7 @@ def test_recommended_file_reproduces_through_the_cli(tmp_path, capsys):
     from webgear.physics.dynamics.settings import SolverSettings
     # the settings the command used: the defaults, with the series it records for itself
     assert printed.pop("solver_settings") == asdict(SolverSettings(record_series=True))
+    assert printed.pop("forcing_period")["mesh_cycles"] == 850   # 25/34 teeth, both runouts
     _same(printed, json.loads(json.dumps(verified)), rtol=1e-6)
     assert verified["status"] == "ok" and verified["lyapunov_per_s"] is not None  # the default: Lyapunov on
 
