@@ -26,14 +26,16 @@ ENDPLAY = {"bearing.pinion_axial.stiffness_N_per_m": 1e9, "bearing.pinion_endpla
 """A located pinion with end-play stops that the random states engage and open."""
 
 
-@pytest.mark.parametrize("material,extra", [("silicone_rubber", {}), ("rigid", {}),
-                                            ("spring_steel", {"gear_pair.stagger_deg": 3.0}),
-                                            ("silicone_rubber", ENDPLAY)])
-def test_kernel_rhs_equals_reference_rhs(ref, material, extra):
+@pytest.mark.parametrize("material,extra,damping", [("silicone_rubber", {}, "always"), ("rigid", {}, "always"),
+                                                    ("spring_steel", {"gear_pair.stagger_deg": 3.0}, "always"),
+                                                    ("silicone_rubber", ENDPLAY, "always"),
+                                                    ("silicone_rubber", {}, "contact")])
+def test_kernel_rhs_equals_reference_rhs(ref, material, extra, damping):
     """At random states (teeth apart, back contact, splines engaged, thin films included) the
-    kernel's N and the reference's full derivative agree to round-off."""
+    kernel's N and the reference's full derivative agree to round-off, with the mesh damping
+    always on and only in contact."""
     d = ref.updated({"ring.material": material, **extra})
-    m = build_model(d, options=ModelOptions(mesh="contact_line", bearing="short"))
+    m = build_model(d, options=ModelOptions(mesh="contact_line", bearing="short", mesh_damping=damping))
     s = model_system(m)
     pk = pack([s])
     ip, fp = pk.ip[0], pk.fp[0]
@@ -82,14 +84,16 @@ def _dense_etdrk4(s, ip, fp, y, t, j):
     return E @ y + F1 @ nu + F2 @ (2 * (na + nb)) + F3 @ nc, nu
 
 
-@pytest.mark.parametrize("material,extra", [("silicone_rubber", {}), ("spring_steel", {"gear_pair.stagger_deg": 3.0}),
-                                            ("silicone_rubber", ENDPLAY)])
-def test_lowrank_step_equals_dense_etdrk4(ref, material, extra):
+@pytest.mark.parametrize("material,extra,damping", [("silicone_rubber", {}, "always"),
+                                                    ("spring_steel", {"gear_pair.stagger_deg": 3.0}, "always"),
+                                                    ("silicone_rubber", ENDPLAY, "always"),
+                                                    ("silicone_rubber", {}, "contact")])
+def test_lowrank_step_equals_dense_etdrk4(ref, material, extra, damping):
     """``etd_step`` (the forces' low-rank form) is the dense ETDRK4 step to round-off (about
     1e-15 of the state's scale measured), at random states with the teeth apart, in back contact
     and the splines engaged."""
     d = ref.updated({"ring.material": material, **extra})
-    m = build_model(d, options=ModelOptions(mesh="contact_line", bearing="short"))
+    m = build_model(d, options=ModelOptions(mesh="contact_line", bearing="short", mesh_damping=damping))
     s = model_system(m)
     s.build_mats()
     pk = pack([s])

@@ -9,6 +9,9 @@ the acceleration operator that removes the free rotation (``plan``). G_nl holds:
   stiffness in drive-side contact and the damping c_m; f is ``deadzone`` (or x - b when
   separation is switched off); e(t) is the mesh period's table plus the runout terms
   sum a sin(w t + p), common to both meshes (once per revolution: not periodic in the mesh cycle);
+  with ip[I_MDAMP] = 1 (``ModelOptions.mesh_damping`` 'contact') also -h (-c_m d(delta)/dt) while
+  the half is separated (|delta - e| <= b), which cancels L's mesh damping there, and the
+  reported mesh force is then k f = 0 without the damping term;
 * per spline stop, the stop torque k_s (|w| - w_c) sign(w) beyond the clearance;
 * per thrust film, s D_s ((h_s/h)^3 - 1) dh/dt with h = h0 + s u_d, h_s the static film and
   D_s = D0 (h0/h_s)^3 (L has D_s dh/dt);
@@ -91,7 +94,8 @@ I_NRO, O_RO = 56, 57  # runout terms: count, and their offset into fp (amplitude
 # axial stops (``elements.AxialStop``): count, offsets of their slots (ip), stiffness and clearance (fp)
 I_NAX, O_AXD, O_AXK, O_AXW = 58, 59, 60, 61
 I_LYAPAL = 62  # mesh periods of the Lyapunov stretch renormalised before the estimate accumulates
-NI_HEAD = 63
+I_MDAMP = 63   # 1: the mesh damping acts only in contact (``ModelOptions.mesh_damping`` 'contact'), 0: always
+NI_HEAD = 64
 # float header
 S_H, S_TM, S_INVMR, S_DREF, S_VREF, S_TOL, S_FILMMIN, S_FREF, S_WREF, S_T0, S_WSC = range(11)
 NS_HEAD = 11
@@ -160,9 +164,12 @@ def nonlinear(W, zr, t, it, ip, fp, outr, aux, G):
         fx = deadzone(x, b) if dz == 1 else x - b
         kt = fp[ip[O_KTAB] + i * tw + it]
         fnl = kt * fx - fp[ip[O_MKM] + i] * (d - b)
+        aux[i] = kt * fx + fp[ip[O_MC] + i] * dd
+        if ip[I_MDAMP] == 1 and abs(x) <= b:   # separated: cancel L's mesh damping
+            fnl -= fp[ip[O_MC] + i] * dd
+            aux[i] = kt * fx
         for k in range(nnz):
             G[ip[oi + k]] -= fp[ov + k] * fnl
-        aux[i] = kt * fx + fp[ip[O_MC] + i] * dd
         aux[2 + i] = d
         aux[4 + i] = dd
         aux[6 + i] = x
@@ -390,6 +397,7 @@ def _coeffs(Z, zr, sr, it, ip, fp, cr, aux):
     in row sr (``_loads``), table index it; the element values into aux as ``nonlinear``."""
     nmesh, nsp, nth, nhl = ip[I_NMESH], ip[I_NSP], ip[I_NTH], ip[I_NHL]
     dz = ip[I_DEADZONE]
+    md = ip[I_MDAMP]
     tw = ip[O_TABW]
     er = Z[sr, nhl]
     for i in range(nmesh):
@@ -401,6 +409,9 @@ def _coeffs(Z, zr, sr, it, ip, fp, cr, aux):
         kt = fp[ip[O_KTAB] + i * tw + it]
         Z[cr, i] = kt * fx - fp[ip[O_MKM] + i] * (d - b)
         aux[i] = kt * fx + fp[ip[O_MC] + i] * dd
+        if md == 1 and abs(x) <= b:   # separated: cancel L's mesh damping c dd
+            Z[cr, i] -= fp[ip[O_MC] + i] * dd
+            aux[i] = kt * fx
         aux[2 + i] = d
         aux[4 + i] = dd
         aux[6 + i] = x
@@ -599,6 +610,8 @@ def _tangent_coeffs(ZB, sb, ZT, xr, Z, sr, it, ip, fp, cr, share):
         if dz == 1:
             sl = _engaged(ZB[sb, 2 * i] - fp[ip[O_ETAB] + i * tw + it] - er, b, share[i])
         ZT[cr, i] = (kt * sl - fp[ip[O_MKM] + i]) * ZT[xr, 2 * i]
+        if ip[I_MDAMP] == 1:   # contact-only damping: -c d(dd) for the share spent separated (no saltation)
+            ZT[cr, i] -= fp[ip[O_MC] + i] * (1.0 - sl) * ZT[xr, 2 * i + 1]
     for i in range(nsp):
         sl = _engaged(ZB[sb, 2 * nmesh + i], fp[ip[O_SPW] + i], share[nmesh + i])
         ZT[cr, nmesh + i] = fp[ip[O_SPK] + i] * sl * ZT[xr, 2 * nmesh + i]
@@ -633,7 +646,12 @@ def tangent_step(W, yr, ynr, X, xr, xnr, it, h, ip, fp, lr, Z, ZT, ZB, share):
     the coordinate and its rate at the step's ends, h the step in s): the stage values would
     otherwise weight the switch by where it falls among the stage times, an O(h) error of the
     tangent per switch that does not shrink steadily with h. The laws are continuous, so the
-    tangent needs no jump at a switch; with the share the error per switch is O(h^2)."""
+    tangent needs no jump at a switch; with the share the error per switch is O(h^2).
+
+    With contact-only mesh damping (ip[I_MDAMP] = 1) the mesh force jumps by c_m d(delta)/dt at a
+    switch: the tangent takes the damping's derivative -c_m for the separated share of the step but
+    has no saltation term for the jump, so an exponent with that option is approximate
+    (``docs/dynamics.md``)."""
     n = ip[I_NDOF]
     m = 2 * n
     nmesh, nsp, nth = ip[I_NMESH], ip[I_NSP], ip[I_NTH]
@@ -1071,7 +1089,13 @@ def _metrics(W, yr, t, j, ip, fp, met, aux, series, row, Z, lr):
         # elastic mesh force on the relative motion: at steady state its mean is the power the
         # stiffness variation and transmission error feed in, <k' Phi - k f e'>
         dd = aux[4 + i]
-        met[M_PKIN] -= (F - fp[ip[O_MC] + i] * dd) * dd
+        if ip[I_MDAMP] == 1 and abs(x) <= b:
+            # contact-only damping, separated: F has no damping term, and L's damping form
+            # (M_DLIN below) counts c dd^2 that the nonlinear part gives back
+            met[M_PKIN] -= F * dd
+            met[M_DLIN] -= fp[ip[O_MC] + i] * dd * dd
+        else:
+            met[M_PKIN] -= (F - fp[ip[O_MC] + i] * dd) * dd
         if rec:
             series[row, i] = F
             series[row, 2 + i] = d

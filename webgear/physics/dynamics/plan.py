@@ -11,7 +11,8 @@ L = [[0, I], [-P_a K_lin, -P_a C_lin]] with K_lin, C_lin the linearised matrices
 Step: h = T_m / N with N >= ``steps_per_mesh`` and h * w_nl <= ``MAX_PHASE_PER_STEP``, w_nl the
 mesh mode's frequency sqrt(k_m / m_eq) (the fastest motion the nonlinear part drives), then
 doubled until the ETDRK4 step matrix has spectral radius <= 1 for the nonlinear part's
-extreme Jacobians (``etd``): both meshes separated, both at their stiffest, the spline stops
+extreme Jacobians (``etd``): both meshes separated (without their damping when it acts only in
+contact), both at their stiffest, the spline stops
 (and the axial stops) engaged, and a thrust film at least 10 % thinner than its static thickness (the squeeze
 damping grows as h^-3 and is explicit beyond its linearisation); the thinnest film the step
 tolerates is found by bisection and enforced by the kernel.
@@ -83,11 +84,15 @@ def _jacobians(model, lp: dict) -> list[np.ndarray]:
     n = dofs.NDOF
     Pa, T = lp["Pa"], lp["T"]
     sep = np.zeros((n, n))
+    sep_c = np.zeros((n, n))   # contact-only mesh damping: separated, N gives L's damping back
     stiff = np.zeros((n, n))
+    contact_damping = model.options.mesh_damping == "contact" and model.options.backlash
     for ml in model.meshes:
         hs = T.T @ ml.h
         kt = ml.stiffness(np.linspace(0, 2 * math.pi, 257))
         sep += ml.km_N_per_m * np.outer(hs, hs)
+        if contact_damping:
+            sep_c += ml.c_Ns_per_m * np.outer(hs, hs)
         stiff -= (kt.max() - ml.km_N_per_m) * np.outer(hs, hs)
     spl = np.zeros((n, n))
     for sp in model.splines:
@@ -98,10 +103,12 @@ def _jacobians(model, lp: dict) -> list[np.ndarray]:
     for st in model.axial_stops:  # engaged: their stiffness on their DOF
         spl -= T.T @ st.linearised(1)[0] @ T
     out = []
-    for Kx in (sep, stiff, spl, sep + spl):
+    for Kx, Cx in ((sep, sep_c), (stiff, None), (spl, None), (sep + spl, sep_c)):
         if np.any(Kx):
             J = np.zeros((n, 2 * n))
             J[:, :n] = Pa @ Kx
+            if Cx is not None and np.any(Cx):
+                J[:, n:] = Pa @ Cx
             out.append(J)
     return out
 
@@ -222,7 +229,8 @@ def model_system(model: Model, settings: SolverSettings | None = None, y0: np.nd
     lyap_acc = lyapunov_split(st.lyapunov_periods, L0)
     s = System(
         n=n, L=lp["L"], minv=1.0 / m_slot, f0=f0s, n_steps=N, h=h, period_s=Tm, phi=phi, inv_mr=1.0 / lp["m_r"],
-        meshes=meshes, ktab=ktab, etab=etab, deadzone=model.options.backlash, splines=splines,
+        meshes=meshes, ktab=ktab, etab=etab, deadzone=model.options.backlash,
+        contact_damping=model.options.mesh_damping == "contact", splines=splines,
         rings=rings, thrust=thrust, harmonic=harm, runout=list(model.runout), ext_mean=[], journals=journals, axial_stops=axial_stops,
         C_diss=lp["C"], K_skew=Kskew,
         y0=y0, lyap_dir=dvec / norm, L0=L0, p_max=PERIOD_N_MAX, min_transient=st.min_transient_periods,

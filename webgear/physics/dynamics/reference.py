@@ -47,6 +47,7 @@ class ReferenceRHS:
         # squeeze films relative to their static thickness, as the linear part has them
         self.thrust = [p.block(a, h_s) for p, h_s in zip(model.thrust_plates, model.static.get("thrust_film_m", []))]
         self.deadzone = model.options.backlash
+        self.contact_damping = self.deadzone and model.options.mesh_damping == "contact"
 
     def _f(self, x: float, b: float) -> float:
         if not self.deadzone:
@@ -67,8 +68,12 @@ class ReferenceRHS:
             k = float(ml.stiffness(np.array([phi]))[0])
             x = d - float(ml.te(np.array([phi]))[0])
             fx = self._f(x, ml.half_backlash_m)
+            damp = ml.c_Ns_per_m * dd
+            if self.contact_damping and abs(x) <= ml.half_backlash_m:
+                G -= hs * (-damp)   # separated: no damping (L has it, so it is taken back)
+                damp = 0.0
             G -= hs * (k * fx - ml.km_N_per_m * (d - ml.half_backlash_m))
-            F.append(k * fx + ml.c_Ns_per_m * dd)
+            F.append(k * fx + damp)
         for i, j, k, wc in self.splines:
             w = u[i] - u[j]
             ts = k * (w - wc) if w > wc else (k * (w + wc) if w < -wc else 0.0)

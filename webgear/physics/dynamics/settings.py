@@ -52,6 +52,10 @@ MAXIMA: dict[str, tuple[int, str]] = {
 """Upper bounds of the integer options and settings, from what they cost (``_int_problems``)."""
 
 
+MESH_DAMPING = ("always", "contact")
+"""Where the mesh damping may act (``ModelOptions.mesh_damping``)."""
+
+
 def _bool_problems(obj: Any, prefix: str, names: tuple[str, ...]) -> list[Problem]:
     return [Problem(f"{prefix}.{k}", getattr(obj, k), "must be true or false")
             for k in names if not isinstance(getattr(obj, k), bool)]
@@ -84,6 +88,11 @@ class ModelOptions:
         Switch off the mesh-stiffness variation (k = k_m), the transmission error, the torque
         fluctuations of seed Eq. 34-35, tooth separation (f linear: the model becomes linear) and
         the ring's spline stop.
+    mesh_damping : str
+        Where the mesh damping c_m d(delta)/dt acts: 'always' (default; in the linear part, so also
+        while the teeth are separated) or 'contact' (only while the half touches, drive or back
+        side: no force while separated; ``docs/dynamics.md``). Without ``backlash`` the halves
+        never separate and both are the same.
     """
 
     mesh: str = "ltca"
@@ -98,6 +107,7 @@ class ModelOptions:
     fluctuations: bool = True
     backlash: bool = True
     spline: bool = True
+    mesh_damping: str = "always"
 
     def __post_init__(self) -> None:
         p = _int_problems(self, "options", {"n_harmonics": 1, "mesh_positions": 8})
@@ -105,6 +115,10 @@ class ModelOptions:
                                               "backlash", "spline", "mesh_reuse"))
         if self.mesh not in ("ltca", "contact_line", "constant"):
             p.append(Problem("options.mesh", self.mesh, "must be 'ltca', 'contact_line' or 'constant'"))
+        if self.mesh_damping not in MESH_DAMPING:
+            p.append(Problem("options.mesh_damping", self.mesh_damping,
+                             "must be 'always' (the damping acts also while the teeth are separated) or 'contact' "
+                             "(only while they touch)"))
         if self.mesh_load_N is not None and not self.mesh_load_N > 0:
             p.append(Problem("options.mesh_load_N", self.mesh_load_N, "must be None or > 0", "N"))
         if self.mesh_km_N_per_m is not None and not self.mesh_km_N_per_m > 0:

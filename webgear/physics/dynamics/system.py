@@ -38,6 +38,7 @@ class System:
     ktab: np.ndarray | None = None                  # (n_mesh, 2N+1)
     etab: np.ndarray | None = None
     deadzone: bool = True
+    contact_damping: bool = False                   # the meshes' damping c acts only in contact (with deadzone)
     splines: list = field(default_factory=list)     # (i, j, k, clearance)
     rings: list = field(default_factory=list)       # (i, j, k, c)
     thrust: list = field(default_factory=list)      # (dof, s, h0, D_s, h_s): h = h0 + s u[dof]
@@ -189,7 +190,8 @@ def pack(systems: list[System]) -> Packed:
                 K.I_LYAP: int(s.lyapunov_periods) if s.lyapunov else 0, K.I_REC: s.recorded_periods if s.record else 0, K.I_DEADZONE: int(s.deadzone),
                 K.I_NJ: len(s.journals), K.I_NEXT: len(s.ext_mean), K.I_PMAX: s.p_max, K.I_NRING: len(s.rings),
                 K.I_NC: len(cv), K.I_NKS: len(kv), K.I_NMAX: nmax,
-                K.I_LYAPAL: int(s.lyapunov_align) if s.lyapunov else 0}
+                K.I_LYAPAL: int(s.lyapunov_align) if s.lyapunov else 0,
+                K.I_MDAMP: int(s.contact_damping and s.deadzone)}
         for k, v in head.items():
             I[k] = v
         F[[K.S_H, K.S_TM, K.S_INVMR, K.S_DREF, K.S_VREF, K.S_TOL, K.S_FILMMIN, K.S_FREF, K.S_WREF, K.S_T0, K.S_WSC]] = [
