@@ -92,3 +92,22 @@ def test_bad_input_is_one_clear_line(argv, field, capsys):
     assert main(argv) == 2
     err = capsys.readouterr().err
     assert field in err and "Traceback" not in err
+
+
+def test_mesh_damping_flag(capsys):
+    """``--mesh-damping contact`` reaches the model: on the located design at 1 kW half 1 never
+    touches, so its mesh force is exactly zero (with the default the damping alone pushes it);
+    a value outside the two is refused in one line naming the flag."""
+    base = ["simulate", "--design", "located", "--power-kW", "1", "--no-lyapunov", "--json"]
+    out = {}
+    for md in ("always", "contact"):
+        assert main(base + ["--mesh-damping", md]) == 0
+        out[md] = json.loads(capsys.readouterr().out)
+        assert out[md]["status"] == "ok" and out[md]["contact_loss_fraction"][0] == 1.0
+    assert out["contact"]["max_mesh_force_N"][0] == 0.0 and out["contact"]["dlc"][0] == 0.0
+    assert out["always"]["max_mesh_force_N"][0] > 0.0
+    with pytest.raises(SystemExit) as e:
+        main(["simulate", "--mesh-damping", "sometimes"])
+    assert e.value.code == 2
+    err = capsys.readouterr().err
+    assert "--mesh-damping" in err and "Traceback" not in err

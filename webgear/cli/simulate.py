@@ -46,7 +46,8 @@ incl. 'rigid' (Fig. 10, Table 3). --param takes a short name (%s) or any numeric
 dotted form.""" % ", ".join(sorted(ALIASES))
 
 
-_SETTING_FLAGS = {"settings.steps_per_mesh": "--steps", "options.mesh": "--mesh", "options.bearing": "--bearing"}
+_SETTING_FLAGS = {"settings.steps_per_mesh": "--steps", "options.mesh": "--mesh", "options.bearing": "--bearing",
+                  "options.mesh_damping": "--mesh-damping"}
 
 
 def _bearing(args):
@@ -61,7 +62,7 @@ def _bearing(args):
 
 def _options(args) -> ModelOptions:
     with flags_named(_SETTING_FLAGS):
-        return ModelOptions(mesh=args.mesh, bearing=_bearing(args))
+        return ModelOptions(mesh=args.mesh, bearing=_bearing(args), mesh_damping=args.mesh_damping)
 
 
 def solver_changes(items: list[str] | None) -> dict[str, Any]:
@@ -375,6 +376,9 @@ def _common(p: argparse.ArgumentParser) -> None:
     p.add_argument("--bearing-model", metavar="PATH",
                    help="use this trained bearing surrogate (webgear train bearing --out PATH) for the bearings "
                         "(instead of --bearing)")
+    p.add_argument("--mesh-damping", default="always", choices=["always", "contact"],
+                   help="where the mesh damping acts: always (default, also while the teeth are separated) or only "
+                        "in contact")
     p.add_argument("--steps", type=int, help="least steps per mesh period, >= 8 (default 48)")
     p.add_argument("--no-lyapunov", action="store_true", help="skip the Lyapunov-exponent estimate (faster)")
     p.add_argument("--solver", action="append", metavar="KEY=VALUE",
