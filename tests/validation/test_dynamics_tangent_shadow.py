@@ -2,12 +2,15 @@
 states d0 apart integrated by the same ``etd_step``, renormalised every mesh period (Benettin's
 original finite-difference form, ``benettin_renormalise``), along the same stretch of the orbit.
 
-The shadow needs no derivative, so it checks the tangent's located switches and, with the mesh
-damping acting only in contact (``ModelOptions.mesh_damping = 'contact'``), what the tangent
-leaves out: the force then jumps by c_m d(delta)/dt where a half separates or closes, and the
-tangent has no saltation term for that jump. Located design at 16 kW, 8000 rpm, half 1 apart 53 %
-of the time (two switches a mesh period), 1000 mesh periods: measured relative differences
-3.6e-5 ('always') and 1.3e-4 ('contact'); 100 periods: 1.6e-4 and 3.3e-4.
+The shadow needs no derivative, so it checks the tangent of the step through tooth separation,
+with the mesh damping always on and only in contact (``ModelOptions.mesh_damping = 'contact'``,
+where the tangent also takes the damping's derivative -c_m for the separated share of a step).
+Located design at 16 kW, 8000 rpm, half 1 apart 53 % of the time (two switches a mesh period),
+1000 mesh periods: measured relative differences 3.6e-5 ('always') and 1.3e-4 ('contact'); 100
+periods: 1.6e-4 and 3.3e-4; the shadow's exponent is the same for a separation of 1e-8 and 1e-7.
+With 'contact' the force jumps by c_m d(delta)/dt at a switch, and the step samples the switch
+at its stages, so a vanishing shadow differentiates the step's smooth pieces: it misses the jump's
+saltation as the tangent does, and this test does not measure that missing term.
 """
 
 from __future__ import annotations
