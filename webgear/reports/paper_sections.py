@@ -96,10 +96,35 @@ def _speed_why(speed, power) -> str:
                   "and it still moves periodically. ")
     s += ("The seed's chaotic bands at 5000 and 7000-10000 rpm are not reproduced where webgear finds periodic "
           "motion: its period counts the forcing period (the torque fluctuations repeat only after 425 mesh "
-          "periods), its mesh damping acts during separation and its bearings are Reynolds solutions about the "
-          "static journal position; the seed's gear geometry and damping (Table 2) are lost, so its resonance "
-          "speeds cannot be placed, and the seed's second material is Ni40Cr20Co20Mo where webgear's located "
-          "design uses beryllium copper.")
+          "periods) and its bearings are Reynolds solutions about the static journal position; the seed's gear "
+          "geometry and damping (Table 2) are lost, so its resonance speeds cannot be placed, and the seed's second "
+          "material is Ni40Cr20Co20Mo where webgear's located design uses beryllium copper. ")
+    s += _map_why()
+    return s
+
+
+def _map_why() -> str:
+    """What the stored motion map (``webgear.physics.motion_map``, docs/motion_map.md) says about where
+    this model's motion is not periodic, and the mechanism switched to test it."""
+    from webgear.physics.motion_map import load_motion_map
+    fin = [r for r in load_motion_map().final() if r["status"] != "failed"]
+    other = [r for r in fin if r["motion"] != "period-1"]
+    chaotic = [r for r in other if r["motion"] == "chaotic"]
+    designs = sorted({r["design"] for r in other})
+    s = (f"Over 1000-15,000 rpm and 1-200 kW, 10 ring and error cases of the located and reference designs "
+         f"(the motion map, {len(fin)} points), {len(other)} points are not period-1 ({len(chaotic)} chaotic)")
+    if other:
+        s += (f", all on the {' and '.join(designs)} design with its errors, at "
+              f"{min(r['power_kW'] for r in other):.3g}-{max(r['power_kW'] for r in other):.3g} kW and "
+              f"{min(r['speed_rpm'] for r in other):.0f}-{max(r['speed_rpm'] for r in other):.0f} rpm, where one "
+              "half is out of contact and the other strikes")
+    s += (". Chaos in a gear pair with backlash needs tooth separation, and the reference design's teeth never "
+          "separate at its design power at any speed. The seed's model must therefore have had a larger "
+          "excitation against its static mesh deflection (larger transmission errors or a lighter mesh load: its "
+          "gear data are lost) rather than a different damping law: webgear's mesh damping acts during separation "
+          "by default, and with it acting only in contact (--mesh-damping contact, docs/dynamics.md) the seed's "
+          "speed sweep is unchanged (60 of 60 points period-1, no separation), while where teeth do separate "
+          "(located, 1 kW) it makes the motion markedly more chaotic.")
     return s
 
 
