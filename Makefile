@@ -97,7 +97,7 @@ bench: install
 	@for b in benchmarks/[!_]*.py; do case $$b in *response_study.py|*surrogate_response.py|*response_harmonic.py|*response_active.py|*response_distill.py) continue;; esac; \
 	  echo "== $$b"; PYTHONPATH=. $(BIN)/python $$b || exit 1; done
 
-# the shipped response surrogates, reproducibly: the training and held-out datasets (about 35 min
+# the shipped response surrogates, reproducibly: the training and held-out datasets (about 12 min
 # on 2 cores; an interrupted run resumes), the study that trains and writes the fast tier, the
 # datasets' harmonic balance (about 3 min, resumable) and the harmonic tier
 response-model: install
