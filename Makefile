@@ -46,7 +46,7 @@ demo: install
 	$(BIN)/webgear sweep --param gear_groove_diameter_m --from 0.03 --to 0.065 --points 6 --pinion-axial 1e9 --plot demo/fig18_gear_groove.png --csv demo/fig18_gear_groove.csv --force
 	$(BIN)/webgear sweep --param pinion_groove_length_m --from 0.005 --to 0.05 --points 6 --pinion-axial 1e9 --plot demo/fig19_groove_length.png --csv demo/fig19_groove_length.csv --force
 	$(BIN)/webgear sweep --param web_mass_factor --from 0.01 --to 10 --points 7 --log --plot demo/fig20_web_mass.png --csv demo/fig20_web_mass.csv --force
-	@echo "== where the motion is not period-1: the stored motion map (webgear motion-map run --out DIR recomputes it, about 30 min)"
+	@echo "== where the motion is not period-1: the stored motion map (webgear motion-map run --out DIR recomputes it, about 6 min)"
 	$(BIN)/webgear motion-map show
 	$(BIN)/webgear motion-map plot --plot demo/motion_map.png --force
 	@echo "== 4/9 a bearing dataset, 1024 points (about 10 s)"
