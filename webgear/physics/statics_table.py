@@ -29,7 +29,7 @@ import numpy as np
 from scipy.interpolate import RectBivariateSpline
 
 from .errors import InputError, Problem
-from .mesh.geometry import helical_geometry
+from .mesh.geometry import space_span
 from .mesh.stiffness import body_radii_m, mesh_stiffness
 
 
@@ -120,18 +120,8 @@ def space_table(base: Any, options: Any, low: Mapping[str, float], high: Mapping
     ``webgear.physics.ring_batch_columns``; a key left out takes the base's value): clamp radii from the
     smallest ring (d0/2 + h at the smallest aperture and thickness, no cone) up to the gear root
     radius (a ring reaching it is infeasible), loads from the least to the largest input torque."""
-    def get(m: Mapping[str, float], key: str, default: float) -> float:
-        return float(m.get(key, default))
-    ring, op = base.ring, base.operating
-    r_lo = 0.5 * get(low, "ring.min_aperture_m", ring.min_aperture_m) + get(low, "ring.thickness_m", ring.thickness_m)
-    r_hi = 0.5 * helical_geometry(base.gear_pair).root_diameter_gear_m * (1 - 1e-9)  # the LTCA needs r < r_f
-    g = helical_geometry(base.gear_pair)
-    arm = g.base_radius_pinion_m * math.cos(g.base_helix_angle_rad)
-    def load(p_kW: float, rpm: float) -> float:
-        return 0.5 * (p_kW * 1e3 / (rpm * 2.0 * math.pi / 60.0)) / arm
-    F_lo = load(get(low, "operating.power_kW", op.power_kW), get(high, "operating.speed_rpm", op.speed_rpm))
-    F_hi = load(get(high, "operating.power_kW", op.power_kW), get(low, "operating.speed_rpm", op.speed_rpm))
-    return build_table(base, options, (r_lo, r_hi), (F_lo * (1 - 1e-9), F_hi * (1 + 1e-9)), n_radius, n_load)
+    radius_m, load_N = space_span(base, low, high)
+    return build_table(base, options, radius_m, load_N, n_radius, n_load)
 
 
 def _check_options(options: Any) -> None:

@@ -32,7 +32,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any, Mapping
 
 import numpy as np
 from scipy.optimize import brentq
@@ -292,3 +292,25 @@ def geometry_problems(pair: GearPair, prefix: str = "gear_pair",
     if not pointed and g.contact_ratio_transverse >= 1.0:
         out += modification_problems(pair, prefix, g)
     return out
+
+
+def space_span(base: Any, low: Mapping[str, float], high: Mapping[str, float]
+               ) -> tuple[tuple[float, float], tuple[float, float]]:
+    """The clamp radii (m) and mesh normal loads (N, each half) a design space spans, for tables over
+    them (``low``/``high``: the spec's variables; a key left out takes the base's value): radii from
+    the smallest ring (d0/2 + h at the smallest aperture and thickness, no cone) up to just inside
+    the gear root radius (the LTCA needs r < r_f), loads from the least to the largest input torque,
+    widened by 1e-9 relative so the bounds themselves lie inside."""
+    def get(m: Mapping[str, float], key: str, default: float) -> float:
+        return float(m.get(key, default))
+    ring, op = base.ring, base.operating
+    g = helical_geometry(base.gear_pair)
+    r_lo = 0.5 * get(low, "ring.min_aperture_m", ring.min_aperture_m) + get(low, "ring.thickness_m", ring.thickness_m)
+    r_hi = 0.5 * g.root_diameter_gear_m * (1 - 1e-9)
+    arm = g.base_radius_pinion_m * math.cos(g.base_helix_angle_rad)
+
+    def load(p_kW: float, rpm: float) -> float:
+        return 0.5 * (p_kW * 1e3 / (rpm * 2.0 * math.pi / 60.0)) / arm
+    F_lo = load(get(low, "operating.power_kW", op.power_kW), get(high, "operating.speed_rpm", op.speed_rpm))
+    F_hi = load(get(high, "operating.power_kW", op.power_kW), get(low, "operating.speed_rpm", op.speed_rpm))
+    return (r_lo, r_hi), (F_lo * (1 - 1e-9), F_hi * (1 + 1e-9))

@@ -39,7 +39,7 @@ from scipy.interpolate import RectBivariateSpline
 
 from ..errors import InputError, Problem
 from . import fourier
-from .geometry import helical_geometry
+from .geometry import space_span
 from .stiffness import body_radii_m, mesh_stiffness
 
 __all__ = ["MeshHarmonicsTable", "TabledHalf", "harmonics_table", "space_harmonics_table"]
@@ -184,16 +184,5 @@ def space_harmonics_table(base: Any, options: Any, low: Mapping[str, float], hig
     takes the base's value), as ``statics_table.space_table`` spans them: clamp radii from the
     smallest ring (d0/2 + h at the smallest aperture and thickness, no cone) up to the gear root
     radius, loads from the least to the largest input torque."""
-    def get(m: Mapping[str, float], key: str, default: float) -> float:
-        return float(m.get(key, default))
-    ring, op = base.ring, base.operating
-    g = helical_geometry(base.gear_pair)
-    r_lo = 0.5 * get(low, "ring.min_aperture_m", ring.min_aperture_m) + get(low, "ring.thickness_m", ring.thickness_m)
-    r_hi = 0.5 * g.root_diameter_gear_m * (1 - 1e-9)  # the LTCA needs r < r_f
-    arm = g.base_radius_pinion_m * math.cos(g.base_helix_angle_rad)
-
-    def load(p_kW: float, rpm: float) -> float:
-        return 0.5 * (p_kW * 1e3 / (rpm * 2.0 * math.pi / 60.0)) / arm
-    F_lo = load(get(low, "operating.power_kW", op.power_kW), get(high, "operating.speed_rpm", op.speed_rpm))
-    F_hi = load(get(high, "operating.power_kW", op.power_kW), get(low, "operating.speed_rpm", op.speed_rpm))
-    return harmonics_table(base, options, (r_lo, r_hi), (F_lo * (1 - 1e-9), F_hi * (1 + 1e-9)), n_radius, n_load)
+    radius_m, load_N = space_span(base, low, high)
+    return harmonics_table(base, options, radius_m, load_N, n_radius, n_load)
