@@ -41,6 +41,35 @@ def test_one_geometry_per_build(counted, options):
     assert model.static is not None
 
 
+def test_one_geometry_per_build_at_another_operating_point(counted):
+    # a sweep's build: the design at another speed and power, checked again, its geometry derived once
+    from dataclasses import replace
+    base = shipped_design("located")
+    op = replace(base.operating, speed_rpm=base.operating.speed_rpm * 0.8)
+    counted.clear()
+    model = build_model(base, operating=op, options=ModelOptions(mesh_reuse=True, bearing="short"))
+    assert len(counted) == 1
+    assert model.design.operating.speed_rpm == pytest.approx(0.8 * base.operating.speed_rpm)
+
+
+def test_a_known_geometry_serves_only_a_pair_of_the_same_geometry(counted):
+    from dataclasses import replace
+    from webgear.physics.fit import geometry_of, known_geometry
+    from webgear.physics.mesh.geometry import helical_geometry as real
+    base = shipped_design("located")
+    g = real(base.gear_pair)
+    counted.clear()
+    with known_geometry(base.gear_pair, g):
+        # another timing error: the same geometry
+        other_errors = base.updated({"gear_pair.errors.timing_error_m": 3e-6}).gear_pair
+        assert geometry_of(other_errors) is g
+        # another helix angle: its own
+        steeper = replace(base.gear_pair, helix_angle_deg=base.gear_pair.helix_angle_deg + 1.0)
+        assert geometry_of(steeper) is not g
+    assert geometry_of(base.gear_pair) is not g          # outside the block: derived again
+    assert len(counted) == 2                             # the steeper pair's and the last one
+
+
 def test_one_geometry_per_design_check(counted):
     base = shipped_design("located")
     counted.clear()
@@ -59,4 +88,5 @@ def test_one_geometry_per_point_in_the_batched_build(counted):
     counted.clear()
     models, _ = build_models(points, options, base, table)
     assert all(m.meshes[0].half.source == "table" for m in models)
-    assert len(counted) == 2 * len(points)  # each point's design checked (design_of), then built
+    # the base's geometry, once: every point's check (design_of) and build take it (a space keeps the gear pair)
+    assert len(counted) == 1 and counted[0] is base.gear_pair

@@ -6,16 +6,41 @@ allowed; ``Design.__post_init__`` raises them all together.
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
+from contextlib import contextmanager
+from contextvars import ContextVar
+from typing import TYPE_CHECKING, Iterator
 
 from .errors import DesignError, Problem
 from .limits import operating_problems
 from .materials import RIGID
-from .mesh.geometry import geometry_problems, helical_geometry
+from .mesh.geometry import HelicalGeometry, geometry_problems, helical_geometry, same_geometry
 from .ring_radial import radial_fit_problems
 
 if TYPE_CHECKING:
-    from .design import Design
+    from .design import Design, GearPair
+
+_KNOWN: ContextVar[tuple["GearPair", HelicalGeometry] | None] = ContextVar("known_geometry", default=None)
+
+
+@contextmanager
+def known_geometry(pair: "GearPair", geometry: HelicalGeometry) -> Iterator[None]:
+    """Inside the block, a design checked whose gear pair has ``pair``'s geometry (``same_geometry``:
+    a design that changes another section, or the pair's errors) takes ``geometry``
+    (``helical_geometry(pair)``, which the caller has) instead of deriving it again: a model build at
+    another operating point, or a batch of space points of one base design, derives it once."""
+    token = _KNOWN.set((pair, geometry))
+    try:
+        yield
+    finally:
+        _KNOWN.reset(token)
+
+
+def geometry_of(pair: "GearPair") -> HelicalGeometry:
+    """``helical_geometry(pair)``, or the one ``known_geometry`` gives for a pair of the same geometry."""
+    known = _KNOWN.get()
+    if known is not None and same_geometry(known[0], pair):
+        return known[1]
+    return helical_geometry(pair)
 
 
 def fit_problems(d: "Design") -> list[Problem]:
@@ -33,7 +58,7 @@ def fit_problems(d: "Design") -> list[Problem]:
     if d.ring.material != RIGID and d.ring.material not in lib:
         out.append(Problem("ring.material", d.ring.material,
                            f"is not a known material; choose '{RIGID}' or one of " + ", ".join(names)))
-    g = helical_geometry(d.gear_pair)  # once, for every check below
+    g = geometry_of(d.gear_pair)  # once, for every check below (or the caller's: known_geometry)
     out += geometry_problems(d.gear_pair, geometry=g)
     if out:
         return out

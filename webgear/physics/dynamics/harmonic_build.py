@@ -37,7 +37,8 @@ import numpy as np
 from ..bearing.batch import batched_model, journal_coefficients_many
 from ..bearing.warm import WarmStarts
 from ..errors import InputError, Problem, WebgearError
-from ..mesh.geometry import helical_geometry
+from ..fit import known_geometry
+from ..mesh.geometry import helical_geometry, same_geometry
 from .analytic_mesh import MeshHalf
 from .components import bearing_state, journal_query
 from .model import journals_of, journal_loads, static_model, with_journals
@@ -66,10 +67,19 @@ def build_models(items: Sequence[Any], options: ModelOptions | None = None, base
     messages = [""] * n
     designs: list = [None] * n
     geoms: list = [None] * n
+    # the space points of one base design share its gear pair's geometry (a space varies the ring, the
+    # grooves, the web, the errors and the operating point): derived once for the base, once for a row
+    # whose gear pair is its own (a Design given as it is)
+    g_base = helical_geometry(base.gear_pair) if isinstance(base, Design) else None
     for r, it in enumerate(items):
         try:
-            designs[r] = design_of(base, it) if isinstance(it, Mapping) else it
-            geoms[r] = helical_geometry(designs[r].gear_pair)  # the row's derived geometry, once
+            if isinstance(it, Mapping):
+                with known_geometry(base.gear_pair, g_base):
+                    designs[r] = design_of(base, it)
+            else:
+                designs[r] = it
+            same = g_base is not None and same_geometry(designs[r].gear_pair, base.gear_pair)
+            geoms[r] = g_base if same else helical_geometry(designs[r].gear_pair)  # the row's derived geometry, once
         except WebgearError as err:
             designs[r], messages[r] = None, str(err)
     meshes = _tabled(designs, geoms, options, table)

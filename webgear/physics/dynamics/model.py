@@ -63,6 +63,7 @@ from ..bearing.warm import WarmStarts
 from ..bodies import Body, gear_rim, pinion_half, reduced, web_node
 from ..errors import InputError, Problem
 from ..groove import groove_damping, groove_stiffness
+from ..fit import known_geometry
 from ..mesh.geometry import helical_geometry
 from ..ring import ring_damping, ring_stiffness
 from ..summary import design_torques
@@ -218,9 +219,11 @@ def build_model(design: Design, operating: Operating | None = None, options: Mod
         raise InputError(Problem("mesh", type(mesh).__name__, "must be two MeshHalf records (one per helical half)"))
     op = design.operating if operating is None else operating
     _check_operating(op)
+    g = helical_geometry(design.gear_pair)
     if op is not design.operating:
-        design = design.updated({f"operating.{k}": v for k, v in op.to_dict().items()})
-    statics = static_model(design, options, helical_geometry(design.gear_pair), mesh)
+        with known_geometry(design.gear_pair, g):   # the new design's check takes the same gear pair's g
+            design = design.updated({f"operating.{k}": v for k, v in op.to_dict().items()})
+    statics = static_model(design, options, g, mesh)
     # without the caller's WarmStarts the four journals share a fresh one: each starts from the
     # equilibria of those solved before it in this build (a third faster for the reference),
     # and the model still depends on its inputs alone

@@ -103,8 +103,18 @@ class HelicalGeometry:
         return d
 
 
+GEOMETRIC_FIELDS = ("normal_module_m", "teeth_pinion", "teeth_gear", "helix_angle_deg", "normal_pressure_angle_deg",
+                    "profile_shift_pinion", "profile_shift_gear", "addendum_coef", "dedendum_coef", "face_width_m")
+"""The ``GearPair`` fields ``helical_geometry`` reads (not its material, errors or finish)."""
+
+
+def same_geometry(a: GearPair, b: GearPair) -> bool:
+    """Whether two gear pairs have the same ``helical_geometry`` (equal in every ``GEOMETRIC_FIELDS``)."""
+    return a is b or all(getattr(a, k) == getattr(b, k) for k in GEOMETRIC_FIELDS)
+
+
 def helical_geometry(pair: GearPair) -> HelicalGeometry:
-    """Geometry of one half from a ``GearPair`` (only its geometric fields are used)."""
+    """Geometry of one half from a ``GearPair`` (only its ``GEOMETRIC_FIELDS`` are used)."""
     mn = pair.normal_module_m
     z1, z2 = pair.teeth_pinion, pair.teeth_gear
     beta = math.radians(pair.helix_angle_deg)
