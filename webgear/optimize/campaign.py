@@ -119,6 +119,8 @@ class Runner:
         self.check_budget()   # a budget its parts exceed is refused before any work
         if spec.budget.rank_pool and not self.own_balance():
             self.harmonic_tier()  # refused before any work when the shipped harmonic tier does not serve
+        if spec.budget.prescreen:
+            self.fast_screen()    # likewise the fast tier of a prescreen
         # every check has passed: only now is anything written
         self.folder.open()
         write_json(self.folder.file("campaign.json"), {"spec": spec.to_dict(), "quick": quick,
@@ -399,6 +401,9 @@ class Runner:
         study = create_study(self.spec, storage, name, problem)
         evaluate_batch = make_batch_evaluator(problem, surrogate)
         b = self.spec.budget
+        if r == 0 and self._own is not None and b.prescreen:
+            from .prescreen import enqueue, prescreen_params
+            enqueue(study, prescreen_params(self.spec, problem, self.fast_screen(), self.seed_of("prescreen")))
         n_trials = b.balance_trials if self._own is not None else b.trials
         multi = problem.spec.objective.multi
         is_constrained = constrained(self.spec.constraints)
@@ -526,6 +531,20 @@ class Runner:
                    "spent": spent(self.folder.path, True)},   # the budget loop's state after the round
                   files=(f"verification/r{r}.json", f"verification/r{r}.csv"))
         return table
+
+    def fast_screen(self) -> ResponseSurrogate:
+        """The shipped fast tier that screens round 0 of a search on the campaign's own balance
+        (``budget.prescreen``, ``webgear.optimize.prescreen``); an ``InputError`` naming the field when the
+        campaign does not search on its own balance or the fast tier does not serve its space and base."""
+        n = self.spec.budget.prescreen
+        if not self.own_balance():
+            raise InputError(Problem("budget.prescreen", n, "screens a search on the campaign's own balance "
+                                     "(budget.search_model = \"balance\", from scratch): this campaign searches on "
+                                     "a network (set it to 0)"))
+        fast, why = self.shipped_match("fast")
+        if fast is None:
+            raise InputError(Problem("budget.prescreen", n, f"needs the shipped fast tier: {why} (set it to 0)"))
+        return fast
 
     def harmonic_tier(self) -> ResponseSurrogate:
         """The shipped harmonic tier of the response surrogate, when it serves this campaign;

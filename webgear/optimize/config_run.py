@@ -18,7 +18,8 @@ from .specs import EXECUTOR_KINDS, FLAGGED, SAMPLERS, SEARCH_MODELS, STORAGE_KIN
 
 # fields that count things (rounds may be 0: no active learning, no refinement)
 _COUNTS = {"full_model_evaluations": 1, "dataset_points": 0, "active_rounds": 0, "active_batch": 1, "trials": 1,
-           "balance_trials": 1, "batch_size": 1, "top_k": 1, "refine_rounds": 0, "refine_points": 0, "rank_pool": 0}
+           "balance_trials": 1, "batch_size": 1, "top_k": 1, "refine_rounds": 0, "refine_points": 0, "rank_pool": 0,
+           "prescreen": 0}
 _CHOICES = {"search_model": SEARCH_MODELS, "flagged": FLAGGED}
 _FULL_POINT = "a full-model point costs about 2.5 s on one core"
 _MAXIMA = {
@@ -33,6 +34,7 @@ _MAXIMA = {
     "batch_size": (100_000, "at most trials"),
     "top_k": (1_000, f"each candidate is verified on the full model at every band point ({_FULL_POINT})"),
     "rank_pool": (100_000, "at most trials"),
+    "prescreen": (100_000, "at most trials"),
     "active_rounds": (100, "each round retrains the surrogate (minutes) and adds active_batch full-model points"),
     "refine_rounds": (100, "each round adds refine_points full-model points and retrains the surrogate"),
 }
@@ -83,6 +85,9 @@ def read_budget(t: Mapping[str, Any], R: Reader, path: str = "budget", base: Bud
     if out.rank_pool and not out.top_k < out.rank_pool <= out.trials:
         R.add(f"{path}.rank_pool", out.rank_pool, f"must be 0 (off) or in ({out.top_k}, {out.trials}]: more than "
               f"top_k = {out.top_k} candidates to rank, at most trials = {out.trials}")
+    if out.prescreen > min(out.trials, out.balance_trials):
+        R.add(f"{path}.prescreen", out.prescreen, f"must be <= trials = {out.trials} (the fast tier's search) and <= "
+              f"balance_trials = {out.balance_trials} (the search it starts)")
     return out
 
 

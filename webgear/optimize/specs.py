@@ -123,6 +123,8 @@ class Budget:
     balance_trials: int = 256        # search trials per round on the balance (a few ms of balance per band point)
     batch_size: int = 64             # trials asked and evaluated together
     top_k: int = 5                   # candidates verified per round
+    prescreen: int = 0               # balance: round 0's search starts from the shipped fast tier's N best distinct
+                                     # designs (0: off; needs the shipped surrogate's space and base design)
     rank_pool: int = 0               # 0: off; N > top_k: the N best distinct candidates re-ranked on the
                                      # harmonic tier (the shipped one, or the campaign's own balance), its top_k verified
     min_distance: float = 0.05       # distinct candidates: this far apart in the unit cube (Euclidean)
