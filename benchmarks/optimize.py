@@ -22,6 +22,8 @@ the verified best feasible objective of
   every user of that design);
 - ``tpe``: optuna TPE (multivariate, constrained) directly on the full model, trials in batches of
   ``--workers`` evaluated in parallel;
+- ``prescreen`` (the located campaign only): the campaign from scratch with ``[budget] prescreen``
+  40, round 0's balance search started from the shipped fast tier's 40 best distinct designs;
 - ``cmaes``: optuna's CMA-ES directly on the full model, the same way. It searches the continuous
   variables; the categorical ones (the ring material, the load path) are sampled by its
   independent sampler, set to a univariate TPE (optuna's default, random sampling, would leave the
@@ -108,13 +110,20 @@ def scenarios_of(spec: Any) -> int:
     return len(problem_of(spec)[0].scenarios)
 
 
-def campaign_spec(base_spec: Any, seed: int, budget: int, dataset_points: int | None = None) -> Any:
+PRESCREEN = 40
+"""The fast tier's designs the ``prescreen`` method starts round 0's balance search from."""
+
+
+def campaign_spec(base_spec: Any, seed: int, budget: int, dataset_points: int | None = None,
+                  prescreen: int = 0) -> Any:
     """The campaign ``base_spec`` given ``budget`` full-model evaluations in all (``[budget]
     full_model_evaluations``: the campaign derives its parts from it and spends it, as a user's run
     does) and, when given, ``dataset_points``; its other budget fields are the file's."""
     b = dataclasses.replace(base_spec.budget, full_model_evaluations=budget)
     if dataset_points is not None:
         b = dataclasses.replace(b, dataset_points=dataset_points)
+    if prescreen:
+        b = dataclasses.replace(b, prescreen=prescreen)
     return dataclasses.replace(base_spec, seed=seed, budget=b,
                                verification=dataclasses.replace(base_spec.verification, bearing="surrogate"))
 
@@ -167,11 +176,11 @@ def _costs(t0: float, c0: float, l0: float) -> dict[str, Any]:
 
 
 def run_campaign_once(base_spec: Any, seed: int, budget: int, workers: int, from_scratch: bool = True,
-                      dataset_points: int | None = None) -> dict[str, Any]:
+                      dataset_points: int | None = None, prescreen: int = 0) -> dict[str, Any]:
     """One campaign run (from scratch, or from the shipped surrogate) into a temporary folder: its verified
     best, the evaluations it made, why it stopped and what it cost."""
     from webgear.optimize.campaign import run_campaign
-    spec = campaign_spec(base_spec, seed, budget, dataset_points)
+    spec = campaign_spec(base_spec, seed, budget, dataset_points, prescreen)
     spec = dataclasses.replace(spec, executor=dataclasses.replace(spec.executor, kind="process", workers=workers))
     t0, c0, l0 = time.perf_counter(), _cpu_s(), os.getloadavg()[0]
     with tempfile.TemporaryDirectory() as tmp:
@@ -318,7 +327,7 @@ def direct(spec: Any, sampler_name: str, seed: int, budget: int, workers: int,
 
 
 DIRECT = ("tpe", "cmaes", "random", "gp")
-CAMPAIGNS = ("campaign", "shipped")
+CAMPAIGNS = ("campaign", "shipped", "prescreen")
 
 
 def targets_of(runs: list[dict[str, Any]], budgets: list[int]) -> tuple[dict[str, Any], dict[str, bool]]:
@@ -402,7 +411,8 @@ def main() -> None:
             r = {"dataset_points": n, **run_campaign_once(spec, seed, dataset_budget(spec, budget, n), args.workers,
                                                           dataset_points=n)}
         elif m in CAMPAIGNS:
-            r = run_campaign_once(spec, seed, budget, args.workers, from_scratch=m == "campaign")
+            r = run_campaign_once(spec, seed, budget, args.workers, from_scratch=m != "shipped",
+                                  prescreen=PRESCREEN if m == "prescreen" else 0)
         else:
             r = direct(spec, m, seed, budget, args.workers, args.gp_time_limit if m == "gp" else math.inf)
         runs.append({"method": m, "budget": budget, "seed": seed, **r})

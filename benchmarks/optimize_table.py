@@ -5,7 +5,9 @@ medians and the targets, with the reference optimum.
     -> benchmarks/results/optimize_summary.json, and the markdown table on stdout
 
 The parts are the ``benchmarks/optimize.py`` results (default: results/optimize_located.json,
-optimize_aero.json, optimize_marine.json and optimize_located_dataset.json where they exist), one
+optimize_located_shipped.json, optimize_located_prescreen.json, optimize_located_dataset.json,
+optimize_aero.json and
+optimize_marine.json where they exist), one
 gearbox each, direct methods with their run's history. ``--reference`` adds files whose runs and
 reference run count for the reference only (default: results/optimize.json, the earlier record
 with its 1500-evaluation TPE run on located).
@@ -37,8 +39,8 @@ sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 from benchmarks._harness import RESULTS, write  # noqa: E402
 
 DIRECT = ("tpe", "cmaes", "random", "gp")
-ORDER = ("campaign", "shipped", "tpe", "cmaes", "random", "gp")
-PARTS = ("optimize_located", "optimize_aero", "optimize_marine", "optimize_located_dataset")
+ORDER = ("campaign", "prescreen", "shipped", "tpe", "cmaes", "random", "gp")
+PARTS = ("optimize_located", "optimize_located_shipped", "optimize_located_prescreen", "optimize_located_dataset", "optimize_aero", "optimize_marine")
 WITHIN = 0.001
 
 
