@@ -247,7 +247,11 @@ def child(tree: Path, prefix: str) -> dict:
     import importlib
     base = "webgear.physics" if prefix == "webgear" else "physics"
     packages = ("webgear",) if prefix == "webgear" else OLD_PACKAGES
-    build_model = importlib.import_module(f"{base}.dynamics.model").build_model
+    model_module = importlib.import_module(f"{base}.dynamics.model")
+    if not Path(model_module.__file__).resolve().is_relative_to(tree):
+        raise SystemExit(f"{base} was imported from {model_module.__file__}, not from {tree}: "
+                         f"run with PYTHONPATH={tree}")
+    build_model = model_module.build_model
     load_design = importlib.import_module(f"{base}.design").load_design
     tracer = Tracer(tree, packages)
     d = load_design("located")
