@@ -39,7 +39,7 @@ import hashlib
 import json
 import os
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
 
 from webgear.physics.datagen.store import write_json_atomic as write_json
 from webgear.physics.errors import InputError, Problem
@@ -47,24 +47,31 @@ from webgear.physics.errors import InputError, Problem
 from .campaign_parts import (EpochBar, TrialBar, best_trial, complete_trials, feasible_mask, quality_head, search_of,
                              settings_note, shown_storage, space_spec_of, verification_table, warn_missed_targets)
 from .campaign_points import add_verified_points
-from .campaign_stages import BaselineStage, RoundContext, SearchStage, Stage, VerifyStage, round_stages
+from .campaign_stages import BaselineStage, R_co, RoundContext, SearchStage, Stage, VerifyStage, round_stages
 from .config import constrained
 from .solver import data_settings
 from .runfolder import RunFolder
 from .specs import CampaignSpec
-from .stage_records import BaselineRecord, Incumbent, SearchRecord, SurrogateRecord, VerificationRecord, better
+from .stage_records import (BaselineRecord, Incumbent, Json, Params, SearchRecord, SurrogateRecord, VerificationRecord,
+                            better)
 from .storage import StorageNotUsedWarning, warn_unused_env  # noqa: F401 (the CLI's)
 from .campaign_files import SHIPPED, CampaignResult, campaign_digest, load, resolve_config  # noqa: F401 (re-exported)
 
 if TYPE_CHECKING:
+    import pandas as pd
     from optuna import Study
+    from optuna.storages import BaseStorage
 
+    from webgear.physics.datagen import DaskExecutor, InProcessExecutor, LocalPoolExecutor
     from webgear.surrogates.response import ResponseSurrogate
 
+    from .campaign_stages import SearchModel
     from .problem import SearchProblem
+    from .search_model import BalanceSearchModel
     from .verify import VerificationResult
+    from .verify_full import FullRun
 
-def _seed(*parts: Any) -> int:
+def _seed(*parts: int | str) -> int:
     """A 31-bit seed derived from the campaign seed and a stage's coordinates."""
     h = hashlib.sha256(json.dumps(parts, default=str).encode()).digest()
     return int.from_bytes(h[:4], "little") & 0x7FFFFFFF
@@ -111,10 +118,10 @@ class Runner:
         self.folder = RunFolder(out, campaign_digest(spec, quick, from_scratch), resume=resume)
         self.stage: str | None = None
         self.t0: float | None = None
-        self._storage: Any = None
+        self._storage: BaseStorage | None = None
         self._harmonic: ResponseSurrogate | None = None
-        self._preflight: Any = None   # the base design's full-model run (verify_full.FullRun)
-        self._own: Any = None         # the campaign's own search model (the balance and its correction)
+        self._preflight: FullRun | None = None        # the base design's full-model run
+        self._own: BalanceSearchModel | None = None   # the campaign's own search model (the balance and its correction)
         self.round_top_k: int | None = None      # the candidates the budget pays for this round
         self.check_budget()   # a budget its parts exceed is refused before any work
         if spec.budget.rank_pool and not self.own_balance():
@@ -143,11 +150,11 @@ class Runner:
         own = self.from_scratch or self.shipped_match()[0] is None
         check(self.spec.budget, len(problem.scenarios), materials, own, self.spec.budget.search_model)
 
-    def seed_of(self, *parts: Any) -> int:
+    def seed_of(self, *parts: int | str) -> int:
         """A seed derived from the campaign's seed and ``parts`` (a stage's coordinates)."""
         return _seed(self.spec.seed, *parts)
 
-    def storage(self) -> Any:
+    def storage(self) -> BaseStorage:
         """The campaign's optuna storage, opened once per run (``close`` releases it)."""
         if self._storage is None:
             from .storage import open_storage
@@ -172,11 +179,11 @@ class Runner:
         self.stage, self.t0 = stage, self.folder.start(stage)
         return True
 
-    def _end(self, info: dict[str, Any], files: tuple[str, ...] = (), kept: tuple[str, ...] = ()) -> None:
+    def _end(self, info: Json, files: tuple[str, ...] = (), kept: tuple[str, ...] = ()) -> None:
         self.folder.finish(self.stage, self.t0, info, files, kept)
         self.stage = self.t0 = None
 
-    def executor(self) -> Any:
+    def executor(self) -> InProcessExecutor | DaskExecutor | LocalPoolExecutor:
         """The executor of the campaign's ``[executor]``: in process (serial), a dask cluster, or a local
         pool."""
         from webgear.physics.datagen import DaskExecutor, InProcessExecutor, LocalPoolExecutor
@@ -216,7 +223,7 @@ class Runner:
             from .campaign_rounds import run_rounds
             return self.finish_stage(*run_rounds(self, problem, surrogate))
         best: Incumbent | None = None
-        frames_note: list[dict[str, Any]] = []
+        frames_note: list[Json] = []
         for r in range(self.spec.budget.refine_rounds + 1):
             ctx = RoundContext(r, problem, surrogate)
             table = [self.run_or_load(st, ctx) for st in round_stages(r)][-1]   # search-rK, then verify-rK
@@ -272,7 +279,7 @@ class Runner:
             return None, "the campaign's base design differs from the shipped surrogate's"
         return s, "the campaign's space and base design are the shipped surrogate's"
 
-    def surrogate_stage(self) -> ResponseSurrogate:
+    def surrogate_stage(self) -> SearchModel:
         """Stage 1, run or read back: the response surrogate of the campaign, the shipped one when it serves
         (unless ``--from-scratch``), else one trained on a fresh dataset and its active-learning rounds."""
         from webgear.surrogates.response_io import load_response
@@ -316,7 +323,7 @@ class Runner:
                                   tuple(active)).to_dict(), files=("surrogate-r0.pt",))
         return model
 
-    def active_candidates(self, problem: SearchProblem, model: ResponseSurrogate, a: int) -> list[dict[str, Any]]:
+    def active_candidates(self, problem: SearchProblem, model: ResponseSurrogate, a: int) -> list[Params]:
         """Active learning inside the search region: of 16 x ``active_batch`` Sobol' candidates, the
         buildable ones where the surrogate is least sure of the objective (largest predicted std),
         kept ``min_distance`` apart (``webgear.surrogates.active.greedy_diverse``); each is evaluated at every
@@ -332,13 +339,13 @@ class Runner:
         U = np.array([[problem.unit_params(c).get(n, 0.0) for n in problem.distributions()] for c in cands])
         return [cands[i] for i in greedy_diverse(score, U, k, b.min_distance)]
 
-    def generate(self, name: str, problem: SearchProblem, params: list[dict[str, Any]]) -> Any:
+    def generate(self, name: str, problem: SearchProblem, params: list[Params]) -> pd.DataFrame:
         """The full model (dynamics.full, learned bearings) at every scenario of ``params``."""
         from .data import generate_points, points_of
         spec = self.space_spec.with_points(points_of(problem, params), name=f"{self.spec.name}-{name}")
         return generate_points(spec, self.folder.file(f"data/{name}"), self.executor(), progress=self.progress)
 
-    def frames(self) -> list[Any]:
+    def frames(self) -> list[pd.DataFrame]:
         """Every full-model point of the campaign so far (its datasets, and its verified rows)."""
         from webgear.physics.datagen.store import load_dataset
         from webgear.physics.fileio import read_parquet
@@ -353,7 +360,7 @@ class Runner:
             out.append(read_parquet(ver, "--out", "delete it and run the campaign again with --resume"))
         return out
 
-    def train(self, frames: list[Any], r: int) -> ResponseSurrogate:
+    def train(self, frames: list[pd.DataFrame], r: int) -> ResponseSurrogate:
         """Train the response surrogate of round ``r`` on ``frames`` and save it as
         RUN_DIR/surrogate-rR.pt."""
         from webgear.physics.datagen.store import load_dataset
@@ -372,7 +379,7 @@ class Runner:
         """The name of round ``r``'s search study: ``NAME-rR``."""
         return f"{self.spec.name}-r{r}"
 
-    def run_or_load(self, st: Stage, ctx: RoundContext) -> Any:
+    def run_or_load(self, st: Stage[R_co], ctx: RoundContext) -> R_co:
         """The stage's record: read back when it is done, else made (``campaign_stages``)."""
         return st.load(self.folder) if self.folder.done(st.name) else st.run(self, ctx)
 
@@ -381,13 +388,13 @@ class Runner:
         import optuna
         return optuna.load_study(study_name=self.study_name(r), storage=self.storage())
 
-    def search_stage(self, r: int, problem: SearchProblem, surrogate: ResponseSurrogate) -> Study:
+    def search_stage(self, r: int, problem: SearchProblem, surrogate: SearchModel) -> Study:
         """Round ``r``'s search (``SearchStage``), run or read back; its study."""
         ctx = RoundContext(r, problem, surrogate)
         self.run_or_load(SearchStage(r), ctx)
         return ctx.study if ctx.study is not None else self.open_study(r)
 
-    def run_search(self, r: int, problem: SearchProblem, surrogate: ResponseSurrogate) -> tuple[Study, SearchRecord]:
+    def run_search(self, r: int, problem: SearchProblem, surrogate: SearchModel) -> tuple[Study, SearchRecord]:
         """Run round ``r``'s search on the surrogate in batches (a sampler per batch, seeded so a resumed run
         asks the same trials) until the budget's trials are complete; the study and its record."""
         from .samplers import make_sampler
@@ -431,11 +438,11 @@ class Runner:
         return study, record
 
     # --- stage 2: the baseline ---------------------------------------------------------------
-    def baseline_params(self, problem: SearchProblem) -> dict[str, Any]:
+    def baseline_params(self, problem: SearchProblem) -> Params:
         """The base design as a candidate of ``problem`` (its own values of the searched variables)."""
         return {name: problem.value(name, {}) for name in problem.distributions()}
 
-    def best_material_params(self, problem: SearchProblem, surrogate: ResponseSurrogate) -> dict[str, Any] | None:
+    def best_material_params(self, problem: SearchProblem, surrogate: SearchModel) -> Params | None:
         """The catalogue material with the best predicted objective at the base geometry."""
         import optuna.distributions as od
         d = problem.distributions().get("ring.material")
@@ -449,12 +456,12 @@ class Runner:
         i = int(score.argmin())
         return cands[i] if score[i] < float("inf") else None
 
-    def baseline_stage(self, problem: SearchProblem, surrogate: ResponseSurrogate) -> BaselineRecord:
+    def baseline_stage(self, problem: SearchProblem, surrogate: SearchModel) -> BaselineRecord:
         """Stage 2 (``BaselineStage``), run or read back: the verified base design and best catalogue
         material."""
         return self.run_or_load(BaselineStage(), RoundContext(-1, problem, surrogate))   # run or read back
 
-    def run_baseline(self, problem: SearchProblem, surrogate: ResponseSurrogate) -> BaselineRecord:
+    def run_baseline(self, problem: SearchProblem, surrogate: SearchModel) -> BaselineRecord:
         """Verify the base design and the catalogue material predicted best at its geometry, measure the
         bearing model's effect, and write RUN_DIR/baseline.json; the record."""
         self._begin("baseline")
@@ -471,9 +478,9 @@ class Runner:
         return rec
 
     # --- stage 4: verification -------------------------------------------------------------------
-    def verify_candidates(self, tag: str, problem: SearchProblem, surrogate: ResponseSurrogate,
-                          cands: list[dict[str, Any]], r: int, study: Study | None = None,
-                          first: Any = None) -> VerificationRecord:
+    def verify_candidates(self, tag: str, problem: SearchProblem, surrogate: SearchModel,
+                          cands: list[Params], r: int, study: Study | None = None,
+                          first: FullRun | None = None) -> VerificationRecord:
         """Verify ``cands`` with the full model at the campaign's solver settings, write
         RUN_DIR/verification/TAG.csv, add the rows to the verified points, and return the verification
         record of round ``r`` (-1: the baseline). ``first``: the first candidate's run, already made."""
@@ -488,12 +495,12 @@ class Runner:
         self.add_verified_points(tag, res, problem)
         return verification_table(res, r, problem, surrogate, study)
 
-    def verify_stage(self, r: int, problem: SearchProblem, surrogate: ResponseSurrogate,
+    def verify_stage(self, r: int, problem: SearchProblem, surrogate: SearchModel,
                      study: Study) -> VerificationRecord:
         """Round ``r``'s verification (``VerifyStage``), run or read back."""
         return self.run_or_load(VerifyStage(r), RoundContext(r, problem, surrogate, study))
 
-    def run_verify(self, r: int, problem: SearchProblem, surrogate: ResponseSurrogate,
+    def run_verify(self, r: int, problem: SearchProblem, surrogate: SearchModel,
                    study: Study) -> VerificationRecord:
         """Pick round ``r``'s candidates from the study (ranked by the harmonic tier when ``budget.rank_pool``
         is set), verify them, write RUN_DIR/verification/rR.json and the verified values back into the
@@ -527,7 +534,7 @@ class Runner:
                   files=(f"verification/r{r}.json", f"verification/r{r}.csv"))
         return table
 
-    def harmonic_tier(self) -> ResponseSurrogate:
+    def harmonic_tier(self) -> SearchModel:
         """The shipped harmonic tier of the response surrogate, when it serves this campaign;
         an ``InputError`` naming ``budget.rank_pool`` otherwise."""
         if self._own is not None:
@@ -570,20 +577,20 @@ class Runner:
         return model
 
     # --- stage 6: the recommendation -----------------------------------------------------------
-    def finish_stage(self, best: Incumbent | None, rounds: list[dict[str, Any]],
-                     budget: dict[str, Any] | None = None) -> CampaignResult:
+    def finish_stage(self, best: Incumbent | None, rounds: list[Json],
+                     budget: Json | None = None) -> CampaignResult:
         """Stage 6 (``webgear.optimize.campaign_finish``), run or read back; the campaign's result."""
         from .campaign_finish import finish_stage
         return finish_stage(self, best, rounds, budget)
 
 
-def campaign_status(run_dir: str | os.PathLike[str]) -> dict[str, Any]:
+def campaign_status(run_dir: str | os.PathLike[str]) -> Json:
     """See ``webgear.optimize.campaign_status.campaign_status``."""
     from .campaign_status import campaign_status as _status
     return _status(run_dir)
 
 
-def join_worker(run_dir: str | os.PathLike[str], **kw: Any) -> dict[str, Any]:
+def join_worker(run_dir: str | os.PathLike[str], **kw: str | bool | None) -> Json:
     """See ``webgear.optimize.campaign_status.join_worker``."""
     from .campaign_status import join_worker as _join
     return _join(run_dir, **kw)

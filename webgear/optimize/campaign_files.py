@@ -9,11 +9,10 @@ import json
 import os
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
-
 from webgear.physics.errors import InputError, Problem
 
 from .specs import CampaignSpec
+from .stage_records import Json
 
 SHIPPED = {name: f"webgear/optimize/campaigns/{name}.toml" for name in ("located", "marine", "aero")}
 
@@ -24,11 +23,11 @@ class CampaignResult:
     ("complete", or "no feasible design" when nothing verified feasible) and stage timings."""
 
     run_dir: Path
-    summary: dict[str, Any]
+    summary: Json
     status: str
     timings_s: dict[str, float] = field(default_factory=dict)
 
-    def to_dict(self) -> dict[str, Any]:
+    def to_dict(self) -> Json:
         """The result's JSON form: the run folder, status, stage timings (s) and summary."""
         return {"run_dir": str(self.run_dir), "status": self.status, "timings_s": self.timings_s,
                 "summary": self.summary}

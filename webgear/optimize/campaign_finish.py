@@ -3,21 +3,22 @@
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
 
 from webgear.physics.fileio import read_json
 
 from .campaign_files import CampaignResult
 from .campaign_points import write_verification_csv
 from .solver import simulate_command, simulate_settings
-from .stage_records import BaselineRecord, RecommendationRecord
+from .stage_records import BaselineRecord, Json, RecommendationRecord
 
 if TYPE_CHECKING:
+    from .campaign import Runner
     from .stage_records import Incumbent
 
 
-def finish_stage(runner: Any, best: Incumbent | None, rounds: list[dict[str, Any]],
-                 budget: dict[str, Any] | None = None) -> CampaignResult:
+def finish_stage(runner: Runner, best: Incumbent | None, rounds: list[Json],
+                 budget: Json | None = None) -> CampaignResult:
     """Stage 6 of the campaign ``runner``, run or read back: write the recommended design
     (RUN_DIR/recommended.toml, when one verified feasible), summary.json (with ``budget``: the
     full-model evaluations given, spent and left, and why the rounds stopped) and verification.csv;

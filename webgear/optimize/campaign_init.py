@@ -32,11 +32,19 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from webgear.physics.errors import InputError, Problem
+
+if TYPE_CHECKING:
+    from webgear.physics.design import Design
+    from webgear.physics.mesh.geometry import HelicalGeometry
+    from webgear.physics.space import DesignSpace
+
+BoundTable = dict[str, float | str | list[str] | None]
+"""A bound's table: ``low``, ``high``, ``unit``, ``scale`` (or ``levels``) and ``why``."""
 
 ENVELOPE = 0.25
 """The operating envelope's half-width, a fraction of the design point's speed and power."""
@@ -66,7 +74,7 @@ class Bound:
     scale: str | None = None
     levels: tuple[str, ...] = ()
 
-    def to_dict(self) -> dict[str, Any]:
+    def to_dict(self) -> BoundTable:
         """The bound's JSON form (``campaign init --json``)."""
         if self.levels:
             return {"levels": list(self.levels), "why": self.why}
@@ -86,7 +94,7 @@ class InitResult:
     notes: list[str] = field(default_factory=list)
 
 
-def single_pitch_tolerance_m(design: Any, iso_class: int) -> float:
+def single_pitch_tolerance_m(design: Design, iso_class: int) -> float:
     """ISO 1328-1:2013 single-pitch tolerance f_pT of the pinion at ``iso_class``, along the normal
     line of action (m): (0.001 d + 0.4 m_n + 5) sqrt(2)^(A - 5) um x cos(alpha_t) cos(beta_b)."""
     from webgear.physics.mesh.geometry import helical_geometry
@@ -101,7 +109,7 @@ def _around(low: float, high: float, own: float) -> tuple[float, float]:
     return min(low, own), max(high, own)
 
 
-def derive(design: Any, iso_class: int = 5) -> InitResult:
+def derive(design: Design, iso_class: int = 5) -> InitResult:
     """The space and band of ``design`` (module docstring); an ``InputError`` when its own ring leaves
     no room to vary (the bounds would be empty)."""
     from webgear.physics.mesh.geometry import helical_geometry
@@ -170,7 +178,7 @@ _QUANTUM = {"m": 1e-4, "deg": 0.01, "rpm": 1.0, "kW": 0.1}
 0.1 mm, 0.01 deg, 1 rpm, 0.1 kW; a timing error to 0.01 um."""
 
 
-def _rounded(bd: Bound, design: Any) -> Bound:
+def _rounded(bd: Bound, design: Design) -> Bound:
     """``bd`` rounded inward to its unit's step, still holding the design's own value."""
     q = 1e-8 if bd.name.startswith("gear_pair.errors.") else _QUANTUM.get(bd.unit)
     if q is None or bd.levels:
@@ -183,7 +191,7 @@ def _rounded(bd: Bound, design: Any) -> Bound:
     return Bound(bd.name, lo, hi, bd.unit, bd.why, bd.scale)
 
 
-def _materials(design: Any, notes: list[str]) -> dict[str, tuple]:
+def _materials(design: Design, notes: list[str]) -> dict[str, tuple[float, float, str | None, str, str]]:
     """The shipped space's material ranges, widened to hold the design's own ring material."""
     from .catalogue import material_columns
     out = dict(MATERIAL_BOUNDS)
@@ -200,13 +208,13 @@ def _materials(design: Any, notes: list[str]) -> dict[str, tuple]:
     return out
 
 
-def _corner(design: Any, L: float, d0: float, h: float, alpha: float, radial: bool) -> dict[str, np.ndarray]:
+def _corner(design: Design, L: float, d0: float, h: float, alpha: float, radial: bool) -> dict[str, np.ndarray]:
     return {"ring.length_m": np.array([L]), "ring.min_aperture_m": np.array([d0]), "ring.thickness_m": np.array([h]),
             "ring.cone_angle_deg": np.array([alpha]),
             "ring.load_path": np.array(["radial" if radial else design.ring.load_path], dtype=object)}
 
 
-def _ring_room(design: Any, L_hi: float, radial: bool) -> tuple[float, tuple[float, float, float]]:
+def _ring_room(design: Design, L_hi: float, radial: bool) -> tuple[float, tuple[float, float, float]]:
     """The upper ends of aperture, thickness and cone angle: 1.2 x, 1.6 x and 10 deg (at least the
     design's), shrunk together toward the design's own until the largest ring can be built."""
     from webgear.physics.ring_batch_fit import feasibility
@@ -221,7 +229,7 @@ def _ring_room(design: Any, L_hi: float, radial: bool) -> tuple[float, tuple[flo
     return 0.0, own
 
 
-def _timing(design: Any, band: float, iso_class: int, notes: list[str]) -> Bound:
+def _timing(design: Design, band: float, iso_class: int, notes: list[str]) -> Bound:
     e = design.gear_pair.errors
     cap = 0.5 * (design.gear_pair.backlash_m - 2.0 * (abs(e.runout_pinion_m) + abs(e.runout_gear_m)))
     half = max(min(2.0 * band, cap), abs(e.timing_error_m), band)
@@ -233,7 +241,7 @@ def _timing(design: Any, band: float, iso_class: int, notes: list[str]) -> Bound
                  "of action: two classes coarser), within half the backlash less twice the runouts")
 
 
-def _envelope(design: Any, g: Any, notes: list[str]) -> list[Bound]:
+def _envelope(design: Design, g: HelicalGeometry, notes: list[str]) -> list[Bound]:
     from webgear.physics import limits
     op = design.operating
     per_rpm = 2.0 * math.pi / 60.0 * 0.5 * g.reference_diameter_pinion_m
@@ -257,15 +265,15 @@ def _envelope(design: Any, g: Any, notes: list[str]) -> list[Bound]:
                   f"[{limits.MIN_UNIT_LOAD_N_PER_MM2:g}, {limits.MAX_UNIT_LOAD_N_PER_MM2:g}] N/mm^2 over the speeds")]
 
 
-def space_of(bounds: list[Bound]) -> Any:
+def space_of(bounds: list[Bound]) -> DesignSpace:
     """The ``DesignSpace`` of the bounds."""
     from webgear.physics.space import DesignSpace
     return DesignSpace.from_dict(variables_table(bounds), "campaign init")
 
 
-def variables_table(bounds: list[Bound]) -> dict[str, Any]:
+def variables_table(bounds: list[Bound]) -> dict[str, BoundTable]:
     """The ``[variables.NAME]`` tables of the bounds."""
-    out: dict[str, Any] = {}
+    out: dict[str, BoundTable] = {}
     for bd in bounds:
         if bd.levels:
             out[bd.name] = {"levels": list(bd.levels)}
@@ -274,7 +282,7 @@ def variables_table(bounds: list[Bound]) -> dict[str, Any]:
     return out
 
 
-def _check(design: Any, bounds: list[Bound]) -> tuple[int, int]:
+def _check(design: Design, bounds: list[Bound]) -> tuple[int, int]:
     """(points checked, points that can be built) of a Sobol' sample of the space, through the
     batched feasibility of the ring and the grooves (the operating point through the design's own
     limits at the envelope's corners)."""

@@ -7,15 +7,24 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from .results import plain, plain_number
-from .stage_records import VerificationRecord
+from .stage_records import Json, Params, VerificationRecord
 
 if TYPE_CHECKING:
+    import numpy as np
+    from optuna import Study
+
+    from webgear.physics.datagen.spec import DatasetSpec
+    from webgear.physics.design import Design
+    from webgear.surrogates.response import ResponseSurrogate
+
+    from .campaign_stages import SearchModel
+    from .evaluation import Evaluation
     from .problem import SearchProblem
-    from .specs import CampaignSpec
+    from .specs import CampaignSpec, StorageSpec
     from .verify import VerificationResult
 
 
-def space_spec_of(spec: CampaignSpec, base: Any) -> Any:
+def space_spec_of(spec: CampaignSpec, base: Design) -> DatasetSpec:
     """The campaign's space as a ``dynamics.full`` dataset spec: the named spec file's settings
     (learned bearings, the solver settings of its data) with the campaign's base design and the
     campaign's solver settings (``spec.solver``) over its ``[settings.solver]``."""
@@ -37,7 +46,7 @@ def space_spec_of(spec: CampaignSpec, base: Any) -> Any:
     return DatasetSpec.from_dict(table, f"campaign {spec.name} space")
 
 
-def quality_head(model: Any) -> dict[str, Any]:
+def quality_head(model: ResponseSurrogate) -> Json:
     """A surrogate's quality in brief: the ``headline`` and ``test_data`` of its ``quality_``, and the targets
     it missed."""
     from webgear.surrogates.response_io import missed_targets
@@ -45,7 +54,7 @@ def quality_head(model: Any) -> dict[str, Any]:
     return {"headline": q.get("headline"), "test_data": q.get("test_data"), "missed_targets": missed_targets(model)}
 
 
-def settings_note(model: Any, solver: dict[str, Any], progress: bool) -> dict[str, Any]:
+def settings_note(model: ResponseSurrogate, solver: dict[str, Any], progress: bool) -> dict[str, Any]:
     """The solver settings (name -> [the surrogate's data, the campaign's]) at which the shipped
     ``model``'s data were made other than the campaign's; with ``progress``, one warning line on
     stderr saying so (the surrogate still guides the search; the full-model stages use the
@@ -61,7 +70,7 @@ def settings_note(model: Any, solver: dict[str, Any], progress: bool) -> dict[st
     return differ
 
 
-def warn_missed_targets(model: Any, name: str, progress: bool) -> None:
+def warn_missed_targets(model: ResponseSurrogate, name: str, progress: bool) -> None:
     """With ``progress``, one warning line on stderr naming the targets ``model`` missed."""
     import sys
 
@@ -71,13 +80,13 @@ def warn_missed_targets(model: Any, name: str, progress: bool) -> None:
         print(f"webgear: warning: {line}", file=sys.stderr, flush=True)
 
 
-def complete_trials(study: Any) -> int:
+def complete_trials(study: Study) -> int:
     """The number of complete trials of ``study``."""
     import optuna
     return len(study.get_trials(deepcopy=False, states=(optuna.trial.TrialState.COMPLETE,)))
 
 
-def best_trial(study: Any) -> dict[str, Any] | None:
+def best_trial(study: Study) -> Json | None:
     """The feasible complete trial of least value (its number, value and params), None when there is none
     or the study has several objectives."""
     import optuna
@@ -89,7 +98,7 @@ def best_trial(study: Any) -> dict[str, Any] | None:
     return {"number": t.number, "value": t.value, "params": t.params}
 
 
-def shown_storage(storage: Any, run_dir: Path) -> str:
+def shown_storage(storage: StorageSpec, run_dir: Path) -> str:
     """The storage as a URL a user can give optuna-dashboard, without any password."""
     from .storage import journal_path, redact
     if storage.kind == "journal":
@@ -97,7 +106,7 @@ def shown_storage(storage: Any, run_dir: Path) -> str:
     return redact(storage.url)
 
 
-def search_of(spec: CampaignSpec) -> dict[str, Any]:
+def search_of(spec: CampaignSpec) -> Json:
     """The search region of ``spec``: the bounds, the fixed values and the materials."""
     s = spec.search
     return {"bounds": {k: list(v) for k, v in s.bounds.items()}, "fixed": dict(s.fixed), "materials": list(s.materials)}
@@ -143,8 +152,8 @@ class EpochBar:
             self.bar.close()
 
 
-def verification_table(res: VerificationResult, r: int, problem: SearchProblem, surrogate: Any,
-                       study: Any = None) -> VerificationRecord:
+def verification_table(res: VerificationResult, r: int, problem: SearchProblem, surrogate: SearchModel,
+                       study: Study | None = None) -> VerificationRecord:
     """A verification as the campaign keeps it: one ``Candidate`` each (its params and trial
     number, the objective predicted +/- std and verified, feasibility, disagreement, every
     constraint verified, the surrogate's outputs at the design's nominal point)."""
@@ -176,7 +185,7 @@ def verification_table(res: VerificationResult, r: int, problem: SearchProblem, 
                                          "seconds": res.seconds, "effect": res.effect, "candidates": out})
 
 
-def _trial_numbers(study: Any, cands: list[dict[str, Any]]) -> list[int | None]:
+def _trial_numbers(study: Study, cands: list[Params]) -> list[int | None]:
     import optuna
     found: list[int | None] = []
     trials = study.get_trials(deepcopy=False, states=(optuna.trial.TrialState.COMPLETE,))
@@ -186,7 +195,7 @@ def _trial_numbers(study: Any, cands: list[dict[str, Any]]) -> list[int | None]:
     return found
 
 
-def feasible_mask(ev: Any) -> Any:
+def feasible_mask(ev: Evaluation) -> np.ndarray:
     """Which evaluated designs are feasible (``ev.feasible``) with no constraint violated (violation <= 0)."""
     import numpy as np
     return np.asarray(ev.feasible, dtype=bool) & np.all(np.asarray(ev.violations) <= 0, axis=1)

@@ -4,11 +4,15 @@ rows the next surrogate trains on) and ``verification.csv`` (every verified row 
 from __future__ import annotations
 
 from pathlib import Path
-from typing import TYPE_CHECKING, Any, Sequence
+from typing import TYPE_CHECKING, Sequence
 
 if TYPE_CHECKING:
+    from optuna import Study
+    from optuna.storages import BaseStorage
+
     from .problem import SearchProblem
     from .runfolder import RunFolder
+    from .stage_records import VerificationRecord
     from .verify import VerificationResult
 
 
@@ -54,7 +58,7 @@ def write_verification_csv(folder: RunFolder, tags: Sequence[str]) -> None:
             pd.concat(parts, ignore_index=True).to_csv(tmp, index=False)
 
 
-def write_back(storage: Any, name: str, bearing: str, study: Any, table: Any) -> None:
+def write_back(storage: BaseStorage, name: str, bearing: str, study: Study, table: VerificationRecord) -> None:
     """Verified values into the search study (a study user attribute per trial) and into the
     campaign ``name``'s second study ``NAME-verified`` on ``storage`` (one trial per verified
     candidate, marked with the verification's ``bearing``)."""

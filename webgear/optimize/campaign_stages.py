@@ -7,7 +7,7 @@ the list ``round_stages(r)`` (search, then verification): the refinement loop of
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Protocol
+from typing import TYPE_CHECKING, Protocol, TypeVar, Union
 
 from .stage_records import BaselineRecord, SearchRecord, VerificationRecord
 
@@ -18,20 +18,28 @@ if TYPE_CHECKING:
 
     from .problem import SearchProblem
     from .runfolder import RunFolder
+    from .search_model import BalanceSearchModel
+
+SearchModel = Union["ResponseSurrogate", "BalanceSearchModel"]
+"""What a round searches, ranks and verifies on: a response surrogate (shipped or trained on the
+campaign's points) or the campaign's own harmonic balance with its learned correction."""
+
+R_co = TypeVar("R_co", bound=Union[BaselineRecord, SearchRecord, VerificationRecord], covariant=True)
+"""The record a stage makes and reads back."""
 
 
 class StageRunner(Protocol):
     """What a stage asks of the campaign's runner (``webgear.optimize.campaign.Runner``): the stages
     name the runner's work by this protocol, so they do not import the runner that imports them."""
 
-    def run_baseline(self, problem: SearchProblem, surrogate: ResponseSurrogate) -> BaselineRecord: ...
+    def run_baseline(self, problem: SearchProblem, surrogate: SearchModel) -> BaselineRecord: ...
 
-    def run_search(self, r: int, problem: SearchProblem, surrogate: ResponseSurrogate
+    def run_search(self, r: int, problem: SearchProblem, surrogate: SearchModel
                    ) -> tuple[Study, SearchRecord]: ...
 
     def open_study(self, r: int) -> Study: ...
 
-    def run_verify(self, r: int, problem: SearchProblem, surrogate: ResponseSurrogate,
+    def run_verify(self, r: int, problem: SearchProblem, surrogate: SearchModel,
                    study: Study) -> VerificationRecord: ...
 
 
@@ -42,19 +50,19 @@ class RoundContext:
 
     r: int
     problem: SearchProblem
-    surrogate: ResponseSurrogate
+    surrogate: SearchModel
     study: Study | None = None
 
 
-class Stage(Protocol):
-    """One stage of a round (see the module docstring)."""
+class Stage(Protocol[R_co]):
+    """One stage of a round (see the module docstring), making records of type ``R_co``."""
 
     @property
     def name(self) -> str: ...
 
-    def run(self, runner: StageRunner, ctx: RoundContext) -> BaselineRecord | SearchRecord | VerificationRecord: ...
+    def run(self, runner: StageRunner, ctx: RoundContext) -> R_co: ...
 
-    def load(self, folder: RunFolder) -> BaselineRecord | SearchRecord | VerificationRecord: ...
+    def load(self, folder: RunFolder) -> R_co: ...
 
 
 @dataclass(frozen=True)

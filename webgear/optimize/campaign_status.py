@@ -5,15 +5,19 @@ from __future__ import annotations
 
 from dataclasses import replace
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING
 
 from webgear.physics.errors import InputError, Problem
 from webgear.physics.fileio import folder_manifest, read_json
 
 from .campaign_parts import complete_trials, shown_storage
-from .stage_records import VerificationRecord, better
+from .stage_records import Folder, Json, VerificationRecord, better
 
-def spec_from_saved(d: dict[str, Any]) -> Any:
+if TYPE_CHECKING:
+    from .specs import CampaignSpec
+
+
+def spec_from_saved(d: Json) -> CampaignSpec:
     """A ``CampaignSpec`` from its ``to_dict`` form (RUN_DIR/campaign.json)."""
     from . import specs as S
     o, c, s = d["objective"], d["constraints"], d["search"]
@@ -32,7 +36,7 @@ def spec_from_saved(d: dict[str, Any]) -> Any:
         solver=dict(d.get("solver") or {}))   # a run saved before [solver] existed ran at the defaults
 
 
-def read_run(run_dir: Any) -> tuple[Path, dict[str, Any], dict[str, Any]]:
+def read_run(run_dir: Folder) -> tuple[Path, Json, Json]:
     """(path, manifest, campaign.json) of a campaign run folder; a path that is not one (missing,
     another kind of folder, a damaged manifest or campaign.json) is an ``InputError``."""
     from .runfolder import FORMAT
@@ -48,7 +52,7 @@ def read_run(run_dir: Any) -> tuple[Path, dict[str, Any], dict[str, Any]]:
     return path, manifest, saved
 
 
-def campaign_status(run_dir: Any) -> dict[str, Any]:
+def campaign_status(run_dir: Folder) -> Json:
     """Stages done (status, wall time), the best verified design so far and the storage URL
     (without its password) of a run folder."""
     from webgear.physics.arguments import path as _path
@@ -83,8 +87,8 @@ def campaign_status(run_dir: Any) -> dict[str, Any]:
             "budget": budget}
 
 
-def join_worker(run_dir: Any, storage: str | None = None, study: str | None = None,
-                progress: bool = True) -> dict[str, Any]:
+def join_worker(run_dir: Folder, storage: str | None = None, study: str | None = None,
+                progress: bool = True) -> Json:
     """Evaluate trials of a running campaign's current study (from its manifest, or ``study`` on
     ``storage``) on its surrogate until the study has its budget of complete trials."""
     import optuna

@@ -25,6 +25,10 @@ from pathlib import Path
 from typing import Any, Mapping
 
 Json = dict[str, Any]
+"""A JSON object as a run folder's files hold it."""
+Params = dict[str, float | str]
+"""A design's searched (and held) values by variable name: a number, or a categorical level (a
+ring material, a load path)."""
 Folder = str | os.PathLike[str]
 
 FIX = "delete it and run the campaign again with --resume"
@@ -84,7 +88,7 @@ class Candidate:
 
     candidate: int
     trial: int | None
-    params: Mapping[str, Any]
+    params: Mapping[str, float | str]
     objective_predicted: float | None
     objective_std: float | None
     objective_verified: float | None
@@ -226,7 +230,7 @@ class Incumbent:
     """The best verified feasible candidate so far and the round that verified it."""
 
     objective: float
-    params: Mapping[str, Any]
+    params: Mapping[str, float | str]
     round: int
     row: Candidate
 
