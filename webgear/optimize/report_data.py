@@ -182,13 +182,14 @@ def reason_kind(reason: str) -> str:
 def problem_tables(path: Path, manifest: dict[str, Any], spec: CampaignSpec, ctx: dict[str, Any]) -> ProblemTables:
     """The last search's box, the data sets by status, the studies' trials and importances, the
     coverage of the box and the surrogate's records (see ``ProblemTables``)."""
+    from optuna.distributions import CategoricalDistribution
     from webgear.physics.datagen.store import load_dataset
     from webgear.physics.fileio import read_parquet
     problem, surrogate = _problem(path, manifest, spec, ctx)
     dists = problem.distributions()
     units = {k: v.get("unit", "-") for k, v in (spec.space_table or {}).items()}
-    bounds = tuple(BoundRow(n, "categorical", ", ".join(map(str, d.choices))) if hasattr(d, "choices") else
-                   BoundRow(n, "log" if getattr(d, "log", False) else "linear", "", float(d.low), float(d.high),
+    bounds = tuple(BoundRow(n, "categorical", ", ".join(map(str, d.choices))) if isinstance(d, CategoricalDistribution)
+                   else BoundRow(n, "log" if d.log else "linear", "", float(d.low), float(d.high),
                             units.get(n, "-")) for n, d in dists.items())
     studies, error = _studies(path, spec)
     datasets: dict[str, dict[str, int]] = {}
@@ -259,13 +260,14 @@ def _frame_params(dists: dict[str, Any], df: Any) -> list[dict[str, Any]]:
 
 def _unit(problem: Any, params_list: list[dict[str, Any]]) -> tuple[tuple[float | None, ...], ...]:
     """Points in the unit cube of the search box; a categorical variable by its level index."""
+    from optuna.distributions import CategoricalDistribution
     dists = problem.distributions()
     out = []
     for p in params_list:
         u = problem.unit_params(p)
         row = []
         for n, d in dists.items():
-            if hasattr(d, "choices"):
+            if isinstance(d, CategoricalDistribution):
                 v = p.get(n)
                 x = d.choices.index(v) / max(len(d.choices) - 1, 1) if v in d.choices else None
             else:

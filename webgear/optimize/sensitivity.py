@@ -50,10 +50,11 @@ def sobol_indices(problem: SearchProblem, surrogate: Any, n_base: int = SOBOL_BA
     """First-order and total Sobol' indices (with 95 % confidence half-widths) of the predicted
     objective over the search box (see the module docstring); the same ``seed`` gives the same
     record, bit for bit."""
+    import optuna.distributions as od
     from SALib.analyze import sobol as analyze
     from SALib.sample import sobol as sample
     dists = {k: d for k, d in problem.distributions().items()
-             if not (hasattr(d, "choices") and len(d.choices) < 2)}
+             if not (isinstance(d, od.CategoricalDistribution) and len(d.choices) < 2)}
     names = list(dists)
     salib = {"num_vars": len(names), "names": names, "bounds": [[0.0, 1.0]] * len(names)}
     u = sample.sample(salib, n_base, calc_second_order=False, scramble=True, seed=seed)
