@@ -3,7 +3,7 @@
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Protocol
 
 from webgear.physics.fileio import read_json
 
@@ -13,11 +13,29 @@ from .solver import simulate_command, simulate_settings
 from .stage_records import BaselineRecord, Json, RecommendationRecord
 
 if TYPE_CHECKING:
-    from .campaign import Runner
+    from webgear.physics.datagen.spec import DatasetSpec
+    from webgear.physics.design import Design
+
+    from .runfolder import RunFolder
+    from .specs import CampaignSpec
     from .stage_records import Incumbent
 
 
-def finish_stage(runner: Runner, best: Incumbent | None, rounds: list[Json],
+class FinishRunner(Protocol):
+    """What the finish stage asks of the campaign's runner (``webgear.optimize.campaign.Runner``),
+    named by this protocol so that this module does not import the runner that imports it."""
+
+    spec: CampaignSpec
+    base: Design
+    space_spec: DatasetSpec
+    folder: RunFolder
+
+    def _begin(self, stage: str) -> bool: ...
+
+    def _end(self, info: Json, files: tuple[str, ...] = (), kept: tuple[str, ...] = ()) -> None: ...
+
+
+def finish_stage(runner: FinishRunner, best: Incumbent | None, rounds: list[Json],
                  budget: Json | None = None) -> CampaignResult:
     """Stage 6 of the campaign ``runner``, run or read back: write the recommended design
     (RUN_DIR/recommended.toml, when one verified feasible), summary.json (with ``budget``: the
