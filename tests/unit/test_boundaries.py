@@ -181,16 +181,25 @@ def test_the_circle_check_finds_a_circle():
 # reports/ render records: nothing there builds or solves a model, makes a search problem or samples
 NO_SOLVER_IN_REPORTS = {
     "webgear.physics.dynamics", "webgear.physics.evaluate", "webgear.physics.bearing", "webgear.physics.mesh",
-    "webgear.physics.ring", "webgear.physics.ring_batch", "webgear.physics.statics_solve",
-    "webgear.physics.statics_batch", "webgear.physics.summary", "webgear.physics.datagen",
+    "webgear.physics.ring", "webgear.physics.ring_radial", "webgear.physics.ring_batch", "webgear.physics.groove",
+    "webgear.physics.axial", "webgear.physics.statics_solve", "webgear.physics.statics_batch",
+    "webgear.physics.statics_table", "webgear.physics.summary", "webgear.physics.datagen",
     "webgear.physics.studies.make_csv", "webgear.physics.studies.make_missing",
+    "webgear.physics.motion_map.run_motion_map",
     "webgear.optimize.problem", "webgear.optimize.search", "webgear.optimize.evaluation", "webgear.optimize.verify",
     "webgear.optimize.verify_full", "webgear.optimize.report_data", "webgear.optimize.sensitivity",
-    "webgear.optimize.campaign", "webgear.optimize.data", "webgear.surrogates.response_io", "SALib", "optuna",
+    "webgear.optimize.campaign", "webgear.optimize.campaign_rounds", "webgear.optimize.campaign_init",
+    "webgear.optimize.campaign_status.join_worker", "webgear.optimize.data", "webgear.optimize.preflight",
+    "webgear.optimize.rank", "webgear.optimize.samplers", "webgear.optimize.search_model", "webgear.optimize.workers",
+    "webgear.surrogates.response_io", "webgear.surrogates.response_harmonic", "webgear.surrogates.active",
+    "SALib", "optuna",
 }
-"""What webgear/reports/ may not import, a module or one name of it (its data records and plain
-helpers, such as webgear.physics.errors, fileio and units, webgear.optimize.report_records or the
-demo's sweep definitions in webgear.physics.studies, stay allowed)."""
+"""What webgear/reports/ may not import, a module or one name of it: whatever builds or solves a
+model (the dynamics, bearings, mesh, ring and statics, the harmonic balance of the search model and
+of the harmonic tier, the motion map's study), makes a search problem or runs trials, or samples.
+Its data records and plain helpers (webgear.physics.errors, fileio and units,
+webgear.optimize.report_records, the stored motion map read back, the demo's sweep definitions in
+webgear.physics.studies) stay allowed."""
 
 
 def _imported(path: Path) -> set[str]:
@@ -223,13 +232,19 @@ def test_the_solver_rule_sees_a_counter_example(tmp_path):
                    "def f():\n    from webgear.physics.dynamics.sweep import sweep\n"
                    "    import optuna.visualization\n    from webgear.physics.evaluate import evaluate\n"
                    "    from webgear.optimize.problem import SearchProblem\n"
-                   "    from webgear.physics.studies import DEMO_SWEEPS, make_csv\n", encoding="utf-8")
-    assert _solver_hits(_imported(bad)) == ["SALib", "optuna", "webgear.optimize.problem", "webgear.physics.dynamics",
-                                            "webgear.physics.evaluate", "webgear.physics.studies.make_csv"]
+                   "    from webgear.physics.studies import DEMO_SWEEPS, make_csv\n"
+                   "    from webgear.physics.motion_map import load_motion_map, run_motion_map\n"
+                   "    from webgear.optimize.campaign_status import join_worker, read_run\n", encoding="utf-8")
+    assert _solver_hits(_imported(bad)) == ["SALib", "optuna", "webgear.optimize.campaign_status.join_worker",
+                                            "webgear.optimize.problem", "webgear.physics.dynamics",
+                                            "webgear.physics.evaluate", "webgear.physics.motion_map.run_motion_map",
+                                            "webgear.physics.studies.make_csv"]
     ok = tmp_path / "ok.py"
     ok.write_text("from webgear.physics.fileio import read_json\nfrom webgear.physics.units import deg\n"
                   "from webgear.optimize.report_records import stored\nimport webgear.physics.errors\n"
-                  "from webgear.physics.studies import DEMO_SWEEPS\n", encoding="utf-8")
+                  "from webgear.physics.studies import DEMO_SWEEPS\n"
+                  "from webgear.physics.motion_map import load_motion_map, regions\n"
+                  "from webgear.optimize.campaign_status import read_run\n", encoding="utf-8")
     assert _solver_hits(_imported(ok)) == []
 
 
@@ -247,6 +262,7 @@ def _private_imports(path: Path) -> list[str]:
 @pytest.mark.parametrize("package", ["physics", "surrogates", "optimize", "reports", "cli"])
 def test_no_private_name_is_imported_across_modules(package, tmp_path):
     files = list((PKG / package).rglob("*.py"))
+    assert files, f"webgear/{package}/ is missing"
     bad = {str(f.relative_to(ROOT)): hits for f in files if (hits := _private_imports(f))}
     assert not bad, f"private names imported from another module (make them public where shared): {bad}"
     example = tmp_path / "x.py"
