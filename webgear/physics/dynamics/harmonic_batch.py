@@ -239,7 +239,7 @@ def _mesh_samples(models, phi: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         A, B = getattr(obj, a_of), getattr(obj, b_of)
         key = (float(obj.phase), len(A))
         if key not in tables:
-            arg = np.outer(obj._own(phi), np.arange(1, len(A) + 1))
+            arg = np.outer(obj.own_angle(phi), np.arange(1, len(A) + 1))
             tables[key] = (np.cos(arg), np.sin(arg))
         c, s = tables[key]
         return getattr(obj, mean_of) + c @ A + s @ B

@@ -60,17 +60,18 @@ class TabledHalf:
     unloaded_te_B_m: np.ndarray
     phase: float
 
-    def _own(self, phi: np.ndarray | float) -> np.ndarray:
+    def own_angle(self, phi: np.ndarray | float) -> np.ndarray:
+        """This half's own mesh angle at global mesh phase ``phi``: ``phi + 2 pi phase`` (rad)."""
         return np.asarray(phi, dtype=float) + 2.0 * math.pi * self.phase
 
     def stiffness(self, phi: np.ndarray | float) -> np.ndarray:
         """k at global mesh phase ``phi`` = w_m t (rad), N/m."""
-        return fourier.fourier_series_value(self.km_N_per_m, self.A_N_per_m, self.B_N_per_m, self._own(phi))
+        return fourier.fourier_series_value(self.km_N_per_m, self.A_N_per_m, self.B_N_per_m, self.own_angle(phi))
 
     def unloaded_te(self, phi: np.ndarray | float) -> np.ndarray:
         """Unloaded (geometric) transmission error at global mesh phase ``phi`` (rad), m."""
         return fourier.fourier_series_value(self.unloaded_te_mean_m, self.unloaded_te_A_m, self.unloaded_te_B_m,
-                                            self._own(phi))
+                                            self.own_angle(phi))
 
 
 @dataclass(frozen=True, eq=False)

@@ -88,16 +88,17 @@ class MeshStiffness:
         k = self.stiffness_N_per_m
         return float((k.max() - k.min()) / k.mean())
 
-    def _own(self, phi: np.ndarray | float) -> np.ndarray:
+    def own_angle(self, phi: np.ndarray | float) -> np.ndarray:
+        """This half's own mesh angle at global mesh phase ``phi``: ``phi + 2 pi phase`` (rad)."""
         return np.asarray(phi, dtype=float) + 2.0 * math.pi * self.phase
 
     def stiffness(self, phi: np.ndarray | float) -> np.ndarray:
         """k at global mesh phase ``phi`` = w_m t (rad), N/m."""
-        return fourier.fourier_series_value(self.km_N_per_m, self.A_N_per_m, self.B_N_per_m, self._own(phi))
+        return fourier.fourier_series_value(self.km_N_per_m, self.A_N_per_m, self.B_N_per_m, self.own_angle(phi))
 
     def te(self, phi: np.ndarray | float) -> np.ndarray:
         """Loaded static transmission error at global mesh phase ``phi`` (rad), m."""
-        return fourier.fourier_series_value(self.te_mean_m, self.te_A_m, self.te_B_m, self._own(phi))
+        return fourier.fourier_series_value(self.te_mean_m, self.te_A_m, self.te_B_m, self.own_angle(phi))
 
     def unloaded_te(self, phi: np.ndarray | float) -> np.ndarray:
         """Unloaded (geometric) transmission error at global mesh phase ``phi`` (rad), m.
@@ -105,7 +106,7 @@ class MeshStiffness:
         With k(t) of Eq. 13, the mesh force k(t) (delta - unloaded_te(t)) equals the load at the
         static solution delta = te(t)."""
         return fourier.fourier_series_value(self.unloaded_te_mean_m, self.unloaded_te_A_m, self.unloaded_te_B_m,
-                                self._own(phi))
+                                self.own_angle(phi))
 
 
 @dataclass(frozen=True, eq=False)
