@@ -114,16 +114,16 @@ def main() -> int:
     cols = model.values(X)
     exact, feasible, _ = exact_columns(model.base, cols, model.mesh)
     stages = {"exact_s": _timed(lambda: exact_columns(model.base, cols, model.mesh), args.repeat)[0],
-              "statics_s": _timed(lambda: model._statics(cols, exact, feasible), args.repeat)[0]}
-    st = model._statics(cols, exact, feasible)
-    F = model._features(cols, exact, st, checked=True)[feasible]
-    stages["regression_ensemble_s"] = _timed(lambda: model._mean_std(F, model._offsets(st)[feasible]), args.repeat)[0]
+              "statics_s": _timed(lambda: model.statics(cols, exact, feasible), args.repeat)[0]}
+    st = model.statics(cols, exact, feasible)
+    F = model.features(cols, exact, st, checked=True)[feasible]
+    stages["regression_ensemble_s"] = _timed(lambda: model._mean_std(F, model.offsets(st)[feasible]), args.repeat)[0]
     stages["classifier_ensemble_s"] = _timed(lambda: model._proba(F), args.repeat)[0]
     current = sb.iterate_states
     try:
         sb.iterate_states = lapack_iterate_states
         b_wall, b_cpu, pb = _timed(lambda: model.predict_all(X), args.repeat)
-        b_statics = _timed(lambda: model._statics(cols, exact, feasible), args.repeat)[0]
+        b_statics = _timed(lambda: model.statics(cols, exact, feasible), args.repeat)[0]
     finally:
         sb.iterate_states = current
     ok = np.isfinite(p.mean) & np.isfinite(pb.mean)

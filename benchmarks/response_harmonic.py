@@ -69,10 +69,10 @@ def harmonic_baselines(model, train, test, gp_points: int = 300, seed: int = 0) 
         H = np.column_stack([df[c].to_numpy(float) for c in HB_COLUMNS])
         cols = model.encoder.columns({k: df[k].to_numpy() for k in model.space.names})
         exact, feasible, _ = exact_columns(model.base, cols, model.mesh)
-        st = model._statics(cols, exact, feasible)
+        st = model.statics(cols, exact, feasible)
         model._hb_now = H
         try:
-            F, O = model._features(cols, exact, st), model._offsets(st)
+            F, O = model.features(cols, exact, st), model.offsets(st)
         finally:
             del model._hb_now
         R = np.ones_like(Y)

@@ -223,8 +223,8 @@ def test_trusted_and_flagged_rows_are_answered_by_their_own_ensembles(trained):
         try:
             cols = m.values(frame)
             exact, feasible, _ = exact_columns(m.base, cols, m.mesh)
-            st = m._statics(cols, exact, feasible)
-            return m._features(cols, exact, st), m._offsets(st)
+            st = m.statics(cols, exact, feasible)
+            return m.features(cols, exact, st), m.offsets(st)
         finally:
             del m._hb_now
     ratio = [j for j, c in enumerate(m.outputs_) if rh.RATIO.get(c.replace("_m_per_s2", ""))]

@@ -158,11 +158,11 @@ class ResponseSurrogate:
         sd = logs[ok].std(axis=0)
         self.exact_scale_ = np.where(sd > 0, sd, 1.0)
         self._make_static_table(manifest or {})
-        st = self._statics(cols, exact, feasible)
+        st = self.statics(cols, exact, feasible)
         share = st["static_mesh_share_1"][np.isfinite(st["static_mesh_share_1"])]
         self.static_mean_ = float(share.mean()) if share.size else 0.5
         self.static_scale_ = float(share.std()) if share.size > 1 and share.std() > 0 else 1.0
-        F = self._features(cols, exact, st)
+        F = self.features(cols, exact, st)
         labels = classes_of(np.asarray(Y["status"], dtype=object), np.asarray(Y["motion"], dtype=object))
         reg = labels == 0
         if reg.sum() < 4:
@@ -175,7 +175,7 @@ class ResponseSurrogate:
         self.dropped_ = [c for j, c in enumerate(REGRESSION) if j not in present]
         self.outputs_ = [REGRESSION[j] for j in present]
         self.latent_outputs_ = [f"{c}-static" if c in STATIC_OFFSETS else c for c in self.outputs_]
-        Yr = Yall[reg][:, present] - self._offsets(st)[reg]
+        Yr = Yall[reg][:, present] - self.offsets(st)[reg]
         rows = np.all(np.isfinite(Yr), axis=1)
         groups = self._calibration_groups()
         self.reg_, self.transform_, self.std_scale_, rinfo = fit_regression(
@@ -227,15 +227,15 @@ class ResponseSurrogate:
         self.encoder.check(cols)
         exact, feasible, reason = exact_columns(self.base, cols, self.mesh)
         self._prepare(X, cols, feasible)
-        st = self._statics(cols, exact, feasible)
-        F = self._features(cols, exact, st, checked=True)
+        st = self.statics(cols, exact, feasible)
+        F = self.features(cols, exact, st, checked=True)
         # the networks run on the buildable rows only: the others' learned values are NaN
         rows = np.flatnonzero(feasible)
         n = len(feasible)
         mean, std = (np.full((n, len(self.outputs_)), np.nan) for _ in range(2))
         proba = np.full((n, len(CLASSES)), np.nan)
         if rows.size:
-            mean[rows], std[rows] = self._mean_std(F[rows], self._offsets(st)[rows])
+            mean[rows], std[rows] = self._mean_std(F[rows], self.offsets(st)[rows])
             proba[rows] = self._proba(F[rows])
         exact = {**exact, **{k: st[k] for k in STATIC_EXACT}}
         return ResponsePrediction(list(self.outputs_), mean, std, proba, exact, feasible, reason)
@@ -259,8 +259,8 @@ class ResponseSurrogate:
             self.static_table_ = None
             self.static_km_ = [float(m.km_N_per_m) for m in build_model(self.base, options=opts).meshes]
 
-    def _statics(self, cols: Mapping[str, np.ndarray], exact: Mapping[str, np.ndarray] | None = None,
-                 feasible: np.ndarray | None = None) -> dict[str, np.ndarray]:
+    def statics(self, cols: Mapping[str, np.ndarray], exact: Mapping[str, np.ndarray] | None = None,
+                feasible: np.ndarray | None = None) -> dict[str, np.ndarray]:
         """The batched statics of ``cols``; ``exact``/``feasible``: the exact part already computed
         for them (``exact_columns``), reused rather than computed again."""
         from webgear.physics.dynamics.settings import ModelOptions
@@ -271,7 +271,9 @@ class ResponseSurrogate:
         given = None if exact is None or feasible is None else (exact, feasible)
         return static_batch(self.base, cols, self.static_table_, options=opts, km_N_per_m=km, exact=given)
 
-    def _offsets(self, st: Mapping[str, np.ndarray]) -> np.ndarray:
+    def offsets(self, st: Mapping[str, np.ndarray]) -> np.ndarray:
+        """The static offsets the regression learns around, (n, outputs): each output's static value
+        from the statics ``st`` (``STATIC_OFFSETS``), 0 for an output without one."""
         n = len(st["static_mesh_share_1"])
         out = np.zeros((n, len(self.outputs_)))
         for j, c in enumerate(self.outputs_):
@@ -285,8 +287,8 @@ class ResponseSurrogate:
         settings = (getattr(self, "manifest_", None) or {}).get("evaluator", {}).get("settings") or {}
         return (settings.get("options") or {}).get("mesh", "ltca")
 
-    def _features(self, cols: Mapping[str, np.ndarray], exact: Mapping[str, np.ndarray],
-                  statics: Mapping[str, np.ndarray], checked: bool = False) -> np.ndarray:
+    def features(self, cols: Mapping[str, np.ndarray], exact: Mapping[str, np.ndarray],
+                 statics: Mapping[str, np.ndarray], checked: bool = False) -> np.ndarray:
         """Encoded space, standardised log stiffnesses and the standardised static share of half
         1 (0 where the ring cannot be built or the statics fail: such a point's learned values
         are NaN or its class is the classifier's)."""
@@ -298,7 +300,7 @@ class ResponseSurrogate:
         return np.hstack([self.encoder.features(cols, checked), np.nan_to_num(Z, nan=0.0, posinf=0.0, neginf=0.0)])
 
     def predict_all_features(self, F: np.ndarray, offsets: np.ndarray | None = None) -> np.ndarray:
-        """Ensemble mean on ready-made features (``_features``) and static offsets (``_offsets``;
+        """Ensemble mean on ready-made features (``features``) and static offsets (``offsets``;
         None: zero): for baselines on the same inputs."""
         return self._mean_std(np.asarray(F, dtype=np.float64), offsets)[0]
 
@@ -361,7 +363,9 @@ class ResponseSurrogate:
                                      "webgear.load_response (or its own class)"))
         return restore(kinds[name], meta, state, path)
 
-    def _set_statics(self, meta: Mapping[str, Any]) -> None:
+    def set_statics(self, meta: Mapping[str, Any]) -> None:
+        """Restore the statics' options, table and scaling from a model file's ``meta``
+        (``statics_meta``'s form; ``response_file``)."""
         from webgear.physics.statics_table import MeshStiffnessTable
         st = meta["statics"]
         self.static_options_ = dict(st["options"])
@@ -371,15 +375,18 @@ class ResponseSurrogate:
         self.static_mean_, self.static_scale_ = float(st["mean"]), float(st["scale"])
         self.latent_outputs_ = list(st["latent_outputs"])
 
-    def _statics_meta(self) -> dict[str, Any]:
+    def statics_meta(self) -> dict[str, Any]:
+        """The statics' options, table and scaling as a model file stores them (``response_file``)."""
         table = None if self.static_table_ is None else {k: np.asarray(v).tolist()
                                                           for k, v in self.static_table_.to_dict().items()}
         return {"options": self.static_options_, "table": table, "km": self.static_km_, "mean": self.static_mean_,
                 "scale": self.static_scale_, "latent_outputs": self.latent_outputs_}
 
-    def _set_nets(self, reg: NumpyEnsemble, cls_: NumpyEnsemble, transform: ResponseTransform,
-                  std_scale: np.ndarray, outputs: list[str], dropped: list[str], exact_mean: np.ndarray,
-                  exact_scale: np.ndarray) -> None:
+    def set_nets(self, reg: NumpyEnsemble, cls_: NumpyEnsemble, transform: ResponseTransform,
+                 std_scale: np.ndarray, outputs: list[str], dropped: list[str], exact_mean: np.ndarray,
+                 exact_scale: np.ndarray) -> None:
+        """Install a model file's ensembles, their output transform and the feature scaling
+        (``response_file``)."""
         self.reg_, self.cls_, self.transform_, self.std_scale_ = reg, cls_, transform, std_scale
         self.exact_mean_, self.exact_scale_ = exact_mean, exact_scale
         self.outputs_, self.dropped_ = outputs, dropped

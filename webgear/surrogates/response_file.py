@@ -74,10 +74,10 @@ def save_response(model: Any, path: str | os.PathLike[str], overwrite: bool = Fa
             "params": model.get_params(), "outputs": model.outputs_, "dropped": model.dropped_,
             "transform": model.transform_.to_dict(), "std_scale": np.asarray(model.std_scale_).tolist(),
             "exact_mean": model.exact_mean_.tolist(), "exact_scale": model.exact_scale_.tolist(),
-            "statics": model._statics_meta(),
+            "statics": model.statics_meta(),
             "train": model.train_info_, "quality": getattr(model, "quality_", {}), "manifest": manifest}
-    if hasattr(model, "_harmonic_meta"):  # the harmonic tier: the balance's settings and feature scaling
-        meta["harmonic"] = model._harmonic_meta()
+    if hasattr(model, "harmonic_meta"):  # the harmonic tier: the balance's settings and feature scaling
+        meta["harmonic"] = model.harmonic_meta()
     state = {}
     nets = {"reg": model.reg_, "cls": model.cls_, **(model.extra_nets() if hasattr(model, "extra_nets") else {})}
     for tag, net in nets.items():
@@ -146,13 +146,13 @@ def restore(cls: type, meta: dict[str, Any], state: dict[str, torch.Tensor], pat
         n = sum(1 for k in state if k.startswith(f"{tag}.w"))
         nets[tag] = NumpyEnsemble([state[f"{tag}.w{i}"].numpy() for i in range(n)],
                                   [state[f"{tag}.b{i}"].numpy() for i in range(n)])
-    model._set_nets(nets["reg"], nets["cls"], ResponseTransform.from_dict(meta["transform"]),
+    model.set_nets(nets["reg"], nets["cls"], ResponseTransform.from_dict(meta["transform"]),
                     np.asarray(meta["std_scale"], float), list(meta["outputs"]), list(meta["dropped"]),
                     np.asarray(meta["exact_mean"], float), np.asarray(meta["exact_scale"], float))
-    model._set_statics(meta)
+    model.set_statics(meta)
     if "harmonic" in meta:
-        model._set_harmonic(meta["harmonic"])
-        model._set_extra_nets({k: v for k, v in nets.items() if k not in ("reg", "cls")})
+        model.set_harmonic(meta["harmonic"])
+        model.set_extra_nets({k: v for k, v in nets.items() if k not in ("reg", "cls")})
     model.manifest_, model.train_info_, model.quality_ = meta["manifest"], meta["train"], meta.get("quality", {})
     model.meta_ = {k: meta[k] for k in ("webgear_version", "physics_model_version", "physics_fingerprint",
                                         "base_design", "base_design_digest")}

@@ -424,19 +424,25 @@ class HarmonicResponseSurrogate(ResponseSurrogate):
         finally:
             del self._trusted_rows
 
-    def _features(self, cols, exact, statics, checked=False):
-        F = super()._features(cols, exact, statics, checked)
+    def features(self, cols: Mapping[str, np.ndarray], exact: Mapping[str, np.ndarray],
+                 statics: Mapping[str, np.ndarray], checked: bool = False) -> np.ndarray:
+        """As ``ResponseSurrogate.features``, with the standardised harmonic-balance features of the
+        same rows (the balance last solved for them) appended."""
+        F = super().features(cols, exact, statics, checked)
         Z = (self._hb_features(self._hb_now) - self.hb_mean_) / self.hb_scale_
         return np.hstack([F, np.nan_to_num(Z, nan=0.0, posinf=0.0, neginf=0.0)])
 
-    def _offsets(self, st):
-        out = super()._offsets(st)
+    def offsets(self, st: Mapping[str, np.ndarray]) -> np.ndarray:
+        """As ``ResponseSurrogate.offsets``, with the imbalance's offset the balance's own imbalance."""
+        out = super().offsets(st)
         j = self.outputs_.index("imbalance")
         out[:, j] = np.nan_to_num(self._hb_now[:, HB_COLUMNS.index("hb_imbalance")])
         return out
 
     # --- persistence --------------------------------------------------------------------
-    def _harmonic_meta(self) -> dict[str, Any]:
+    def harmonic_meta(self) -> dict[str, Any]:
+        """The balance's settings, feature scaling and trusted-tier calibration as a model file
+        stores them (``response_file``)."""
         return {"samples": self.samples, "parametric": self.parametric, "mean": self.hb_mean_.tolist(),
                 "scale": self.hb_scale_.tolist(), "columns": list(HB_COLUMNS),
                 "std_scale_groups": self.std_scale_groups_.tolist(),
@@ -447,12 +453,16 @@ class HarmonicResponseSurrogate(ResponseSurrogate):
         """The ensembles a model file stores beside ``reg`` and ``cls``."""
         return {"reg_trusted": self.reg_trusted_}
 
-    def _set_extra_nets(self, nets: Mapping[str, Any]) -> None:
+    def set_extra_nets(self, nets: Mapping[str, Any]) -> None:
+        """Restore the ensembles ``extra_nets`` names from a model file; a file without them is
+        refused (made before the trusted tier)."""
         if "reg_trusted" not in nets:
             raise InputError(_OLD_FILE)
         self.reg_trusted_ = nets["reg_trusted"]
 
-    def _set_harmonic(self, meta: Mapping[str, Any]) -> None:
+    def set_harmonic(self, meta: Mapping[str, Any]) -> None:
+        """Restore ``harmonic_meta``'s settings from a model file; refused when its balance columns
+        are not the installed ones or it predates the trusted tier."""
         if list(meta["columns"]) != list(HB_COLUMNS):
             raise InputError(Problem("model", "harmonic columns", f"are {meta['columns']}, not the installed "
                                      f"{list(HB_COLUMNS)}: retrain the harmonic tier"))

@@ -193,9 +193,9 @@ def baselines(model: ResponseSurrogate, train: Any, test: Any, gp_points: int = 
         cols = model.encoder.columns({k: df[k].to_numpy() for k in model.space.names})
         from .response_exact import exact_columns
         exact, feasible, _ = exact_columns(model.base, cols, model.mesh)
-        st = model._statics(cols, exact, feasible)
-        F = model._features(cols, exact, st)
-        return F[rows].astype(float), Y[rows], model._offsets(st)[rows]
+        st = model.statics(cols, exact, feasible)
+        F = model.features(cols, exact, st)
+        return F[rows].astype(float), Y[rows], model.offsets(st)[rows]
 
     Ftr, Ytr, Otr = xy(train, exclude)
     Fte, Yte, Ote = xy(test, None)
