@@ -30,9 +30,9 @@ def space_spec_of(spec: CampaignSpec, base: Design) -> DatasetSpec:
     campaign's solver settings (``spec.solver``) over its ``[settings.solver]``."""
     from webgear.physics.datagen.spec import DatasetSpec
     from webgear.physics.design import shipped_designs
-    from webgear.physics.datagen.response import design_digest
+    from webgear.physics.datagen.response import SOLVER_DEFAULTS, design_digest
     from .config_space import space_file
-    settings: dict[str, Any] = {"bearing": "surrogate", "solver": {"lyapunov": False, "record_series": False}}
+    settings: dict[str, Any] = {"bearing": "surrogate", "solver": dict(SOLVER_DEFAULTS)}
     src = space_file(spec.space)
     if src is not None:
         from webgear.physics.tomlio import read_toml

@@ -29,7 +29,7 @@ from typing import Any, Iterable, Mapping, Sequence
 import numpy as np
 
 from webgear.physics.datagen.executors import DaskExecutor, InProcessExecutor, LocalPoolExecutor, TaskLost
-from webgear.physics.datagen.response import ANALYTIC_OUTPUTS, RESPONSE_OUTPUTS
+from webgear.physics.datagen.response import ANALYTIC_OUTPUTS, OPTIONS_DEFAULTS, RESPONSE_OUTPUTS, SOLVER_DEFAULTS
 from webgear.physics.dynamics.settings import SolverSettings
 from webgear.physics.errors import InputError, Problem
 from webgear.physics.plugins import bearing_target
@@ -37,8 +37,6 @@ from webgear.physics.plugins import bearing_target
 from .specs import ExecutorSpec
 
 OUTPUTS = {**RESPONSE_OUTPUTS, **ANALYTIC_OUTPUTS}
-SOLVER_DEFAULTS = {"lyapunov": False, "record_series": False}
-OPTIONS_DEFAULTS = {"mesh_reuse": True}
 BEARINGS = {"reynolds": "reynolds", "short": "short", "surrogate": bearing_target("surrogate")}
 """Verification bearing name -> what ``ModelOptions.bearing`` gets (a name, or the import target
 of the bundled learned bearing as webgear/__init__.py registers it, loaded once per worker by
