@@ -15,7 +15,7 @@ def test_quick_from_scratch_campaign(tmp_path):
     """--quick --from-scratch with ``search_model = "network"``: the campaign's own full-model points
     (and one active-learning round), a surrogate trained on them,
     the search and the verification; the recommended design verified feasible and better than the
-    baseline on the verified robust objective. The issue's target is 2 minutes on 2 cores; the
+    baseline on the verified robust objective. The target is 2 minutes on 2 cores; the
     bound here leaves room for a loaded CI machine."""
     import dataclasses
 

@@ -130,7 +130,7 @@ def test_pareto_front_of_imbalance_and_web_mass(surrogate):
 
 
 def test_one_metal_search_beats_the_located_baseline(surrogate):
-    """Issue 12: balancing the grooves' compliances lowers the robust imbalance with the located
+    """Balancing the grooves' compliances lowers the robust imbalance with the located
     metal alone; the baseline is the located design's own robust prediction."""
     spec = make_spec(search=SearchSpec(materials=("beryllium_copper",)),
                      constraints=ConstraintsSpec(learned=(LearnedLimit("dlc_max", 1.6),)))

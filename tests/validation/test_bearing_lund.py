@@ -42,7 +42,7 @@ def bearing():
 
 @pytest.mark.parametrize("ld,row", CASES, ids=[f"LD={ld}-S={row[0]}" for ld, row in CASES])
 def test_lund_thomsen_two_axial_groove(bearing, ld, row):
-    # Tolerances (issue, as ROSS tests its own solver against the same table): e within
+    # Tolerances (as ROSS tests its own solver against the same table): e within
     # 0.01, attitude within 1 deg, each coefficient within 6 % (or 0.06 absolute for the
     # entries near zero, the table's printing resolution being 0.01).
     somm, e, phi = row[:3]

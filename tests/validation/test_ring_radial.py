@@ -163,7 +163,7 @@ def test_radial_shear_stress_of_a_tube(ref):
 
 
 def test_reference_silicone_ring_both_paths(ref):
-    """The issue's expectation: the radial path is about 9 times stiffer in torsion for the
+    """The expectation: the radial path is about 9 times stiffer in torsion for the
     reference silicone ring (measured 8.80). Golden values, rtol 1e-9 (regenerate: webgear ring
     compare --json)."""
     ax = ring_stiffness(ref.ring, RUBBER)

@@ -1,6 +1,6 @@
 """The dynamics with its bearing coefficients from the shipped surrogate instead of the solver.
 
-Issue target: for the reference design at 8000 rpm the DLC and LSC differ by less than 0.5 %
+The accuracy target: for the reference design at 8000 rpm the DLC and LSC differ by less than 0.5 %
 between ``settings.bearing = "reynolds"`` and the surrogate. For this design the mesh dominates:
 halving every bearing coefficient moves the DLC by only 0.05 % (measured), so the DLC check
 alone cannot tell a good bearing model from a poor one. The test therefore also compares what

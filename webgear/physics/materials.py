@@ -260,7 +260,7 @@ def _builtin() -> dict[str, Material]:
 
 
 def _engineering_materials(metal: str) -> tuple[Material, ...]:
-    """The sourced materials between rubber and metals (issue: fill the MPa-to-100 GPa gap)."""
+    """The sourced materials between rubber and metals (they fill the MPa-to-100 GPa gap)."""
     joints = ("damping ratio 0.025 = 0.02 of the joints (as the metals) + eta/2 of the material with "
               "loss factor eta ~ 0.01")
     return (

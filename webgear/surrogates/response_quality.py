@@ -2,9 +2,10 @@
 
 ``train_response(data)`` fits a ``ResponseSurrogate`` on a ``dynamics.full`` dataset (the first
 ``n_train`` points: a prefix of a Sobol' dataset is itself a balanced Sobol' sample).
-``assess_response(model, data)`` measures it on a held-out dataset against the targets of issue
-11 (``TARGETS``): errors on the ok period-1 points, the same errors on ok points of other motion
-(what the period-1 regression does where the classifier should have stopped it), the classifier
+``assess_response(model, data)`` measures it on a held-out dataset against the response
+surrogate's accuracy targets (``TARGETS``): errors on the ok period-1 points, the same errors on
+ok points of other motion (what the period-1 regression does where the classifier should have
+stopped it), the classifier
 (balanced accuracy, confusion matrix, class counts), the exact feasibility against the
 dataset's statuses, calibration (fraction within 2 std, coverage against nominal level) and
 parity data. ``learning_curve`` repeats both for several sizes.
