@@ -5,10 +5,9 @@
 ``assess_response(model, data)`` measures it on a held-out dataset against the response
 surrogate's accuracy targets (``TARGETS``): errors on the ok period-1 points, the same errors on
 ok points of other motion (what the period-1 regression does where the classifier should have
-stopped it), the classifier
-(balanced accuracy, confusion matrix, class counts), the exact feasibility against the
-dataset's statuses, calibration (fraction within 2 std, coverage against nominal level) and
-parity data. ``learning_curve`` repeats both for several sizes.
+stopped it), the classifier (balanced accuracy, confusion matrix, class counts), the exact
+feasibility against the dataset's statuses, calibration (fraction within 2 std, coverage against
+nominal level) and parity data. ``learning_curve`` repeats both for several sizes.
 """
 
 from __future__ import annotations
