@@ -46,10 +46,47 @@ def test_thrust_json(capsys):
 
 
 def test_sweep_writes_csv_and_figure(tmp_path, capsys):
+    """``bearing sweep`` at e = 0.5 and at W = 2000 N over 2000, 5000, 8000 rpm. At a fixed
+    eccentricity the dimensionless solution is one for every speed, so the load carried and the
+    stiffness grow as N and the damping C = (W / (c omega)) C_bar stays the same (equal to
+    round-off: measured spreads below 5e-16); at the fixed load the eccentricity falls with speed,
+    and the 8000 rpm point is the equilibrium ``bearing solve`` finds (the sweep starts each
+    equilibrium from the last: the same e to 6e-8, measured). The figure decodes at its size
+    (10 x 7.5 in at 120 dpi) with both curves, the fixed-e line (tab:blue) and the fixed-load one
+    (black), drawn in each of its four panels."""
+    import csv as csvlib
+
+    from matplotlib.image import imread
+
+    from webgear.physics.bearing.sweep import COLUMNS
     csv, png = tmp_path / "s.csv", tmp_path / "s.png"
-    assert main(["bearing", "sweep", "--points", "3", "--eccentricities", "0.5", "--csv", str(csv),
-                 "--plot", str(png)]) == 0
-    assert csv.read_text().count("\n") == 1 + 3 + 3 and png.stat().st_size > 10000
+    assert main(["bearing", "sweep", "--points", "3", "--eccentricities", "0.5", "--speed-max-rpm", "8000",
+                 "--csv", str(csv), "--plot", str(png)]) == 0
+    with open(csv, newline="") as fh:
+        reader = csvlib.DictReader(fh)
+        assert tuple(reader.fieldnames) == COLUMNS
+        rows = list(reader)
+    assert [r["sweep"] for r in rows] == ["e=0.5"] * 3 + ["W=2000 N"] * 3
+    speeds = np.array([2000.0, 5000.0, 8000.0])
+    num = {k: np.array([[float(r[k]) for r in rows[i:i + 3]] for i in (0, 3)]) for k in COLUMNS[1:]}
+    assert_allclose(num["speed_rpm"], [speeds, speeds], rtol=0)
+    assert_allclose(num["eccentricity"][0], 0.5, rtol=0)
+    for k in ("load_N", "Kxx_N_per_m", "Kxy_N_per_m", "Kyx_N_per_m", "Kyy_N_per_m"):
+        assert_allclose(num[k][0] / speeds, num[k][0][0] / speeds[0], rtol=1e-14, err_msg=k)
+    for k in ("Cxx_Ns_per_m", "Cxy_Ns_per_m", "Cyx_Ns_per_m", "Cyy_Ns_per_m", "attitude_deg"):
+        assert_allclose(num[k][0], num[k][0][0], rtol=1e-14, err_msg=k)
+    assert_allclose(num["load_N"][1], 2000.0, rtol=1e-6)
+    assert np.all(np.diff(num["eccentricity"][1]) < 0)
+    capsys.readouterr()   # the sweep's own table
+    sol = _json(capsys, ["bearing", "solve", "--load-N", "2000", "--speed-rpm", "8000", "--json"])
+    assert_allclose(num["eccentricity"][1][-1], sol["eccentricity"], rtol=1e-6)
+    assert_allclose(num["attitude_deg"][1][-1], sol["attitude_deg"], rtol=1e-6)
+    img = (imread(png)[..., :3] * 255).round().astype(int)
+    assert img.shape[:2] == (900, 1200)
+    for rgb in ((31, 119, 180), (0, 0, 0)):
+        hit = np.all(np.abs(img - rgb) <= 2, axis=-1)
+        panels = [hit[:450, :600], hit[:450, 600:], hit[450:, :600], hit[450:, 600:]]
+        assert all(p.sum() > 200 for p in panels), (rgb, [int(p.sum()) for p in panels])
     # finished output is not replaced unless asked
     assert main(["bearing", "sweep", "--points", "3", "--csv", str(csv)]) == 2
     assert "exists already" in capsys.readouterr().err
