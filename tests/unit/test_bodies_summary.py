@@ -5,7 +5,6 @@ import math
 from numpy.testing import assert_allclose
 
 from webgear.physics.bodies import gear_rim, pinion_half, ring_body, web_node
-from webgear.physics.ring import ring_stiffness
 from webgear.physics.summary import design_summary, design_torques
 
 

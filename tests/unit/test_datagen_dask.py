@@ -2,12 +2,9 @@
 
 import numpy as np
 import pandas as pd
-import pytest
 
 from dask_helpers import generate_killing_a_worker
 from webgear.physics.datagen import DaskExecutor, DatasetSpec, InProcessExecutor, generate, load_dataset
-
-distributed = pytest.importorskip("distributed")
 
 # real work per chunk (the Reynolds solver on a coarse grid, ~0.05-0.15 s per chunk of 8), so that
 # a worker is busy when it is killed

@@ -69,7 +69,6 @@ def test_interrupted_pool_run_resumes_to_the_same_dataset(tmp_path, reference):
 
 @pytest.mark.slow  # a LocalCluster of two workers: ~20 s on an idle 2-core machine
 def test_dask_worker_killed_mid_chunk_loses_and_duplicates_nothing(tmp_path, reference):
-    pytest.importorskip("distributed")
     from dask_helpers import generate_killing_a_worker
     res, killed = generate_killing_a_worker(_spec(), tmp_path / "d")
     assert killed and killed["tasks"] >= 1

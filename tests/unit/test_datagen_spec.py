@@ -85,8 +85,6 @@ def test_shipped_specs_are_valid():
     specs = sorted(root.glob("*.toml"))
     assert specs
     for p in specs:
-        if "reynolds" in p.name:
-            pytest.importorskip("webgear.physics.bearing.journal")
         s = load_spec(p)
         assert s.n_points >= 1
         json.dumps(s.to_dict())
