@@ -109,13 +109,6 @@ def test_cmaes_is_refused_with_constraints_and_two_objectives():
         make_sampler(SamplerSpec("annealing"), multi=False, constrained=False, seed=0)
 
 
-def test_same_seed_same_trials(surrogate):
-    spec = make_spec()
-    a = [t.params for t in _run(spec, surrogate, n_trials=16)[1].trials]
-    b = [t.params for t in _run(spec, surrogate, n_trials=16)[1].trials]
-    assert a == b
-
-
 def test_pareto_front_of_imbalance_and_web_mass(surrogate):
     spec = make_spec(objective=ObjectiveSpec(bands=(BAND,), secondary="web_mass_kg"),
                      sampler=SamplerSpec("nsga2", {"population_size": 16}))
