@@ -204,11 +204,26 @@ webgear.physics.studies) stay allowed."""
 
 def _imported(path: Path) -> set[str]:
     """``_imports`` and, for each ``from M import x``, ``M.x`` too (a forbidden function of an
-    allowed module)."""
+    allowed module), and each attribute of an imported module the file uses (``import M as m``
+    then ``m.x``: ``M.x``)."""
     out = _imports(path)
-    for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+    tree = ast.parse(path.read_text(encoding="utf-8"))
+    alias = {}
+    for node in ast.walk(tree):
         if isinstance(node, ast.ImportFrom) and node.level == 0 and node.module:
             out |= {f"{node.module}.{a.name}" for a in node.names}
+            alias |= {a.asname or a.name: f"{node.module}.{a.name}" for a in node.names}
+        elif isinstance(node, ast.Import):
+            alias |= {a.asname: a.name for a in node.names if a.asname}
+            alias |= {a.name.split(".")[0]: a.name.split(".")[0] for a in node.names if not a.asname}
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Attribute):
+            chain, v = [node.attr], node.value
+            while isinstance(v, ast.Attribute):
+                chain.append(v.attr)
+                v = v.value
+            if isinstance(v, ast.Name) and v.id in alias:
+                out.add(".".join([alias[v.id], *reversed(chain)]))
     return out
 
 
@@ -234,17 +249,21 @@ def test_the_solver_rule_sees_a_counter_example(tmp_path):
                    "    from webgear.optimize.problem import SearchProblem\n"
                    "    from webgear.physics.studies import DEMO_SWEEPS, make_csv\n"
                    "    from webgear.physics.motion_map import load_motion_map, run_motion_map\n"
-                   "    from webgear.optimize.campaign_status import join_worker, read_run\n", encoding="utf-8")
+                   "    from webgear.optimize.campaign_status import join_worker, read_run\n"
+                   "import webgear.physics.motion_map as mm\nimport webgear.physics.studies\n"
+                   "def g():\n    mm.run_motion_map('out')\n    webgear.physics.studies.make_missing('d')\n",
+                   encoding="utf-8")
     assert _solver_hits(_imported(bad)) == ["SALib", "optuna", "webgear.optimize.campaign_status.join_worker",
                                             "webgear.optimize.problem", "webgear.physics.dynamics",
                                             "webgear.physics.evaluate", "webgear.physics.motion_map.run_motion_map",
-                                            "webgear.physics.studies.make_csv"]
+                                            "webgear.physics.studies.make_csv", "webgear.physics.studies.make_missing"]
     ok = tmp_path / "ok.py"
     ok.write_text("from webgear.physics.fileio import read_json\nfrom webgear.physics.units import deg\n"
                   "from webgear.optimize.report_records import stored\nimport webgear.physics.errors\n"
                   "from webgear.physics.studies import DEMO_SWEEPS\n"
                   "from webgear.physics.motion_map import load_motion_map, regions\n"
-                  "from webgear.optimize.campaign_status import read_run\n", encoding="utf-8")
+                  "from webgear.optimize.campaign_status import read_run\n"
+                  "import webgear.physics.motion_map as mm\nmm.load_motion_map('d')\n", encoding="utf-8")
     assert _solver_hits(_imported(ok)) == []
 
 
