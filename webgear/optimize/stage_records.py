@@ -35,7 +35,7 @@ FIX = "delete it and run the campaign again with --resume"
 """How a run's own damaged file is made again."""
 
 
-def _read(run_dir: Folder, name: str) -> Any:
+def _read(run_dir: Folder, name: str) -> Json:
     from webgear.physics.fileio import read_json
     return read_json(Path(run_dir) / name, "run_dir", FIX)
 
@@ -44,7 +44,7 @@ def _stage_info(run_dir: Folder, stage: str) -> Json:
     return ((_read(run_dir, "manifest.json").get("stages") or {}).get(stage) or {}).get("info") or {}
 
 
-def _opt(x: Any) -> float | None:
+def _opt(x: float | None) -> float | None:
     return None if x is None else float(x)
 
 
