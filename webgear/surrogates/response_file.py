@@ -147,8 +147,8 @@ def restore(cls: type, meta: dict[str, Any], state: dict[str, torch.Tensor], pat
         nets[tag] = NumpyEnsemble([state[f"{tag}.w{i}"].numpy() for i in range(n)],
                                   [state[f"{tag}.b{i}"].numpy() for i in range(n)])
     model.set_nets(nets["reg"], nets["cls"], ResponseTransform.from_dict(meta["transform"]),
-                    np.asarray(meta["std_scale"], float), list(meta["outputs"]), list(meta["dropped"]),
-                    np.asarray(meta["exact_mean"], float), np.asarray(meta["exact_scale"], float))
+                   np.asarray(meta["std_scale"], float), list(meta["outputs"]), list(meta["dropped"]),
+                   np.asarray(meta["exact_mean"], float), np.asarray(meta["exact_scale"], float))
     model.set_statics(meta)
     if "harmonic" in meta:
         model.set_harmonic(meta["harmonic"])
