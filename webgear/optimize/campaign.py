@@ -47,7 +47,7 @@ from webgear.physics.errors import InputError, Problem
 from .campaign_parts import (EpochBar, TrialBar, best_trial, complete_trials, feasible_mask, quality_head, search_of,
                              settings_note, shown_storage, space_spec_of, verification_table, warn_missed_targets)
 from .campaign_points import add_verified_points
-from .campaign_stages import BaselineStage, R_co, RoundContext, SearchStage, Stage, VerifyStage, round_stages
+from .campaign_stages import R, BaselineStage, RoundContext, SearchStage, Stage, VerifyStage, round_stages
 from .config import constrained
 from .solver import data_settings
 from .runfolder import RunFolder
@@ -379,7 +379,7 @@ class Runner:
         """The name of round ``r``'s search study: ``NAME-rR``."""
         return f"{self.spec.name}-r{r}"
 
-    def run_or_load(self, st: Stage[R_co], ctx: RoundContext) -> R_co:
+    def run_or_load(self, st: Stage[R], ctx: RoundContext) -> R:
         """The stage's record: read back when it is done, else made (``campaign_stages``)."""
         return st.load(self.folder) if self.folder.done(st.name) else st.run(self, ctx)
 

@@ -26,6 +26,8 @@ campaign's points) or the campaign's own harmonic balance with its learned corre
 
 R_co = TypeVar("R_co", bound=Union[BaselineRecord, SearchRecord, VerificationRecord], covariant=True)
 """The record a stage makes and reads back."""
+R = TypeVar("R", bound=Union[BaselineRecord, SearchRecord, VerificationRecord])
+"""The record of a stage run or read back (``Runner.run_or_load``)."""
 
 
 class StageRunner(Protocol):
