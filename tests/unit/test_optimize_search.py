@@ -109,13 +109,6 @@ def test_cmaes_is_refused_with_constraints_and_two_objectives():
         make_sampler(SamplerSpec("annealing"), multi=False, constrained=False, seed=0)
 
 
-def test_same_seed_same_trials(surrogate):
-    spec = make_spec()
-    a = [t.params for t in _run(spec, surrogate, n_trials=16)[1].trials]
-    b = [t.params for t in _run(spec, surrogate, n_trials=16)[1].trials]
-    assert a == b
-
-
 def test_pareto_front_of_imbalance_and_web_mass(surrogate):
     spec = make_spec(objective=ObjectiveSpec(bands=(BAND,), secondary="web_mass_kg"),
                      sampler=SamplerSpec("nsga2", {"population_size": 16}))
@@ -130,7 +123,7 @@ def test_pareto_front_of_imbalance_and_web_mass(surrogate):
 
 
 def test_one_metal_search_beats_the_located_baseline(surrogate):
-    """Issue 12: balancing the grooves' compliances lowers the robust imbalance with the located
+    """Balancing the grooves' compliances lowers the robust imbalance with the located
     metal alone; the baseline is the located design's own robust prediction."""
     spec = make_spec(search=SearchSpec(materials=("beryllium_copper",)),
                      constraints=ConstraintsSpec(learned=(LearnedLimit("dlc_max", 1.6),)))

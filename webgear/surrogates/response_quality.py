@@ -2,12 +2,12 @@
 
 ``train_response(data)`` fits a ``ResponseSurrogate`` on a ``dynamics.full`` dataset (the first
 ``n_train`` points: a prefix of a Sobol' dataset is itself a balanced Sobol' sample).
-``assess_response(model, data)`` measures it on a held-out dataset against the targets of issue
-11 (``TARGETS``): errors on the ok period-1 points, the same errors on ok points of other motion
-(what the period-1 regression does where the classifier should have stopped it), the classifier
-(balanced accuracy, confusion matrix, class counts), the exact feasibility against the
-dataset's statuses, calibration (fraction within 2 std, coverage against nominal level) and
-parity data. ``learning_curve`` repeats both for several sizes.
+``assess_response(model, data)`` measures it on a held-out dataset against the response
+surrogate's accuracy targets (``TARGETS``): errors on the ok period-1 points, the same errors on
+ok points of other motion (what the period-1 regression does where the classifier should have
+stopped it), the classifier (balanced accuracy, confusion matrix, class counts), the exact
+feasibility against the dataset's statuses, calibration (fraction within 2 std, coverage against
+nominal level) and parity data. ``learning_curve`` repeats both for several sizes.
 """
 
 from __future__ import annotations
@@ -193,9 +193,9 @@ def baselines(model: ResponseSurrogate, train: Any, test: Any, gp_points: int = 
         cols = model.encoder.columns({k: df[k].to_numpy() for k in model.space.names})
         from .response_exact import exact_columns
         exact, feasible, _ = exact_columns(model.base, cols, model.mesh)
-        st = model._statics(cols, exact, feasible)
-        F = model._features(cols, exact, st)
-        return F[rows].astype(float), Y[rows], model._offsets(st)[rows]
+        st = model.statics(cols, exact, feasible)
+        F = model.features(cols, exact, st)
+        return F[rows].astype(float), Y[rows], model.offsets(st)[rows]
 
     Ftr, Ytr, Otr = xy(train, exclude)
     Fte, Yte, Ote = xy(test, None)
