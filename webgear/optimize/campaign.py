@@ -23,8 +23,9 @@ Stages (each recorded in the run folder's manifest, resumed where it stopped; se
 6. ``finish``: the best verified feasible design as ``recommended.toml`` (with the base design's
    nominal errors) and ``summary.json``.
 
-The stages hand each other frozen, typed records (``webgear.optimize.stage_records``); a round is
-a list of stages, each run or read back (``webgear.optimize.campaign_stages``). What a report
+The stages hand each other frozen, typed records (``webgear.optimize.stage_records``); the
+campaign is a list of stage objects (surrogate, baseline, each round's search and verification,
+finish), each run or read back (``webgear.optimize.campaign_stages``). What a report
 needs beyond them is ``webgear report campaign``'s (``webgear.optimize.report_data``).
 
 Determinism: the sampler is re-created before every batch with a seed derived from the campaign
@@ -44,16 +45,17 @@ from typing import TYPE_CHECKING
 from webgear.physics.datagen.store import write_json_atomic as write_json
 from webgear.physics.errors import InputError, Problem
 
-from .campaign_parts import (EpochBar, TrialBar, best_trial, complete_trials, feasible_mask, quality_head, search_of,
+from .campaign_parts import (TrialBar, best_trial, complete_trials, feasible_mask, quality_head, search_of,
                              settings_note, shown_storage, space_spec_of, verification_table, warn_missed_targets)
 from .campaign_points import add_verified_points
-from .campaign_stages import R, BaselineStage, RoundContext, SearchStage, Stage, VerifyStage, round_stages
+from .campaign_stages import (R, BaselineStage, FinishStage, RoundContext, SearchStage, Stage, SurrogateStage, VerifyStage,
+                              round_stages)
 from .config import constrained
 from .solver import data_settings
 from .runfolder import RunFolder
 from .specs import CampaignSpec
-from .stage_records import (BaselineRecord, Incumbent, Json, Params, SearchRecord, SurrogateRecord, VerificationRecord,
-                            better)
+from .stage_records import (BaselineRecord, Incumbent, Json, Params, RecommendationRecord, SearchRecord, SurrogateRecord,
+                            VerificationRecord, better)
 from .storage import StorageNotUsedWarning, warn_unused_env  # noqa: F401 (the CLI's)
 from .campaign_files import SHIPPED, CampaignResult, campaign_digest, load, resolve_config  # noqa: F401 (re-exported)
 
@@ -121,7 +123,7 @@ class Runner:
         self._storage: BaseStorage | None = None
         self._harmonic: ResponseSurrogate | None = None
         self._preflight: FullRun | None = None        # the base design's full-model run
-        self._own: BalanceSearchModel | None = None   # the campaign's own search model (the balance and its correction)
+        self.own_model: BalanceSearchModel | None = None   # the campaign's own search model (the balance and its correction)
         self.round_top_k: int | None = None      # the candidates the budget pays for this round
         self.check_budget()   # a budget its parts exceed is refused before any work
         if spec.budget.rank_pool and not self.own_balance():
@@ -166,22 +168,24 @@ class Runner:
     def close(self) -> None:
         """Release the storage (a database's connections; a journal file holds none) and the search
         model's balance workers."""
-        if self._own is not None:
-            self._own.close()
+        if self.own_model is not None:
+            self.own_model.close()
         if self._storage is not None:
             from .storage import close_storage
             close_storage(self._storage)
             self._storage = None
 
     # --- plumbing ---------------------------------------------------------------------------
-    def _begin(self, stage: str) -> bool:
-        """True when ``stage`` must run (it is not done yet)."""
+    def begin_stage(self, stage: str) -> bool:
+        """True when ``stage`` must run (it is not done yet): its start is recorded in the run folder."""
         if self.folder.done(stage):
             return False
         self.stage, self.t0 = stage, self.folder.start(stage)
         return True
 
-    def _end(self, info: Json, files: tuple[str, ...] = (), kept: tuple[str, ...] = ()) -> None:
+    def end_stage(self, info: Json, files: tuple[str, ...] = (), kept: tuple[str, ...] = ()) -> None:
+        """Record the stage begun last as done, with its manifest ``info``, the ``files`` it made and the
+        ones it keeps (``RunFolder.finish``)."""
         self.folder.finish(self.stage, self.t0, info, files, kept)
         self.stage = self.t0 = None
 
@@ -221,7 +225,7 @@ class Runner:
         spec_r = self.spec
         problem = SearchProblem.from_spec(spec_r, surrogate.space, surrogate.base)
         self.baseline_stage(problem, surrogate)
-        if self._own is not None:
+        if self.own_model is not None:
             from .campaign_rounds import run_rounds
             return self.finish_stage(*run_rounds(self, problem, surrogate))
         best: Incumbent | None = None
@@ -282,99 +286,49 @@ class Runner:
         return s, "the campaign's space and base design are the shipped surrogate's"
 
     def surrogate_stage(self) -> SearchModel:
-        """Stage 1, run or read back: the response surrogate of the campaign, the shipped one when it serves
-        (unless ``--from-scratch``), else one trained on a fresh dataset and its active-learning rounds."""
-        from webgear.surrogates.response_io import load_response
-        if self.folder.done("surrogate"):
-            info = SurrogateRecord.from_dict(self.folder.info("surrogate"))
-            if info.source == "balance":
-                from .campaign_rounds import surrogate_stage
-                return surrogate_stage(self, info.why)
-            if info.source == "shipped":
-                model, name = self.shipped_match()[0], "bundled (the shipped response surrogate)"
-            else:
-                model, name = load_response(self.folder.file(info.file)), info.file
-            warn_missed_targets(model, name, self.progress)
-            return model
-        self._begin("surrogate")
+        """Stage 1 (``SurrogateStage``), run or read back: the campaign's search model."""
+        ctx = RoundContext(-1)
+        record = self.run_or_load(SurrogateStage(), ctx)
+        return ctx.surrogate if ctx.surrogate is not None else self.surrogate_of(record)
+
+    def run_surrogate(self) -> tuple[SearchModel, SurrogateRecord]:
+        """Stage 1's work: the shipped response surrogate when it serves (unless ``--from-scratch``), else
+        the campaign's own balance and correction (``campaign_rounds``) or a network trained on a fresh
+        dataset and its active-learning rounds (``campaign_network``); the model and its record."""
+        self.begin_stage("surrogate")
         shipped, why = (None, "--from-scratch") if self.from_scratch else self.shipped_match()
         if shipped is not None:
             warn_missed_targets(shipped, "bundled (the shipped response surrogate)", self.progress)
-            info = SurrogateRecord("shipped", why, quality_head(shipped)).to_dict()
+            record = SurrogateRecord("shipped", why, quality_head(shipped))
             differ = settings_note(shipped, self.spec.solver, self.progress)
-            self._end({**info, "solver_differs": differ} if differ else info)
-            return shipped
+            self.end_stage({**record.to_dict(), "solver_differs": differ} if differ else record.to_dict())
+            return shipped, record
         if self.spec.budget.search_model == "balance":
             from .campaign_rounds import surrogate_stage
-            return surrogate_stage(self, why)
-        from .problem import SearchProblem
-        from .data import sample_params
-        from .campaign_budget import dataset_designs
-        problem = SearchProblem.from_spec(self.spec, self.space_spec.space, self.base)
-        n_cand = dataset_designs(self.spec.budget, len(problem.scenarios), "network")
-        params = sample_params(problem, n_cand, _seed(self.spec.seed, "initial"))
-        frame = self.generate("initial", problem, params)
-        model = self.train([frame], 0)
-        active = []
-        for a in range(self.spec.budget.active_rounds):
-            picked = self.active_candidates(problem, model, a)
-            active.append(len(self.generate(f"active-{a + 1}", problem, picked)))
-            model = self.train(self.frames(), 0)
-        warn_missed_targets(model, "surrogate-r0.pt (trained for this campaign)", self.progress)
-        self._end(SurrogateRecord("trained", why, quality_head(model), "surrogate-r0.pt", len(frame), n_cand,
-                                  tuple(active)).to_dict(), files=("surrogate-r0.pt",))
-        return model
+            model = surrogate_stage(self, why)
+        else:
+            from .campaign_network import trained_surrogate
+            model = trained_surrogate(self, why)
+        return model, SurrogateRecord.from_dict(self.folder.info("surrogate"))
 
-    def active_candidates(self, problem: SearchProblem, model: ResponseSurrogate, a: int) -> list[Params]:
-        """Active learning inside the search region: of 16 x ``active_batch`` Sobol' candidates, the
-        buildable ones where the surrogate is least sure of the objective (largest predicted std),
-        kept ``min_distance`` apart (``webgear.surrogates.active.greedy_diverse``); each is evaluated at every
-        band point."""
-        import numpy as np
-        from webgear.surrogates.active import greedy_diverse
-        from .data import sample_params
-        b = self.spec.budget
-        k = max(1, -(-b.active_batch // len(problem.scenarios)))
-        cands = sample_params(problem, 16 * k, _seed(self.spec.seed, "active", a))
-        ev = problem.evaluate_surrogate(model, cands)
-        score = np.where(ev.buildable, ev.objectives_std[:, 0], -np.inf)
-        U = np.array([[problem.unit_params(c).get(n, 0.0) for n in problem.distributions()] for c in cands])
-        return [cands[i] for i in greedy_diverse(score, U, k, b.min_distance)]
+    def surrogate_of(self, record: SurrogateRecord) -> SearchModel:
+        """The search model a done surrogate stage made, from its record."""
+        from webgear.surrogates.response_io import load_response
+        if record.source == "balance":
+            from .campaign_rounds import surrogate_stage
+            return surrogate_stage(self, record.why)
+        if record.source == "shipped":
+            model, name = self.shipped_match()[0], "bundled (the shipped response surrogate)"
+        else:
+            model, name = load_response(self.folder.file(record.file)), record.file
+        warn_missed_targets(model, name, self.progress)
+        return model
 
     def generate(self, name: str, problem: SearchProblem, params: list[Params]) -> pd.DataFrame:
         """The full model (dynamics.full, learned bearings) at every scenario of ``params``."""
         from .data import generate_points, points_of
         spec = self.space_spec.with_points(points_of(problem, params), name=f"{self.spec.name}-{name}")
         return generate_points(spec, self.folder.file(f"data/{name}"), self.executor(), progress=self.progress)
-
-    def frames(self) -> list[pd.DataFrame]:
-        """Every full-model point of the campaign so far (its datasets, and its verified rows)."""
-        from webgear.physics.datagen.store import load_dataset
-        from webgear.physics.fileio import read_parquet
-        out = []
-        root = self.folder.file("data")
-        for d in sorted(root.iterdir()) if root.exists() else []:
-            if (d / "manifest.json").exists():
-                df, _ = load_dataset(d)
-                out.append(df)
-        ver = self.folder.file("verified_points.parquet")
-        if ver.exists():
-            out.append(read_parquet(ver, "--out", "delete it and run the campaign again with --resume"))
-        return out
-
-    def train(self, frames: list[pd.DataFrame], r: int) -> ResponseSurrogate:
-        """Train the response surrogate of round ``r`` on ``frames`` and save it as
-        RUN_DIR/surrogate-rR.pt."""
-        from webgear.physics.datagen.store import load_dataset
-        from .data import train
-        _, manifest = load_dataset(self.folder.file("data/initial" if r == 0 else f"data/refine-{r}"))
-        bar = EpochBar(self.progress, f"training surrogate r{r}")
-        try:
-            model = train(frames, manifest, _seed(self.spec.seed, "train", r), self.quick, on_epoch=bar)
-        finally:
-            bar.close()
-        model.save(self.folder.file(f"surrogate-r{r}.pt"), overwrite=True)
-        return model
 
     # --- stage 3: the search ---------------------------------------------------------------------
     def study_name(self, r: int) -> str:
@@ -404,19 +358,19 @@ class Runner:
         from .workers import run_trials
         storage = self.storage()
         name = self.study_name(r)
-        self._begin(f"search-r{r}")
+        self.begin_stage(f"search-r{r}")
         study = create_study(self.spec, storage, name, problem)
         evaluate_batch = make_batch_evaluator(problem, surrogate)
         b = self.spec.budget
-        if r == 0 and self._own is not None and b.prescreen:
+        if r == 0 and self.own_model is not None and b.prescreen:
             from .prescreen import enqueue, prescreen_params
             enqueue(study, prescreen_params(self.spec, problem, self.fast_screen(), self.seed_of("prescreen")))
-        n_trials = b.balance_trials if self._own is not None else b.trials
+        n_trials = b.balance_trials if self.own_model is not None else b.trials
         multi = problem.spec.objective.multi
         is_constrained = constrained(self.spec.constraints)
         self.folder.manifest["current_search"] = {"round": r, "study": name, "storage": shown_storage(self.spec.storage,
                                                                                               self.folder.path),
-                                                  "surrogate": "balance" if self._own is not None else
+                                                  "surrogate": "balance" if self.own_model is not None else
                                                   self.folder.info("surrogate").get("file") if r == 0 else
                                                   f"surrogate-r{r}.pt",
                                                   "search": search_of(problem.spec), "budget": n_trials}
@@ -439,7 +393,7 @@ class Runner:
             path = journal_path(self.spec.storage, self.folder.path)
             journal = (str(path.relative_to(self.folder.path)),) if self.folder.path in path.parents else ()
         record = SearchRecord(name, complete_trials(study), best_trial(study))
-        self._end(record.to_dict(), kept=journal)
+        self.end_stage(record.to_dict(), kept=journal)
         return study, record
 
     # --- stage 2: the baseline ---------------------------------------------------------------
@@ -469,7 +423,7 @@ class Runner:
     def run_baseline(self, problem: SearchProblem, surrogate: SearchModel) -> BaselineRecord:
         """Verify the base design and the catalogue material predicted best at its geometry, measure the
         bearing model's effect, and write RUN_DIR/baseline.json; the record."""
-        self._begin("baseline")
+        self.begin_stage("baseline")
         from .verify import bearing_effect
         base = self.baseline_params(problem)
         mat = self.best_material_params(problem, surrogate)
@@ -479,7 +433,7 @@ class Runner:
                                 executor_spec=self.spec.executor)
         rec = BaselineRecord(table.candidates[0], table.candidates[1] if len(table.candidates) > 1 else None, effect)
         write_json(self.folder.file("baseline.json"), rec.to_dict())
-        self._end(rec.to_dict(), files=("baseline.json", "verification/baseline.csv"))
+        self.end_stage(rec.to_dict(), files=("baseline.json", "verification/baseline.csv"))
         return rec
 
     # --- stage 4: verification -------------------------------------------------------------------
@@ -511,13 +465,13 @@ class Runner:
         is set), verify them, write RUN_DIR/verification/rR.json and the verified values back into the
         studies; the record."""
         path = self.folder.file(f"verification/r{r}.json")
-        self._begin(f"verify-r{r}")
+        self.begin_stage(f"verify-r{r}")
         from .select import select_candidates
         b = self.spec.budget
         k = self.round_top_k or b.top_k
         ranking = None
         from .campaign_rounds import no_candidates, verified_before
-        avoid = verified_before(self.folder, r) if self._own is not None else []   # the loop verifies new designs
+        avoid = verified_before(self.folder, r) if self.own_model is not None else []   # the loop verifies new designs
         if b.rank_pool:
             pool = select_candidates(study, problem, max(b.rank_pool, k + 1), b.min_distance, avoid)
             from .rank import rank_candidates
@@ -533,7 +487,7 @@ class Runner:
         write_json(path, table.to_dict())
         self.write_back(study, table)
         from .campaign_budget import spent
-        self._end({"candidates": len(cands), "disagree": sum(c.disagrees for c in table.candidates),
+        self.end_stage({"candidates": len(cands), "disagree": sum(c.disagrees for c in table.candidates),
                    "verified_feasible": sum(c.verified_feasible for c in table.candidates),
                    "spent": spent(self.folder.path, True)},   # the budget loop's state after the round
                   files=(f"verification/r{r}.json", f"verification/r{r}.csv"))
@@ -556,8 +510,8 @@ class Runner:
     def harmonic_tier(self) -> SearchModel:
         """The shipped harmonic tier of the response surrogate, when it serves this campaign;
         an ``InputError`` naming ``budget.rank_pool`` otherwise."""
-        if self._own is not None:
-            return self._own   # the campaign's own balance and correction rank
+        if self.own_model is not None:
+            return self.own_model   # the campaign's own balance and correction rank
         if self._harmonic is None:
             h, why = self.shipped_match("harmonic")
             if h is None:
@@ -576,31 +530,23 @@ class Runner:
         """The verified rows into RUN_DIR/verified_points.parquet (``campaign_parts.add_verified_points``)."""
         add_verified_points(self.folder.file("verified_points.parquet"), tag, res, problem)
 
-    # --- stage 5: refinement ------------------------------------------------------------------
+    # --- stage 5: refinement (on a network; the balance's rounds are campaign_rounds') --------------
     def refine_stage(self, r: int, spec_r: CampaignSpec, surrogate: ResponseSurrogate) -> ResponseSurrogate:
-        """Refinement round ``r``, run or read back: a fresh dataset in the trust region of ``spec_r`` and the
-        surrogate retrained on every point so far (RUN_DIR/surrogate-rR.pt); the surrogate."""
-        from webgear.surrogates.response_io import load_response
-        from .data import sample_params
-        from .problem import SearchProblem
-        if self.folder.done(f"train-r{r}"):
-            return load_response(self.folder.file(f"surrogate-r{r}.pt"))
-        if self._begin(f"data-r{r}"):
-            problem = SearchProblem.from_spec(spec_r, self.space_spec.space, self.base)
-            n = max(1, -(-self.spec.budget.refine_points // len(problem.scenarios)))
-            frame = self.generate(f"refine-{r}", problem, sample_params(problem, n, _seed(self.spec.seed, "refine", r)))
-            self._end({"points": len(frame), "search": search_of(spec_r)})
-        self._begin(f"train-r{r}")
-        model = self.train(self.frames(), r)
-        self._end({"file": f"surrogate-r{r}.pt", "quality": quality_head(model)}, files=(f"surrogate-r{r}.pt",))
-        return model
+        """Network refinement round ``r``, run or read back (``campaign_network.refine_stage``)."""
+        from .campaign_network import refine_stage
+        return refine_stage(self, r, spec_r)
 
     # --- stage 6: the recommendation -----------------------------------------------------------
     def finish_stage(self, best: Incumbent | None, rounds: list[Json],
                      budget: Json | None = None) -> CampaignResult:
-        """Stage 6 (``webgear.optimize.campaign_finish``), run or read back; the campaign's result."""
-        from .campaign_finish import finish_stage
-        return finish_stage(self, best, rounds, budget)
+        """Stage 6 (``FinishStage``), run or read back; the campaign's result."""
+        rec = self.run_or_load(FinishStage(best, tuple(rounds), budget), RoundContext(-1))
+        return CampaignResult(self.folder.path, dict(rec.summary), rec.status, self.folder.timings())
+
+    def run_finish(self, best: Incumbent | None, rounds: list[Json], budget: Json | None) -> RecommendationRecord:
+        """Stage 6's work (``webgear.optimize.campaign_finish``): the recommendation's record."""
+        from .campaign_finish import run_finish
+        return run_finish(self, best, rounds, budget)
 
 
 def campaign_status(run_dir: str | os.PathLike[str]) -> Json:

@@ -3,11 +3,9 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
 from typing import TYPE_CHECKING, Protocol
 
-from webgear.physics.fileio import read_json
-
-from .campaign_files import CampaignResult
 from .campaign_points import write_verification_csv
 from .solver import simulate_command, simulate_settings
 from .stage_records import BaselineRecord, Json, RecommendationRecord
@@ -30,23 +28,20 @@ class FinishRunner(Protocol):
     space_spec: DatasetSpec
     folder: RunFolder
 
-    def _begin(self, stage: str) -> bool: ...
+    def begin_stage(self, stage: str) -> bool: ...
 
-    def _end(self, info: Json, files: tuple[str, ...] = (), kept: tuple[str, ...] = ()) -> None: ...
+    def end_stage(self, info: Json, files: tuple[str, ...] = (), kept: tuple[str, ...] = ()) -> None: ...
 
 
-def finish_stage(runner: FinishRunner, best: Incumbent | None, rounds: list[Json],
-                 budget: Json | None = None) -> CampaignResult:
-    """Stage 6 of the campaign ``runner``, run or read back: write the recommended design
+def run_finish(runner: FinishRunner, best: Incumbent | None, rounds: list[Json],
+               budget: Json | None = None) -> RecommendationRecord:
+    """Stage 6 of the campaign ``runner`` (``campaign_stages.FinishStage``): write the recommended design
     (RUN_DIR/recommended.toml, when one verified feasible), summary.json (with ``budget``: the
     full-model evaluations given, spent and left, and why the rounds stopped) and verification.csv;
-    the campaign's result."""
+    the stage's record, its summary with the stage timings so far."""
     from .results import DesignReport, simulate_dict, summary, write_recommended, write_summary
     from .problem import SearchProblem
-    if not runner._begin("finish"):
-        data = read_json(runner.folder.file("summary.json"), "--out")
-        status = runner.folder.info("finish")["status"]
-        return CampaignResult(runner.folder.path, data, status, runner.folder.timings())
+    runner.begin_stage("finish")
     base_info = BaselineRecord.from_dict(runner.folder.info("baseline"))
     problem = SearchProblem.from_spec(runner.spec, runner.space_spec.space, runner.base)
     bearing, solver = runner.spec.verification.bearing, runner.spec.solver
@@ -86,9 +81,7 @@ def finish_stage(runner: FinishRunner, best: Incumbent | None, rounds: list[Json
     write_verification_csv(runner.folder, ["baseline"] + [f"r{r}" for r in range(len(rounds) + 1)])
     rec = RecommendationRecord("complete" if best is not None else "no feasible design",
                                "recommended.toml" if best else None, data, budget)
-    status = rec.status
     made = ("summary.json", rec.recommended,
             "verification.csv" if runner.folder.file("verification.csv").exists() else None)
-    runner._end(rec.info(), files=tuple(f for f in made if f))
-    data["timings_s"] = runner.folder.timings()
-    return CampaignResult(runner.folder.path, data, status, runner.folder.timings())
+    runner.end_stage(rec.info(), files=tuple(f for f in made if f))
+    return replace(rec, summary={**data, "timings_s": runner.folder.timings()})

@@ -72,7 +72,7 @@ def new_model(path: Any, spec: Any, space: Any, base: Any, datasets: list[str]) 
 def fit_model(runner: Any, datasets: list[str], verified: list[str]) -> BalanceSearchModel:
     """The campaign's search model fit on the points of ``datasets`` and ``verified`` (``frames_of``)."""
     model = new_model(runner.folder.path, runner.spec, runner.space_spec.space, runner.base, datasets)
-    previous = runner._own
+    previous = runner.own_model
     if previous is not None:
         model.take_balance(previous)   # a design's balance is solved once a run
     return model.fit(frames_of(runner.folder.path, datasets, verified), previous)
@@ -112,14 +112,14 @@ def surrogate_stage(runner: Any, why: str) -> BalanceSearchModel:
     from .problem import SearchProblem
     from .stage_records import SurrogateRecord
     if runner.folder.done("surrogate"):
-        runner._own = fit_model(runner, ["initial"], [])
-        return runner._own
-    runner._begin("surrogate")
+        runner.own_model = fit_model(runner, ["initial"], [])
+        return runner.own_model
+    runner.begin_stage("surrogate")
     problem = SearchProblem.from_spec(runner.spec, runner.space_spec.space, runner.base)
     n_cand = cb.dataset_designs(runner.spec.budget, len(problem.scenarios), "balance")
     frame = runner.generate("initial", problem, buildable_sample(problem, n_cand, runner.seed_of("initial")))
-    model = runner._own = fit_model(runner, ["initial"], [])
-    runner._end(SurrogateRecord("balance", why, model.quality_, None, len(frame), n_cand).to_dict())
+    model = runner.own_model = fit_model(runner, ["initial"], [])
+    runner.end_stage(SurrogateRecord("balance", why, model.quality_, None, len(frame), n_cand).to_dict())
     return model
 
 
@@ -128,21 +128,21 @@ def refine(runner: Any, r: int, spec_r: Any, n_designs: int, verified: list[str]
     correction refit on every point so far (``train-rR``), each run or read back."""
     from .campaign_parts import search_of
     from .problem import SearchProblem
-    if runner._begin(f"data-r{r}"):
+    if runner.begin_stage(f"data-r{r}"):
         problem = SearchProblem.from_spec(spec_r, runner.space_spec.space, runner.base)
         frame = runner.generate(f"refine-{r}", problem, buildable_sample(problem, n_designs,
                                                                          runner.seed_of("refine", r))) \
             if n_designs else None
-        runner._end({"points": 0 if frame is None else len(frame), "search": search_of(spec_r)})
+        runner.end_stage({"points": 0 if frame is None else len(frame), "search": search_of(spec_r)})
     datasets = [d for d in ["initial"] + [f"refine-{q}" for q in range(1, r + 1)]
                 if runner.folder.file(f"data/{d}/manifest.json").exists()]
     if runner.folder.done(f"train-r{r}"):
         info = runner.folder.info(f"train-r{r}")
-        runner._own = fit_model(runner, list(info["datasets"]), list(info["verified"]))
-        return runner._own
-    runner._begin(f"train-r{r}")
-    model = runner._own = fit_model(runner, datasets, verified)
-    runner._end({"datasets": datasets, "verified": verified, "quality": model.quality_})
+        runner.own_model = fit_model(runner, list(info["datasets"]), list(info["verified"]))
+        return runner.own_model
+    runner.begin_stage(f"train-r{r}")
+    model = runner.own_model = fit_model(runner, datasets, verified)
+    runner.end_stage({"datasets": datasets, "verified": verified, "quality": model.quality_})
     return model
 
 
@@ -167,7 +167,7 @@ def no_candidates(runner: Any, r: int, path: Any) -> Any:
     from .stage_records import VerificationRecord
     table = VerificationRecord(r, runner.spec.verification.bearing, {}, 0.0, None, ())
     write_json_atomic(path, table.to_dict())
-    runner._end({"candidates": 0, "disagree": 0, "verified_feasible": 0, "spent": cb.spent(runner.folder.path, True)},
+    runner.end_stage({"candidates": 0, "disagree": 0, "verified_feasible": 0, "spent": cb.spent(runner.folder.path, True)},
                 files=(f"verification/r{r}.json",))
     return table
 

@@ -1,15 +1,17 @@
 """A campaign's stages as objects: each ``run(runner, ctx) -> Record`` (the work, when the stage
 is not done) and ``load(folder) -> Record`` (the stage's record read back from the run folder,
-when it is); ``Runner.run_or_load`` picks one of the two. The baseline is one, and each round is
-the list ``round_stages(r)`` (search, then verification): the refinement loop of
-``webgear.optimize.campaign`` is a loop over them."""
+when it is); ``Runner.run_or_load`` picks one of the two. A campaign is the list: the surrogate
+(``SurrogateStage``), the baseline (``BaselineStage``), each round's ``round_stages(r)`` (search,
+then verification; the refinement loop of ``webgear.optimize.campaign`` is a loop over them, with
+the trust-region data and refits between rounds) and the recommendation (``FinishStage``)."""
 
 from __future__ import annotations
 
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Protocol, TypeVar, Union
 
-from .stage_records import BaselineRecord, SearchRecord, VerificationRecord
+from .stage_records import (BaselineRecord, Incumbent, Json, RecommendationRecord, SearchRecord, SurrogateRecord,
+                            VerificationRecord)
 
 if TYPE_CHECKING:
     from optuna import Study
@@ -24,15 +26,19 @@ SearchModel = Union["ResponseSurrogate", "BalanceSearchModel"]
 """What a round searches, ranks and verifies on: a response surrogate (shipped or trained on the
 campaign's points) or the campaign's own harmonic balance with its learned correction."""
 
-R_co = TypeVar("R_co", bound=Union[BaselineRecord, SearchRecord, VerificationRecord], covariant=True)
+Record = Union[SurrogateRecord, BaselineRecord, SearchRecord, VerificationRecord, RecommendationRecord]
+"""What a stage makes and reads back."""
+R_co = TypeVar("R_co", bound=Record, covariant=True)
 """The record a stage makes and reads back."""
-R = TypeVar("R", bound=Union[BaselineRecord, SearchRecord, VerificationRecord])
+R = TypeVar("R", bound=Record)
 """The record of a stage run or read back (``Runner.run_or_load``)."""
 
 
 class StageRunner(Protocol):
     """What a stage asks of the campaign's runner (``webgear.optimize.campaign.Runner``): the stages
     name the runner's work by this protocol, so they do not import the runner that imports them."""
+
+    def run_surrogate(self) -> tuple[SearchModel, SurrogateRecord]: ...
 
     def run_baseline(self, problem: SearchProblem, surrogate: SearchModel) -> BaselineRecord: ...
 
@@ -44,15 +50,19 @@ class StageRunner(Protocol):
     def run_verify(self, r: int, problem: SearchProblem, surrogate: SearchModel,
                    study: Study) -> VerificationRecord: ...
 
+    def run_finish(self, best: Incumbent | None, rounds: list[Json], budget: Json | None) -> RecommendationRecord: ...
+
 
 @dataclass
 class RoundContext:
     """What the stages of one round share: the round, its search problem (a trust region after
-    round 0), its surrogate, and the round's study once the search has opened it."""
+    round 0), its surrogate, and the round's study once the search has opened it. The stages
+    around the rounds (the surrogate's, the recommendation's) have ``r`` -1, and the surrogate
+    stage leaves its model here when it runs."""
 
     r: int
-    problem: SearchProblem
-    surrogate: SearchModel
+    problem: SearchProblem | None = None
+    surrogate: SearchModel | None = None
     study: Study | None = None
 
 
@@ -65,6 +75,27 @@ class Stage(Protocol[R_co]):
     def run(self, runner: StageRunner, ctx: RoundContext) -> R_co: ...
 
     def load(self, folder: RunFolder) -> R_co: ...
+
+
+@dataclass(frozen=True)
+class SurrogateStage:
+    """``surrogate``: the campaign's search model -- the shipped response surrogate, the campaign's own
+    balance with its correction, or a network trained on its points (``Runner.run_surrogate``), left in
+    ``ctx.surrogate``."""
+
+    @property
+    def name(self) -> str:
+        """The stage's name in the run folder's manifest."""
+        return "surrogate"
+
+    def run(self, runner: StageRunner, ctx: RoundContext) -> SurrogateRecord:
+        """Do the stage's work; its record (the model in ``ctx.surrogate``)."""
+        ctx.surrogate, record = runner.run_surrogate()
+        return record
+
+    def load(self, folder: RunFolder) -> SurrogateRecord:
+        """The stage's record read back from the run folder (the stage is done)."""
+        return SurrogateRecord.from_dict(folder.info(self.name))
 
 
 @dataclass(frozen=True)
@@ -128,6 +159,29 @@ class VerifyStage:
         """The stage's record read back from the run folder (the stage is done)."""
         from webgear.physics.fileio import read_json
         return VerificationRecord.from_dict(read_json(folder.file(f"verification/r{self.r}.json"), "--out"))
+
+
+@dataclass(frozen=True)
+class FinishStage:
+    """``finish``: the best verified design ``best`` recommended, with the rounds' notes and the budget's
+    record (``Runner.run_finish``: recommended.toml, summary.json, verification.csv)."""
+
+    best: Incumbent | None
+    rounds: tuple[Json, ...]
+    budget: Json | None = None
+
+    @property
+    def name(self) -> str:
+        """The stage's name in the run folder's manifest."""
+        return "finish"
+
+    def run(self, runner: StageRunner, ctx: RoundContext) -> RecommendationRecord:
+        """Do the stage's work; its record."""
+        return runner.run_finish(self.best, list(self.rounds), self.budget)
+
+    def load(self, folder: RunFolder) -> RecommendationRecord:
+        """The stage's record read back from the run folder (the stage is done)."""
+        return RecommendationRecord.load(folder.path)
 
 
 def round_stages(r: int) -> tuple[SearchStage, VerifyStage]:
