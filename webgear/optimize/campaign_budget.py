@@ -29,9 +29,14 @@ verified before (``campaign_rounds``).
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING
 
 from webgear.physics.errors import InputError, Problem
+
+if TYPE_CHECKING:
+    import os
+
+    from .specs import Budget, CampaignSpec
 
 BASELINE_EXTRA = 2
 """The learned bearing's effect: the base design once with the bearing surrogate, once with Reynolds."""
@@ -53,7 +58,7 @@ def baseline_cost(scenarios: int, materials: bool) -> int:
     return scenarios * (2 if materials else 1) + BASELINE_EXTRA
 
 
-def dataset_designs(budget: Any, scenarios: int, model: str) -> int:
+def dataset_designs(budget: Budget, scenarios: int, model: str) -> int:
     """The first dataset's designs (each at every band point): ``dataset_points``, or derived (module
     docstring) when it is 0."""
     if budget.dataset_points:
@@ -62,7 +67,7 @@ def dataset_designs(budget: Any, scenarios: int, model: str) -> int:
     return max(1, designs(round(share * budget.full_model_evaluations), scenarios))
 
 
-def check(budget: Any, scenarios: int, materials: bool, own_data: bool, model: str) -> None:
+def check(budget: Budget, scenarios: int, materials: bool, own_data: bool, model: str) -> None:
     """Refuse a budget whose baseline, first dataset (``own_data``; a network's with its active-learning
     points) and first verification exceed ``full_model_evaluations``, naming the fields."""
     base = baseline_cost(scenarios, materials)
@@ -81,7 +86,7 @@ def check(budget: Any, scenarios: int, materials: bool, own_data: bool, model: s
                                       + "budget.top_k"))
 
 
-def check_spec(spec: Any) -> str:
+def check_spec(spec: CampaignSpec) -> str:
     """``check`` of a campaign spec as a run from scratch spends it (the larger need: its own dataset),
     and the plan in one line (``webgear campaign check``)."""
     import optuna.distributions as od
@@ -102,7 +107,7 @@ def check_spec(spec: Any) -> str:
             f"and {b.top_k} x {S} band points verified")
 
 
-def spent(path: Any, baseline_done: bool) -> int:
+def spent(path: str | os.PathLike[str], baseline_done: bool) -> int:
     """The full-model evaluations recorded in the run folder ``path``: every dataset's points (``data/*``),
     every verified row (``verified_points.parquet``: the baseline's and each round's) and, once the
     baseline is done, the bearing effect."""
@@ -124,7 +129,7 @@ def spent(path: Any, baseline_done: bool) -> int:
     return n
 
 
-def round_plan(budget: Any, left: int, scenarios: int) -> tuple[int, int]:
+def round_plan(budget: Budget, left: int, scenarios: int) -> tuple[int, int]:
     """(trust-region designs, candidates) a later round can pay for out of ``left`` evaluations: the
     whole round when it fits, else at least one candidate verified and the points cut first;
     (0, 0) when not even one candidate fits."""
@@ -156,7 +161,7 @@ class TrustRegion:
         return self.radius < SHRINK_TO * self.initial * (1.0 + 1e-9)
 
 
-def stop_reason(budget: Any, r: int, left: int, scenarios: int, region: TrustRegion) -> str | None:
+def stop_reason(budget: Budget, r: int, left: int, scenarios: int, region: TrustRegion) -> str | None:
     """Why the campaign stops after round ``r`` (None: it goes on)."""
     if left < scenarios:
         return f"budget spent ({left} evaluations left, one design costs {scenarios})"

@@ -24,16 +24,40 @@ seed: the same model), so a resumed run follows the same rounds.
 from __future__ import annotations
 
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Protocol
 
 from . import campaign_budget as cb
+from .campaign_network import NetworkRunner
 
 if TYPE_CHECKING:
+    import os
+
+    import pandas as pd
+
+    from webgear.physics.design import Design
+    from webgear.physics.space import DesignSpace
+
+    from .campaign_stages import R, RoundContext, Stage
+    from .problem import SearchProblem
+    from .runfolder import RunFolder
     from .search_model import BalanceSearchModel
-    from .stage_records import Incumbent
+    from .specs import CampaignSpec, ExecutorSpec
+    from .stage_records import Incumbent, Json, Params, VerificationRecord
+
+    Folder = str | os.PathLike[str]
 
 
-def buildable_sample(problem: Any, n: int, seed: int) -> list[dict[str, Any]]:
+class BalanceRunner(NetworkRunner, Protocol):
+    """What the balance's rounds ask of the campaign's runner (``webgear.optimize.campaign.Runner``),
+    named by this protocol so that this module does not import the runner that imports it."""
+
+    own_model: BalanceSearchModel | None
+    round_top_k: int | None
+
+    def run_or_load(self, st: Stage[R], ctx: RoundContext) -> R: ...
+
+
+def buildable_sample(problem: SearchProblem, n: int, seed: int) -> list[Params]:
     """``n`` Sobol' candidates of ``problem`` whose ring can be built (the exact checks), in Sobol' order;
     fewer when fewer of 16 n can be."""
     from .data import sample_params
@@ -43,7 +67,7 @@ def buildable_sample(problem: Any, n: int, seed: int) -> list[dict[str, Any]]:
     return [c for c, good in zip(cands, ok) if good][:n] or cands[:n]
 
 
-def frames_of(path: Any, datasets: list[str], verified: list[str]) -> Any:
+def frames_of(path: Folder, datasets: list[str], verified: list[str]) -> pd.DataFrame:
     """The full-model points of the run folder ``path``'s datasets ``data/NAME`` and its verified rows of
     the tags ``verified``, as one frame."""
     import pandas as pd
@@ -58,7 +82,8 @@ def frames_of(path: Any, datasets: list[str], verified: list[str]) -> Any:
     return pd.concat(out, ignore_index=True)
 
 
-def new_model(path: Any, spec: Any, space: Any, base: Any, datasets: list[str]) -> BalanceSearchModel:
+def new_model(path: Folder, spec: CampaignSpec, space: DesignSpace, base: Design, datasets: list[str]
+              ) -> BalanceSearchModel:
     """The campaign ``spec``'s search model over ``space`` and ``base`` at the settings of the run folder
     ``path``'s first dataset, not fitted."""
     from webgear.physics.datagen.store import load_dataset
@@ -69,7 +94,7 @@ def new_model(path: Any, spec: Any, space: Any, base: Any, datasets: list[str]) 
                               flagged=spec.budget.flagged, seed=spec.seed, workers=_workers(spec.executor))
 
 
-def fit_model(runner: Any, datasets: list[str], verified: list[str]) -> BalanceSearchModel:
+def fit_model(runner: BalanceRunner, datasets: list[str], verified: list[str]) -> BalanceSearchModel:
     """The campaign's search model fit on the points of ``datasets`` and ``verified`` (``frames_of``)."""
     model = new_model(runner.folder.path, runner.spec, runner.space_spec.space, runner.base, datasets)
     previous = runner.own_model
@@ -78,7 +103,7 @@ def fit_model(runner: Any, datasets: list[str], verified: list[str]) -> BalanceS
     return model.fit(frames_of(runner.folder.path, datasets, verified), previous)
 
 
-def model_of_folder(path: Any, manifest: dict[str, Any], spec: Any) -> BalanceSearchModel:
+def model_of_folder(path: Folder, manifest: Json, spec: CampaignSpec) -> BalanceSearchModel:
     """The search model of a finished or interrupted run folder's last round (``webgear report campaign``):
     the chain of fits its stages record, each from the one before (as the run made them)."""
     from webgear.physics.design import load_design
@@ -99,7 +124,7 @@ def model_of_folder(path: Any, manifest: dict[str, Any], spec: Any) -> BalanceSe
     return model
 
 
-def _workers(executor: Any) -> int:
+def _workers(executor: ExecutorSpec) -> int:
     """The balance's processes: the executor's workers (every core by default), 1 for a serial one."""
     import os
     if executor.kind == "serial":
@@ -107,7 +132,7 @@ def _workers(executor: Any) -> int:
     return int(executor.workers or len(os.sched_getaffinity(0)))
 
 
-def surrogate_stage(runner: Any, why: str) -> BalanceSearchModel:
+def surrogate_stage(runner: BalanceRunner, why: str) -> BalanceSearchModel:
     """Stage 1 with the balance, run or read back: the first dataset and the correction fit on it."""
     from .problem import SearchProblem
     from .stage_records import SurrogateRecord
@@ -123,7 +148,7 @@ def surrogate_stage(runner: Any, why: str) -> BalanceSearchModel:
     return model
 
 
-def refine(runner: Any, r: int, spec_r: Any, n_designs: int, verified: list[str]) -> BalanceSearchModel:
+def refine(runner: BalanceRunner, r: int, spec_r: CampaignSpec, n_designs: int, verified: list[str]) -> BalanceSearchModel:
     """Round ``r``'s trust-region points (``data-rR``, ``n_designs`` designs at every band point) and the
     correction refit on every point so far (``train-rR``), each run or read back."""
     from .campaign_parts import search_of
@@ -146,7 +171,7 @@ def refine(runner: Any, r: int, spec_r: Any, n_designs: int, verified: list[str]
     return model
 
 
-def verified_before(folder: Any, r: int) -> list[dict[str, Any]]:
+def verified_before(folder: RunFolder, r: int) -> list[Params]:
     """The designs verified before round ``r`` (the baseline's and every earlier round's)."""
     from webgear.physics.fileio import read_json
 
@@ -159,7 +184,7 @@ def verified_before(folder: Any, r: int) -> list[dict[str, Any]]:
     return out
 
 
-def no_candidates(runner: Any, r: int, path: Any) -> Any:
+def no_candidates(runner: BalanceRunner, r: int, path: Folder) -> VerificationRecord:
     """Round ``r``'s verification when the search offers no design it has not verified: an empty record
     (``verification/rR.json``), nothing run."""
     from webgear.physics.datagen.store import write_json_atomic
@@ -172,7 +197,8 @@ def no_candidates(runner: Any, r: int, path: Any) -> Any:
     return table
 
 
-def run_rounds(runner: Any, problem: Any, model: BalanceSearchModel) -> tuple[Incumbent | None, list, dict]:
+def run_rounds(runner: BalanceRunner, problem: SearchProblem, model: BalanceSearchModel
+               ) -> tuple[Incumbent | None, list[Json], Json]:
     """The budget loop (module docstring): the best verified design, the rounds' notes and the budget's
     record (evaluations, spent, left, why it stopped)."""
     from .campaign_stages import RoundContext, round_stages
@@ -183,7 +209,7 @@ def run_rounds(runner: Any, problem: Any, model: BalanceSearchModel) -> tuple[In
     S = len(problem.scenarios)
     region = cb.TrustRegion(b.trust_radius, b.trust_radius)
     best: Incumbent | None = None
-    notes: list[dict[str, Any]] = []
+    notes: list[Json] = []
     verified = ["baseline"]
     r, k = 0, min(b.top_k, max(1, (b.full_model_evaluations - cb.spent(runner.folder.path, True)) // S))
     spec_r = runner.spec
