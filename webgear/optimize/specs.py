@@ -128,7 +128,8 @@ class Budget:
     rank_pool: int = 0               # 0: off; N > top_k: the N best distinct candidates re-ranked on the
                                      # harmonic tier (the shipped one, or the campaign's own balance), its top_k verified
     min_distance: float = 0.05       # distinct candidates: this far apart in the unit cube (Euclidean)
-    refine_rounds: int = 8           # at most this many rounds after the first (the budget usually ends them)
+    refine_rounds: int = 100         # at most this many rounds after the first: a cap only (the budget, or on the
+                                     # balance the trust region's convergence, ends them first)
     refine_points: int = 24          # new full-model points per round after the first, in the trust region
     trust_radius: float = 0.15       # half-width of the first trust region, unit-cube coordinates
     tolerance: float = 5e-4          # a round succeeds when the verified best improves by this much (objective units)
