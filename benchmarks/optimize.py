@@ -188,8 +188,9 @@ def run_campaign_once(base_spec: Any, seed: int, budget: int, workers: int, from
         evals = _campaign_evals(res.run_dir)
     rec = res.summary.get("recommended") or {}
     best = (rec.get("objective") or {}).get("verified")
+    params = (rec.get("extra") or {}).get("params") or rec.get("params")
     stop = res.summary.get("budget") or {}
-    return {"best": best, "evals": evals, "budget_given": budget, "stopped": stop.get("stopped"),
+    return {"best": best, "evals": evals, "budget_given": budget, "stopped": stop.get("stopped"), "best_params": params,
             "status": res.status, **_costs(t0, c0, l0)}
 
 
@@ -259,6 +260,7 @@ def direct(spec: Any, sampler_name: str, seed: int, budget: int, workers: int,
     best = math.inf
     done = 0
     history: list[tuple[int, float | None]] = []
+    best_params: dict[str, Any] | None = None
     # the constraints' names, the same for every trial, as the first verification reports them; a
     # design that cannot be built before then waits in ``unbuilt`` (told once they are known)
     names: list[str] | None = None
@@ -287,7 +289,7 @@ def direct(spec: Any, sampler_name: str, seed: int, budget: int, workers: int,
             trials = [study.ask() for _ in range(k)]
             params = [problem.suggest(t) for t in trials]
             _, buildable, _ = problem.exact(params)
-            ok = [p for p, b in zip(params, buildable) if b]
+            ok = params_ok = [p for p, b in zip(params, buildable) if b]
             res = verify(problem, ok, verification_spec=vspec, settings=settings, progress=False,
                          executor=ex) if ok else None
             if res is not None and names is None:
@@ -317,13 +319,13 @@ def direct(spec: Any, sampler_name: str, seed: int, budget: int, workers: int,
                     for name, x in zip(names, viol):
                         t.set_constraint(name, x)
                     study.tell(t, v)
-                if feasible:
-                    best = min(best, v)
+                if feasible and v < best:
+                    best, best_params = v, params_ok[j]
                 j += 1
             done += k
     tell_unbuilt()
     return {"best": None if not math.isfinite(best) else best, "evals": evals, "stopped": stopped,
-            "history": history, **_costs(t0, c0, l0)}
+            "best_params": best_params, "history": history, **_costs(t0, c0, l0)}
 
 
 DIRECT = ("tpe", "cmaes", "random", "gp")
