@@ -1,8 +1,9 @@
 """The table of the optimize benchmark over its parts: per gearbox and budget, each method's seeds,
 medians and the targets, with the reference optimum.
 
-    python benchmarks/optimize_table.py [FILE.json ...] [--reference FILE.json ...] [--out NAME]
-    -> benchmarks/results/optimize_summary.json, and the markdown table on stdout
+    python benchmarks/optimize_table.py [FILE.json ...] [--reference FILE.json ...] [--out NAME] [--docs FILE.md]
+    -> benchmarks/results/optimize_summary.json, and the markdown table on stdout (``--docs``: also
+       between the ``<!-- optimize_table -->`` and ``<!-- /optimize_table -->`` lines of that page)
 
 The parts are the ``benchmarks/optimize.py`` results (default: results/optimize_located.json,
 optimize_located_shipped.json, optimize_located_prescreen.json, optimize_located_dataset.json,
@@ -142,6 +143,7 @@ def main() -> int:
     ap.add_argument("parts", nargs="*", type=Path)
     ap.add_argument("--reference", nargs="*", type=Path, default=[RESULTS / "optimize.json"])
     ap.add_argument("--out", default="optimize_summary")
+    ap.add_argument("--docs", type=Path, help="a page whose <!-- optimize_table --> block gets the table")
     a = ap.parse_args()
     files = a.parts or [RESULTS / f"{n}.json" for n in PARTS if (RESULTS / f"{n}.json").exists()]
     parts = [json.loads(f.read_text()) for f in files]
@@ -149,7 +151,15 @@ def main() -> int:
     summary = summarise(parts, refs)
     write(a.out, {"parts": [str(f.name) for f in files], "reference_files": [str(f.name) for f in a.reference],
                   "gearboxes": summary}, echo=False)
-    print(markdown(summary))
+    md = markdown(summary)
+    print(md)
+    if a.docs is not None:
+        text = a.docs.read_text(encoding="utf-8")
+        start, end = "<!-- optimize_table -->\n", "<!-- /optimize_table -->"
+        if start not in text or end not in text:
+            ap.error(f"--docs {a.docs}: no '<!-- optimize_table -->' ... '<!-- /optimize_table -->' block")
+        head, rest = text.split(start, 1)
+        a.docs.write_text(head + start + md + "\n" + end + rest.split(end, 1)[1], encoding="utf-8")
     return 0
 
 
