@@ -110,8 +110,12 @@ def markdown(summary: dict[str, Any]) -> str:
         lines += [f"**{name}** (reference {_pct(g['reference']['best'])} %: {g['reference']['from']})", "",
                   "| budget | method | seeds | best per seed (%) | median (%) | wall s (median) | CPU s (median) |",
                   "| --- | --- | --- | --- | --- | --- | --- |"]
-        keys = sorted(g["cells"], key=lambda k: (int(k.split("@")[1]), ORDER.index(k.split("@")[0])
-                                                 if k.split("@")[0] in ORDER else 99, k))
+        def order(k: str) -> tuple[int, int, int]:
+            m, b = k.split("@")
+            if m in ORDER:
+                return int(b), ORDER.index(m), 0
+            return int(b), len(ORDER), int(m[len("campaign_d"):]) if m.startswith("campaign_d") else 0
+        keys = sorted(g["cells"], key=order)
         for k in keys:
             c = g["cells"][k]
             m, b = k.split("@")
