@@ -180,32 +180,19 @@ def run_campaign_once(base_spec: Any, seed: int, budget: int, workers: int, from
     """One campaign run (from scratch, or from the shipped surrogate) into a temporary folder: its verified
     best, the evaluations it made, why it stopped and what it cost."""
     from webgear.optimize.campaign import run_campaign
+    from webgear.optimize.campaign_budget import spent
     spec = campaign_spec(base_spec, seed, budget, dataset_points, prescreen)
     spec = dataclasses.replace(spec, executor=dataclasses.replace(spec.executor, kind="process", workers=workers))
     t0, c0, l0 = time.perf_counter(), _cpu_s(), os.getloadavg()[0]
     with tempfile.TemporaryDirectory() as tmp:
         res = run_campaign(spec, out=Path(tmp) / "run", from_scratch=from_scratch, progress=False)
-        evals = _campaign_evals(res.run_dir)
+        evals = spent(res.run_dir, True)     # its datasets' points, verified rows and the bearing effect
     rec = res.summary.get("recommended") or {}
     best = (rec.get("objective") or {}).get("verified")
-    params = (rec.get("extra") or {}).get("params") or rec.get("params")
+    params = rec.get("params")
     stop = res.summary.get("budget") or {}
     return {"best": best, "evals": evals, "budget_given": budget, "stopped": stop.get("stopped"), "best_params": params,
             "status": res.status, **_costs(t0, c0, l0)}
-
-
-def _campaign_evals(run_dir: Path) -> int:
-    """Full-model evaluations a campaign made: its datasets' points, its verified rows, and the
-    two solves of the bearing-effect measurement."""
-    import csv
-    import json
-    n = 2
-    for m in (run_dir / "data").glob("*/manifest.json"):
-        n += int(json.loads(m.read_text())["counts"]["points"])
-    for f in (run_dir / "verification").glob("*.csv"):
-        with open(f, newline="") as fh:
-            n += sum(1 for _ in csv.DictReader(fh))
-    return n
 
 
 PENALISED = ("cmaes",)
@@ -289,7 +276,7 @@ def direct(spec: Any, sampler_name: str, seed: int, budget: int, workers: int,
             trials = [study.ask() for _ in range(k)]
             params = [problem.suggest(t) for t in trials]
             _, buildable, _ = problem.exact(params)
-            ok = params_ok = [p for p, b in zip(params, buildable) if b]
+            ok = [p for p, b in zip(params, buildable) if b]
             res = verify(problem, ok, verification_spec=vspec, settings=settings, progress=False,
                          executor=ex) if ok else None
             if res is not None and names is None:
@@ -320,7 +307,7 @@ def direct(spec: Any, sampler_name: str, seed: int, budget: int, workers: int,
                         t.set_constraint(name, x)
                     study.tell(t, v)
                 if feasible and v < best:
-                    best, best_params = v, params_ok[j]
+                    best, best_params = v, ok[j]
                 j += 1
             done += k
     tell_unbuilt()

@@ -71,14 +71,12 @@ def summarise(parts: list[dict[str, Any]], refs: list[dict[str, Any]]) -> dict[s
         cells: dict[str, list[dict[str, Any]]] = {}
         for r in g["runs"]:
             cells.setdefault(f"{r['method']}@{r['budget']}", []).append(r)
-        g["cells"] = {k: {"seeds": [r["seed"] for r in sorted(v, key=lambda r: r["seed"])],
-                          "best": [r.get("best") for r in sorted(v, key=lambda r: r["seed"])],
-                          "median": float(np.median([_best(r) for r in v])),
-                          "worst": max(_best(r) for r in v),
-                          "wall_s": [r.get("wall_s") for r in sorted(v, key=lambda r: r["seed"])],
-                          "cpu_s": [r.get("cpu_s") for r in sorted(v, key=lambda r: r["seed"])],
-                          "evals": [r.get("evals") for r in sorted(v, key=lambda r: r["seed"])]}
-                      for k, v in cells.items()}
+        g["cells"] = {}
+        for k, v in cells.items():
+            v = sorted(v, key=lambda r: r["seed"])
+            g["cells"][k] = {"seeds": [r["seed"] for r in v], "best": [r.get("best") for r in v],
+                             "median": float(np.median([_best(r) for r in v])), "worst": max(_best(r) for r in v),
+                             **{f: [r.get(f) for r in v] for f in ("wall_s", "cpu_s", "evals")}}
         targets: dict[str, Any] = {}
         budgets = sorted({r["budget"] for r in g["runs"] if r["method"] == "campaign"})
         for b in budgets:

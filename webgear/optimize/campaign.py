@@ -250,7 +250,7 @@ class Runner:
             centre = dict(best.params) if best is not None else dict(table.candidates[0].params)
             from .data import trust_region
             spec_r = trust_region(self.spec, problem, centre, self.spec.budget.trust_radius)
-            surrogate = self.refine_stage(r + 1, spec_r, surrogate)
+            surrogate = self.refine_stage(r + 1, spec_r)
             problem = SearchProblem.from_spec(spec_r, surrogate.space, surrogate.base)
         from .campaign_budget import spent
         used = spent(self.folder.path, True)
@@ -531,7 +531,7 @@ class Runner:
         add_verified_points(self.folder.file("verified_points.parquet"), tag, res, problem)
 
     # --- stage 5: refinement (on a network; the balance's rounds are campaign_rounds') --------------
-    def refine_stage(self, r: int, spec_r: CampaignSpec, surrogate: ResponseSurrogate) -> ResponseSurrogate:
+    def refine_stage(self, r: int, spec_r: CampaignSpec) -> ResponseSurrogate:
         """Network refinement round ``r``, run or read back (``campaign_network.refine_stage``)."""
         from .campaign_network import refine_stage
         return refine_stage(self, r, spec_r)
